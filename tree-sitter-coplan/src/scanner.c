@@ -1,0 +1,173 @@
+/*
+ * External scanner for the coplan task language: the layout rule of
+ * LANGUAGE.md §2.2.
+ *
+ * Appendix A of the seed is ambiguous where a relation's TERMINATION list is
+ * followed by the next relation: both look like `Name :`. The entries of a
+ * TERMINATION list are indented further than the name of their relation; a
+ * `Name :` that starts at or left of that column begins the next relation.
+ *
+ * The scanner emits two zero-width tokens:
+ *   RELATION_START          before the name of a relation,
+ *   TERMINATION_ITEM_START  before the name of a TERMINATION entry,
+ * and remembers the column of the current relation's name (the only state).
+ *
+ * A word is only considered when it is followed by `:` and is not a keyword,
+ * so constraint text that continues at a small indentation (the seed's own
+ * examples are printed flush left) still parses as a constraint.
+ */
+
+#include "tree_sitter/parser.h"
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum TokenType {
+  RELATION_START,
+  TERMINATION_ITEM_START,
+  ERROR_SENTINEL,
+};
+
+#define NO_COLUMN UINT32_MAX
+#define MAX_WORD 64
+
+typedef struct {
+  uint32_t relation_column;
+} Scanner;
+
+void *tree_sitter_coplan_external_scanner_create(void) {
+  Scanner *scanner = calloc(1, sizeof(Scanner));
+  if (scanner) {
+    scanner->relation_column = NO_COLUMN;
+  }
+  return scanner;
+}
+
+void tree_sitter_coplan_external_scanner_destroy(void *payload) { free(payload); }
+
+unsigned tree_sitter_coplan_external_scanner_serialize(void *payload, char *buffer) {
+  Scanner *scanner = (Scanner *)payload;
+  memcpy(buffer, &scanner->relation_column, sizeof(uint32_t));
+  return sizeof(uint32_t);
+}
+
+void tree_sitter_coplan_external_scanner_deserialize(void *payload, const char *buffer,
+                                                     unsigned length) {
+  Scanner *scanner = (Scanner *)payload;
+  scanner->relation_column = NO_COLUMN;
+  if (length == sizeof(uint32_t)) {
+    memcpy(&scanner->relation_column, buffer, sizeof(uint32_t));
+  }
+}
+
+/* Characters above ASCII that are operators or unit signs, never part of a name. */
+static bool is_operator_char(int32_t c) {
+  switch (c) {
+    case 0x00B0: /* ° */
+    case 0x00B2: /* ² */
+    case 0x00B7: /* · */
+    case 0x00D7: /* × */
+    case 0x2192: /* → */
+    case 0x2208: /* ∈ */
+    case 0x2260: /* ≠ */
+    case 0x2264: /* ≤ */
+    case 0x2265: /* ≥ */
+    case 0x1D40: /* ᵀ */
+      return true;
+    default:
+      return false;
+  }
+}
+
+static bool is_word_start(int32_t c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' ||
+         (c >= 0x80 && !is_operator_char(c));
+}
+
+static bool is_word_char(int32_t c) { return is_word_start(c) || (c >= '0' && c <= '9'); }
+
+static bool is_space(int32_t c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+/* Keywords that may follow a relation or a TERMINATION entry; never a name. */
+static const char *const KEYWORDS[] = {
+    "TASK",  "ENVIRONMENT", "GRAPH", "RELATIONS", "GLOBAL_CONSTRAINT", "TERMINATION_CONDITIONS",
+    "TERMINATION", "AND", "OR", "NOT", "START", "GOAL", "ZIEL", "FIXED", "TRACK", "IN",
+    "LINEAR_INTERPOLATED", "QUADRATIC_INTERPOLATED", "CUBIC_INTERPOLATED", "SPLINE_INTERPOLATED",
+    "END_INTERPOLATED", "END_LINEAR_INTERPOLATED", "END_QUADRATIC_INTERPOLATED",
+    "END_CUBIC_INTERPOLATED", "END_SPLINE_INTERPOLATED", "EFFECTOR", "OBJECT", "FRAME", "PI",
+};
+
+static bool is_keyword(const char *word) {
+  for (size_t i = 0; i < sizeof(KEYWORDS) / sizeof(KEYWORDS[0]); i++) {
+    if (strcmp(word, KEYWORDS[i]) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
+                                              const bool *valid_symbols) {
+  Scanner *scanner = (Scanner *)payload;
+
+  /* During error recovery every symbol is valid: let the internal lexer work. */
+  if (valid_symbols[ERROR_SENTINEL]) {
+    return false;
+  }
+  bool relation_ok = valid_symbols[RELATION_START];
+  bool item_ok = valid_symbols[TERMINATION_ITEM_START];
+  if (!relation_ok && !item_ok) {
+    return false;
+  }
+
+  while (is_space(lexer->lookahead)) {
+    lexer->advance(lexer, true);
+  }
+  /* Both tokens are zero-width: they end before the name. */
+  lexer->mark_end(lexer);
+
+  if (!is_word_start(lexer->lookahead)) {
+    return false; /* a comment, an operator, a number or the end of the file */
+  }
+  uint32_t column = lexer->get_column(lexer);
+
+  char word[MAX_WORD + 1];
+  size_t length = 0;
+  bool ascii = true;
+  while (is_word_char(lexer->lookahead)) {
+    if (lexer->lookahead >= 0x80) {
+      ascii = false;
+    }
+    if (length < MAX_WORD) {
+      word[length++] = (char)lexer->lookahead;
+    }
+    lexer->advance(lexer, false);
+  }
+  word[length] = '\0';
+  if (ascii && is_keyword(word)) {
+    return false;
+  }
+
+  while (lexer->lookahead == ' ' || lexer->lookahead == '\t') {
+    lexer->advance(lexer, false);
+  }
+  if (lexer->lookahead != ':') {
+    return false; /* an expression that continues a constraint */
+  }
+
+  bool deeper = scanner->relation_column == NO_COLUMN || column > scanner->relation_column;
+  if (item_ok && (deeper || !relation_ok)) {
+    lexer->result_symbol = TERMINATION_ITEM_START;
+    return true;
+  }
+  if (relation_ok) {
+    scanner->relation_column = column;
+    lexer->result_symbol = RELATION_START;
+    return true;
+  }
+  return false;
+}
