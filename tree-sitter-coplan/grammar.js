@@ -72,6 +72,12 @@ module.exports = grammar({
     $._termination_item_start,
     // Never produced: tells the scanner that the parser is recovering from an error.
     $._error_sentinel,
+    // Never produced: marks places where a `Name :` line cannot continue the
+    // construct (before END_INTERPOLATED, after a comparison or arithmetic
+    // operator, after AND/OR). There the scanner reports such a line as the start
+    // of the next relation, so that tree-sitter inserts a MISSING token or
+    // recovers there instead of swallowing the next relation.
+    $._recovery_point,
   ],
 
   word: $ => $.identifier,
@@ -184,11 +190,13 @@ module.exports = grammar({
       prec.left(PREC.or, seq(
         field('left', $._constraint),
         field('operator', 'OR'),
+        optional($._recovery_point),
         field('right', $._constraint),
       )),
       prec.left(PREC.and, seq(
         field('left', $._constraint),
         field('operator', 'AND'),
+        optional($._recovery_point),
         field('right', $._constraint),
       )),
     ),
@@ -216,6 +224,7 @@ module.exports = grammar({
       optional(':'),
       field('pose', $.pose_literal),
       repeat(seq(optional(','), field('pose', $.pose_literal))),
+      optional($._recovery_point),
       field('end', $.interpolation_end),
     ),
 
@@ -235,6 +244,7 @@ module.exports = grammar({
     comparison_constraint: $ => prec.left(PREC.compare, seq(
       field('left', $._expression),
       field('operator', $.comparison_operator),
+      optional($._recovery_point),
       field('right', $._expression),
       optional(field('unit', $.unit)),
     )),
@@ -304,6 +314,7 @@ module.exports = grammar({
       ].map(([p, op]) => prec.left(/** @type {number} */(p), seq(
         field('left', $._expression),
         field('operator', /** @type {Rule} */(op)),
+        optional($._recovery_point),
         field('right', $._expression),
       ))),
     ),
@@ -334,7 +345,7 @@ module.exports = grammar({
     ),
 
     // `T = 1`: the end of formal time; its result name is `OK`.
-    end_condition: _ => seq('T', '=', '1'),
+    end_condition: $ => seq('T', '=', field('value', $.number)),
 
     condition_reference: $ => $.identifier,
 

@@ -28,6 +28,7 @@ enum TokenType {
   RELATION_START,
   TERMINATION_ITEM_START,
   ERROR_SENTINEL,
+  RECOVERY_POINT,
 };
 
 #define NO_COLUMN UINT32_MAX
@@ -35,6 +36,13 @@ enum TokenType {
 
 typedef struct {
   uint32_t relation_column;
+  /* FNV-1a hash of the name after the last emitted token. Only used to make
+   * the serialized state differ between two consecutive relations, which lets
+   * tree-sitter accept a zero-width token during error recovery (it ignores
+   * zero-width external tokens in error mode unless the state changed; the same
+   * token re-scanned at the same place leaves the state unchanged, so this
+   * cannot loop). */
+  uint32_t name_hash;
 } Scanner;
 
 void *tree_sitter_coplan_external_scanner_create(void) {
@@ -50,15 +58,20 @@ void tree_sitter_coplan_external_scanner_destroy(void *payload) { free(payload);
 unsigned tree_sitter_coplan_external_scanner_serialize(void *payload, char *buffer) {
   Scanner *scanner = (Scanner *)payload;
   memcpy(buffer, &scanner->relation_column, sizeof(uint32_t));
-  return sizeof(uint32_t);
+  memcpy(buffer + sizeof(uint32_t), &scanner->name_hash, sizeof(uint32_t));
+  return 2 * sizeof(uint32_t);
 }
 
 void tree_sitter_coplan_external_scanner_deserialize(void *payload, const char *buffer,
                                                      unsigned length) {
   Scanner *scanner = (Scanner *)payload;
   scanner->relation_column = NO_COLUMN;
-  if (length == sizeof(uint32_t)) {
+  scanner->name_hash = 0;
+  if (length >= sizeof(uint32_t)) {
     memcpy(&scanner->relation_column, buffer, sizeof(uint32_t));
+  }
+  if (length >= 2 * sizeof(uint32_t)) {
+    memcpy(&scanner->name_hash, buffer + sizeof(uint32_t), sizeof(uint32_t));
   }
 }
 
@@ -114,18 +127,38 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
                                               const bool *valid_symbols) {
   Scanner *scanner = (Scanner *)payload;
 
-  /* During error recovery every symbol is valid: let the internal lexer work. */
-  if (valid_symbols[ERROR_SENTINEL]) {
-    return false;
-  }
-  bool relation_ok = valid_symbols[RELATION_START];
-  bool item_ok = valid_symbols[TERMINATION_ITEM_START];
+  /*
+   * During error recovery every symbol is valid. A `Name :` that is the first
+   * token of its line still starts a relation (or, indented deeper than the
+   * current relation, a TERMINATION entry), so that one typo does not turn the
+   * rest of the RELATIONS section into an ERROR node. Anywhere else the
+   * internal lexer does the work.
+   */
+  bool recovering = valid_symbols[ERROR_SENTINEL];
+  /*
+   * Where RECOVERY_POINT is valid (after a pose inside an interpolation block,
+   * after a comparison or arithmetic operator, after AND/OR), a `Name :` line
+   * cannot continue the construct: something is missing. Reporting it as
+   * RELATION_START, which is not valid in that state, makes tree-sitter insert
+   * a MISSING token (`END_INTERPOLATED`, an operand) or recover at that line
+   * instead of swallowing the next relation.
+   */
+  bool unclosed = !recovering && valid_symbols[RECOVERY_POINT];
+  bool relation_ok = recovering || unclosed || valid_symbols[RELATION_START];
+  bool item_ok = recovering || valid_symbols[TERMINATION_ITEM_START];
   if (!relation_ok && !item_ok) {
     return false;
   }
 
+  bool line_start = lexer->get_column(lexer) == 0;
   while (is_space(lexer->lookahead)) {
+    if (lexer->lookahead == '\n' || lexer->lookahead == '\r') {
+      line_start = true;
+    }
     lexer->advance(lexer, true);
+  }
+  if ((recovering || unclosed) && !line_start) {
+    return false;
   }
   /* Both tokens are zero-width: they end before the name. */
   lexer->mark_end(lexer);
@@ -138,7 +171,9 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
   char word[MAX_WORD + 1];
   size_t length = 0;
   bool ascii = true;
+  uint32_t hash = 2166136261u;
   while (is_word_char(lexer->lookahead)) {
+    hash = (hash ^ (uint32_t)lexer->lookahead) * 16777619u;
     if (lexer->lookahead >= 0x80) {
       ascii = false;
     }
@@ -160,12 +195,18 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
   }
 
   bool deeper = scanner->relation_column == NO_COLUMN || column > scanner->relation_column;
+  if (recovering || unclosed) {
+    /* No relation seen yet: a `Name :` at a line start can only begin one. */
+    deeper = scanner->relation_column != NO_COLUMN && column > scanner->relation_column;
+  }
   if (item_ok && (deeper || !relation_ok)) {
+    scanner->name_hash = hash;
     lexer->result_symbol = TERMINATION_ITEM_START;
     return true;
   }
   if (relation_ok) {
     scanner->relation_column = column;
+    scanner->name_hash = hash;
     lexer->result_symbol = RELATION_START;
     return true;
   }
