@@ -1,1 +1,40 @@
-//! coplan-world
+//! coplan-world: the cells (the seed's ENVIRONMENTs, 5.1) and the collision
+//! world the planner stands on.
+//!
+//! - [`pose_from_language`] / [`pose_to_language`]: the language's
+//!   `[x_mm, y_mm, z_mm, rx_deg, ry_deg, rz_deg]` (Paul RPY) ↔ SI [`Pose`].
+//! - [`CellSearchPath`]: where ENVIRONMENT names resolve (user directories,
+//!   `coplan.toml`, the shipped cells); [`Cell`] is a loaded cell
+//!   (`docs/cells.md` describes the file format).
+//! - [`SceneBuilder`] / [`CollisionScene`]: named bodies, guard layer
+//!   `d_schutz`, allowed pairs, collision and clearance (parry, in one module).
+//! - [`TwoArmScene`]: the closed-chain validity check of a two-arm task
+//!   (both IKs in given kinematic states, joint limits, every collision pair).
+//! - [`free_space_fraction`]: the seed's free-space measurement (6.8).
+
+mod cell;
+mod collide;
+mod cspace;
+mod geometry;
+mod pose;
+mod scene;
+mod search;
+mod two_arm;
+
+pub use cell::{
+    Cell, CellError, CellErrorKind, CellObject, CellRobot, DEFAULT_GUARD_LAYER_M, Obstacle,
+    WorkspaceBox,
+};
+pub use cspace::{
+    FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction, random_rotation,
+    sample_pose,
+};
+pub use geometry::{Geometry, Solid, obj_vertices};
+pub use pose::{Pose, pose_from_language, pose_to_language, rotation_from_language_deg};
+pub use scene::{
+    BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,
+};
+pub use search::{CellIo, CellSearchPath, PROJECT_FILE, StdIo};
+pub use two_arm::{Reason, TwoArmScene, TwoArmScratch, Validity};
+
+pub use coplan_robot::{JointVector, KinematicState};

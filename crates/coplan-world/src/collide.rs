@@ -1,0 +1,144 @@
+//! The one module that talks to parry (parry3d-f64 0.25, nalgebra-native).
+//!
+//! Every solid becomes a convex support-mapped shape ([`Convex`]); a pair
+//! is tested with parry's GJK (`closest_points_support_map_support_map`) with
+//! the pair's inflation as the margin, which answers exactly "is the distance
+//! below `d`" and stops as soon as a separating direction proves the
+//! contrary. Distances (clearance) use parry's GJK distance.
+//! Why parry 0.25 and not the current glam-based parry: `docs/architecture.md`,
+//! "World and collision".
+
+use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
+use parry3d_f64::query::ClosestPoints;
+use parry3d_f64::query::details::{
+    closest_points_support_map_support_map, distance_support_map_support_map,
+};
+use parry3d_f64::shape::{Ball, ConvexPolyhedron, Cuboid, Cylinder, SupportMap};
+
+use crate::geometry::Geometry;
+use crate::pose::Pose;
+
+/// A convex shape in parry's conventions.
+#[derive(Debug, Clone)]
+pub(crate) enum Convex {
+    Cuboid(Cuboid),
+    Cylinder(Cylinder),
+    Ball(Ball),
+    Hull(ConvexPolyhedron),
+}
+
+impl SupportMap for Convex {
+    #[inline]
+    fn local_support_point(&self, dir: &Vector3<f64>) -> Point3<f64> {
+        match self {
+            Convex::Cuboid(s) => s.local_support_point(dir),
+            Convex::Cylinder(s) => s.local_support_point(dir),
+            Convex::Ball(s) => s.local_support_point(dir),
+            Convex::Hull(s) => s.local_support_point(dir),
+        }
+    }
+}
+
+/// Converts a solid's geometry. Returns the parry shape and `shape_from_parry`
+/// (parry's cylinders run along y, ours along z).
+pub(crate) fn to_parry(geometry: &Geometry) -> Result<(Convex, Pose), String> {
+    Ok(match geometry {
+        Geometry::Box { half_extents_m } => (
+            Convex::Cuboid(Cuboid::new(*half_extents_m)),
+            Pose::identity(),
+        ),
+        Geometry::Cylinder { radius_m, length_m } => {
+            let y_to_z = UnitQuaternion::from_rotation_matrix(&Rotation3::from_axis_angle(
+                &Vector3::x_axis(),
+                std::f64::consts::FRAC_PI_2,
+            ));
+            (
+                Convex::Cylinder(Cylinder::new(length_m / 2.0, *radius_m)),
+                Pose::from_parts(nalgebra::Translation3::identity(), y_to_z),
+            )
+        }
+        Geometry::Sphere { radius_m } => (Convex::Ball(Ball::new(*radius_m)), Pose::identity()),
+        Geometry::ConvexMesh { vertices_m, source } => {
+            let hull = ConvexPolyhedron::from_convex_hull(vertices_m)
+                .ok_or_else(|| format!("{source}: the mesh has no 3-dimensional convex hull"))?;
+            (Convex::Hull(hull), Pose::identity())
+        }
+    })
+}
+
+/// Converts a robot link's collision geometry. Meshes come back as `None`
+/// (the caller loads their vertices).
+pub(crate) fn robot_geometry(g: &coplan_robot::Geometry) -> Option<Geometry> {
+    match g {
+        coplan_robot::Geometry::Box { half_extents_m } => Some(Geometry::Box {
+            half_extents_m: *half_extents_m,
+        }),
+        coplan_robot::Geometry::Cylinder { radius_m, length_m } => Some(Geometry::Cylinder {
+            radius_m: *radius_m,
+            length_m: *length_m,
+        }),
+        coplan_robot::Geometry::Sphere { radius_m } => Some(Geometry::Sphere {
+            radius_m: *radius_m,
+        }),
+        _ => None,
+    }
+}
+
+/// Whether two shapes come closer than `margin_m` (touching or overlapping
+/// counts). Exact up to GJK's tolerance.
+#[inline]
+pub(crate) fn closer_than(
+    world_from_a: &Pose,
+    a: &Convex,
+    world_from_b: &Pose,
+    b: &Convex,
+    margin_m: f64,
+) -> bool {
+    if let (Convex::Ball(x), Convex::Ball(y)) = (a, b) {
+        let d = (world_from_a.translation.vector - world_from_b.translation.vector).norm();
+        return d <= x.radius + y.radius + margin_m;
+    }
+    let a_from_b = world_from_a.inv_mul(world_from_b);
+    !matches!(
+        closest_points_support_map_support_map(&a_from_b, a, b, margin_m),
+        ClosestPoints::Disjoint
+    )
+}
+
+/// Distance between two shapes (0 when they overlap).
+pub(crate) fn distance(world_from_a: &Pose, a: &Convex, world_from_b: &Pose, b: &Convex) -> f64 {
+    let a_from_b = world_from_a.inv_mul(world_from_b);
+    distance_support_map_support_map(&a_from_b, a, b).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cylinder_axis_is_z() {
+        let (c, shape_from_parry) = to_parry(&Geometry::Cylinder {
+            radius_m: 0.1,
+            length_m: 1.0,
+        })
+        .unwrap();
+        let (ball, _) = to_parry(&Geometry::Sphere { radius_m: 0.01 }).unwrap();
+        // a ball 0.45 m up the z axis touches the cylinder, 0.45 m along y does not
+        let on_z = Pose::translation(0.0, 0.0, 0.45);
+        let on_y = Pose::translation(0.0, 0.45, 0.0);
+        assert!(closer_than(&shape_from_parry, &c, &on_z, &ball, 0.0));
+        assert!(!closer_than(&shape_from_parry, &c, &on_y, &ball, 0.0));
+    }
+
+    #[test]
+    fn margin_is_exact_for_boxes() {
+        let (b, _) = to_parry(&Geometry::Box {
+            half_extents_m: Vector3::new(0.5, 0.5, 0.5),
+        })
+        .unwrap();
+        let other = Pose::translation(1.0 + 0.02, 0.0, 0.0);
+        assert!(!closer_than(&Pose::identity(), &b, &other, &b, 0.019));
+        assert!(closer_than(&Pose::identity(), &b, &other, &b, 0.021));
+        assert!((distance(&Pose::identity(), &b, &other, &b) - 0.02).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,475 @@
+//! A collision scene of named rigid bodies with the guard layer `d_schutz`.
+//!
+//! Bodies are either *inflated* (robot links, tools, the manipulated object)
+//! or not (obstacles), following seed 6.6.1: a pair collides when its
+//! distance is below `d_schutz` times the number of inflated bodies in the
+//! pair. Pairs of two fixed bodies, pairs inside one body and allowed pairs
+//! are never tested. Each shape carries a bounding sphere, so most pairs
+//! are rejected with one squared distance.
+
+use std::sync::Arc;
+
+use nalgebra::Point3;
+
+use crate::collide::{Convex, closer_than, distance, to_parry};
+use crate::geometry::Solid;
+use crate::pose::Pose;
+
+/// Index of a body in a [`CollisionScene`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct BodyId(pub u32);
+
+/// Whether a body moves with the configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mobility {
+    /// Never moves; its pose is fixed when added.
+    Fixed { world_from_body: Pose },
+    /// Placed for every query through [`Placement::set`].
+    Moving,
+}
+
+#[derive(Debug, Clone)]
+struct Body {
+    name: Arc<str>,
+    inflated: bool,
+    fixed: Option<Pose>,
+}
+
+#[derive(Debug, Clone)]
+struct ShapeEntry {
+    body: u32,
+    /// body_from_shape in parry's conventions.
+    body_from_parry: Pose,
+    shape: Convex,
+    center_in_body: Point3<f64>,
+    radius_m: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ShapePair {
+    a: u32,
+    b: u32,
+    margin_m: f64,
+    /// (radius_a + radius_b + margin)²
+    reach2: f64,
+}
+
+/// Why a body could not be added.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneError {
+    #[error("body `{body}`: {message}")]
+    BadShape { body: String, message: String },
+    #[error("no body named `{name}`")]
+    UnknownBody { name: String },
+    #[error("`{name}` is not a robot of the cell")]
+    UnknownRobot { name: String },
+    #[error("`{name}` is not an object of the cell")]
+    UnknownObject { name: String },
+    #[error("the two robots of a two-arm scene must differ, both are `{name}`")]
+    SameRobot { name: String },
+    #[error("guard layer must be finite and ≥ 0, found {value_m} m")]
+    BadGuardLayer { value_m: f64 },
+    #[error("robot `{robot}`, link `{link}`: {message}")]
+    BadLink {
+        robot: String,
+        link: String,
+        message: String,
+    },
+}
+
+/// Builds a [`CollisionScene`].
+#[derive(Debug, Clone)]
+pub struct SceneBuilder {
+    d_schutz_m: f64,
+    bodies: Vec<Body>,
+    shapes: Vec<ShapeEntry>,
+    allowed: Vec<(u32, u32)>,
+}
+
+impl SceneBuilder {
+    /// A scene whose inflated bodies carry a guard layer of `d_schutz_m`.
+    pub fn new(d_schutz_m: f64) -> Result<Self, SceneError> {
+        if !d_schutz_m.is_finite() || d_schutz_m < 0.0 {
+            return Err(SceneError::BadGuardLayer {
+                value_m: d_schutz_m,
+            });
+        }
+        Ok(SceneBuilder {
+            d_schutz_m,
+            bodies: Vec::new(),
+            shapes: Vec::new(),
+            allowed: Vec::new(),
+        })
+    }
+
+    /// Adds a body made of `solids` (may be empty: a body without geometry
+    /// takes part in nothing).
+    pub fn add_body(
+        &mut self,
+        name: impl Into<Arc<str>>,
+        solids: &[Solid],
+        inflated: bool,
+        mobility: Mobility,
+    ) -> Result<BodyId, SceneError> {
+        let name = name.into();
+        let id = self.bodies.len() as u32;
+        for s in solids {
+            let (shape, shape_from_parry) =
+                to_parry(&s.geometry).map_err(|message| SceneError::BadShape {
+                    body: name.to_string(),
+                    message,
+                })?;
+            let body_from_parry = s.body_from_shape * shape_from_parry;
+            self.shapes.push(ShapeEntry {
+                body: id,
+                body_from_parry,
+                shape,
+                center_in_body: Point3::from(s.body_from_shape.translation.vector),
+                radius_m: s.geometry.bounding_radius_m(),
+            });
+        }
+        let fixed = match mobility {
+            Mobility::Fixed { world_from_body } => Some(world_from_body),
+            Mobility::Moving => None,
+        };
+        self.bodies.push(Body {
+            name,
+            inflated,
+            fixed,
+        });
+        Ok(BodyId(id))
+    }
+
+    /// Never tests `a` against `b`.
+    pub fn allow(&mut self, a: BodyId, b: BodyId) {
+        let (x, y) = if a.0 <= b.0 { (a.0, b.0) } else { (b.0, a.0) };
+        self.allowed.push((x, y));
+    }
+
+    /// The body called `name`.
+    pub fn body(&self, name: &str) -> Option<BodyId> {
+        self.bodies
+            .iter()
+            .position(|b| &*b.name == name)
+            .map(|i| BodyId(i as u32))
+    }
+
+    /// Names of the bodies in id order.
+    pub fn body_names(&self) -> impl Iterator<Item = &str> {
+        self.bodies.iter().map(|b| &*b.name)
+    }
+
+    /// Finishes the scene: computes the list of shape pairs to test.
+    pub fn build(mut self) -> CollisionScene {
+        self.allowed.sort_unstable();
+        self.allowed.dedup();
+        let mut pairs = Vec::new();
+        for (i, si) in self.shapes.iter().enumerate() {
+            for (j, sj) in self.shapes.iter().enumerate().skip(i + 1) {
+                let (bi, bj) = (si.body.min(sj.body), si.body.max(sj.body));
+                if bi == bj {
+                    continue;
+                }
+                let (a, b) = (&self.bodies[bi as usize], &self.bodies[bj as usize]);
+                if a.fixed.is_some() && b.fixed.is_some() {
+                    continue;
+                }
+                if self.allowed.binary_search(&(bi, bj)).is_ok() {
+                    continue;
+                }
+                let margin_m = self.d_schutz_m
+                    * (f64::from(u8::from(a.inflated)) + f64::from(u8::from(b.inflated)));
+                let reach = si.radius_m + sj.radius_m + margin_m;
+                pairs.push(ShapePair {
+                    a: i as u32,
+                    b: j as u32,
+                    margin_m,
+                    reach2: reach * reach,
+                });
+            }
+        }
+        CollisionScene {
+            d_schutz_m: self.d_schutz_m,
+            bodies: self.bodies,
+            shapes: self.shapes,
+            pairs,
+        }
+    }
+}
+
+/// Named bodies, their convex shapes and the pairs to test. Immutable and
+/// `Sync`; per-query data lives in a [`Placement`].
+#[derive(Debug, Clone)]
+pub struct CollisionScene {
+    d_schutz_m: f64,
+    bodies: Vec<Body>,
+    shapes: Vec<ShapeEntry>,
+    pairs: Vec<ShapePair>,
+}
+
+/// Poses of every body for one query, plus scratch space; reuse it across
+/// queries (no allocation after [`CollisionScene::placement`]).
+#[derive(Debug, Clone)]
+pub struct Placement {
+    world_from_body: Vec<Pose>,
+    centers: Vec<Point3<f64>>,
+}
+
+impl Placement {
+    /// Places a moving body (fixed bodies ignore this).
+    #[inline]
+    pub fn set(&mut self, body: BodyId, world_from_body: Pose) {
+        if let Some(p) = self.world_from_body.get_mut(body.0 as usize) {
+            *p = world_from_body;
+        }
+    }
+    /// The pose last set (or the fixed pose).
+    pub fn get(&self, body: BodyId) -> Option<&Pose> {
+        self.world_from_body.get(body.0 as usize)
+    }
+}
+
+/// A colliding (or closest) pair of bodies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyPair {
+    pub a: Arc<str>,
+    pub b: Arc<str>,
+}
+
+/// Result of a clearance query.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// Smallest distance between the real (not inflated) shapes of any tested pair, metres.
+    pub distance_m: f64,
+    /// That distance minus the pair's guard layers: negative means collision.
+    pub margin_m: f64,
+    pub a: Arc<str>,
+    pub b: Arc<str>,
+}
+
+impl CollisionScene {
+    /// The guard layer `d_schutz`, metres.
+    pub fn d_schutz_m(&self) -> f64 {
+        self.d_schutz_m
+    }
+    /// Number of bodies.
+    pub fn body_count(&self) -> usize {
+        self.bodies.len()
+    }
+    /// Number of shape pairs tested by a full query.
+    pub fn pair_count(&self) -> usize {
+        self.pairs.len()
+    }
+    /// The name of a body (`"Puma_1/link3"`, `"Tisch"`).
+    pub fn body_name(&self, id: BodyId) -> &Arc<str> {
+        &self.bodies[id.0 as usize].name
+    }
+    /// The body called `name`.
+    pub fn body(&self, name: &str) -> Option<BodyId> {
+        self.bodies
+            .iter()
+            .position(|b| &*b.name == name)
+            .map(|i| BodyId(i as u32))
+    }
+
+    /// Scratch space with every fixed body in place and moving bodies at the identity.
+    pub fn placement(&self) -> Placement {
+        Placement {
+            world_from_body: self
+                .bodies
+                .iter()
+                .map(|b| b.fixed.unwrap_or_else(Pose::identity))
+                .collect(),
+            centers: vec![Point3::origin(); self.shapes.len()],
+        }
+    }
+
+    fn update_centers(&self, placement: &mut Placement) {
+        for (c, s) in placement.centers.iter_mut().zip(&self.shapes) {
+            *c = placement.world_from_body[s.body as usize] * s.center_in_body;
+        }
+    }
+
+    #[inline]
+    fn world_from_shape(&self, placement: &Placement, s: &ShapeEntry) -> Pose {
+        placement.world_from_body[s.body as usize] * s.body_from_parry
+    }
+
+    /// The first colliding pair of bodies (inflation included), if any.
+    pub fn first_collision(&self, placement: &mut Placement) -> Option<(BodyId, BodyId)> {
+        self.update_centers(placement);
+        self.first_collision_prepared(placement)
+    }
+
+    fn first_collision_prepared(&self, placement: &Placement) -> Option<(BodyId, BodyId)> {
+        for p in &self.pairs {
+            let (ca, cb) = (
+                &placement.centers[p.a as usize],
+                &placement.centers[p.b as usize],
+            );
+            if (ca - cb).norm_squared() > p.reach2 {
+                continue;
+            }
+            let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+            let (wa, wb) = (
+                self.world_from_shape(placement, sa),
+                self.world_from_shape(placement, sb),
+            );
+            if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
+                return Some((BodyId(sa.body), BodyId(sb.body)));
+            }
+        }
+        None
+    }
+
+    /// Like [`first_collision`](Self::first_collision), with names.
+    pub fn first_collision_named(&self, placement: &mut Placement) -> Option<BodyPair> {
+        self.first_collision(placement).map(|(a, b)| BodyPair {
+            a: self.body_name(a).clone(),
+            b: self.body_name(b).clone(),
+        })
+    }
+
+    /// Every colliding pair of bodies (each pair once, in scene order).
+    pub fn all_collisions(&self, placement: &mut Placement, out: &mut Vec<(BodyId, BodyId)>) {
+        out.clear();
+        self.update_centers(placement);
+        for p in &self.pairs {
+            let (ca, cb) = (
+                &placement.centers[p.a as usize],
+                &placement.centers[p.b as usize],
+            );
+            if (ca - cb).norm_squared() > p.reach2 {
+                continue;
+            }
+            let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+            let pair = (BodyId(sa.body), BodyId(sb.body));
+            if out.last() == Some(&pair) || out.contains(&pair) {
+                continue;
+            }
+            let (wa, wb) = (
+                self.world_from_shape(placement, sa),
+                self.world_from_shape(placement, sb),
+            );
+            if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
+                out.push(pair);
+            }
+        }
+    }
+
+    /// The pair with the smallest margin (distance minus guard layers);
+    /// `None` when the scene tests no pairs.
+    pub fn clearance(&self, placement: &mut Placement) -> Option<Clearance> {
+        self.update_centers(placement);
+        let mut best: Option<(f64, f64, usize)> = None;
+        for (k, p) in self.pairs.iter().enumerate() {
+            let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+            let (ca, cb) = (
+                &placement.centers[p.a as usize],
+                &placement.centers[p.b as usize],
+            );
+            let lower_bound = (ca - cb).norm() - sa.radius_m - sb.radius_m - p.margin_m;
+            if let Some((m, _, _)) = best {
+                if lower_bound >= m {
+                    continue;
+                }
+            }
+            let (wa, wb) = (
+                self.world_from_shape(placement, sa),
+                self.world_from_shape(placement, sb),
+            );
+            let d = distance(&wa, &sa.shape, &wb, &sb.shape);
+            let m = d - p.margin_m;
+            if best.is_none_or(|(bm, _, _)| m < bm) {
+                best = Some((m, d, k));
+            }
+        }
+        best.map(|(margin_m, distance_m, k)| {
+            let p = self.pairs[k];
+            Clearance {
+                distance_m,
+                margin_m,
+                a: self
+                    .body_name(BodyId(self.shapes[p.a as usize].body))
+                    .clone(),
+                b: self
+                    .body_name(BodyId(self.shapes[p.b as usize].body))
+                    .clone(),
+            }
+        })
+    }
+
+    /// Placement-prepared query for callers that already updated every body.
+    pub(crate) fn first_collision_after_update(
+        &self,
+        placement: &mut Placement,
+    ) -> Option<(BodyId, BodyId)> {
+        self.first_collision(placement)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Geometry;
+    use nalgebra::Vector3;
+
+    fn cube(edge_m: f64) -> Vec<Solid> {
+        vec![Solid {
+            body_from_shape: Pose::identity(),
+            geometry: Geometry::Box {
+                half_extents_m: Vector3::repeat(edge_m / 2.0),
+            },
+        }]
+    }
+
+    #[test]
+    fn names_the_colliding_pair_and_respects_inflation_rules() {
+        let mut b = SceneBuilder::new(0.01).unwrap();
+        let table = b
+            .add_body(
+                "Tisch",
+                &cube(1.0),
+                false,
+                Mobility::Fixed {
+                    world_from_body: Pose::identity(),
+                },
+            )
+            .unwrap();
+        let link = b
+            .add_body("Puma_1/link3", &cube(0.1), true, Mobility::Moving)
+            .unwrap();
+        let obj = b
+            .add_body("Block", &cube(0.1), true, Mobility::Moving)
+            .unwrap();
+        let scene = b.build();
+        let mut pl = scene.placement();
+        // link 5 mm above the table: inside its guard layer (10 mm), obstacle not inflated
+        pl.set(link, Pose::translation(0.0, 0.0, 0.5 + 0.05 + 0.005));
+        pl.set(obj, Pose::translation(5.0, 0.0, 0.0));
+        let hit = scene.first_collision_named(&mut pl).unwrap();
+        assert_eq!((&*hit.a, &*hit.b), ("Tisch", "Puma_1/link3"));
+        // 15 mm above: free (only the link is inflated)
+        pl.set(link, Pose::translation(0.0, 0.0, 0.5 + 0.05 + 0.015));
+        assert_eq!(scene.first_collision(&mut pl), None);
+        // two inflated bodies 15 mm apart collide (2 · d_schutz = 20 mm)
+        pl.set(obj, Pose::translation(0.0, 0.1 + 0.015, 0.5 + 0.05 + 0.015));
+        assert_eq!(scene.first_collision(&mut pl), Some((link, obj)));
+        let c = scene.clearance(&mut pl).unwrap();
+        assert!((c.distance_m - 0.015).abs() < 1e-9, "{c:?}");
+        assert!((c.margin_m + 0.005).abs() < 1e-9);
+        let _ = table;
+    }
+
+    #[test]
+    fn allowed_pairs_are_skipped() {
+        let mut b = SceneBuilder::new(0.0).unwrap();
+        let a = b.add_body("a", &cube(1.0), true, Mobility::Moving).unwrap();
+        let c = b.add_body("c", &cube(1.0), true, Mobility::Moving).unwrap();
+        b.allow(c, a);
+        let scene = b.build();
+        assert_eq!(scene.pair_count(), 0);
+        assert_eq!(scene.first_collision(&mut scene.placement()), None);
+    }
+}

@@ -1,0 +1,335 @@
+//! The cell search path: where ENVIRONMENT names and robot references resolve.
+//!
+//! Lookup order: the user's directories in the order added, then the robots
+//! and cells shipped inside the library. A directory `D` is laid out like the
+//! repository's `robots/`:
+//!
+//! ```text
+//! D/<Environment>.toml  or  D/cells/<Environment>.toml   a cell
+//! D/<robot>/<robot>.urdf                                 a robot (`urdf = "<robot>"`)
+//! ```
+//!
+//! A robot reference is looked up first in the directory its cell came from
+//! (and that directory's parent, so `robots/cells/X.toml` finds
+//! `robots/puma560/puma560.urdf`), then in the other directories, then in the
+//! shipped set. Names that try to leave the search path (`..`, `/`, `\`,
+//! absolute paths) are refused.
+//!
+//! File access goes through [`CellIo`], so a driver can route it through its
+//! own IO layer; [`StdIo`] reads the real file system.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::Deserialize;
+
+use crate::cell::{Cell, CellError, CellErrorKind, Resolve, Resolved, check_reference, load_cell};
+
+mod embedded {
+    include!(concat!(env!("OUT_DIR"), "/embedded.rs"));
+}
+
+/// Read access to files, so that the caller decides where bytes come from.
+pub trait CellIo: Send + Sync {
+    /// The file's text, `Ok(None)` when it does not exist.
+    fn read(&self, path: &Path) -> std::io::Result<Option<String>>;
+}
+
+/// [`CellIo`] on the real file system.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StdIo;
+
+impl CellIo for StdIo {
+    fn read(&self, path: &Path) -> std::io::Result<Option<String>> {
+        match std::fs::read_to_string(path) {
+            Ok(s) => Ok(Some(s)),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) if path.is_dir() => Err(e),
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// Where cells and robots are looked up; see the module documentation.
+#[derive(Clone)]
+pub struct CellSearchPath {
+    dirs: Vec<PathBuf>,
+    embedded: bool,
+    io: Arc<dyn CellIo>,
+}
+
+impl fmt::Debug for CellSearchPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("CellSearchPath")
+            .field("dirs", &self.dirs)
+            .field("embedded", &self.embedded)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Default for CellSearchPath {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The name of the project file [`CellSearchPath::discover`] looks for.
+pub const PROJECT_FILE: &str = "coplan.toml";
+
+#[derive(Deserialize)]
+struct ProjectFile {
+    #[serde(default)]
+    cells: Option<ProjectCells>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ProjectCells {
+    #[serde(default)]
+    path: Vec<toml::Spanned<String>>,
+    /// `false` hides the shipped cells (default `true`).
+    #[serde(default)]
+    builtin: Option<bool>,
+}
+
+impl CellSearchPath {
+    /// Only the shipped robots and cells.
+    pub fn new() -> Self {
+        CellSearchPath {
+            dirs: Vec::new(),
+            embedded: true,
+            io: Arc::new(StdIo),
+        }
+    }
+
+    /// Adds a directory, searched after those added before and before the shipped set.
+    pub fn with_dir(mut self, dir: impl Into<PathBuf>) -> Self {
+        self.dirs.push(dir.into());
+        self
+    }
+
+    /// Leaves the shipped cells and robots out (tests, sealed projects).
+    pub fn without_builtin(mut self) -> Self {
+        self.embedded = false;
+        self
+    }
+
+    /// Routes file access through `io`.
+    pub fn with_io(mut self, io: Arc<dyn CellIo>) -> Self {
+        self.io = io;
+        self
+    }
+
+    /// The user directories, in search order.
+    pub fn dirs(&self) -> &[PathBuf] {
+        &self.dirs
+    }
+
+    /// The search path for tasks in `task_dir`: the directories listed in the
+    /// nearest `coplan.toml` found in `task_dir` or one of its ancestors,
+    /// `[cells] path = ["cells", "../shared/robots"]` (relative to that file),
+    /// followed by the shipped set (unless `builtin = false`). Without a
+    /// project file, `task_dir` itself is searched, then the shipped set.
+    pub fn discover(task_dir: &Path) -> Result<Self, CellError> {
+        Self::new().discover_from(task_dir)
+    }
+
+    /// [`discover`](Self::discover) with this search path's IO, appending to its directories.
+    pub fn discover_from(mut self, task_dir: &Path) -> Result<Self, CellError> {
+        let mut dir = Some(task_dir);
+        while let Some(d) = dir {
+            let file = d.join(PROJECT_FILE);
+            let label = file.display().to_string();
+            let text = self.io.read(&file).map_err(|e| CellError::Io {
+                file: label.clone(),
+                message: e.to_string(),
+            })?;
+            if let Some(text) = text {
+                let project: ProjectFile = toml::from_str(&text).map_err(|e| {
+                    let span = e.span().unwrap_or(0..0);
+                    let before = text.get(..span.start).unwrap_or("");
+                    let line = before.matches('\n').count() + 1;
+                    let column = before
+                        .rsplit('\n')
+                        .next()
+                        .map_or(1, |s| s.chars().count() + 1);
+                    CellError::Invalid {
+                        file: label.clone(),
+                        line,
+                        column,
+                        field: "cells".to_owned(),
+                        kind: CellErrorKind::BadValue,
+                        message: e.message().to_owned(),
+                    }
+                })?;
+                if let Some(cells) = project.cells {
+                    for p in cells.path {
+                        self.dirs.push(d.join(p.get_ref()));
+                    }
+                    if cells.builtin == Some(false) {
+                        self.embedded = false;
+                    }
+                }
+                return Ok(self);
+            }
+            dir = d.parent();
+        }
+        self.dirs.push(task_dir.to_path_buf());
+        Ok(self)
+    }
+
+    /// Loads the cell named by an ENVIRONMENT.
+    pub fn load(&self, name: &str) -> Result<Cell, CellError> {
+        if let Err(reason) = check_reference(name) {
+            return Err(CellError::InvalidName {
+                name: name.to_owned(),
+                reason,
+            });
+        }
+        if name.contains('/') || name.contains('\\') {
+            return Err(CellError::InvalidName {
+                name: name.to_owned(),
+                reason: "an environment name must not contain `/` or `\\`",
+            });
+        }
+        let mut searched = Vec::new();
+        for (i, d) in self.dirs.iter().enumerate() {
+            for candidate in [
+                d.join(format!("{name}.toml")),
+                d.join("cells").join(format!("{name}.toml")),
+            ] {
+                let label = candidate.display().to_string();
+                searched.push(label.clone());
+                let text = self.io.read(&candidate).map_err(|e| CellError::Io {
+                    file: label.clone(),
+                    message: e.to_string(),
+                })?;
+                if let Some(text) = text {
+                    let cell_dir = candidate
+                        .parent()
+                        .map(Path::to_path_buf)
+                        .unwrap_or_default();
+                    let r = Resolver {
+                        path: self,
+                        cell_dir: Some(cell_dir),
+                        first_dir: i,
+                    };
+                    return load_cell(name, &label, &text, &r);
+                }
+            }
+        }
+        if self.embedded {
+            let key = format!("cells/{name}.toml");
+            searched.push("<shipped cells>".to_owned());
+            if let Some(text) = embedded_file(&key) {
+                let r = Resolver {
+                    path: self,
+                    cell_dir: None,
+                    first_dir: usize::MAX,
+                };
+                return load_cell(name, &format!("robots/{key}"), text, &r);
+            }
+        }
+        Err(CellError::NotFound {
+            name: name.to_owned(),
+            searched,
+        })
+    }
+
+    /// Loads a cell from text, resolving its robots on this search path
+    /// (relative files next to `file` when `file` is a real path).
+    pub fn load_str(&self, name: &str, file: &str, text: &str) -> Result<Cell, CellError> {
+        let cell_dir = Path::new(file).parent().map(Path::to_path_buf);
+        let r = Resolver {
+            path: self,
+            cell_dir,
+            first_dir: usize::MAX,
+        };
+        load_cell(name, file, text, &r)
+    }
+
+    /// Names of the shipped cells.
+    pub fn builtin_cells() -> Vec<&'static str> {
+        embedded::EMBEDDED
+            .iter()
+            .filter_map(|(p, _)| {
+                p.strip_prefix("cells/")
+                    .and_then(|n| n.strip_suffix(".toml"))
+            })
+            .collect()
+    }
+
+    /// Text of a shipped robot URDF (`puma560`).
+    pub fn builtin_urdf(reference: &str) -> Option<&'static str> {
+        embedded_file(&format!("{reference}/{reference}.urdf"))
+    }
+}
+
+fn embedded_file(rel: &str) -> Option<&'static str> {
+    embedded::EMBEDDED
+        .iter()
+        .find(|(p, _)| *p == rel)
+        .map(|(_, t)| *t)
+}
+
+struct Resolver<'a> {
+    path: &'a CellSearchPath,
+    cell_dir: Option<PathBuf>,
+    first_dir: usize,
+}
+
+impl Resolver<'_> {
+    fn read(&self, p: &Path) -> Option<Resolved> {
+        match self.path.io.read(p) {
+            Ok(Some(text)) => Some(Resolved {
+                label: p.display().to_string(),
+                text,
+            }),
+            _ => None,
+        }
+    }
+}
+
+impl Resolve for Resolver<'_> {
+    fn robot(&self, reference: &str) -> Option<Resolved> {
+        let rel = Path::new(reference).join(format!("{reference}.urdf"));
+        let mut dirs: Vec<PathBuf> = Vec::new();
+        if let Some(c) = &self.cell_dir {
+            dirs.push(c.clone());
+            if let Some(p) = c.parent() {
+                dirs.push(p.to_path_buf());
+            }
+        }
+        if let Some(d) = self.path.dirs.get(self.first_dir) {
+            dirs.push(d.clone());
+        }
+        dirs.extend(self.path.dirs.iter().cloned());
+        for d in &dirs {
+            if let Some(r) = self.read(&d.join(&rel)) {
+                return Some(r);
+            }
+        }
+        if self.path.embedded {
+            let key = format!("{reference}/{reference}.urdf");
+            return embedded_file(&key).map(|t| Resolved {
+                label: format!("robots/{key}"),
+                text: t.to_owned(),
+            });
+        }
+        None
+    }
+
+    fn relative(&self, path: &str) -> Option<Resolved> {
+        match &self.cell_dir {
+            Some(c) => self.read(&c.join(path)),
+            None => {
+                let key = format!("cells/{path}");
+                embedded_file(&key).map(|t| Resolved {
+                    label: format!("robots/{key}"),
+                    text: t.to_owned(),
+                })
+            }
+        }
+    }
+}
