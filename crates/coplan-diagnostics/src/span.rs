@@ -15,13 +15,19 @@ impl Span {
         if start <= end {
             Span { start, end }
         } else {
-            Span { start: end, end: start }
+            Span {
+                start: end,
+                end: start,
+            }
         }
     }
 
     /// An empty span at `offset`.
     pub fn empty(offset: usize) -> Span {
-        Span { start: offset, end: offset }
+        Span {
+            start: offset,
+            end: offset,
+        }
     }
 
     /// Length in bytes.
@@ -36,7 +42,10 @@ impl Span {
 
     /// The smallest span covering both.
     pub fn cover(self, other: Span) -> Span {
-        Span { start: self.start.min(other.start), end: self.end.max(other.end) }
+        Span {
+            start: self.start.min(other.start),
+            end: self.end.max(other.end),
+        }
     }
 
     /// True when `offset` lies inside the span (the end counts, for cursors).
@@ -74,7 +83,10 @@ impl LineIndex {
     pub fn new(text: &str) -> LineIndex {
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        LineIndex { line_starts, len: text.len() }
+        LineIndex {
+            line_starts,
+            len: text.len(),
+        }
     }
 
     /// Number of lines (a final line without a newline counts).
@@ -90,7 +102,10 @@ impl LineIndex {
     /// The byte range of zero-based `line` without its line break.
     pub fn line_span(&self, text: &str, line: usize) -> Span {
         let start = self.line_start(line);
-        let mut end = self.line_starts.get(line + 1).map_or(self.len, |&next| next - 1);
+        let mut end = self
+            .line_starts
+            .get(line + 1)
+            .map_or(self.len, |&next| next - 1);
         if end > start && text.as_bytes().get(end - 1) == Some(&b'\r') {
             end -= 1;
         }
@@ -149,9 +164,23 @@ mod tests {
         let index = LineIndex::new(text);
         assert_eq!(index.line_count(), 3);
         let x = text.find('x').unwrap();
-        assert_eq!(index.line_col(text, x), LineCol { line: 1, column: 12, column_utf16: 12 });
+        assert_eq!(
+            index.line_col(text, x),
+            LineCol {
+                line: 1,
+                column: 12,
+                column_utf16: 12
+            }
+        );
         let y = text.find('y').unwrap();
-        assert_eq!(index.line_col(text, y), LineCol { line: 2, column: 1, column_utf16: 2 });
+        assert_eq!(
+            index.line_col(text, y),
+            LineCol {
+                line: 2,
+                column: 1,
+                column_utf16: 2
+            }
+        );
         assert_eq!(index.offset_utf16(text, 2, 2), y);
         assert_eq!(index.offset_utf16(text, 9, 0), text.len());
     }

@@ -31,7 +31,11 @@ struct Style {
 
 impl Style {
     fn paint(&self, code: &str, text: &str) -> String {
-        if self.on { format!("\x1b[{code}m{text}\x1b[0m") } else { text.to_string() }
+        if self.on {
+            format!("\x1b[{code}m{text}\x1b[0m")
+        } else {
+            text.to_string()
+        }
     }
     fn severity(&self, severity: Severity, text: &str) -> String {
         let code = match severity {
@@ -94,12 +98,19 @@ fn render_with_index(
     labels.sort_by_key(|l| l.span.start);
     annotations.extend(labels.iter().map(|l| (l.span, l.message.as_str(), false)));
     // The primary span's message is the first label at the same span, if any.
-    if let Some(pos) = annotations.iter().skip(1).position(|a| a.0 == diagnostic.span) {
+    if let Some(pos) = annotations
+        .iter()
+        .skip(1)
+        .position(|a| a.0 == diagnostic.span)
+    {
         let label = annotations.remove(pos + 1);
         annotations[0].1 = label.1;
     }
 
-    let mut lines: Vec<usize> = annotations.iter().map(|a| index.line_of(a.0.start)).collect();
+    let mut lines: Vec<usize> = annotations
+        .iter()
+        .map(|a| index.line_of(a.0.start))
+        .collect();
     lines.sort_unstable();
     lines.dedup();
     let width = lines.last().map_or(1, |l| (l + 1).to_string().len());
@@ -121,7 +132,10 @@ fn render_with_index(
             style.gutter(&format!("{:>width$} |", line + 1)),
             line_text.replace('\t', "    ")
         );
-        for &(span, message, primary) in annotations.iter().filter(|a| index.line_of(a.0.start) == line) {
+        for &(span, message, primary) in annotations
+            .iter()
+            .filter(|a| index.line_of(a.0.start) == line)
+        {
             let from = span.start.clamp(line_span.start, line_span.end);
             let to = span.end.clamp(from, line_span.end);
             let lead = display_width(&text[line_span.start..from]);
@@ -136,27 +150,54 @@ fn render_with_index(
             } else {
                 style.gutter(&underline)
             };
-            let message = if message.is_empty() { String::new() } else { format!(" {message}") };
+            let message = if message.is_empty() {
+                String::new()
+            } else {
+                format!(" {message}")
+            };
             let painted_message = if primary {
                 style.severity(diagnostic.severity, &message)
             } else {
                 style.gutter(&message)
             };
-            let _ = writeln!(out, "{pad} {} {painted}{painted_message}", style.gutter("|"));
+            let _ = writeln!(
+                out,
+                "{pad} {} {painted}{painted_message}",
+                style.gutter("|")
+            );
         }
     }
-    if !diagnostic.help.is_empty() || !diagnostic.notes.is_empty() || !diagnostic.suggestions.is_empty() {
+    if !diagnostic.help.is_empty()
+        || !diagnostic.notes.is_empty()
+        || !diagnostic.suggestions.is_empty()
+    {
         let _ = writeln!(out, "{pad} {}", style.gutter("|"));
     }
     for note in &diagnostic.notes {
-        let _ = writeln!(out, "{pad} {} {}", style.gutter("="), indent_continuation(&format!("{}: {note}", style.bold("note")), width));
+        let _ = writeln!(
+            out,
+            "{pad} {} {}",
+            style.gutter("="),
+            indent_continuation(&format!("{}: {note}", style.bold("note")), width)
+        );
     }
     for help in &diagnostic.help {
-        let _ = writeln!(out, "{pad} {} {}", style.gutter("="), indent_continuation(&format!("{}: {help}", style.bold("help")), width));
+        let _ = writeln!(
+            out,
+            "{pad} {} {}",
+            style.gutter("="),
+            indent_continuation(&format!("{}: {help}", style.bold("help")), width)
+        );
     }
     for suggestion in &diagnostic.suggestions {
         if !diagnostic.help.iter().any(|h| h == &suggestion.message) {
-            let _ = writeln!(out, "{pad} {} {}: {}", style.gutter("="), style.bold("help"), suggestion.message);
+            let _ = writeln!(
+                out,
+                "{pad} {} {}: {}",
+                style.gutter("="),
+                style.bold("help"),
+                suggestion.message
+            );
         }
     }
     out
@@ -175,7 +216,10 @@ mod tests {
     use super::*;
     use crate::Code;
 
-    const CODE: Code = Code { code: "CP9999", name: "test-code" };
+    const CODE: Code = Code {
+        code: "CP9999",
+        name: "test-code",
+    };
 
     #[test]
     fn renders_header_snippet_labels_and_help() {
@@ -183,10 +227,20 @@ mod tests {
         let start = text.find("TORQUE").unwrap();
         let unit = text.find("Nm").unwrap();
         let d = Diagnostic::error(CODE, Span::new(start, start + 10), "torque on `TX`")
-            .with_label(Span::new(start, start + 10), "a translational degree of freedom")
+            .with_label(
+                Span::new(start, start + 10),
+                "a translational degree of freedom",
+            )
             .with_label(Span::new(unit, unit + 2), "unit of a torque")
             .with_help("use `FORCE(TX)`");
-        let out = render(Source { path: "t.coplan", text }, &d, Options::default());
+        let out = render(
+            Source {
+                path: "t.coplan",
+                text,
+            },
+            &d,
+            Options::default(),
+        );
         insta::assert_snapshot!(out, @r"
         t.coplan:3:7: error[CP9999]: torque on `TX`
           |
@@ -225,6 +279,9 @@ mod tests {
         let out = render(Source { path: "p", text }, &d, Options::default());
         let caret_line = out.lines().find(|l| l.contains('^')).unwrap();
         let source_line = out.lines().find(|l| l.contains("Peil")).unwrap();
-        assert_eq!(caret_line.find('^').unwrap(), source_line.chars().position(|c| c == 'x').unwrap());
+        assert_eq!(
+            caret_line.find('^').unwrap(),
+            source_line.chars().position(|c| c == 'x').unwrap()
+        );
     }
 }

@@ -13,26 +13,26 @@ use serde::Serialize;
 use super::Source;
 use crate::{Diagnostic, LineIndex, Span};
 
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 struct Position {
     line: usize,
     column: usize,
 }
 
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 struct Range {
     start: Position,
     end: Position,
 }
 
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 struct JsonLabel<'a> {
     span: Span,
     range: Range,
     message: &'a str,
 }
 
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 struct JsonSuggestion<'a> {
     message: &'a str,
     span: Span,
@@ -40,7 +40,7 @@ struct JsonSuggestion<'a> {
     replacement: &'a str,
 }
 
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 struct JsonDiagnostic<'a> {
     code: &'a str,
     name: &'a str,
@@ -55,7 +55,7 @@ struct JsonDiagnostic<'a> {
 }
 
 /// The JSON form of one file's diagnostics.
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 pub struct FileReport<'a> {
     path: &'a str,
     diagnostics: Vec<JsonDiagnostic<'a>>,
@@ -65,8 +65,14 @@ fn range(index: &LineIndex, text: &str, span: Span) -> Range {
     let s = index.line_col(text, span.start);
     let e = index.line_col(text, span.end);
     Range {
-        start: Position { line: s.line + 1, column: s.column + 1 },
-        end: Position { line: e.line + 1, column: e.column + 1 },
+        start: Position {
+            line: s.line + 1,
+            column: s.column + 1,
+        },
+        end: Position {
+            line: e.line + 1,
+            column: e.column + 1,
+        },
     }
 }
 
@@ -88,7 +94,11 @@ pub fn file_report<'a>(source: Source<'a>, diagnostics: &'a [Diagnostic]) -> Fil
                 labels: d
                     .labels
                     .iter()
-                    .map(|l| JsonLabel { span: l.span, range: range(&index, text, l.span), message: &l.message })
+                    .map(|l| JsonLabel {
+                        span: l.span,
+                        range: range(&index, text, l.span),
+                        message: &l.message,
+                    })
                     .collect(),
                 help: &d.help,
                 notes: &d.notes,
@@ -110,18 +120,24 @@ pub fn file_report<'a>(source: Source<'a>, diagnostics: &'a [Diagnostic]) -> Fil
 /// Renders the diagnostics of several files as one pretty-printed JSON document
 /// `{"files": [...], "summary": {"errors": n, "warnings": n, "infos": n}}`.
 pub fn render_files(files: &[(Source<'_>, &[Diagnostic])]) -> String {
-    #[derive(Serialize)]
+    #[derive(Debug, Serialize)]
     struct Summary {
         errors: usize,
         warnings: usize,
         infos: usize,
     }
-    #[derive(Serialize)]
+    #[derive(Debug, Serialize)]
     struct Document<'a> {
         files: Vec<FileReport<'a>>,
         summary: Summary,
     }
-    let count = |sev| files.iter().flat_map(|(_, d)| d.iter()).filter(|d| d.severity == sev).count();
+    let count = |sev| {
+        files
+            .iter()
+            .flat_map(|(_, d)| d.iter())
+            .filter(|d| d.severity == sev)
+            .count()
+    };
     let doc = Document {
         files: files.iter().map(|(s, d)| file_report(*s, d)).collect(),
         summary: Summary {
@@ -141,14 +157,24 @@ mod tests {
     #[test]
     fn json_has_codes_ranges_and_summary() {
         let text = "ab\ncd";
-        let d = Diagnostic::error(Code { code: "CP0001", name: "x" }, Span::new(3, 5), "m")
-            .with_suggestion("replace", Span::new(3, 4), "C");
+        let d = Diagnostic::error(
+            Code {
+                code: "CP0001",
+                name: "x",
+            },
+            Span::new(3, 5),
+            "m",
+        )
+        .with_suggestion("replace", Span::new(3, 4), "C");
         let out = render_files(&[(Source { path: "f", text }, std::slice::from_ref(&d))]);
         let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         assert_eq!(v["files"][0]["diagnostics"][0]["code"], "CP0001");
         assert_eq!(v["files"][0]["diagnostics"][0]["range"]["start"]["line"], 2);
         assert_eq!(v["files"][0]["diagnostics"][0]["range"]["end"]["column"], 3);
-        assert_eq!(v["files"][0]["diagnostics"][0]["suggestions"][0]["replacement"], "C");
+        assert_eq!(
+            v["files"][0]["diagnostics"][0]["suggestions"][0]["replacement"],
+            "C"
+        );
         assert_eq!(v["summary"]["errors"], 1);
     }
 }

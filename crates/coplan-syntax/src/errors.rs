@@ -1,0 +1,465 @@
+//! Syntax diagnostics from the `ERROR` and `MISSING` nodes of the tree.
+//!
+//! Each says what was expected and, for constructs that are left open,
+//! where the construct began ("expected `END_INTERPOLATED` to close the
+//! interpolation opened on line 12").
+
+use coplan_diagnostics::{Diagnostic, LineIndex, Span};
+use tree_sitter::{Language, Node};
+
+use crate::codes;
+use crate::lower::span;
+
+const SECTION_KEYWORDS: [&str; 6] = [
+    "TASK",
+    "ENVIRONMENT",
+    "GRAPH",
+    "RELATIONS",
+    "GLOBAL_CONSTRAINT",
+    "TERMINATION_CONDITIONS",
+];
+
+pub(crate) struct ErrorCollector<'a> {
+    pub text: &'a str,
+    pub index: &'a LineIndex,
+    pub language: &'a Language,
+    pub diagnostics: Vec<Diagnostic>,
+    /// Spans already reported (an `ERROR` inside an `ERROR` is not reported again).
+    reported: Vec<Span>,
+}
+
+/// At most this many syntax errors per file: after that, the rest is noise.
+const MAX_ERRORS: usize = 50;
+
+impl<'a> ErrorCollector<'a> {
+    pub fn new(text: &'a str, index: &'a LineIndex, language: &'a Language) -> Self {
+        ErrorCollector {
+            text,
+            index,
+            language,
+            diagnostics: Vec::new(),
+            reported: Vec::new(),
+        }
+    }
+
+    fn text_of(&self, node: Node<'_>) -> &'a str {
+        self.text
+            .get(node.start_byte()..node.end_byte())
+            .unwrap_or("")
+    }
+
+    fn line(&self, offset: usize) -> usize {
+        self.index.line_of(offset) + 1
+    }
+
+    pub fn collect(&mut self, root: Node<'_>) {
+        if !root.has_error() {
+            return;
+        }
+        let mut stack = vec![root];
+        while let Some(node) = stack.pop() {
+            if self.diagnostics.len() >= MAX_ERRORS {
+                break;
+            }
+            if node.is_missing() {
+                self.missing(node);
+                continue;
+            }
+            if node.is_error() {
+                self.error(node);
+                // MISSING nodes inside an error are part of the same problem.
+                continue;
+            }
+            if node.has_error() {
+                let mut cursor = node.walk();
+                let children: Vec<Node<'_>> = node.children(&mut cursor).collect();
+                stack.extend(children.into_iter().rev());
+            }
+        }
+        self.diagnostics.sort_by_key(|d| d.span.start);
+    }
+
+    fn push(&mut self, diagnostic: Diagnostic) {
+        if self.reported.iter().any(|s| {
+            s.start <= diagnostic.span.start && diagnostic.span.end <= s.end && !s.is_empty()
+        }) {
+            return;
+        }
+        self.reported.push(diagnostic.span);
+        self.diagnostics.push(diagnostic);
+    }
+
+    fn missing(&mut self, node: Node<'_>) {
+        let kind = node.kind();
+        let at = Span::empty(node.start_byte());
+        let parent = node.parent();
+        if kind.starts_with("END_") || kind == "interpolation_end" {
+            if let Some(open) =
+                parent.and_then(|p| find_ancestor_with_child(p, "interpolation_kind"))
+            {
+                self.unclosed_interpolation(at, open);
+                return;
+            }
+        }
+        if kind == ")" || kind == "]" {
+            let opener = if kind == ")" { "(" } else { "[" };
+            if let Some(open) = parent.and_then(|p| first_child_of_kind(p, opener)) {
+                let line = self.line(open.start_byte());
+                self.push(
+                    Diagnostic::error(
+                        codes::UNCLOSED_DELIMITER.code,
+                        at,
+                        format!("expected `{kind}` to close the `{opener}` opened on line {line}"),
+                    )
+                    .with_label(span(open), "opened here")
+                    .with_suggestion(format!("insert `{kind}`"), at, kind),
+                );
+                return;
+            }
+        }
+        let what = describe_symbol(kind);
+        let context = parent
+            .map(|p| describe_construct(p.kind()))
+            .unwrap_or_default();
+        let mut d = Diagnostic::error(
+            codes::MISSING_TOKEN.code,
+            at,
+            format!("expected {what}{context}"),
+        );
+        if let Some(p) = parent {
+            d = d.with_label(
+                Span::new(p.start_byte(), p.start_byte()),
+                format!("{} starts here", construct_name(p.kind())),
+            );
+        }
+        if kind.chars().all(|c| !c.is_alphanumeric())
+            || kind.chars().all(|c| c.is_ascii_uppercase() || c == '_')
+        {
+            d = d.with_suggestion(format!("insert `{kind}`"), at, kind);
+        }
+        self.push(d);
+    }
+
+    fn unclosed_interpolation(&mut self, at: Span, open: Node<'_>) {
+        let kind_node = first_child_of_kind(open, "interpolation_kind").unwrap_or(open);
+        let keyword = self.text_of(kind_node);
+        let line = self.line(kind_node.start_byte());
+        self.push(
+            Diagnostic::error(
+                codes::UNCLOSED_INTERPOLATION.code,
+                at,
+                format!("expected `END_INTERPOLATED` to close the interpolation opened on line {line}"),
+            )
+            .with_label(span(kind_node), format!("`{keyword}` opened here"))
+            .with_suggestion("insert `END_INTERPOLATED`", at, "END_INTERPOLATED")
+            .with_help("an interpolation lists its poses and ends with `END_INTERPOLATED` (or `END_<TYPE>`)"),
+        );
+    }
+
+    fn error(&mut self, node: Node<'_>) {
+        let error_span = span(node);
+        let text = self.text_of(node);
+
+        // An interpolation that never ends.
+        if let Some(kind_node) = find_descendant(node, "interpolation_kind") {
+            let ended = find_descendant(node, "interpolation_end").is_some();
+            if !ended {
+                let mut open = kind_node;
+                if let Some(p) = kind_node.parent() {
+                    open = p;
+                }
+                let at = Span::empty(node.end_byte());
+                self.unclosed_interpolation(at, open);
+                return;
+            }
+        }
+
+        // A hyphen inside a name: `Greif-punkt`.
+        if let Some(d) = self.hyphenated_name(node) {
+            self.push(d);
+            return;
+        }
+
+        // An unknown section keyword at the top level: `RELATION:`.
+        let first = first_leaf(node);
+        if let Some(first) = first {
+            let word = self.text_of(first);
+            let at_top = node.parent().is_none_or(|p| p.kind() == "source_file");
+            let followed_by_colon = self.text[first.end_byte()..]
+                .trim_start_matches([' ', '\t'])
+                .starts_with(':');
+            if at_top
+                && followed_by_colon
+                && is_upper_word(word)
+                && !SECTION_KEYWORDS.contains(&word)
+            {
+                let mut d = Diagnostic::error(codes::UNKNOWN_SECTION.code, span(first), format!("unknown section `{word}`"))
+                    .with_note("the sections are TASK, ENVIRONMENT, GRAPH, RELATIONS, GLOBAL_CONSTRAINT and TERMINATION_CONDITIONS");
+                if let Some(best) =
+                    crate::suggest::did_you_mean(word, SECTION_KEYWORDS.iter().copied())
+                {
+                    d = d
+                        .with_help(format!("did you mean `{best}`?"))
+                        .with_suggestion(format!("replace with `{best}`"), span(first), best);
+                }
+                self.push(d);
+                return;
+            }
+        }
+
+        // An opening parenthesis that is never closed.
+        if let Some(open) = unmatched_open(node, self.text) {
+            let line = self.line(open.start);
+            let closer = if &self.text[open.start..open.end] == "(" {
+                ")"
+            } else {
+                "]"
+            };
+            let at = Span::empty(node.end_byte());
+            self.push(
+                Diagnostic::error(
+                    codes::UNCLOSED_DELIMITER.code,
+                    at,
+                    format!(
+                        "expected `{closer}` to close the `{}` opened on line {line}",
+                        &self.text[open.start..open.end]
+                    ),
+                )
+                .with_label(open, "opened here"),
+            );
+            return;
+        }
+
+        // Anything else: say what was found and what could have come.
+        let shown = first.map_or(text, |f| self.text_of(f));
+        let shown: String = shown.chars().take(40).collect();
+        let found = if shown.trim().is_empty() {
+            "end of file".to_string()
+        } else {
+            format!("`{shown}`")
+        };
+        let primary = first.map_or(error_span, span);
+        let mut d = Diagnostic::error(
+            codes::SYNTAX_ERROR.code,
+            primary,
+            format!("unexpected {found}"),
+        );
+        if let Some(expected) = self.expected_before(node) {
+            d = d.with_help(format!("expected {expected}"));
+        }
+        if let Some(p) = node.parent().filter(|p| p.kind() != "source_file") {
+            let line = self.line(p.start_byte());
+            d = d.with_note(format!(
+                "in the {} that starts on line {line}",
+                construct_name(p.kind())
+            ));
+        }
+        if error_span.len() > primary.len() {
+            d = d.with_label(error_span, "the parser skipped this text");
+        }
+        self.push(d);
+    }
+
+    fn hyphenated_name(&self, node: Node<'_>) -> Option<Diagnostic> {
+        // Look for `name-name` without spaces in or right around the error.
+        let start = node.start_byte().saturating_sub(64);
+        let start = (0..=start)
+            .rev()
+            .find(|&i| self.text.is_char_boundary(i))
+            .unwrap_or(0);
+        let end = (node.end_byte() + 1).min(self.text.len());
+        let end = (end..=self.text.len())
+            .find(|&i| self.text.is_char_boundary(i))
+            .unwrap_or(self.text.len());
+        let window = &self.text[start..end];
+        let bytes = window.as_bytes();
+        for (i, _) in window.match_indices('-') {
+            let abs = start + i;
+            if abs < node.start_byte().saturating_sub(1) || abs > node.end_byte() {
+                continue;
+            }
+            let before = window[..i].chars().next_back();
+            let after = window[i + 1..].chars().next();
+            let is_name = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
+            if is_name(before) && after.is_some_and(|c| c.is_alphabetic() || c == '_') {
+                // Extend to the whole name.
+                let left = window[..i]
+                    .rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == '-'))
+                    .map_or(0, |p| {
+                        p + window[p..].chars().next().map_or(1, char::len_utf8)
+                    });
+                let right = window[i..]
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == '-'))
+                    .map_or(window.len(), |p| i + p);
+                let name = &window[left..right];
+                if name.starts_with(|c: char| c.is_ascii_digit()) || bytes.is_empty() {
+                    continue;
+                }
+                let fixed = name.replace('-', "_");
+                let name_span = Span::new(start + left, start + right);
+                return Some(
+                    Diagnostic::error(
+                        codes::HYPHEN_IN_NAME.code,
+                        name_span,
+                        format!("`{name}` is not a name: a hyphen cannot be part of a name"),
+                    )
+                    .with_help(format!(
+                        "write `{fixed}`; in an expression, put spaces around `-` for a subtraction"
+                    ))
+                    .with_suggestion(
+                        format!("replace with `{fixed}`"),
+                        name_span,
+                        fixed,
+                    ),
+                );
+            }
+        }
+        None
+    }
+
+    /// What the parser would have accepted just before `node`.
+    fn expected_before(&self, node: Node<'_>) -> Option<String> {
+        let previous = previous_leaf(node)?;
+        let state = previous.next_parse_state();
+        let mut iter = self.language.lookahead_iterator(state)?;
+        let mut names: Vec<String> = Vec::new();
+        for name in iter.iter_names() {
+            if name.starts_with('_') || matches!(name, "comment" | "ERROR" | "end") {
+                continue;
+            }
+            let described = describe_symbol(name);
+            if !names.contains(&described) {
+                names.push(described);
+            }
+        }
+        if names.is_empty() || names.len() > 12 {
+            return None;
+        }
+        names.sort();
+        Some(match names.len() {
+            1 => names.remove(0),
+            _ => format!("one of {}", names.join(", ")),
+        })
+    }
+}
+
+fn is_upper_word(word: &str) -> bool {
+    word.len() > 1 && word.chars().all(|c| c.is_ascii_uppercase() || c == '_')
+}
+
+/// A token or rule name as the user reads it.
+fn describe_symbol(kind: &str) -> String {
+    match kind {
+        "identifier" | "condition_reference" => "a name".into(),
+        "number" | "number_literal" => "a number".into(),
+        "unit" => "a unit".into(),
+        "pose_literal" => "a pose `(TX, TY, TZ, RX, RY, RZ)`".into(),
+        "comparison_operator" => "a comparison operator".into(),
+        "interpolation_end" => "`END_INTERPOLATED`".into(),
+        "frame_kind" => "`EFFECTOR`, `OBJECT` or `FRAME`".into(),
+        other if other.chars().any(|c| c.is_ascii_lowercase()) && other.contains('_') => {
+            other.replace('_', " ")
+        }
+        other => format!("`{other}`"),
+    }
+}
+
+fn construct_name(kind: &str) -> String {
+    match kind {
+        "relation_item" => "relation".into(),
+        "termination_item" => "termination condition".into(),
+        "overall_condition_item" => "overall termination condition".into(),
+        "edge_declaration" => "graph edge".into(),
+        "frame_declaration" => "frame declaration".into(),
+        "pose_literal" => "pose".into(),
+        "interpolation_constraint" => "interpolation".into(),
+        k => k.trim_end_matches("_section").replace('_', " "),
+    }
+}
+
+fn describe_construct(kind: &str) -> String {
+    match kind {
+        "source_file" | "ERROR" => String::new(),
+        k => format!(" in this {}", construct_name(k)),
+    }
+}
+
+fn first_child_of_kind<'t>(node: Node<'t>, kind: &str) -> Option<Node<'t>> {
+    let mut cursor = node.walk();
+    node.children(&mut cursor).find(|c| c.kind() == kind)
+}
+
+fn find_ancestor_with_child<'t>(mut node: Node<'t>, kind: &str) -> Option<Node<'t>> {
+    loop {
+        if first_child_of_kind(node, kind).is_some() {
+            return Some(node);
+        }
+        node = node.parent()?;
+    }
+}
+
+fn find_descendant<'t>(node: Node<'t>, kind: &str) -> Option<Node<'t>> {
+    let mut stack = vec![node];
+    while let Some(n) = stack.pop() {
+        if n.kind() == kind {
+            return Some(n);
+        }
+        let mut cursor = n.walk();
+        stack.extend(n.children(&mut cursor));
+    }
+    None
+}
+
+fn first_leaf(node: Node<'_>) -> Option<Node<'_>> {
+    let mut n = node;
+    while n.child_count() > 0 {
+        n = n.child(0)?;
+    }
+    if n.id() == node.id() && node.child_count() == 0 && node.is_error() {
+        return None;
+    }
+    Some(n)
+}
+
+fn previous_leaf(node: Node<'_>) -> Option<Node<'_>> {
+    let mut n = node;
+    loop {
+        if let Some(prev) = n.prev_sibling() {
+            let mut leaf = prev;
+            while leaf.child_count() > 0 {
+                leaf = leaf.child(leaf.child_count() - 1)?;
+            }
+            return Some(leaf);
+        }
+        n = n.parent()?;
+    }
+}
+
+/// The last `(` or `[` in the error that no closer matches.
+fn unmatched_open(node: Node<'_>, text: &str) -> Option<Span> {
+    let mut stack: Vec<Span> = Vec::new();
+    let mut leaves = vec![node];
+    let mut ordered = Vec::new();
+    while let Some(n) = leaves.pop() {
+        if n.child_count() == 0 {
+            ordered.push(n);
+            continue;
+        }
+        let mut cursor = n.walk();
+        let children: Vec<Node<'_>> = n.children(&mut cursor).collect();
+        leaves.extend(children.into_iter().rev());
+    }
+    for leaf in ordered {
+        if leaf.is_missing() {
+            continue;
+        }
+        match text.get(leaf.start_byte()..leaf.end_byte()) {
+            Some("(") | Some("[") => stack.push(span(leaf)),
+            Some(")") | Some("]") => {
+                stack.pop();
+            }
+            _ => {}
+        }
+    }
+    stack.first().copied()
+}

@@ -1,0 +1,570 @@
+//! The canonical layout of a task file (`coplanc fmt`).
+//!
+//! One layout, idempotent, comments kept, aliases in their main spelling
+//! (`GOAL`, `DIST`, `IN`, `*`, `CROSS(a, b)`, `<=`, `>=`, `<>`, `->`, `^T`,
+//! `PI`, `END_INTERPOLATED`, upper-case function names):
+//!
+//! ```text
+//! TASK: Glasplattentransport
+//! ENVIRONMENT: Zwei_Pumas
+//! GRAPH:
+//!   EFFECTOR Puma_1, Puma_2
+//!   Transport : Glasplatte -> Welt
+//! RELATIONS:
+//!   Greifpunkt_1 : (0, 0, -40, 0, 0, 0)
+//!   Transport :
+//!     START : (100, -450, 100, 0, 0, 0) AND
+//!     GOAL : (400, 800, 100, 0, 0, 0)
+//!     TERMINATION:
+//!       STEHT_AN : FORCE(TZ) < -F N
+//! TERMINATION_CONDITIONS:
+//!   FERTIG : STEHT_AN OR (T = 1)
+//! ```
+//!
+//! A relation whose constraint is one elementary constraint stays on the
+//! relation's line; a conjunction (or disjunction) at the top puts one operand
+//! per line with the operator at the end of the line; interpolations list one
+//! pose per line. Files with syntax errors are not formatted.
+
+use tree_sitter::Node;
+
+use crate::Parse;
+
+/// Why a file was not formatted.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FormatError {
+    /// The file has syntax errors; formatting would guess at their meaning.
+    SyntaxErrors {
+        /// How many.
+        count: usize,
+    },
+}
+
+impl std::fmt::Display for FormatError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FormatError::SyntaxErrors { count } => {
+                write!(f, "not formatted: the file has {count} syntax error(s)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for FormatError {}
+
+/// Formats a parsed file.
+pub fn format(text: &str, parse: &Parse) -> Result<String, FormatError> {
+    if parse.tree.root_node().has_error() || parse.has_errors() {
+        let count = parse
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == coplan_diagnostics::Severity::Error)
+            .count();
+        return Err(FormatError::SyntaxErrors {
+            count: count.max(1),
+        });
+    }
+    let root = parse.tree.root_node();
+    let mut comments = Vec::new();
+    collect_comments(root, &mut comments);
+    let mut f = Formatter {
+        text,
+        out: Vec::new(),
+        comments,
+        next_comment: 0,
+    };
+    f.source_file(root);
+    f.flush_comments(usize::MAX, 0);
+    let mut out = f.out.join("\n");
+    out.push('\n');
+    Ok(out)
+}
+
+/// Parses and formats a text.
+pub fn format_text(text: &str) -> Result<String, FormatError> {
+    format(text, &crate::parse(text))
+}
+
+const INDENT: &str = "  ";
+
+struct Comment {
+    start: usize,
+    text: String,
+    trailing: bool,
+}
+
+fn collect_comments(node: Node<'_>, out: &mut Vec<(usize, usize)>) {
+    let mut cursor = node.walk();
+    let mut stack = vec![node];
+    while let Some(n) = stack.pop() {
+        if n.kind() == "comment" {
+            out.push((n.start_byte(), n.end_byte()));
+            continue;
+        }
+        stack.extend(
+            n.children(&mut cursor)
+                .collect::<Vec<_>>()
+                .into_iter()
+                .rev(),
+        );
+    }
+    out.sort_unstable();
+}
+
+struct Formatter<'a> {
+    text: &'a str,
+    out: Vec<String>,
+    comments: Vec<(usize, usize)>,
+    next_comment: usize,
+}
+
+impl<'a> Formatter<'a> {
+    fn src(&self, node: Node<'_>) -> &'a str {
+        self.text
+            .get(node.start_byte()..node.end_byte())
+            .unwrap_or("")
+    }
+
+    fn comment_at(&self, index: usize) -> Comment {
+        let (start, end) = self.comments[index];
+        let line_start = self.text[..start].rfind('\n').map_or(0, |p| p + 1);
+        let trailing = !self.text[line_start..start].trim().is_empty();
+        Comment {
+            start,
+            text: self.text[start..end].trim_end().to_string(),
+            trailing,
+        }
+    }
+
+    /// Emits every comment before `offset`: trailing ones at the end of the
+    /// previous line, the others on lines of their own at `depth`.
+    fn flush_comments(&mut self, offset: usize, depth: usize) {
+        while self.next_comment < self.comments.len() && self.comments[self.next_comment].0 < offset
+        {
+            let comment = self.comment_at(self.next_comment);
+            self.next_comment += 1;
+            let _ = comment.start;
+            match self.out.last_mut() {
+                Some(last) if comment.trailing && !last.trim_start().starts_with('#') => {
+                    last.push_str("  ");
+                    last.push_str(&comment.text);
+                }
+                _ => {
+                    // Keep one blank line before a comment block that had one.
+                    self.out
+                        .push(format!("{}{}", INDENT.repeat(depth), comment.text));
+                }
+            }
+        }
+    }
+
+    fn line(&mut self, at: usize, depth: usize, content: String) {
+        self.flush_comments(at, depth);
+        self.out
+            .push(format!("{}{}", INDENT.repeat(depth), content));
+    }
+
+    fn source_file(&mut self, root: Node<'_>) {
+        let mut cursor = root.walk();
+        let sections: Vec<Node<'_>> = root
+            .named_children(&mut cursor)
+            .filter(|n| n.kind() != "comment")
+            .collect();
+        for section in sections {
+            self.section(section);
+        }
+    }
+
+    fn named_children(node: Node<'_>) -> Vec<Node<'_>> {
+        let mut cursor = node.walk();
+        node.named_children(&mut cursor)
+            .filter(|n| n.kind() != "comment")
+            .collect()
+    }
+
+    fn field_text(&self, node: Node<'_>, field: &str) -> &'a str {
+        node.child_by_field_name(field).map_or("", |n| self.src(n))
+    }
+
+    fn section(&mut self, node: Node<'_>) {
+        let at = node.start_byte();
+        match node.kind() {
+            "task_section" => self.line(at, 0, format!("TASK: {}", self.field_text(node, "name"))),
+            "environment_section" => self.line(
+                at,
+                0,
+                format!("ENVIRONMENT: {}", self.field_text(node, "name")),
+            ),
+            "graph_section" => {
+                self.line(at, 0, "GRAPH:".into());
+                for item in Self::named_children(node) {
+                    let content = match item.kind() {
+                        "frame_declaration" => {
+                            let mut cursor = item.walk();
+                            let names: Vec<&str> = item
+                                .children_by_field_name("name", &mut cursor)
+                                .map(|n| self.src(n))
+                                .collect();
+                            format!("{} {}", self.field_text(item, "kind"), names.join(", "))
+                        }
+                        _ => format!(
+                            "{} : {} -> {}",
+                            self.field_text(item, "name"),
+                            self.field_text(item, "source"),
+                            self.field_text(item, "target")
+                        ),
+                    };
+                    self.line(item.start_byte(), 1, content);
+                }
+            }
+            "relations_section" => {
+                self.line(at, 0, "RELATIONS:".into());
+                for item in Self::named_children(node) {
+                    self.relation(item);
+                }
+            }
+            "global_constraint_section" => {
+                self.line(at, 0, "GLOBAL_CONSTRAINT:".into());
+                if let Some(body) = node.child_by_field_name("body") {
+                    self.constraint_block(body, 1, None);
+                }
+            }
+            "termination_conditions_section" => {
+                self.line(at, 0, "TERMINATION_CONDITIONS:".into());
+                for item in Self::named_children(node) {
+                    let body = item
+                        .child_by_field_name("body")
+                        .map_or(String::new(), |b| self.overall(b));
+                    self.line(
+                        item.start_byte(),
+                        1,
+                        format!("{} : {body}", self.field_text(item, "name")),
+                    );
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn relation(&mut self, item: Node<'_>) {
+        let name = self.field_text(item, "name");
+        match item.child_by_field_name("body") {
+            None => self.line(item.start_byte(), 1, format!("{name} :")),
+            Some(body) if !is_split(body) => {
+                let content = self.constraint(body);
+                self.line(item.start_byte(), 1, format!("{name} : {content}"));
+            }
+            Some(body) => {
+                self.line(item.start_byte(), 1, format!("{name} :"));
+                self.constraint_block(body, 2, None);
+            }
+        }
+        if let Some(clause) = item.child_by_field_name("termination") {
+            self.line(clause.start_byte(), 2, "TERMINATION:".into());
+            for entry in Self::named_children(clause) {
+                let name = self.field_text(entry, "name");
+                let body = entry
+                    .child_by_field_name("body")
+                    .map_or(String::new(), |b| self.constraint(b));
+                self.line(entry.start_byte(), 3, format!("{name} : {body}"));
+            }
+        }
+    }
+
+    /// Lines for a constraint at `depth`: the top-level chain one operand a line.
+    fn constraint_block(&mut self, node: Node<'_>, depth: usize, suffix: Option<&str>) {
+        let operator = top_operator(node);
+        let mut operands = Vec::new();
+        match operator {
+            Some(op) => flatten(node, op, &mut operands),
+            None => operands.push(node),
+        }
+        let count = operands.len();
+        for (i, operand) in operands.into_iter().enumerate() {
+            let end = if i + 1 < count {
+                operator.map(|op| format!(" {op}"))
+            } else {
+                suffix.map(|s| format!(" {s}"))
+            };
+            let end = end.unwrap_or_default();
+            if operand.kind() == "interpolation_constraint" {
+                self.interpolation_lines(operand, depth, &end);
+            } else {
+                let content = self.constraint(operand);
+                self.line(operand.start_byte(), depth, format!("{content}{end}"));
+            }
+        }
+    }
+
+    fn interpolation_lines(&mut self, node: Node<'_>, depth: usize, end: &str) {
+        self.line(
+            node.start_byte(),
+            depth,
+            format!("{} :", self.field_text(node, "kind")),
+        );
+        let mut cursor = node.walk();
+        let poses: Vec<Node<'_>> = node.children_by_field_name("pose", &mut cursor).collect();
+        let count = poses.len();
+        for (i, pose) in poses.into_iter().enumerate() {
+            let comma = if i + 1 < count { "," } else { "" };
+            let content = self.expr(pose);
+            self.line(pose.start_byte(), depth + 1, format!("{content}{comma}"));
+        }
+        let at = node
+            .child_by_field_name("end")
+            .map_or(node.end_byte(), |e| e.start_byte());
+        self.line(at, depth, format!("END_INTERPOLATED{end}"));
+    }
+
+    /// A constraint on one line.
+    fn constraint(&self, node: Node<'_>) -> String {
+        match node.kind() {
+            "binary_constraint" => format!(
+                "{} {} {}",
+                self.sub_constraint(node, "left"),
+                self.field_text(node, "operator"),
+                self.sub_constraint(node, "right")
+            ),
+            "not_constraint" => format!("NOT {}", self.sub_constraint(node, "body")),
+            "parenthesized_constraint" => format!("({})", self.sub_constraint(node, "body")),
+            "fixed_constraint" => {
+                let pose = node
+                    .child_by_field_name("value")
+                    .map_or(String::new(), |p| self.expr(p));
+                if node.child(0).is_some_and(|c| c.kind() == "FIXED") {
+                    format!("FIXED : {pose}")
+                } else {
+                    pose
+                }
+            }
+            "start_constraint" => format!("START : {}", self.sub_expr(node, "value")),
+            "goal_constraint" => format!("GOAL : {}", self.sub_expr(node, "value")),
+            "interpolation_constraint" => {
+                let mut cursor = node.walk();
+                let poses: Vec<String> = node
+                    .children_by_field_name("pose", &mut cursor)
+                    .map(|p| self.expr(p))
+                    .collect();
+                format!(
+                    "{} : {} END_INTERPOLATED",
+                    self.field_text(node, "kind"),
+                    poses.join(", ")
+                )
+            }
+            "comparison_constraint" => {
+                let op = node
+                    .child_by_field_name("operator")
+                    .map_or("=", |o| canonical_comparison(self.src(o)));
+                let mut s = format!(
+                    "{} {op} {}",
+                    self.sub_expr(node, "left"),
+                    self.sub_expr(node, "right")
+                );
+                if let Some(unit) = node.child_by_field_name("unit") {
+                    s.push(' ');
+                    s.push_str(&canonical_unit(self.src(unit)));
+                }
+                s
+            }
+            "range_constraint" => {
+                let mut s = format!(
+                    "{} IN [{}, {}]",
+                    self.sub_expr(node, "value"),
+                    self.sub_expr(node, "lower"),
+                    self.sub_expr(node, "upper")
+                );
+                if let Some(unit) = node.child_by_field_name("unit") {
+                    s.push(' ');
+                    s.push_str(&canonical_unit(self.src(unit)));
+                }
+                s
+            }
+            "track_constraint" => format!("TRACK({})", self.field_text(node, "dof")),
+            _ => self.src(node).to_string(),
+        }
+    }
+
+    fn sub_constraint(&self, node: Node<'_>, field: &str) -> String {
+        node.child_by_field_name(field)
+            .map_or(String::new(), |n| self.constraint(n))
+    }
+
+    fn sub_expr(&self, node: Node<'_>, field: &str) -> String {
+        node.child_by_field_name(field)
+            .map_or(String::new(), |n| self.expr(n))
+    }
+
+    fn expr(&self, node: Node<'_>) -> String {
+        match node.kind() {
+            "number_literal" => {
+                let mut s = self.field_text(node, "value").to_string();
+                if let Some(unit) = node.child_by_field_name("unit") {
+                    s.push(' ');
+                    s.push_str(&canonical_unit(self.src(unit)));
+                }
+                s
+            }
+            "pi_literal" => "PI".into(),
+            "identifier" => self.src(node).to_string(),
+            "pose_literal" | "vector_literal" => {
+                let mut cursor = node.walk();
+                let elements: Vec<String> = node
+                    .children_by_field_name("element", &mut cursor)
+                    .map(|e| self.expr(e))
+                    .collect();
+                let transpose = if node.child_by_field_name("transpose").is_some() {
+                    "^T"
+                } else {
+                    ""
+                };
+                format!("({}){transpose}", elements.join(", "))
+            }
+            "parenthesized_expression" => format!("({})", self.sub_expr(node, "body")),
+            "unary_expression" => format!(
+                "{}{}",
+                self.field_text(node, "operator"),
+                self.sub_expr(node, "operand")
+            ),
+            "binary_expression" => {
+                let op = self.field_text(node, "operator");
+                let (left, right) = (self.sub_expr(node, "left"), self.sub_expr(node, "right"));
+                match op {
+                    "×" => format!("CROSS({left}, {right})"),
+                    "·" => format!("{left} * {right}"),
+                    _ => format!("{left} {op} {right}"),
+                }
+            }
+            "call_expression" => {
+                let function = node.child_by_field_name("function");
+                let name = match function {
+                    Some(f) if f.kind() == "identifier" => {
+                        crate::ast::canonical_function(self.src(f)).to_string()
+                    }
+                    Some(f) => self.expr(f),
+                    None => String::new(),
+                };
+                let args = node
+                    .child_by_field_name("arguments")
+                    .map_or(Vec::new(), |list| {
+                        let mut cursor = list.walk();
+                        list.children_by_field_name("argument", &mut cursor)
+                            .map(|a| self.expr(a))
+                            .collect()
+                    });
+                format!("{name}({})", args.join(", "))
+            }
+            "member_expression" => format!(
+                "{}.{}",
+                self.field_text(node, "object"),
+                self.field_text(node, "member")
+            ),
+            _ => self.src(node).to_string(),
+        }
+    }
+
+    fn overall(&self, node: Node<'_>) -> String {
+        let sub = |field: &str| {
+            node.child_by_field_name(field)
+                .map_or(String::new(), |n| self.overall(n))
+        };
+        match node.kind() {
+            "end_condition" => "T = 1".into(),
+            "condition_reference" => self.src(node).to_string(),
+            "not_condition" => format!("NOT {}", sub("body")),
+            "binary_condition" => format!(
+                "{} {} {}",
+                sub("left"),
+                self.field_text(node, "operator"),
+                sub("right")
+            ),
+            "parenthesized_condition" => format!("({})", sub("body")),
+            _ => self.src(node).to_string(),
+        }
+    }
+}
+
+/// The operator of a top-level chain (`AND`/`OR`), if the node is one.
+fn top_operator(node: Node<'_>) -> Option<&'static str> {
+    if node.kind() != "binary_constraint" {
+        return None;
+    }
+    let op = node.child_by_field_name("operator")?;
+    Some(if op.kind() == "AND" { "AND" } else { "OR" })
+}
+
+fn flatten<'t>(node: Node<'t>, op: &str, out: &mut Vec<Node<'t>>) {
+    if top_operator(node) == Some(op) {
+        if let Some(left) = node.child_by_field_name("left") {
+            flatten(left, op, out);
+        }
+        if let Some(right) = node.child_by_field_name("right") {
+            flatten(right, op, out);
+        }
+    } else {
+        out.push(node);
+    }
+}
+
+/// Whether a relation's body goes on lines of its own.
+fn is_split(node: Node<'_>) -> bool {
+    top_operator(node).is_some() || node.kind() == "interpolation_constraint"
+}
+
+fn canonical_comparison(op: &str) -> &str {
+    match op {
+        "≤" => "<=",
+        "≥" => ">=",
+        "≠" => "<>",
+        other => other,
+    }
+}
+
+fn canonical_unit(unit: &str) -> String {
+    unit.replace("/s²", "/s^2")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normalises_aliases_and_layout() {
+        let text = "TASK: T\nENVIRONMENT: E\nGRAPH:\n  A : B → C\nRELATIONS:\n  A:\n    START: (1,2,3,4,5,6) AND ZIEL: (1,2,3,4,5,6) AND DISTANCE(x.ORIGIN, y.ORIGIN) ≤ 3 AND TX ∈ [1, 2] mm AND (1,0,0)ᵀ · (a × b) ≥ π AND sin(t) ≠ 0\n";
+        let out = format_text(text).unwrap();
+        insta::assert_snapshot!(out, @r"
+        TASK: T
+        ENVIRONMENT: E
+        GRAPH:
+          A : B -> C
+        RELATIONS:
+          A :
+            START : (1, 2, 3, 4, 5, 6) AND
+            GOAL : (1, 2, 3, 4, 5, 6) AND
+            DIST(x.ORIGIN, y.ORIGIN) <= 3 AND
+            TX IN [1, 2] mm AND
+            (1, 0, 0)^T * (CROSS(a, b)) >= PI AND
+            SIN(t) <> 0
+        ");
+        assert_eq!(format_text(&out).unwrap(), out);
+    }
+
+    #[test]
+    fn keeps_comments() {
+        let text = "# head\nTASK: T # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A : B -> C\nRELATIONS:\n  A : (0,0,0,0,0,0)\n# tail\n";
+        let out = format_text(text).unwrap();
+        assert_eq!(
+            out,
+            "# head\nTASK: T  # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A : B -> C\nRELATIONS:\n  A : (0, 0, 0, 0, 0, 0)\n# tail\n"
+        );
+        assert_eq!(format_text(&out).unwrap(), out);
+    }
+
+    #[test]
+    fn refuses_files_with_errors() {
+        assert!(matches!(
+            format_text("TASK: (\n"),
+            Err(FormatError::SyntaxErrors { .. })
+        ));
+    }
+}
