@@ -407,7 +407,7 @@ impl Ctx<'_> {
 }
 
 fn serde_error(ctx: &Ctx<'_>, e: serde_path_to_error::Error<toml::de::Error>) -> CellError {
-    let path = e.path().to_string();
+    let path = clean_path(&e.path().to_string());
     let inner = e.into_inner();
     let message = inner.message().to_owned();
     let span = inner.span().unwrap_or(0..0);
@@ -426,8 +426,21 @@ fn serde_error(ctx: &Ctx<'_>, e: serde_path_to_error::Error<toml::de::Error>) ->
     ctx.err(span, field, kind, message)
 }
 
+/// Drops serde_spanned's private segments from a serde path.
+fn clean_path(path: &str) -> String {
+    let kept: Vec<&str> = path
+        .split('.')
+        .filter(|seg| !seg.starts_with("$__serde_spanned"))
+        .collect();
+    let joined = kept.join(".");
+    if joined == "." { String::new() } else { joined }
+}
+
 fn join_path(path: &str, field: &str) -> String {
     let path = path.trim_start_matches('.');
+    if path == field || path.ends_with(&format!(".{field}")) {
+        return path.to_owned();
+    }
     if path.is_empty() || path == "." {
         field.to_owned()
     } else {
