@@ -95,6 +95,16 @@ code!(EMPTY_TERMINATION, "CP0015", "empty-termination",
     why: "The entries of a TERMINATION list must be indented further than the relation's name (the layout rule of LANGUAGE.md §2.2); an entry at the relation's column starts the next relation instead.",
     example: "  Einsetzen : SPEED(TZ) = v mm/s\n  TERMINATION :\n  STEHT_AN : FORCE(TZ) < -F N",
     fix: "Indent the entries further than the relation's name, or remove `TERMINATION:`.");
+code!(END_CONDITION_NOT_ONE, "CP0016", "end-condition-not-one",
+    "An overall termination condition compares `T` with something other than 1.",
+    why: "`T = 1` is the implicit end of formal time (seed 4.4); formal time has no other named moments in overall conditions.",
+    example: "TERMINATION_CONDITIONS:\n  HALB : T = 0.5",
+    fix: "Write `T = 1`, or give a single condition in a relation's TERMINATION list.");
+code!(KEYWORD_AS_NAME, "CP0017", "keyword-as-name",
+    "A keyword is used where a name is expected.",
+    why: "Keywords (`AND`, `START`, `GOAL`, section names, …) structure the task; as names they make it unreadable and may change its meaning.",
+    example: "TERMINATION_CONDITIONS:\n  ENDE : AND",
+    fix: "Choose another name.");
 
 /// Every syntax code, in order.
 pub const ALL: &[CodeInfo] = &[
@@ -113,4 +123,6 @@ pub const ALL: &[CodeInfo] = &[
     INTERPOLATION_TOO_SHORT,
     NUMBER_OUT_OF_RANGE,
     EMPTY_TERMINATION,
+    END_CONDITION_NOT_ONE,
+    KEYWORD_AS_NAME,
 ];

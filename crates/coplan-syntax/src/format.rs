@@ -73,6 +73,7 @@ pub fn format(text: &str, parse: &Parse) -> Result<String, FormatError> {
         out: Vec::new(),
         comments,
         next_comment: 0,
+        emitted_to: 0,
     };
     f.source_file(root);
     f.flush_comments(usize::MAX, 0);
@@ -117,9 +118,25 @@ struct Formatter<'a> {
     out: Vec<String>,
     comments: Vec<(usize, usize)>,
     next_comment: usize,
+    /// Source offset up to which text has been emitted (for blank lines).
+    emitted_to: usize,
 }
 
 impl<'a> Formatter<'a> {
+    /// Keeps one blank line where the source had at least one before `at`.
+    fn blank_line_before(&mut self, at: usize) {
+        let from = self.emitted_to.min(at);
+        let gap = &self.text[from..at.min(self.text.len())];
+        let segments: Vec<&str> = gap.split('\n').collect();
+        let blank = segments.len() > 2
+            && segments[1..segments.len() - 1]
+                .iter()
+                .any(|l| l.trim().is_empty());
+        if blank && self.out.last().is_some_and(|l| !l.is_empty()) {
+            self.out.push(String::new());
+        }
+    }
+
     fn src(&self, node: Node<'_>) -> &'a str {
         self.text
             .get(node.start_byte()..node.end_byte())
@@ -143,8 +160,12 @@ impl<'a> Formatter<'a> {
         while self.next_comment < self.comments.len() && self.comments[self.next_comment].0 < offset
         {
             let comment = self.comment_at(self.next_comment);
+            let comment_end = self.comments[self.next_comment].1;
             self.next_comment += 1;
-            let _ = comment.start;
+            if !comment.trailing {
+                self.blank_line_before(comment.start);
+            }
+            self.emitted_to = comment_end;
             match self.out.last_mut() {
                 Some(last) if comment.trailing && !last.trim_start().starts_with('#') => {
                     last.push_str("  ");
@@ -161,6 +182,8 @@ impl<'a> Formatter<'a> {
 
     fn line(&mut self, at: usize, depth: usize, content: String) {
         self.flush_comments(at, depth);
+        self.blank_line_before(at);
+        self.emitted_to = self.emitted_to.max(line_end(self.text, at));
         self.out
             .push(format!("{}{}", INDENT.repeat(depth), content));
     }
@@ -198,7 +221,15 @@ impl<'a> Formatter<'a> {
             ),
             "graph_section" => {
                 self.line(at, 0, "GRAPH:".into());
-                for item in Self::named_children(node) {
+                let items = Self::named_children(node);
+                // Edge names are padded to one column, as in LANGUAGE.md §2.1.
+                let width = items
+                    .iter()
+                    .filter(|i| i.kind() == "edge_declaration")
+                    .map(|i| self.field_text(*i, "name").chars().count())
+                    .max()
+                    .unwrap_or(0);
+                for item in items {
                     let content = match item.kind() {
                         "frame_declaration" => {
                             let mut cursor = item.walk();
@@ -206,14 +237,17 @@ impl<'a> Formatter<'a> {
                                 .children_by_field_name("name", &mut cursor)
                                 .map(|n| self.src(n))
                                 .collect();
-                            format!("{} {}", self.field_text(item, "kind"), names.join(", "))
+                            format!("{:<8} {}", self.field_text(item, "kind"), names.join(", "))
                         }
-                        _ => format!(
-                            "{} : {} -> {}",
-                            self.field_text(item, "name"),
-                            self.field_text(item, "source"),
-                            self.field_text(item, "target")
-                        ),
+                        _ => {
+                            let name = self.field_text(item, "name");
+                            let pad = " ".repeat(width.saturating_sub(name.chars().count()));
+                            format!(
+                                "{name}{pad} : {} -> {}",
+                                self.field_text(item, "source"),
+                                self.field_text(item, "target")
+                            )
+                        }
                     };
                     self.line(item.start_byte(), 1, content);
                 }
@@ -484,6 +518,12 @@ impl<'a> Formatter<'a> {
     }
 }
 
+/// The offset of the end of the line containing `at`.
+fn line_end(text: &str, at: usize) -> usize {
+    let at = at.min(text.len());
+    text[at..].find('\n').map_or(text.len(), |p| at + p)
+}
+
 /// The operator of a top-level chain (`AND`/`OR`), if the node is one.
 fn top_operator(node: Node<'_>) -> Option<&'static str> {
     if node.kind() != "binary_constraint" {
@@ -551,11 +591,11 @@ mod tests {
 
     #[test]
     fn keeps_comments() {
-        let text = "# head\nTASK: T # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A : B -> C\nRELATIONS:\n  A : (0,0,0,0,0,0)\n# tail\n";
+        let text = "# head\n\n\nTASK: T # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A : B -> C\n  Long : B -> C\n  EFFECTOR P\nRELATIONS:\n  A : (0,0,0,0,0,0)\n\n  B :\n# tail\n";
         let out = format_text(text).unwrap();
         assert_eq!(
             out,
-            "# head\nTASK: T  # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A : B -> C\nRELATIONS:\n  A : (0, 0, 0, 0, 0, 0)\n# tail\n"
+            "# head\n\nTASK: T  # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A    : B -> C\n  Long : B -> C\n  EFFECTOR P\nRELATIONS:\n  A : (0, 0, 0, 0, 0, 0)\n\n  B :\n# tail\n"
         );
         assert_eq!(format_text(&out).unwrap(), out);
     }

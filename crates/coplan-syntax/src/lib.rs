@@ -109,3 +109,8 @@ fn lower_tree(text: &str, tree: tree_sitter::Tree) -> Parse {
         tree,
     }
 }
+
+/// The typed AST as pretty-printed JSON (for `coplanc parse --ast` and tests).
+pub fn ast_json(ast: &ast::Task) -> String {
+    serde_json::to_string_pretty(ast).unwrap_or_default()
+}

@@ -16,6 +16,39 @@ pub(crate) struct Lowerer<'a> {
     pub diagnostics: Vec<Diagnostic>,
 }
 
+/// Words that are keywords of the language and never names.
+pub(crate) const KEYWORDS: &[&str] = &[
+    "TASK",
+    "ENVIRONMENT",
+    "GRAPH",
+    "RELATIONS",
+    "GLOBAL_CONSTRAINT",
+    "TERMINATION_CONDITIONS",
+    "TERMINATION",
+    "EFFECTOR",
+    "OBJECT",
+    "FRAME",
+    "AND",
+    "OR",
+    "NOT",
+    "START",
+    "GOAL",
+    "ZIEL",
+    "FIXED",
+    "TRACK",
+    "IN",
+    "PI",
+    "LINEAR_INTERPOLATED",
+    "QUADRATIC_INTERPOLATED",
+    "CUBIC_INTERPOLATED",
+    "SPLINE_INTERPOLATED",
+    "END_INTERPOLATED",
+    "END_LINEAR_INTERPOLATED",
+    "END_QUADRATIC_INTERPOLATED",
+    "END_CUBIC_INTERPOLATED",
+    "END_SPLINE_INTERPOLATED",
+];
+
 /// Order of the sections (LANGUAGE.md §2).
 const SECTION_ORDER: [&str; 6] = [
     "task_section",
@@ -48,13 +81,20 @@ impl<'a> Lowerer<'a> {
             .unwrap_or("")
     }
 
-    fn ident(&self, node: Option<Node<'_>>) -> Option<Ident> {
+    fn ident(&mut self, node: Option<Node<'_>>) -> Option<Ident> {
         let node = node?;
         if node.is_missing() || node.kind() != "identifier" {
             return None;
         }
+        let text = self.text(node);
+        if KEYWORDS.contains(&text) {
+            self.diagnostics.push(
+                Diagnostic::error(codes::KEYWORD_AS_NAME.code, span(node), format!("`{text}` is a keyword, not a name"))
+                    .with_help("choose another name; keywords are written in upper case, names may use any case"),
+            );
+        }
         Some(Ident {
-            text: self.text(node).to_string(),
+            text: text.to_string(),
             span: span(node),
         })
     }
@@ -260,7 +300,18 @@ impl<'a> Lowerer<'a> {
 
     fn overall(&mut self, node: Node<'_>) -> Overall {
         let kind = match node.kind() {
-            "end_condition" => OverallKind::End,
+            "end_condition" => {
+                let value = node.child_by_field_name("value");
+                let text = value.map_or("1", |v| self.text(v));
+                if text.parse::<f64>().ok() != Some(1.0) {
+                    self.diagnostics.push(
+                        Diagnostic::error(codes::END_CONDITION_NOT_ONE.code, value.map_or(span(node), span), format!("`T = {text}` is not an overall condition"))
+                            .with_help("formal time ends at `T = 1`; other moments are single conditions of a relation (e.g. `DURATION > 20 s`)")
+                            .with_suggestion("write `T = 1`", value.map_or(span(node), span), "1"),
+                    );
+                }
+                OverallKind::End
+            }
             "condition_reference" => match self.ident(node.named_child(0)) {
                 Some(i) => OverallKind::Reference(i),
                 None => OverallKind::Missing,

@@ -1,1 +1,71 @@
-fn main() {}
+//! `coplanc`: the command-line front end of coplan.
+//!
+//! Exit codes: 0 clean, 1 diagnostics with errors (or `fmt --check` found
+//! unformatted files), 2 usage or I/O error.
+
+mod cmd;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+const AFTER_HELP: &str = "\
+Exit codes:
+  0  clean: no errors (warnings and information may have been printed)
+  1  the input has errors (diagnostics were printed), or `fmt --check` found files to reformat
+  2  usage error, or a file could not be read or written
+
+Colours follow the terminal; set NO_COLOR or pass --color never to turn them off.";
+
+/// The coplan compiler for cooperating-manipulator tasks.
+#[derive(Debug, Parser)]
+#[command(name = "coplanc", version, about, after_help = AFTER_HELP, propagate_version = true)]
+struct Cli {
+    /// When to colour output.
+    #[arg(long, global = true, value_enum, default_value_t = output::ColorChoice::Auto)]
+    color: output::ColorChoice,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Check task files: syntax, names, graph, types and units, consistency.
+    Check(cmd::check::Args),
+    /// Format task files in the canonical layout.
+    Fmt(cmd::fmt::Args),
+    /// Print the syntax tree of a task file (for debugging grammars).
+    Parse(cmd::parse::Args),
+    /// Explain a diagnostic code, or print the documentation of all codes.
+    Explain(cmd::explain::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return match e.kind() {
+                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion => {
+                    ExitCode::SUCCESS
+                }
+                _ => ExitCode::from(2),
+            };
+        }
+    };
+    let ctx = output::Context::new(cli.color);
+    let result = match cli.command {
+        Command::Check(args) => cmd::check::run(&ctx, args),
+        Command::Fmt(args) => cmd::fmt::run(&ctx, args),
+        Command::Parse(args) => cmd::parse::run(&ctx, args),
+        Command::Explain(args) => cmd::explain::run(&ctx, args),
+    };
+    match result {
+        Ok(status) => ExitCode::from(status as u8),
+        Err(e) => {
+            eprintln!("coplanc: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! The file-system seam: only the front ends touch files, through this trait.
+
+use std::path::{Path, PathBuf};
+
+/// A file could not be read or written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum IoError {
+    /// Reading failed.
+    #[error("cannot read `{path}`: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not UTF-8.
+    #[error("cannot read `{path}`: not UTF-8 text (byte {offset})")]
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+        /// The first invalid byte.
+        offset: usize,
+    },
+    /// Writing failed; the old file, if any, is unchanged.
+    #[error("cannot write `{path}`: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// Reading and writing files.
+pub trait Io {
+    /// Reads a UTF-8 text file.
+    fn read_text(&self, path: &Path) -> Result<String, IoError>;
+    /// Writes a file atomically: after a failure the old content is untouched.
+    fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), IoError>;
+}
+
+/// The real file system.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct FsIo;
+
+impl Io for FsIo {
+    fn read_text(&self, path: &Path) -> Result<String, IoError> {
+        let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        String::from_utf8(bytes).map_err(|e| IoError::NotUtf8 {
+            path: path.to_path_buf(),
+            offset: e.utf8_error().valid_up_to(),
+        })
+    }
+
+    fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+        use std::io::Write as _;
+        let err = |source| IoError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = path
+            .file_name()
+            .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+        let mut attempt = 0u32;
+        let (tmp, mut file) = loop {
+            let tmp = dir.join(format!(".{name}.{}.{attempt}.tmp", std::process::id()));
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&tmp)
+            {
+                Ok(file) => break (tmp, file),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
+                    attempt += 1
+                }
+                Err(e) => return Err(err(e)),
+            }
+        };
+        let result = file.write_all(bytes).and_then(|()| file.sync_all());
+        drop(file);
+        if let Err(e) = result {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(err(e));
+        }
+        if let Ok(meta) = std::fs::metadata(path) {
+            let _ = std::fs::set_permissions(&tmp, meta.permissions());
+        }
+        std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            err(e)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.txt");
+        FsIo.write_atomic(&path, b"one").unwrap();
+        FsIo.write_atomic(&path, b"two").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "two");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn failed_write_keeps_nothing_partial() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("missing-dir").join("a.txt");
+        assert!(matches!(
+            FsIo.write_atomic(&path, b"x"),
+            Err(IoError::Write { .. })
+        ));
+    }
+
+    #[test]
+    fn non_utf8_is_an_error_naming_the_byte() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("b.coplan");
+        std::fs::write(&path, b"TASK: \xff").unwrap();
+        assert!(matches!(
+            FsIo.read_text(&path),
+            Err(IoError::NotUtf8 { offset: 6, .. })
+        ));
+    }
+}
