@@ -122,7 +122,7 @@
     <inertial>
       <origin xyz="0.0203 0.13 0.15005"/>
       <mass value="4.8"/>
-      <inertia ixx="0.066" ixy="0" ixz="0" iyy="0.0125" iyz="0" izz="0.086"/>
+      <inertia ixx="0.066" ixy="0" ixz="0" iyy="0.086" iyz="0" izz="0.02"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.15"/>
@@ -156,7 +156,7 @@
     <inertial>
       <origin xyz="0 0 0.37"/>
       <mass value="0.82"/>
-      <inertia ixx="0.0018" ixy="0" ixz="0" iyy="0.0018" iyz="0" izz="0.0013"/>
+      <inertia ixx="0.0018" ixy="0" ixz="0" iyy="0.0013" iyz="0" izz="0.0018"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.37"/>
@@ -181,7 +181,7 @@
     <inertial>
       <origin xyz="0 0 0"/>
       <mass value="0.34"/>
-      <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.0003" iyz="0" izz="0.0004"/>
+      <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.0004" iyz="0" izz="0.0003"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0"/>

@@ -697,20 +697,13 @@ impl Robot {
         &self.states
     }
 
-    /// Maps an angle into the joint's limits modulo 2π: the representative in
-    /// `(-π, π]` when it is inside, else the inside one nearest the middle of
-    /// the range; `(wrapped, false)` when none is inside.
-    pub(crate) fn fit_angle(&self, joint: usize, angle: f64) -> (f64, bool) {
-        fit_angle(angle, &self.joints[joint].limits, self.joints[joint].kind)
-    }
-
-    /// Fits every angle of `q` into the limits and reports the first joint
-    /// that does not fit.
+    /// Fits every angle of `q` into the limits modulo 2π (see `fit_angle`)
+    /// and reports the first joint that does not fit.
     pub(crate) fn fit(&self, q: &mut JointVector) -> Option<usize> {
         let mut violated = None;
-        for i in 0..self.joints.len() {
-            let (v, ok) = self.fit_angle(i, q[i]);
-            q[i] = v;
+        for (i, (joint, value)) in self.joints.iter().zip(q.iter_mut()).enumerate() {
+            let (v, ok) = fit_angle(*value, &joint.limits, joint.kind);
+            *value = v;
             if !ok && violated.is_none() {
                 violated = Some(i);
             }
@@ -732,6 +725,9 @@ pub(crate) fn wrap_angle(a: f64) -> f64 {
     w
 }
 
+/// Maps an angle into the joint's limits modulo 2π: the representative in
+/// `(-π, π]` when it is inside, else the inside one nearest the middle of the
+/// range; `(wrapped, false)` when none is inside.
 fn fit_angle(angle: f64, limits: &JointLimits, kind: JointKind) -> (f64, bool) {
     use std::f64::consts::TAU;
     if kind == JointKind::Prismatic {
