@@ -207,6 +207,84 @@ impl<'a> ErrorCollector<'a> {
             }
         }
 
+        // `START (…)`: a keyword without its colon.
+        if let Some(first) = first {
+            let word = self.text_of(first);
+            let rest = self.text[first.end_byte()..].trim_start_matches([' ', '\t']);
+            if matches!(word, "START" | "GOAL" | "ZIEL" | "FIXED") && rest.starts_with('(') {
+                let at = Span::empty(first.end_byte());
+                self.push(
+                    Diagnostic::error(
+                        codes::MISSING_TOKEN.code,
+                        at,
+                        format!("expected `:` after `{word}`"),
+                    )
+                    .with_label(
+                        span(first),
+                        format!("`{word}` is followed by `:` and a pose"),
+                    )
+                    .with_suggestion("insert `:`", at, " :"),
+                );
+                return;
+            }
+        }
+
+        // `R : A B` in the graph: the arrow is missing.
+        if in_graph(node)
+            || node
+                .prev_sibling()
+                .is_some_and(|p| p.kind() == "graph_section")
+        {
+            let words: Vec<&str> = text.split_whitespace().collect();
+            if words.len() >= 4 && words[1] == ":" && !text.contains("->") && !text.contains('→')
+            {
+                let target = words[3];
+                let at = text
+                    .find(target)
+                    .map_or(node.start_byte(), |p| node.start_byte() + p);
+                let at = Span::empty(at);
+                self.push(
+                    Diagnostic::error(codes::MISSING_TOKEN.code, at, format!("expected `->` between `{}` and `{target}`", words[2]))
+                        .with_help("an edge is `Relation : Frame -> ReferenceFrame`: the arrow points at the frame the relation is described in")
+                        .with_suggestion("insert `->`", at, "-> "),
+                );
+                return;
+            }
+        }
+
+        // A closer that closes nothing.
+        if let Some(first) = first {
+            let word = self.text_of(first);
+            if word == ")" || word == "]" {
+                let opener = if word == ")" { "(" } else { "[" };
+                self.push(
+                    Diagnostic::error(
+                        codes::SYNTAX_ERROR.code,
+                        span(first),
+                        format!("unexpected `{word}`: no `{opener}` is open here"),
+                    )
+                    .with_suggestion(
+                        format!("remove `{word}`"),
+                        span(first),
+                        "",
+                    ),
+                );
+                return;
+            }
+        }
+
+        // `… AND` with nothing after it.
+        if let Some(last) = last_leaf(node) {
+            let word = self.text_of(last);
+            if matches!(word, "AND" | "OR" | "NOT") {
+                self.push(
+                    Diagnostic::error(codes::MISSING_TOKEN.code, span(last), format!("expected a constraint after `{word}`"))
+                        .with_help(format!("remove the trailing `{word}` or add the constraint it combines; a `Name :` at the relation's column starts the next relation")),
+                );
+                return;
+            }
+        }
+
         // An opening parenthesis that is never closed.
         if let Some(open) = unmatched_open(node, self.text) {
             let line = self.line(open.start);
@@ -267,7 +345,7 @@ impl<'a> ErrorCollector<'a> {
             .rev()
             .find(|&i| self.text.is_char_boundary(i))
             .unwrap_or(0);
-        let end = (node.end_byte() + 1).min(self.text.len());
+        let end = (node.end_byte() + 64).min(self.text.len());
         let end = (end..=self.text.len())
             .find(|&i| self.text.is_char_boundary(i))
             .unwrap_or(self.text.len());
@@ -373,7 +451,15 @@ fn construct_name(kind: &str) -> String {
         "frame_declaration" => "frame declaration".into(),
         "pose_literal" => "pose".into(),
         "interpolation_constraint" => "interpolation".into(),
-        k => k.trim_end_matches("_section").replace('_', " "),
+        "binary_condition" | "not_condition" | "parenthesized_condition" => {
+            "overall condition".into()
+        }
+        "binary_constraint" | "not_constraint" | "parenthesized_constraint" => "constraint".into(),
+        k if k.ends_with("_section") => format!(
+            "`{}` section",
+            k.trim_end_matches("_section").to_uppercase()
+        ),
+        k => k.replace('_', " "),
     }
 }
 
@@ -419,6 +505,25 @@ fn first_leaf(node: Node<'_>) -> Option<Node<'_>> {
         return None;
     }
     Some(n)
+}
+
+fn last_leaf(node: Node<'_>) -> Option<Node<'_>> {
+    let mut n = node;
+    while n.child_count() > 0 {
+        n = n.child(n.child_count() - 1)?;
+    }
+    (n.id() != node.id()).then_some(n)
+}
+
+fn in_graph(node: Node<'_>) -> bool {
+    let mut n = node.parent();
+    while let Some(p) = n {
+        if p.kind() == "graph_section" {
+            return true;
+        }
+        n = p.parent();
+    }
+    false
 }
 
 fn previous_leaf(node: Node<'_>) -> Option<Node<'_>> {

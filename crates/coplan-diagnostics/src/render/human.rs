@@ -189,8 +189,13 @@ fn render_with_index(
             indent_continuation(&format!("{}: {help}", style.bold("help")), width)
         );
     }
-    for suggestion in &diagnostic.suggestions {
-        if !diagnostic.help.iter().any(|h| h == &suggestion.message) {
+    // Suggestions are shown as help only where no help line says it already.
+    for suggestion in diagnostic
+        .suggestions
+        .iter()
+        .filter(|_| diagnostic.help.is_empty())
+    {
+        {
             let _ = writeln!(
                 out,
                 "{pad} {} {}: {}",
