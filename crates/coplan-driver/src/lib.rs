@@ -6,6 +6,11 @@
 
 mod io;
 
+/// The diagnostics crate, for front ends that render.
+pub use coplan_diagnostics as diagnostics;
+/// The syntax crate, for front ends that show trees.
+pub use coplan_syntax as syntax;
+
 pub use io::{FsIo, Io, IoError};
 
 use coplan_diagnostics::Diagnostic;

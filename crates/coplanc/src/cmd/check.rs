@@ -1,8 +1,8 @@
 use std::path::PathBuf;
 
-use coplan_diagnostics::Severity;
-use coplan_diagnostics::render::{self, Source};
 use coplan_driver::Io as _;
+use coplan_driver::diagnostics::Severity;
+use coplan_driver::diagnostics::render::{self, Source};
 
 use crate::output::{Context, Status};
 

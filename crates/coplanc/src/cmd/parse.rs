@@ -19,7 +19,7 @@ pub struct Args {
 
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let text = ctx.io.read_text(&args.file)?;
-    let parse = coplan_syntax::parse(&text);
+    let parse = coplan_driver::syntax::parse(&text);
     if args.ast {
         crate::outln!("{}", serde_json_string(&parse.ast));
     } else {
@@ -32,12 +32,12 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     })
 }
 
-fn serde_json_string(ast: &coplan_syntax::ast::Task) -> String {
-    coplan_syntax::ast_json(ast)
+fn serde_json_string(ast: &coplan_driver::syntax::ast::Task) -> String {
+    coplan_driver::syntax::ast_json(ast)
 }
 
 /// The tree as an indented S-expression with fields and positions, like `tree-sitter parse`.
-fn sexp(root: coplan_syntax::tree_sitter::Node<'_>, text: &str) -> String {
+fn sexp(root: coplan_driver::syntax::tree_sitter::Node<'_>, text: &str) -> String {
     use std::fmt::Write as _;
     let mut out = String::new();
     let mut cursor = root.walk();
@@ -58,7 +58,7 @@ fn sexp(root: coplan_syntax::tree_sitter::Node<'_>, text: &str) -> String {
             };
             let _ = write!(
                 out,
-                "{}{field}({kind} [{}, {}] - [{}, {}]",
+                "{}{field}{kind} [{}, {}] - [{}, {}]",
                 "  ".repeat(depth),
                 start.row,
                 start.column,
@@ -82,7 +82,7 @@ fn sexp(root: coplan_syntax::tree_sitter::Node<'_>, text: &str) -> String {
                 break;
             }
             if !cursor.goto_parent() {
-                return close_parens(out);
+                return out;
             }
             let parent = cursor.node();
             if parent.is_named() || parent.is_missing() {
@@ -90,9 +90,4 @@ fn sexp(root: coplan_syntax::tree_sitter::Node<'_>, text: &str) -> String {
             }
         }
     }
-}
-
-fn close_parens(out: String) -> String {
-    // Lines are self-describing by indentation; no closing parentheses needed.
-    out
 }

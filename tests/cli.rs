@@ -1,0 +1,230 @@
+//! End-to-end tests of the `coplanc` binary: exit codes, output formats, and
+//! that bad input never crashes it or loses a file.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn coplanc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_coplanc"))
+        .args(args)
+        .current_dir(root())
+        .env_remove("NO_COLOR")
+        .output()
+        .expect("coplanc runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn task_files() -> Vec<String> {
+    let mut files: Vec<String> = std::fs::read_dir(root().join("tasks"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "coplan"))
+        .map(|p| format!("tasks/{}", p.file_name().unwrap().to_string_lossy()))
+        .collect();
+    files.sort();
+    files
+}
+
+const BROKEN: &str = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  R : A -> Welt\nRELATIONS:\n  R :\n    LINEAR_INTERPOLATED\n      (0, 0, 0, 0, 0, 0),\n      (1, 0, 0, 0, 0, 0)\n";
+
+#[test]
+fn check_passes_on_every_shipped_task() {
+    let files = task_files();
+    let args: Vec<&str> = std::iter::once("check")
+        .chain(files.iter().map(String::as_str))
+        .collect();
+    let out = coplanc(&args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}{}",
+        stdout(&out),
+        stderr(&out)
+    );
+    assert!(stdout(&out).contains(&format!("checked {} file(s)", files.len())));
+    assert!(!stdout(&out).contains("error["), "{}", stdout(&out));
+}
+
+#[test]
+fn check_reports_errors_with_path_line_column_and_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("broken.coplan");
+    std::fs::write(&path, BROKEN).unwrap();
+    let out = coplanc(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stdout(&out);
+    assert!(
+        text.contains(&format!("{}:9:25: error[CP0003]", path.display())),
+        "{text}"
+    );
+    assert!(text.contains("opened on line 7"), "{text}");
+    assert!(
+        !text.contains('\x1b'),
+        "colours when stdout is not a terminal"
+    );
+}
+
+#[test]
+fn check_json_is_machine_readable() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("broken.coplan");
+    std::fs::write(&path, BROKEN).unwrap();
+    let out = coplanc(&[
+        "check",
+        "--format",
+        "json",
+        path.to_str().unwrap(),
+        "tasks/transport.coplan",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("valid JSON");
+    assert_eq!(v["files"].as_array().unwrap().len(), 2);
+    let d = &v["files"][0]["diagnostics"][0];
+    assert_eq!(d["code"], "CP0003");
+    assert_eq!(d["name"], "unclosed-interpolation");
+    assert_eq!(d["severity"], "error");
+    assert_eq!(d["range"]["start"]["line"], 9);
+    assert!(v["summary"]["errors"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn colours_only_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("broken.coplan");
+    std::fs::write(&path, BROKEN).unwrap();
+    let out = coplanc(&["--color", "always", "check", path.to_str().unwrap()]);
+    assert!(stdout(&out).contains("\x1b["));
+    let out = Command::new(env!("CARGO_BIN_EXE_coplanc"))
+        .args(["check", path.to_str().unwrap()])
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    assert!(!stdout(&out).contains('\x1b'));
+}
+
+#[test]
+fn unreadable_input_is_exit_2_naming_the_file() {
+    let out = coplanc(&["check", "tasks/does-not-exist.coplan"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("tasks/does-not-exist.coplan"),
+        "{}",
+        stderr(&out)
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("latin1.coplan");
+    std::fs::write(&path, b"TASK: Peil\xf6ffnung\n").unwrap();
+    let out = coplanc(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("not UTF-8"), "{}", stderr(&out));
+}
+
+#[test]
+fn usage_errors_are_exit_2_and_help_documents_exit_codes() {
+    assert_eq!(coplanc(&["check"]).status.code(), Some(2));
+    assert_eq!(coplanc(&["frobnicate"]).status.code(), Some(2));
+    let help = coplanc(&["--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    assert!(stdout(&help).contains("Exit codes:"), "{}", stdout(&help));
+}
+
+#[test]
+fn fmt_check_passes_on_shipped_tasks() {
+    let files = task_files();
+    let args: Vec<&str> = ["fmt", "--check"]
+        .into_iter()
+        .chain(files.iter().map(String::as_str))
+        .collect();
+    let out = coplanc(&args);
+    assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
+}
+
+#[test]
+fn fmt_rewrites_in_place_and_refuses_broken_files_without_touching_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let messy = dir.path().join("messy.coplan");
+    std::fs::write(
+        &messy,
+        "TASK:T\nENVIRONMENT:Zwei_Pumas\nGRAPH:\n R:A->Welt\nRELATIONS:\n R:ZIEL:(1,2,3,4,5,6)\n",
+    )
+    .unwrap();
+    let out = coplanc(&["fmt", "--check", messy.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stdout(&out).contains("would reformat"));
+    let out = coplanc(&["fmt", messy.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        std::fs::read_to_string(&messy).unwrap(),
+        "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  R : A -> Welt\nRELATIONS:\n  R : GOAL : (1, 2, 3, 4, 5, 6)\n"
+    );
+
+    let broken = dir.path().join("broken.coplan");
+    std::fs::write(&broken, BROKEN).unwrap();
+    let out = coplanc(&["fmt", broken.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("syntax error"), "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&broken).unwrap(), BROKEN);
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "no temporary files left: {names:?}");
+}
+
+#[test]
+fn parse_prints_the_tree_and_the_ast() {
+    let out = coplanc(&["parse", "--tree", "tasks/transport.coplan"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        stdout(&out).starts_with("source_file [0, 0]"),
+        "{}",
+        stdout(&out)
+    );
+    assert!(stdout(&out).contains("edge_declaration"));
+    let out = coplanc(&["parse", "--ast", "tasks/transport.coplan"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(v["name"]["text"], "Transport");
+}
+
+#[test]
+fn explain_and_generated_docs() {
+    let out = coplanc(&["explain", "CP0003"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(stdout(&out).contains("unclosed-interpolation"));
+    assert_eq!(coplanc(&["explain", "CP9999"]).status.code(), Some(2));
+    let out = coplanc(&["explain", "--markdown"]);
+    let docs = std::fs::read_to_string(root().join("docs/diagnostics.md")).unwrap_or_default();
+    assert_eq!(
+        stdout(&out),
+        docs,
+        "docs/diagnostics.md is stale: run `coplanc explain --markdown > docs/diagnostics.md`"
+    );
+}
+
+#[test]
+fn output_into_a_closed_pipe_does_not_panic() {
+    use std::process::Stdio;
+    let files = task_files();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_coplanc"))
+        .args(["parse", "--tree", &files[0]])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+}
