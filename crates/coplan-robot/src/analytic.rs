@@ -83,14 +83,22 @@ fn closest_points(
     Some((p + u * s, q + w * t))
 }
 
+fn rz_t_cs(c: f64, s: f64) -> Matrix3<f64> {
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+fn ry_t_cs(c: f64, s: f64) -> Matrix3<f64> {
+    Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
+}
+
 fn rz_t(q: f64) -> Matrix3<f64> {
     let (s, c) = q.sin_cos();
-    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+    rz_t_cs(c, s)
 }
 
 fn ry_t(q: f64) -> Matrix3<f64> {
     let (s, c) = q.sin_cos();
-    Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
+    ry_t_cs(c, s)
 }
 
 /// Pose-dependent quantities shared by all branches.
@@ -205,66 +213,88 @@ impl PumaSolver {
         Some(rr.max(0.0).sqrt())
     }
 
+    /// q1 (with its cosine and sine) of one arm branch.
+    fn shoulder(&self, t: &Target, xs: f64) -> (f64, f64, f64) {
+        let rho2 = t.x * t.x + t.y * t.y;
+        let q1 = t.y.atan2(t.x) - self.b.atan2(xs);
+        if rho2 < 1e-24 {
+            return (q1, q1.cos(), q1.sin());
+        }
+        // cos/sin of atan2(Y, X) − atan2(b, x') without further trigonometry
+        (
+            q1,
+            (t.x * xs + t.y * self.b) / rho2,
+            (t.y * xs - t.x * self.b) / rho2,
+        )
+    }
+
     /// q1, q2, φ (= σ3·q3) and the wrist matrix `M` of one arm/elbow branch.
     fn arm_elbow(
         &self,
         t: &Target,
         xs: f64,
+        shoulder: (f64, f64, f64),
         elbow_plus: bool,
     ) -> Option<(f64, f64, f64, Matrix3<f64>)> {
-        let q1 = t.y.atan2(t.x) - self.b.atan2(xs);
+        let (q1, c1, s1) = shoulder;
         let tx = xs - self.a1;
         let tz = t.z;
-        let k = 0.5 * (tx * tx + tz * tz - self.len_sum);
-        let disc = self.r_len * self.r_len - k * k;
+        let tt = tx * tx + tz * tz;
+        if tt < 1e-24 {
+            return None;
+        }
+        let k = 0.5 * (tt - self.len_sum);
+        let r2 = self.r_len * self.r_len;
+        let disc = r2 - k * k;
         let tol = REACH_TOL * self.r_len.max(1.0);
         if disc < -tol {
             return None;
         }
-        let sd = disc.max(0.0).sqrt();
-        let psi = if elbow_plus {
-            sd.atan2(k)
+        let sd = if elbow_plus {
+            disc.max(0.0).sqrt()
         } else {
-            (-sd).atan2(k)
+            -disc.max(0.0).sqrt()
         };
-        let phi = self.delta + psi;
-        let (sp, cp) = phi.sin_cos();
+        let phi = self.delta + sd.atan2(k);
+        // cos/sin of φ = δ + ψ, cos ψ = K/R, sin ψ = sd/R
+        let cp = (self.big_a * k - self.big_b * sd) / r2;
+        let sp = (self.big_b * k + self.big_a * sd) / r2;
         let vx = self.e2[0] + self.e3[0] * cp + self.e3[1] * sp;
         let vz = self.e2[1] - self.e3[0] * sp + self.e3[1] * cp;
         let q2 = vz.atan2(vx) - tz.atan2(tx);
-        let m = self.g * ry_t(q2 + phi) * rz_t(q1) * t.h;
+        // cos/sin of q2 = angle(v) − angle(t), |v| = |t|
+        let c2 = (vx * tx + vz * tz) / tt;
+        let s2 = (vz * tx - vx * tz) / tt;
+        let (c23, s23) = (c2 * cp - s2 * sp, s2 * cp + c2 * sp);
+        let m = self.g * ry_t_cs(c23, s23) * rz_t_cs(c1, s1) * t.h;
         Some((q1, q2, phi, m))
     }
 
-    /// Z-Y-Z decomposition `M = Rz(α)·Ry(β)·Rz(γ)` with `sin β >= 0` (noflip)
-    /// or `sin β <= 0` (flip).
-    fn wrist(m: &Matrix3<f64>, noflip: bool) -> (f64, f64, f64) {
+    /// Z-Y-Z decomposition `M = Rz(α)·Ry(β)·Rz(γ)`: the `noflip` branch
+    /// (`sin β >= 0`) and the `flip` branch (`sin β <= 0`).
+    fn wrist_both(m: &Matrix3<f64>) -> [(f64, f64, f64); 2] {
+        use std::f64::consts::PI;
         let sb = m[(0, 2)].hypot(m[(1, 2)]);
         if sb < WRIST_SINGULAR {
             // singular: only α + γ (β = 0) or α − γ (β = π) is determined
             let beta0 = 0.0f64.atan2(m[(2, 2)]);
-            let (alpha, beta) = if noflip {
-                (0.0, beta0)
-            } else {
-                (std::f64::consts::PI, -beta0)
+            let branch = |alpha: f64, beta: f64| {
+                let rest = ry_t(beta) * rz_t(alpha) * m;
+                (alpha, beta, rest[(1, 0)].atan2(rest[(0, 0)]))
             };
-            let rest = ry_t(beta) * rz_t(alpha) * m;
-            let gamma = rest[(1, 0)].atan2(rest[(0, 0)]);
-            return (alpha, beta, gamma);
+            return [branch(0.0, beta0), branch(PI, -beta0)];
         }
-        if noflip {
-            (
-                m[(1, 2)].atan2(m[(0, 2)]),
-                sb.atan2(m[(2, 2)]),
-                m[(2, 1)].atan2(-m[(2, 0)]),
-            )
-        } else {
-            (
-                (-m[(1, 2)]).atan2(-m[(0, 2)]),
-                (-sb).atan2(m[(2, 2)]),
-                (-m[(2, 1)]).atan2(m[(2, 0)]),
-            )
-        }
+        let alpha = m[(1, 2)].atan2(m[(0, 2)]);
+        let beta = sb.atan2(m[(2, 2)]);
+        let gamma = m[(2, 1)].atan2(-m[(2, 0)]);
+        // Rz(α+π)·Ry(−β)·Rz(γ+π) = Rz(α)·Ry(β)·Rz(γ)
+        let turn = |a: f64| if a > 0.0 { a - PI } else { a + PI };
+        [(alpha, beta, gamma), (turn(alpha), -beta, turn(gamma))]
+    }
+
+    #[cfg(test)]
+    fn wrist(m: &Matrix3<f64>, noflip: bool) -> (f64, f64, f64) {
+        Self::wrist_both(m)[usize::from(!noflip)]
     }
 
     fn finish(
@@ -293,14 +323,15 @@ impl PumaSolver {
         };
         for forward in [true, false] {
             let xs = if forward { r } else { -r };
+            let shoulder = self.shoulder(&t, xs);
             for elbow_plus in [true, false] {
-                let Some((q1, q2, phi, m)) = self.arm_elbow(&t, xs, elbow_plus) else {
+                let Some((q1, q2, phi, m)) = self.arm_elbow(&t, xs, shoulder, elbow_plus) else {
                     continue;
                 };
-                for noflip in [true, false] {
+                let wrists = Self::wrist_both(&m);
+                for (w, noflip) in wrists.into_iter().zip([true, false]) {
                     let state = classify(forward, self.offset_positive, elbow_plus, noflip);
-                    let w = Self::wrist(&m, noflip);
-                    out.push(self.finish(robot, (q1, q2, phi), w, state));
+                    out.push_unique(self.finish(robot, (q1, q2, phi), w, state));
                 }
             }
         }
@@ -318,8 +349,9 @@ impl PumaSolver {
         let elbow_plus = (state.elbow() == Elbow::Above) == forward;
         let noflip = state.wrist() == Wrist::NoFlip;
         let xs = if forward { r } else { -r };
-        let (q1, q2, phi, m) = self.arm_elbow(&t, xs, elbow_plus)?;
-        let w = Self::wrist(&m, noflip);
+        let shoulder = self.shoulder(&t, xs);
+        let (q1, q2, phi, m) = self.arm_elbow(&t, xs, shoulder, elbow_plus)?;
+        let w = Self::wrist_both(&m)[usize::from(!noflip)];
         Some(self.finish(robot, (q1, q2, phi), w, state))
     }
 

@@ -183,4 +183,17 @@ pub enum RobotError {
         /// The value given.
         value: f64,
     },
+    /// A limits side file (`limits.toml`) that is not valid TOML or has a
+    /// value of the wrong type.
+    #[error("invalid limits file: {message}")]
+    LimitsFile {
+        /// What is wrong, with the TOML parser's location when it has one.
+        message: String,
+    },
+    /// A limits side file names a joint the robot does not have.
+    #[error("limits file names unknown joint `{joint}`")]
+    UnknownJoint {
+        /// The joint name.
+        joint: String,
+    },
 }

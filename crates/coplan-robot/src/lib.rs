@@ -248,6 +248,14 @@ impl IkSolutions {
         }
     }
 
+    /// Appends a solution whose state is known not to be present yet.
+    fn push_unique(&mut self, solution: IkSolution) {
+        if self.len < self.items.len() {
+            self.items[self.len] = solution;
+            self.len += 1;
+        }
+    }
+
     fn sort(&mut self) {
         self.items[..self.len].sort_by_key(|s| s.state);
     }
@@ -425,6 +433,54 @@ impl Robot {
         }
         for (joint, a) in self.joints.iter_mut().zip(rad_s2) {
             joint.limits.acceleration_rad_s2 = Some(*a);
+        }
+        Ok(())
+    }
+
+    /// Applies a limits side file (like `robots/puma560/limits.toml`): tables
+    /// `[joints.<joint name>]` with an optional `acceleration_rad_s2` (other
+    /// keys, such as `jerk_rad_s3`, are accepted and ignored here). Nothing is
+    /// changed when the file has an error.
+    pub fn apply_limits_toml(&mut self, text: &str) -> Result<(), RobotError> {
+        let bad = |message: String| RobotError::LimitsFile { message };
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+        let mut updates = Vec::new();
+        if let Some(joints) = table.get("joints") {
+            let joints = joints
+                .as_table()
+                .ok_or_else(|| bad("`joints` must be a table".into()))?;
+            for (name, entry) in joints {
+                let index = self
+                    .joint_index(name)
+                    .ok_or_else(|| RobotError::UnknownJoint {
+                        joint: name.clone(),
+                    })?;
+                let entry = entry
+                    .as_table()
+                    .ok_or_else(|| bad(format!("`joints.{name}` must be a table")))?;
+                if let Some(v) = entry.get("acceleration_rad_s2") {
+                    let value = v
+                        .as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .ok_or_else(|| {
+                            bad(format!(
+                                "`joints.{name}.acceleration_rad_s2` must be a number"
+                            ))
+                        })?;
+                    if !(value.is_finite() && value > 0.0) {
+                        return Err(RobotError::InvalidAccelerationLimit {
+                            joint: name.clone(),
+                            value,
+                        });
+                    }
+                    updates.push((index, value));
+                }
+            }
+        }
+        for (index, value) in updates {
+            self.joints[index].limits.acceleration_rad_s2 = Some(value);
         }
         Ok(())
     }

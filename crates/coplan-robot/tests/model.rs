@@ -56,6 +56,26 @@ fn shipped_urdf_loads() {
 fn acceleration_limits_side_file() {
     let mut robot = puma();
     let text = std::fs::read_to_string(puma_path().with_file_name("limits.toml")).unwrap();
+    robot.apply_limits_toml(&text).unwrap();
+    let from_file: Vec<_> = robot
+        .joints()
+        .iter()
+        .map(|j| j.limits.acceleration_rad_s2)
+        .collect();
+    assert_eq!(from_file[1], Some(40f64.to_radians()));
+    assert!(from_file.iter().all(|a| a.is_some()));
+    assert!(matches!(
+        robot.apply_limits_toml("[joints.elbow]\nacceleration_rad_s2 = 1.0"),
+        Err(RobotError::UnknownJoint { joint }) if joint == "elbow"
+    ));
+    assert!(matches!(
+        robot.apply_limits_toml("[joints.joint_1]\nacceleration_rad_s2 = \"fast\""),
+        Err(RobotError::LimitsFile { .. })
+    ));
+    assert!(matches!(
+        robot.apply_limits_toml("[joints"),
+        Err(RobotError::LimitsFile { .. })
+    ));
     // the side file lists one acceleration per joint, in joint order
     let values: Vec<f64> = text
         .lines()
