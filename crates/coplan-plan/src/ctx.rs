@@ -1,0 +1,183 @@
+//! The planner's view of the world during one run: counted queries, the
+//! potential (seed 6.6.3, 6.9), the guard-layer step scaling (seed 6.6.2),
+//! budget and cancellation.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use crate::goal::GoalSpace;
+use crate::options::PlannerOptions;
+use crate::result::PlanStats;
+use crate::space::{Config, KinematicStateIndex, StateSpace};
+use crate::world::{PlanningWorld, Validity};
+
+/// Why a run stops early.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stop {
+    Cancelled,
+    Budget,
+}
+
+pub(crate) struct Ctx<'a, W: PlanningWorld> {
+    pub world: &'a mut W,
+    pub space: &'a StateSpace,
+    pub opts: &'a PlannerOptions,
+    pub stats: PlanStats,
+    started: Instant,
+    cancel: &'a AtomicBool,
+    joints: Vec<f64>,
+    polls: u32,
+    stopped: Option<Stop>,
+}
+
+impl<'a, W: PlanningWorld> Ctx<'a, W> {
+    pub fn new(
+        world: &'a mut W,
+        space: &'a StateSpace,
+        opts: &'a PlannerOptions,
+        cancel: &'a AtomicBool,
+    ) -> Self {
+        Self {
+            world,
+            space,
+            opts,
+            stats: PlanStats::default(),
+            started: Instant::now(),
+            cancel,
+            joints: Vec::new(),
+            polls: 0,
+            stopped: None,
+        }
+    }
+
+    pub fn elapsed_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// Budget and cancellation; sticky once tripped. The wall clock is read
+    /// every call (cheap), so the only time-dependent branch is this one.
+    pub fn interrupted(&mut self) -> Option<Stop> {
+        if self.stopped.is_some() {
+            return self.stopped;
+        }
+        self.polls = self.polls.wrapping_add(1);
+        let t = &self.opts.termination;
+        let stop = if self.cancel.load(Ordering::Relaxed) {
+            Some(Stop::Cancelled)
+        } else if t
+            .max_checks
+            .is_some_and(|m| self.stats.validity_checks + self.stats.motion_checks >= m)
+            || t.max_local_plans
+                .is_some_and(|m| self.stats.local_plans >= m)
+            || t.max_time.is_some_and(|m| self.started.elapsed() >= m)
+        {
+            Some(Stop::Budget)
+        } else {
+            None
+        };
+        self.stopped = stop;
+        stop
+    }
+
+    pub fn validity(&mut self, q: &Config, state: KinematicStateIndex) -> Validity<W::Reason> {
+        self.stats.validity_checks += 1;
+        self.world.is_valid(q, state)
+    }
+
+    /// Range constraints first (seed 6.6.6: rejected like a collision, no
+    /// world query), then the validity check.
+    pub fn admissible(&mut self, q: &Config, state: KinematicStateIndex) -> bool {
+        if !self.space.in_ranges(q) {
+            self.stats.range_rejections += 1;
+            return false;
+        }
+        self.validity(q, state).is_valid()
+    }
+
+    pub fn displacement(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> f64 {
+        self.stats.motion_checks += 1;
+        let d = self.world.max_displacement_m(a, b, state);
+        if d.is_nan() { f64::INFINITY } else { d }
+    }
+
+    /// Whether the step `a → b` keeps the guard layer (`d_max < d_schutz`).
+    pub fn guard_ok(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> bool {
+        self.displacement(a, b, state) < self.opts.d_schutz_m
+    }
+
+    /// Seed 6.6.2: scale the step `from → to` by `f = k · d_schutz / d_max`
+    /// until `d_max < d_schutz` (usually 2–3 iterations). `None` when the
+    /// step degenerates.
+    pub fn scale_to_guard(
+        &mut self,
+        from: &Config,
+        to: &Config,
+        state: KinematicStateIndex,
+    ) -> Option<Config> {
+        let mut lambda = 1.0;
+        let mut q = *to;
+        for _ in 0..24 {
+            let d = self.displacement(from, &q, state);
+            if d < self.opts.d_schutz_m {
+                return Some(q);
+            }
+            let f = if d.is_finite() {
+                self.opts.step_scale_k * self.opts.d_schutz_m / d
+            } else {
+                0.5
+            };
+            lambda *= f.min(0.95);
+            if lambda < 1e-9 {
+                return None;
+            }
+            q = from.lerp(to, lambda);
+        }
+        None
+    }
+
+    /// `POT_abstoßend` (joint limits, seed 6.6.3) plus `POT_BerConstr` (seed
+    /// 6.9, when enabled); infinite outside limits or ranges.
+    pub fn repulsion(&mut self, q: &Config, state: KinematicStateIndex) -> f64 {
+        self.stats.potential_evaluations += 1;
+        self.joints.clear();
+        if !self.world.normalized_joints(q, state, &mut self.joints) {
+            return f64::INFINITY;
+        }
+        let mut rep = 0.0;
+        for &s in &self.joints {
+            if !(s > 0.0 && s < 1.0) {
+                return f64::INFINITY;
+            }
+            // 1/((og − J)(J − ug)) with J normalised; minus its minimum 4 so
+            // that a centred joint contributes nothing.
+            rep += 1.0 / (s * (1.0 - s)) - 4.0;
+        }
+        rep *= self.opts.repulsion_weight;
+        if let Some(rp) = self.opts.range_potential {
+            for r in &self.space.ranges {
+                let v = q.coord(r.coordinate.index());
+                for margin in [r.lower.map(|l| v - l), r.upper.map(|u| u - v)]
+                    .into_iter()
+                    .flatten()
+                {
+                    if margin <= 0.0 {
+                        return f64::INFINITY;
+                    }
+                    rep += rp.weight / margin.powf(rp.exponent);
+                }
+            }
+        }
+        rep
+    }
+
+    /// `POT(q, zr) = AG · POT_anziehend(q, zr) + POT_abstoßend(q) (+ POT_BerConstr)`.
+    pub fn potential(
+        &mut self,
+        q: &Config,
+        state: KinematicStateIndex,
+        goal: &GoalSpace,
+        weight: f64,
+    ) -> f64 {
+        weight * goal.distance(self.space, q) + self.repulsion(q, state)
+    }
+}

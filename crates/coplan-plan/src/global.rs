@@ -1,0 +1,731 @@
+//! The global strategy (seed 6.7).
+//!
+//! Per admissible composite kinematic state one graph (6.7.3). Its nodes are
+//! configurations, each belonging to one goal space: the start (a space of
+//! dimension 0), the task's goal space, and random intermediate goal spaces
+//! (6.7.2: a random free configuration with its rotational DOF freed). Its
+//! edges are local-planner paths. The jobs of a graph, in the order of the
+//! seed's example run (Abb. 40):
+//!
+//! * start → goal, goal → start (the latter once the goal space holds a
+//!   configuration);
+//! * when the queue is empty, a new intermediate goal space, which the
+//!   nearest configuration of each of the `N` nearest goal spaces tries to
+//!   reach, and, in the opposite direction, from the new space to them;
+//! * after every arrival, connecting the arrival configuration with the
+//!   connected components already present in the same goal space, trying
+//!   the nearest configurations of each component in turn (Abb. 39).
+//!
+//! The search ends when a *time-monotone* sequence of edges joins the start to
+//! a configuration of the goal space (edges are directed by the formal time
+//! of their ends; edges at constant time are traversable both ways). After
+//! every local-planner run the next state's graph is worked on (quasi-
+//! parallel, round robin).
+
+use std::cmp::Ordering;
+use std::collections::{BTreeSet, BinaryHeap, VecDeque};
+use std::sync::atomic::AtomicBool;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::ctx::{Ctx, Stop};
+use crate::goal::GoalSpace;
+use crate::local::{LocalOutcome, LocalPath, LocalPlanner, TimeDirection};
+use crate::options::{GoalMode, PlannerOptions};
+use crate::result::{Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
+use crate::shortcut::shortcut;
+use crate::space::{COORDS, Config, Coordinate, Dof, KinematicStateIndex, StateSpace, TIME};
+use crate::world::{PlanningWorld, Validity};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Start,
+    Goal,
+    Intermediate,
+}
+
+#[derive(Debug)]
+struct Space {
+    goal: GoalSpace,
+    kind: Kind,
+    members: Vec<usize>,
+}
+
+#[derive(Debug)]
+struct Node {
+    q: Config,
+    space: usize,
+}
+
+#[derive(Debug)]
+struct Edge {
+    a: usize,
+    b: usize,
+    /// From node `a` to node `b`.
+    configs: Vec<Config>,
+    length: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Job {
+    /// From the nearest (untried) configuration of `from` to the goal space `to`.
+    Reach { from: usize, to: usize },
+    /// Connect `node` with the component of `root` inside its goal space,
+    /// attempt number `attempt`.
+    Connect {
+        node: usize,
+        root: usize,
+        attempt: usize,
+    },
+}
+
+struct Graph {
+    state: KinematicStateIndex,
+    rng: ChaCha8Rng,
+    spaces: Vec<Space>,
+    nodes: Vec<Node>,
+    edges: Vec<Edge>,
+    adj: Vec<Vec<usize>>,
+    parent: Vec<usize>,
+    jobs: VecDeque<Job>,
+    tried: BTreeSet<(usize, usize)>,
+    best_distance: f64,
+    intermediate: u64,
+}
+
+const START: usize = 0;
+const GOAL: usize = 1;
+
+impl Graph {
+    fn new(state: KinematicStateIndex, seed: u64, problem: &Problem) -> Self {
+        let mut g = Graph {
+            state,
+            rng: ChaCha8Rng::seed_from_u64(
+                seed ^ (state.0 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            ),
+            spaces: vec![
+                Space {
+                    goal: GoalSpace::configuration(&problem.start),
+                    kind: Kind::Start,
+                    members: vec![],
+                },
+                Space {
+                    goal: problem.goal,
+                    kind: Kind::Goal,
+                    members: vec![],
+                },
+            ],
+            nodes: vec![],
+            edges: vec![],
+            adj: vec![],
+            parent: vec![],
+            jobs: VecDeque::new(),
+            tried: BTreeSet::new(),
+            best_distance: problem.goal.distance(&problem.space, &problem.start),
+            intermediate: 0,
+        };
+        g.add_node(problem.start, START);
+        if problem.goal.is_configuration(&problem.space) {
+            let q = problem.goal.project(&problem.space, &problem.start);
+            g.add_node(q, GOAL);
+        }
+        g.jobs.push_back(Job::Reach {
+            from: START,
+            to: GOAL,
+        });
+        g.jobs.push_back(Job::Reach {
+            from: GOAL,
+            to: START,
+        });
+        g
+    }
+
+    fn add_node(&mut self, q: Config, space: usize) -> usize {
+        let id = self.nodes.len();
+        self.nodes.push(Node { q, space });
+        self.adj.push(vec![]);
+        self.parent.push(id);
+        self.spaces[space].members.push(id);
+        id
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] != x {
+            self.parent[x] = self.parent[self.parent[x]];
+            x = self.parent[x];
+        }
+        x
+    }
+
+    fn add_edge(&mut self, a: usize, b: usize, configs: Vec<Config>, space: &StateSpace) {
+        let length = configs
+            .windows(2)
+            .map(|w| space.distance(&w[0], &w[1]))
+            .sum();
+        let id = self.edges.len();
+        self.edges.push(Edge {
+            a,
+            b,
+            configs,
+            length,
+        });
+        self.adj[a].push(id);
+        self.adj[b].push(id);
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
+            self.parent[hi] = lo;
+        }
+    }
+
+    /// Distance of goal space `to` from the nearest member of `from`.
+    fn space_distance(&self, from: usize, to: usize, space: &StateSpace) -> Option<(f64, usize)> {
+        let goal = &self.spaces[to].goal;
+        self.spaces[from]
+            .members
+            .iter()
+            .map(|&m| (goal.distance(space, &self.nodes[m].q), m))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+    }
+
+    /// Dijkstra from the start along time-monotone edges to any goal member;
+    /// the node sequence with the edge used to enter each node.
+    fn solution(&self) -> Option<Vec<(usize, usize)>> {
+        #[derive(PartialEq)]
+        struct Item(f64, usize);
+        impl Eq for Item {}
+        impl PartialOrd for Item {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        impl Ord for Item {
+            fn cmp(&self, o: &Self) -> Ordering {
+                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+            }
+        }
+        let n = self.nodes.len();
+        let mut dist = vec![f64::INFINITY; n];
+        let mut via: Vec<Option<usize>> = vec![None; n];
+        let start = self.spaces[START].members[0];
+        dist[start] = 0.0;
+        let mut heap = BinaryHeap::new();
+        heap.push(Item(0.0, start));
+        while let Some(Item(d, u)) = heap.pop() {
+            if d > dist[u] {
+                continue;
+            }
+            if self.nodes[u].space == GOAL {
+                let mut seq = vec![];
+                let mut x = u;
+                while let Some(e) = via[x] {
+                    seq.push((x, e));
+                    let edge = &self.edges[e];
+                    x = if edge.a == x { edge.b } else { edge.a };
+                }
+                seq.reverse();
+                return Some(seq);
+            }
+            for &e in &self.adj[u] {
+                let edge = &self.edges[e];
+                let v = if edge.a == u { edge.b } else { edge.a };
+                if self.nodes[v].q.t < self.nodes[u].q.t {
+                    continue;
+                }
+                let nd = d + edge.length;
+                if nd < dist[v] {
+                    dist[v] = nd;
+                    via[v] = Some(e);
+                    heap.push(Item(nd, v));
+                }
+            }
+        }
+        None
+    }
+
+    fn path_from(&self, seq: &[(usize, usize)]) -> Vec<Config> {
+        let mut out = vec![self.nodes[self.spaces[START].members[0]].q];
+        for &(to, e) in seq {
+            let edge = &self.edges[e];
+            let forward = edge.b == to;
+            let mut cs: Vec<Config> = edge.configs.clone();
+            if !forward {
+                cs.reverse();
+            }
+            out.extend(cs.into_iter().skip(1));
+        }
+        out
+    }
+}
+
+/// The composite kinematic states in which the start (and a goal
+/// configuration) are valid, or the status explaining why there is none.
+#[allow(clippy::type_complexity)]
+fn admissible_states<W: PlanningWorld>(
+    problem: &Problem,
+    ctx: &mut Ctx<'_, W>,
+) -> Result<Vec<KinematicStateIndex>, PlanStatus<W::Reason>> {
+    let mut start_bad = Vec::new();
+    let mut goal_bad = Vec::new();
+    let mut ok = Vec::new();
+    let goal_q = problem
+        .goal
+        .is_configuration(&problem.space)
+        .then(|| problem.goal.project(&problem.space, &problem.start));
+    let mut seen = BTreeSet::new();
+    for &s in &problem.states {
+        if !seen.insert(s) {
+            continue;
+        }
+        if let Validity::Invalid(r) = ctx.validity(&problem.start, s) {
+            start_bad.push((s, r));
+            continue;
+        }
+        if let Some(g) = &goal_q {
+            if let Validity::Invalid(r) = ctx.validity(g, s) {
+                goal_bad.push((s, r));
+                continue;
+            }
+        }
+        ok.push(s);
+    }
+    if !ok.is_empty() {
+        Ok(ok)
+    } else if goal_bad.is_empty() {
+        Err(PlanStatus::StartInvalid { reasons: start_bad })
+    } else {
+        Err(PlanStatus::GoalInvalid { reasons: goal_bad })
+    }
+}
+
+fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
+    let pos = |name, v: f64| {
+        if v > 0.0 && v.is_finite() {
+            Ok(())
+        } else {
+            Err(ProblemError::InvalidOption {
+                name,
+                value: v,
+                expected: "> 0 and finite",
+            })
+        }
+    };
+    pos("d_schutz_m", o.d_schutz_m)?;
+    pos("step_scale_k", o.step_scale_k)?;
+    if o.step_scale_k >= 1.0 {
+        return Err(ProblemError::InvalidOption {
+            name: "step_scale_k",
+            value: o.step_scale_k,
+            expected: "< 1",
+        });
+    }
+    if !(o.boundary_scale > 0.0 && o.boundary_scale < 1.0) {
+        return Err(ProblemError::InvalidOption {
+            name: "boundary_scale",
+            value: o.boundary_scale,
+            expected: "in (0, 1)",
+        });
+    }
+    Ok(())
+}
+
+fn check_space(space: &StateSpace) -> Result<(), ProblemError> {
+    let pos = |name, v: f64| {
+        if v > 0.0 && v.is_finite() {
+            Ok(())
+        } else {
+            Err(ProblemError::InvalidOption {
+                name,
+                value: v,
+                expected: "> 0 and finite",
+            })
+        }
+    };
+    pos("rotation_scale_m_per_rad", space.rotation_scale_m_per_rad)?;
+    pos("time_scale_m", space.time_scale_m)?;
+    for (lo, hi) in space.bounds {
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(ProblemError::NonFinite {
+                what: "bounds".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Plans a synchronous, collision-free, time-monotone path for `problem` in
+/// `world` (seed chapter 6).
+///
+/// Deterministic: the same problem, world answers, options and `seed` give
+/// the same path, unless the wall-clock budget of
+/// [`crate::Termination::max_time`] cuts a run short. `cancel` is polled at
+/// every local step; when it is set, the result is [`PlanStatus::Cancelled`].
+pub fn plan<W: PlanningWorld>(
+    problem: &Problem,
+    world: &mut W,
+    options: &PlannerOptions,
+    seed: u64,
+    cancel: &AtomicBool,
+) -> Result<PlanResult<W::Reason>, ProblemError> {
+    problem.validate()?;
+    check_options(options)?;
+    check_space(&problem.space)?;
+    let mut ctx = Ctx::new(world, &problem.space, options, cancel);
+    let states = match admissible_states(problem, &mut ctx) {
+        Ok(s) => s,
+        Err(status) => return Ok(finish(ctx, status, None, &[])),
+    };
+    let mut graphs: Vec<Graph> = states
+        .iter()
+        .map(|&s| Graph::new(s, seed, problem))
+        .collect();
+    let mut turn = 0usize;
+    loop {
+        if let Some(stop) = ctx.interrupted() {
+            return Ok(stopped(ctx, stop, &graphs, &states));
+        }
+        let gi = turn % graphs.len();
+        turn += 1;
+        let g = &mut graphs[gi];
+        match work(g, problem, &mut ctx) {
+            Turn::Solved(seq) => {
+                let raw = g.path_from(&seq);
+                let state = g.state;
+                let path = Path {
+                    state,
+                    configs: raw,
+                };
+                return Ok(solved(ctx, path, &graphs, &states, seed));
+            }
+            Turn::Stopped(stop) => return Ok(stopped(ctx, stop, &graphs, &states)),
+            Turn::Worked => {}
+        }
+    }
+}
+
+/// Runs the local planner once outside a global search (for tests and for
+/// callers that want only the local strategy of seed 6.6).
+pub fn local_plan<W: PlanningWorld>(
+    space: &StateSpace,
+    world: &mut W,
+    options: &PlannerOptions,
+    state: KinematicStateIndex,
+    from: &Config,
+    target: &GoalSpace,
+    direction: TimeDirection,
+    cancel: &AtomicBool,
+) -> (LocalPath, PlanStats) {
+    let mut ctx = Ctx::new(world, space, options, cancel);
+    let path = LocalPlanner::new(&mut ctx, state, *target, direction).run(from);
+    let mut stats = ctx.stats.clone();
+    stats.planning_time_s = ctx.elapsed_s();
+    (path, stats)
+}
+
+enum Turn {
+    Worked,
+    Solved(Vec<(usize, usize)>),
+    Stopped(Stop),
+}
+
+fn direction(from: &Config, to: &GoalSpace, kind: Kind) -> TimeDirection {
+    match to.time() {
+        Some(t) if t < from.t => TimeDirection::Backward,
+        Some(_) => TimeDirection::Forward,
+        None if kind == Kind::Start => TimeDirection::Backward,
+        None => TimeDirection::Forward,
+    }
+}
+
+/// Works on one graph until one local-planner run has been made.
+fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>) -> Turn {
+    let space = &problem.space;
+    for _ in 0..10_000 {
+        let Some(job) = g.jobs.pop_front() else {
+            if let Some(stop) = new_intermediate(g, problem, ctx) {
+                return Turn::Stopped(stop);
+            }
+            continue;
+        };
+        match job {
+            Job::Reach { from, to } => {
+                let goal = g.spaces[to].goal;
+                let cand = g.spaces[from]
+                    .members
+                    .iter()
+                    .filter(|&&m| !g.tried.contains(&(m, to)))
+                    .map(|&m| (goal.distance(space, &g.nodes[m].q), m))
+                    .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let Some((_, m)) = cand else { continue };
+                g.tried.insert((m, to));
+                let q = g.nodes[m].q;
+                let dir = direction(&q, &goal, g.spaces[to].kind);
+                let run = LocalPlanner::new(ctx, g.state, goal, dir).run(&q);
+                return after_run(g, problem, ctx, m, to, run);
+            }
+            Job::Connect {
+                node,
+                root,
+                attempt,
+            } => {
+                let s = g.nodes[node].space;
+                let rn = g.find(node);
+                let rr = g.find(root);
+                if rn == rr || attempt >= ctx.opts.nearest_n.max(1) {
+                    continue;
+                }
+                let q = g.nodes[node].q;
+                let mut members: Vec<(f64, usize)> = Vec::new();
+                for m in g.spaces[s].members.clone() {
+                    if g.find(m) == rr {
+                        members.push((space.distance(&q, &g.nodes[m].q), m));
+                    }
+                }
+                members.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let Some(&(_, target)) = members.get(attempt) else {
+                    continue;
+                };
+                let tq = g.nodes[target].q;
+                let goal = GoalSpace::configuration(&tq);
+                let dir = if tq.t < q.t {
+                    TimeDirection::Backward
+                } else {
+                    TimeDirection::Forward
+                };
+                let run = LocalPlanner::new(ctx, g.state, goal, dir).run(&q);
+                match run.outcome {
+                    LocalOutcome::Arrived => {
+                        let mut cs = run.configs;
+                        if let Some(last) = cs.last_mut() {
+                            *last = tq;
+                        }
+                        g.add_edge(node, target, cs, space);
+                        if let Some(seq) = g.solution() {
+                            return Turn::Solved(seq);
+                        }
+                    }
+                    LocalOutcome::DeadEnd => {
+                        g.jobs.push_front(Job::Connect {
+                            node,
+                            root,
+                            attempt: attempt + 1,
+                        });
+                    }
+                    LocalOutcome::BudgetExhausted => return Turn::Stopped(Stop::Budget),
+                    LocalOutcome::Cancelled => return Turn::Stopped(Stop::Cancelled),
+                }
+                return Turn::Worked;
+            }
+        }
+    }
+    Turn::Worked
+}
+
+fn after_run<W: PlanningWorld>(
+    g: &mut Graph,
+    problem: &Problem,
+    ctx: &mut Ctx<'_, W>,
+    from_node: usize,
+    to: usize,
+    run: LocalPath,
+) -> Turn {
+    let space = &problem.space;
+    let from_reaches_start = g.find(from_node) == g.find(g.spaces[START].members[0]);
+    if from_reaches_start {
+        let last = run.configs.last().copied().unwrap_or(g.nodes[from_node].q);
+        let d = problem.goal.distance(space, &last).min(run.best_distance_m);
+        if to == GOAL {
+            g.best_distance = g.best_distance.min(d);
+        }
+    }
+    match run.outcome {
+        LocalOutcome::Arrived => {
+            let q = *run.configs.last().unwrap_or(&g.nodes[from_node].q);
+            // Roots of the components already present in the space.
+            let mut roots: Vec<(f64, usize)> = Vec::new();
+            let members = g.spaces[to].members.clone();
+            for m in members {
+                let r = g.find(m);
+                let d = space.distance(&q, &g.nodes[m].q);
+                match roots.iter_mut().find(|(_, rr)| *rr == r) {
+                    Some(e) => e.0 = e.0.min(d),
+                    None => roots.push((d, r)),
+                }
+            }
+            let first_arrival = g.spaces[to].members.is_empty();
+            let n = g.add_node(q, to);
+            g.add_edge(from_node, n, run.configs, space);
+            if to == GOAL || g.find(n) == g.find(g.spaces[START].members[0]) {
+                g.best_distance = g.best_distance.min(problem.goal.distance(space, &q));
+            }
+            if let Some(seq) = g.solution() {
+                return Turn::Solved(seq);
+            }
+            let rn = g.find(n);
+            roots.retain(|&(_, r)| r != rn);
+            roots.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for &(_, root) in roots.iter().rev() {
+                g.jobs.push_front(Job::Connect {
+                    node: n,
+                    root,
+                    attempt: 0,
+                });
+            }
+            if first_arrival && to == GOAL {
+                g.jobs.push_front(Job::Reach {
+                    from: GOAL,
+                    to: START,
+                });
+            }
+            let _ = ctx;
+            Turn::Worked
+        }
+        LocalOutcome::DeadEnd => Turn::Worked,
+        LocalOutcome::BudgetExhausted => Turn::Stopped(Stop::Budget),
+        LocalOutcome::Cancelled => Turn::Stopped(Stop::Cancelled),
+    }
+}
+
+/// Seed 6.7.2: a random free configuration, its rotational DOF freed (or, in
+/// [`GoalMode::Configurations`], the configuration itself), connected to the
+/// `N` nearest goal spaces in both directions.
+fn new_intermediate<W: PlanningWorld>(
+    g: &mut Graph,
+    problem: &Problem,
+    ctx: &mut Ctx<'_, W>,
+) -> Option<Stop> {
+    let space = &problem.space;
+    let t_lo = problem.start.t;
+    let t_hi = problem.goal.time().unwrap_or(1.0);
+    let mut found = None;
+    for _ in 0..ctx.opts.sample_attempts.max(1) {
+        if let Some(stop) = ctx.interrupted() {
+            return Some(stop);
+        }
+        let mut q = problem.start;
+        for (i, dof) in Dof::ALL.iter().enumerate() {
+            if space.is_free(i) {
+                let (lo, hi) = space.bounds[dof.index()];
+                q.pose[i] = if hi > lo {
+                    g.rng.random_range(lo..hi)
+                } else {
+                    lo
+                };
+            }
+        }
+        q.t = if t_hi > t_lo {
+            g.rng.random_range(t_lo..t_hi)
+        } else {
+            t_lo
+        };
+        if ctx.admissible(&q, g.state) {
+            found = Some(q);
+            break;
+        }
+    }
+    let Some(q) = found else { return None };
+    let mut goal = GoalSpace::configuration(&q);
+    if ctx.opts.goal_mode == GoalMode::Spaces {
+        for dof in [Dof::Rx, Dof::Ry, Dof::Rz] {
+            goal = goal.without(Coordinate::Pose(dof));
+        }
+    }
+    for i in 0..COORDS {
+        if i != TIME && !space.is_free(i) {
+            goal.values[i] = None;
+        }
+    }
+    let id = g.spaces.len();
+    g.spaces.push(Space {
+        goal,
+        kind: Kind::Intermediate,
+        members: vec![],
+    });
+    g.intermediate += 1;
+    ctx.stats.intermediate_goal_spaces += 1;
+    let mut near: Vec<(f64, usize)> = (0..id)
+        .filter_map(|s| g.space_distance(s, id, space).map(|(d, _)| (d, s)))
+        .collect();
+    near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    near.truncate(ctx.opts.nearest_n.max(1));
+    for &(_, s) in &near {
+        g.jobs.push_back(Job::Reach { from: s, to: id });
+    }
+    for &(_, s) in &near {
+        g.jobs.push_back(Job::Reach { from: id, to: s });
+    }
+    None
+}
+
+fn totals(stats: &mut PlanStats, graphs: &[Graph]) {
+    stats.nodes = graphs.iter().map(|g| g.nodes.len() as u64).sum();
+    stats.edges = graphs.iter().map(|g| g.edges.len() as u64).sum();
+}
+
+fn finish<W: PlanningWorld>(
+    ctx: Ctx<'_, W>,
+    status: PlanStatus<W::Reason>,
+    path: Option<Path>,
+    states: &[KinematicStateIndex],
+) -> PlanResult<W::Reason> {
+    let mut stats = ctx.stats.clone();
+    stats.planning_time_s = ctx.elapsed_s();
+    stats.admissible_states = states.to_vec();
+    PlanResult {
+        status,
+        path,
+        stats,
+    }
+}
+
+fn stopped<W: PlanningWorld>(
+    ctx: Ctx<'_, W>,
+    stop: Stop,
+    graphs: &[Graph],
+    states: &[KinematicStateIndex],
+) -> PlanResult<W::Reason> {
+    let status = match stop {
+        Stop::Cancelled => PlanStatus::Cancelled,
+        Stop::Budget => PlanStatus::BudgetExhausted {
+            best_distance_to_goal_m: graphs
+                .iter()
+                .map(|g| g.best_distance)
+                .fold(f64::INFINITY, f64::min),
+            intermediate_goal_spaces: ctx.stats.intermediate_goal_spaces,
+            validity_checks: ctx.stats.validity_checks,
+            motion_checks: ctx.stats.motion_checks,
+        },
+    };
+    let mut r = finish(ctx, status, None, states);
+    totals(&mut r.stats, graphs);
+    r
+}
+
+fn solved<W: PlanningWorld>(
+    mut ctx: Ctx<'_, W>,
+    mut path: Path,
+    graphs: &[Graph],
+    states: &[KinematicStateIndex],
+    seed: u64,
+) -> PlanResult<W::Reason> {
+    let space = ctx.space;
+    ctx.stats.raw_path_length_m = path.length_m(space);
+    if ctx.opts.post_process {
+        let before = ctx.stats.validity_checks + ctx.stats.motion_checks;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x5EED);
+        path.configs = shortcut(
+            &mut ctx,
+            path.state,
+            std::mem::take(&mut path.configs),
+            &mut rng,
+        );
+        ctx.stats.post_process_checks =
+            ctx.stats.validity_checks + ctx.stats.motion_checks - before;
+    }
+    ctx.stats.path_length_m = path.length_m(space);
+    ctx.stats.path_configs = path.configs.len() as u64;
+    let mut r = finish(ctx, PlanStatus::Solved, Some(path), states);
+    totals(&mut r.stats, graphs);
+    r
+}

@@ -1,0 +1,634 @@
+//! The local planner (seed 6.6, flow chart Abb. 29).
+//!
+//! From a configuration towards a goal space, one step at a time:
+//!
+//! 1. **Step generation** (6.6.5): bounded gradient descent on
+//!    `POT = AG · POT_anziehend + POT_abstoßend (+ POT_BerConstr)` from the
+//!    empty step in increments `ds`; after every increment the guard layer
+//!    `d_max < d_schutz` of the whole step is checked; at the boundary the
+//!    step is scaled by `n ≈ 0.8` (boundary heuristic) and the descent goes on
+//!    until the potential at the boundary no longer improves.
+//! 2. **Adaptive weighting** (6.6.4): the progress
+//!    `f = (d(q) − d(s∘q)) / |s|` of the step raises `AG` by `n` below `u`,
+//!    lowers it above `o`; a step is taken once it comes closer; `AG` above
+//!    its maximum is a dead end. With [`Weighting::Fixed`] a step that does
+//!    not come closer is a dead end.
+//! 3. **Validity** (6.6.1, 6.6.6): range constraints, then the world's check.
+//! 4. **Sliding** (6.6.2, appendix D) when the step is not free: bisection on
+//!    the colliding step for `q_m`, side directions orthogonal to it (Gram–
+//!    Schmidt, translational and rotational separately), the largest side
+//!    step that does not increase the distance to the goal space
+//!    (translational: `x = √(2dh − h²)` generalised to goal spaces;
+//!    rotational: the two bounds of appendix D on SO(3)), each scaled to the
+//!    guard layer with `k`; the first free one is taken.
+//! 5. **Arrival**: within reach the final step projects onto the goal space,
+//!    so arrival configurations lie exactly in it.
+//!
+//! Time never runs against the run's [`TimeDirection`].
+
+use nalgebra::{Rotation3, Unit, Vector3};
+
+use crate::ctx::{Ctx, Stop};
+use crate::goal::GoalSpace;
+use crate::options::Weighting;
+use crate::space::{COORDS, Config, KinematicStateIndex, StateSpace, TIME};
+use crate::world::PlanningWorld;
+
+/// In which direction formal time may move during a local-planner run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum TimeDirection {
+    /// `t` never decreases (paths from the start side).
+    Forward,
+    /// `t` never increases (paths built from the goal side; reversed later).
+    Backward,
+}
+
+/// How a local-planner run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[non_exhaustive]
+pub enum LocalOutcome {
+    /// The last configuration lies in the goal space.
+    Arrived,
+    /// No admissible step comes closer (a dead end, seed 6.7.1).
+    DeadEnd,
+    /// The budget ran out.
+    BudgetExhausted,
+    /// The cancellation flag was set.
+    Cancelled,
+}
+
+/// A local-planner run: its outcome and the configurations visited (the first
+/// is the start; consecutive ones keep the guard layer).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LocalPath {
+    /// How the run ended.
+    pub outcome: LocalOutcome,
+    /// Visited configurations, start first.
+    pub configs: Vec<Config>,
+    /// Smallest distance to the goal space on the way, metric metres.
+    pub best_distance_m: f64,
+}
+
+type V = [f64; COORDS];
+
+fn sub(a: &Config, b: &Config) -> V {
+    let mut v = [0.0; COORDS];
+    for (i, x) in v.iter_mut().enumerate() {
+        *x = a.coord(i) - b.coord(i);
+    }
+    v
+}
+
+fn add_scaled(q: &Config, v: &V, s: f64) -> Config {
+    let mut out = *q;
+    for (i, x) in v.iter().enumerate() {
+        out.set_coord(i, q.coord(i) + s * x);
+    }
+    out
+}
+
+/// Allowed interval for the time of a step from `t` in `dir` towards `target`.
+fn time_interval(t: f64, dir: TimeDirection, target: &GoalSpace) -> Option<(f64, f64)> {
+    match dir {
+        TimeDirection::Forward => {
+            let hi = target.time().unwrap_or(1.0);
+            (hi >= t - 1e-12).then_some((t, hi.max(t)))
+        }
+        TimeDirection::Backward => {
+            let lo = target.time().unwrap_or(0.0);
+            (lo <= t + 1e-12).then_some((lo.min(t), t))
+        }
+    }
+}
+
+pub(crate) struct LocalPlanner<'c, 'a, W: PlanningWorld> {
+    pub ctx: &'c mut Ctx<'a, W>,
+    pub state: KinematicStateIndex,
+    pub target: GoalSpace,
+    pub dir: TimeDirection,
+    free: Vec<usize>,
+}
+
+impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
+    pub fn new(
+        ctx: &'c mut Ctx<'a, W>,
+        state: KinematicStateIndex,
+        target: GoalSpace,
+        dir: TimeDirection,
+    ) -> Self {
+        let free = ctx.space.free_coords();
+        Self {
+            ctx,
+            state,
+            target,
+            dir,
+            free,
+        }
+    }
+
+    fn space(&self) -> &StateSpace {
+        self.ctx.space
+    }
+
+    fn goal_distance(&self, q: &Config) -> f64 {
+        self.target.distance(self.ctx.space, q)
+    }
+
+    fn pot(&mut self, q: &Config, weight: f64) -> f64 {
+        let target = self.target;
+        self.ctx.potential(q, self.state, &target, weight)
+    }
+
+    /// Runs the local planner from `from`.
+    pub fn run(&mut self, from: &Config) -> LocalPath {
+        self.ctx.stats.local_plans += 1;
+        let mut q = *from;
+        let mut configs = vec![q];
+        let mut best = self.goal_distance(&q);
+        let opts = self.ctx.opts;
+        let mut weight = match opts.weighting {
+            Weighting::Adaptive { initial, .. } => initial,
+            Weighting::Fixed(k) => k,
+        };
+        let reach = 2.0 * opts.d_schutz_m;
+        let mut stagnant = 0usize;
+        let outcome = 'run: {
+            if time_interval(q.t, self.dir, &self.target).is_none() {
+                break 'run LocalOutcome::DeadEnd;
+            }
+            for _ in 0..opts.max_local_steps {
+                match self.ctx.interrupted() {
+                    Some(Stop::Cancelled) => break 'run LocalOutcome::Cancelled,
+                    Some(Stop::Budget) => break 'run LocalOutcome::BudgetExhausted,
+                    None => {}
+                }
+                let d = self.goal_distance(&q);
+                if d <= opts.goal_tolerance_m {
+                    break 'run LocalOutcome::Arrived;
+                }
+                // Final step: project onto the goal space when within reach.
+                if d <= reach {
+                    let p = self.target.project(self.space(), &q);
+                    if self.time_ok(&q, &p)
+                        && self.ctx.guard_ok(&q, &p, self.state)
+                        && self.ctx.admissible(&p, self.state)
+                    {
+                        configs.push(p);
+                        best = 0.0;
+                        break 'run LocalOutcome::Arrived;
+                    }
+                }
+                let Some(s) = self.potential_step(&q, &mut weight) else {
+                    break 'run LocalOutcome::DeadEnd;
+                };
+                let next = if self.ctx.admissible(&s, self.state) {
+                    s
+                } else if opts.sliding {
+                    match self.slide(&q, &s) {
+                        Some(n) => {
+                            self.ctx.stats.sliding_steps += 1;
+                            n
+                        }
+                        None => break 'run LocalOutcome::DeadEnd,
+                    }
+                } else {
+                    break 'run LocalOutcome::DeadEnd;
+                };
+                let dn = self.goal_distance(&next);
+                if dn < best - 1e-6 * opts.d_schutz_m {
+                    stagnant = 0;
+                } else {
+                    stagnant += 1;
+                    if stagnant > 200 {
+                        break 'run LocalOutcome::DeadEnd;
+                    }
+                }
+                best = best.min(dn);
+                q = next;
+                configs.push(q);
+            }
+            LocalOutcome::DeadEnd
+        };
+        if outcome == LocalOutcome::Arrived {
+            self.ctx.stats.local_plans_arrived += 1;
+        }
+        LocalPath {
+            outcome,
+            configs,
+            best_distance_m: best,
+        }
+    }
+
+    fn time_ok(&self, from: &Config, to: &Config) -> bool {
+        match self.dir {
+            TimeDirection::Forward => to.t >= from.t,
+            TimeDirection::Backward => to.t <= from.t,
+        }
+    }
+
+    /// Seed 6.6.4: adaptive weighting around the bounded gradient step.
+    fn potential_step(&mut self, q: &Config, weight: &mut f64) -> Option<Config> {
+        let d0 = self.goal_distance(q);
+        let eps = 1e-9 * (1.0 + d0);
+        match self.ctx.opts.weighting {
+            Weighting::Fixed(k) => {
+                let s = self.bounded_gradient_step(q, k)?;
+                (self.goal_distance(&s) < d0 - eps).then_some(s)
+            }
+            Weighting::Adaptive {
+                initial,
+                lower_u,
+                upper_o,
+                factor_n,
+                max,
+            } => {
+                for _ in 0..128 {
+                    let s = self.bounded_gradient_step(q, *weight);
+                    let (f, closer) = match &s {
+                        Some(s) => {
+                            let len = self.space().distance(q, s);
+                            let ds = self.goal_distance(s);
+                            ((d0 - ds) / len.max(1e-300), ds < d0 - eps)
+                        }
+                        None => (f64::NEG_INFINITY, false),
+                    };
+                    if f < lower_u {
+                        *weight *= factor_n;
+                        if *weight > max {
+                            *weight = initial;
+                            return None;
+                        }
+                    } else if f > upper_o {
+                        *weight = (*weight / factor_n).max(initial * 1e-6);
+                    }
+                    if closer {
+                        return s;
+                    }
+                }
+                None
+            }
+        }
+    }
+
+    /// Descent direction (metric steepest descent of the potential), unit in
+    /// the metric, respecting the time direction and interval.
+    fn descent(&mut self, c: &Config, pc: f64, weight: f64, tint: (f64, f64)) -> Option<V> {
+        let mut dir = [0.0; COORDS];
+        let h_m = 1e-4 * self.ctx.opts.d_schutz_m;
+        let free = self.free.clone();
+        for &i in &free {
+            let w = self.space().weight(i);
+            let h = h_m / w;
+            let mut probe = *c;
+            // Differences that stay inside the time interval.
+            let (sign, v) = if i == TIME && c.t + h > tint.1 {
+                (-1.0, c.t - h)
+            } else {
+                (1.0, c.coord(i) + h)
+            };
+            probe.set_coord(i, v);
+            let p = self.pot(&probe, weight);
+            let g = if p.is_finite() {
+                sign * (p - pc) / h
+            } else {
+                sign * 1e12
+            };
+            // Metric gradient: divide by w² (coordinates are scaled by w).
+            dir[i] = -g / (w * w);
+        }
+        match self.dir {
+            TimeDirection::Forward => {
+                if dir[TIME] < 0.0 || c.t >= tint.1 {
+                    dir[TIME] = 0.0;
+                }
+            }
+            TimeDirection::Backward => {
+                if dir[TIME] > 0.0 || c.t <= tint.0 {
+                    dir[TIME] = 0.0;
+                }
+            }
+        }
+        let norm = (0..COORDS)
+            .map(|i| {
+                let x = self.space().weight(i) * dir[i];
+                x * x
+            })
+            .sum::<f64>()
+            .sqrt();
+        if !(norm > 1e-12) || !norm.is_finite() {
+            return None;
+        }
+        for x in &mut dir {
+            *x /= norm;
+        }
+        Some(dir)
+    }
+
+    /// Seed 6.6.5: bounded gradient descent with the boundary heuristic.
+    fn bounded_gradient_step(&mut self, q0: &Config, weight: f64) -> Option<Config> {
+        let opts = self.ctx.opts;
+        let tint = time_interval(q0.t, self.dir, &self.target)?;
+        let ds_full = opts.d_schutz_m / opts.gradient_increments.max(1) as f64;
+        let mut ds = ds_full;
+        let mut c = *q0;
+        let mut pc = self.pot(q0, weight);
+        if !pc.is_finite() {
+            return None;
+        }
+        let mut last_boundary = f64::INFINITY;
+        let max_iter = 8 * opts.gradient_increments.max(1) + 16;
+        for _ in 0..max_iter {
+            if self.ctx.interrupted().is_some() {
+                break;
+            }
+            let Some(dir) = self.descent(&c, pc, weight, tint) else {
+                break;
+            };
+            let mut n = add_scaled(&c, &dir, ds);
+            n.t = n.t.clamp(tint.0, tint.1);
+            let pn = self.pot(&n, weight);
+            if !(pn < pc) {
+                // Discretisation overshoot around a minimum: refine, then stop.
+                if ds > ds_full / 8.0 {
+                    ds *= 0.5;
+                    continue;
+                }
+                break;
+            }
+            if self.ctx.guard_ok(q0, &n, self.state) {
+                c = n;
+                pc = pn;
+                continue;
+            }
+            // Boundary reached: stop unless it improves on the last boundary hit.
+            if !(pn < last_boundary) {
+                break;
+            }
+            last_boundary = pn;
+            let mut s = q0.lerp(&n, opts.boundary_scale);
+            if !self.ctx.guard_ok(q0, &s, self.state) {
+                match self.ctx.scale_to_guard(q0, &s, self.state) {
+                    Some(x) => s = x,
+                    None => break,
+                }
+            }
+            let ps = self.pot(&s, weight);
+            if ps < pc {
+                c = s;
+                pc = ps;
+            } else {
+                break;
+            }
+        }
+        (c != *q0).then_some(c)
+    }
+
+    /// Seed 6.6.2 and appendix D: a sliding step after the step `q → bad`
+    /// was found not free.
+    fn slide(&mut self, q: &Config, bad: &Config) -> Option<Config> {
+        let opts = self.ctx.opts;
+        // Bisection on the colliding step: q_m is the last free configuration.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..opts.bisection_iterations {
+            let mid = 0.5 * (lo + hi);
+            let probe = q.lerp(bad, mid);
+            if self.ctx.admissible(&probe, self.state) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let qm = q.lerp(bad, lo);
+        let d = self.goal_distance(q);
+        let step = sub(bad, q);
+        let space = self.ctx.space;
+        let step_len = space.distance(q, bad);
+        let max_len = step_len.max(opts.d_schutz_m);
+
+        let mut cands: Vec<Config> = Vec::new();
+        let trans: Vec<usize> = (0..3).filter(|&i| space.is_free(i)).collect();
+        let rot: Vec<usize> = (3..6).filter(|&i| space.is_free(i)).collect();
+        self.linear_side_steps(q, &qm, &step, &trans, max_len, d, &mut cands);
+        if rot.len() == 3 {
+            self.rotational_side_steps(q, &qm, bad, d, &mut cands);
+        } else {
+            self.linear_side_steps(q, &qm, &step, &rot, max_len, d, &mut cands);
+        }
+        // Closest to the goal first; ties keep generation order.
+        let mut keyed: Vec<(f64, Config)> = cands
+            .into_iter()
+            .map(|c| (self.goal_distance(&c), c))
+            .collect();
+        keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, c) in keyed {
+            let Some(c) = self.ctx.scale_to_guard(q, &c, self.state) else {
+                continue;
+            };
+            if self.goal_distance(&c) > d + 1e-12 || c == *q {
+                continue;
+            }
+            if self.ctx.admissible(&c, self.state) {
+                return Some(c);
+            }
+        }
+        None
+    }
+
+    /// Translational (or coordinate-wise rotational) sliding steps in the
+    /// coordinates `block`, orthogonal to the colliding step.
+    #[allow(clippy::too_many_arguments)]
+    fn linear_side_steps(
+        &self,
+        q: &Config,
+        qm: &Config,
+        step: &V,
+        block: &[usize],
+        max_len: f64,
+        d: f64,
+        out: &mut Vec<Config>,
+    ) {
+        if block.is_empty() {
+            return;
+        }
+        let space = self.space();
+        // Metric coordinates.
+        let w: V = std::array::from_fn(|i| space.weight(i));
+        let mut v: Vec<f64> = block.iter().map(|&i| w[i] * step[i]).collect();
+        let vn = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut basis: Vec<Vec<f64>> = Vec::new();
+        if vn > 1e-12 {
+            v.iter_mut().for_each(|x| *x /= vn);
+            basis.push(v);
+        }
+        for k in 0..block.len() {
+            let mut e = vec![0.0; block.len()];
+            e[k] = 1.0;
+            for b in &basis {
+                let dot: f64 = e.iter().zip(b).map(|(x, y)| x * y).sum();
+                e.iter_mut().zip(b).for_each(|(x, y)| *x -= dot * y);
+            }
+            let n = e.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n > 1e-6 {
+                e.iter_mut().for_each(|x| *x /= n);
+                basis.push(e);
+            }
+        }
+        let skip = usize::from(vn > 1e-12);
+        // u: metric vector q → q_m; r: metric residual of q_m to the goal.
+        let u: V = std::array::from_fn(|i| w[i] * (qm.coord(i) - q.coord(i)));
+        let r: V = std::array::from_fn(|i| match self.target.values[i] {
+            Some(g) => w[i] * (qm.coord(i) - g),
+            None => 0.0,
+        });
+        let uu: f64 = u.iter().map(|x| x * x).sum();
+        let rr: f64 = r.iter().map(|x| x * x).sum();
+        for b in basis.iter().skip(skip) {
+            for sign in [1.0, -1.0] {
+                let mut e = [0.0; COORDS];
+                for (k, &i) in block.iter().enumerate() {
+                    e[i] = sign * b[k];
+                }
+                // Condition 1: |u + x e| ≤ max_len.
+                let ue: f64 = (0..COORDS).map(|i| u[i] * e[i]).sum();
+                let disc1 = ue * ue - uu + max_len * max_len;
+                if disc1 <= 0.0 {
+                    continue;
+                }
+                let x1 = -ue + disc1.sqrt();
+                // Condition 2: |r + x e_sel| ≤ d (x = √(2dh − h²) for a goal
+                // configuration; unbounded in free goal-space coordinates).
+                let es: V = std::array::from_fn(|i| {
+                    if self.target.values[i].is_some() {
+                        e[i]
+                    } else {
+                        0.0
+                    }
+                });
+                let ee: f64 = es.iter().map(|x| x * x).sum();
+                let re: f64 = (0..COORDS).map(|i| r[i] * es[i]).sum();
+                let x2 = if ee < 1e-18 {
+                    f64::INFINITY
+                } else {
+                    let disc2 = re * re - ee * (rr - d * d);
+                    if disc2 <= 0.0 {
+                        0.0
+                    } else {
+                        (-re + disc2.sqrt()) / ee
+                    }
+                };
+                let x = x1.min(x2);
+                if x <= 1e-12 {
+                    continue;
+                }
+                let mut c = *qm;
+                for &i in block {
+                    c.set_coord(i, qm.coord(i) + x * e[i] / w[i]);
+                }
+                out.push(c);
+            }
+        }
+    }
+
+    /// Appendix D: rotational sliding steps on SO(3) (all three rotational
+    /// DOF free).
+    fn rotational_side_steps(
+        &self,
+        q: &Config,
+        qm: &Config,
+        bad: &Config,
+        _d: f64,
+        out: &mut Vec<Config>,
+    ) {
+        let space = self.space();
+        let rq = q.rotation();
+        let step_rot = bad.rotation() * rq.transpose();
+        let sigma1 = step_rot.angle();
+        let beta = (qm.rotation() * rq.transpose()).angle();
+        // Condition 1: σ'' ≤ σ' (the colliding step's angle; at least the
+        // guard layer's angle when the colliding step did not rotate).
+        let sigma_lim = sigma1.max(self.ctx.opts.d_schutz_m / space.rotation_scale_m_per_rad);
+        let gamma1 = gamma_bound(sigma_lim.min(1.5), beta);
+        // Condition 2: δ' ≤ δ (only if the goal space selects the rotation).
+        let rot_selected = (3..6).all(|i| self.target.values[i].is_some());
+        let gamma2 = if rot_selected {
+            let mut g = *q;
+            for i in 3..6 {
+                g.pose[i] = self.target.values[i].unwrap_or(q.pose[i]);
+            }
+            let delta = (g.rotation() * rq.transpose()).angle();
+            gamma_bound(delta.min(1.5), beta).min(gamma_goal(delta, beta))
+        } else {
+            f64::INFINITY
+        };
+        let gamma = gamma1.min(gamma2);
+        if !(gamma > 1e-9) {
+            return;
+        }
+        // Side axes orthogonal to the colliding step's rotation axis.
+        let axes: Vec<Vector3<f64>> = match step_rot.axis() {
+            Some(a) if sigma1 > 1e-9 => {
+                let a = a.into_inner();
+                let mut v: Vec<Vector3<f64>> = Vec::new();
+                for e in [Vector3::x(), Vector3::y(), Vector3::z()] {
+                    let mut e = e - a * a.dot(&e);
+                    for b in &v {
+                        e -= b * b.dot(&e);
+                    }
+                    if e.norm() > 1e-6 && v.len() < 2 {
+                        v.push(e.normalize());
+                    }
+                }
+                v
+            }
+            _ => vec![Vector3::x(), Vector3::y(), Vector3::z()],
+        };
+        let rm = qm.rotation();
+        for n in axes {
+            for sign in [1.0, -1.0] {
+                let r = Rotation3::from_axis_angle(&Unit::new_normalize(n), sign * gamma) * rm;
+                let mut c = *qm;
+                let rpy = nearest_rpy(&r, [qm.pose[3], qm.pose[4], qm.pose[5]]);
+                c.pose[3..6].copy_from_slice(&rpy);
+                out.push(c);
+            }
+        }
+    }
+}
+
+/// Appendix D, condition 1: largest side angle `γ` with `σ'' ≤ σ'` after the
+/// approach rotation `β`: `γ ≤ arccos((2 cos σ' + 1 − cos β) / (1 + cos β))`.
+pub fn gamma_bound(sigma: f64, beta: f64) -> f64 {
+    let cb = beta.cos();
+    ((2.0 * sigma.cos() + 1.0 - cb) / (1.0 + cb))
+        .clamp(-1.0, 1.0)
+        .acos()
+}
+
+/// Appendix D, condition 2: largest side angle `γ` with `δ' = δ`, `α = δ − β`:
+/// `γ = arccos((2 cos δ + 1 − cos α) / (1 + cos α))`.
+pub fn gamma_goal(delta: f64, beta: f64) -> f64 {
+    let ca = (delta - beta).cos();
+    ((2.0 * delta.cos() + 1.0 - ca) / (1.0 + ca))
+        .clamp(-1.0, 1.0)
+        .acos()
+}
+
+/// Roll–pitch–yaw of `r`, unwrapped to the triple nearest to `reference`
+/// (both equivalent triples are considered).
+pub fn nearest_rpy(r: &Rotation3<f64>, reference: [f64; 3]) -> [f64; 3] {
+    use std::f64::consts::{PI, TAU};
+    let (a, b, c) = r.euler_angles();
+    let unwrap = |v: f64, refv: f64| v + TAU * ((refv - v) / TAU).round();
+    let cands = [[a, b, c], [a + PI, PI - b, c + PI]];
+    let mut best = [0.0; 3];
+    let mut best_d = f64::INFINITY;
+    for cand in cands {
+        let u: [f64; 3] = std::array::from_fn(|k| unwrap(cand[k], reference[k]));
+        let dist: f64 = (0..3).map(|k| (u[k] - reference[k]).powi(2)).sum();
+        if dist < best_d {
+            best_d = dist;
+            best = u;
+        }
+    }
+    best
+}

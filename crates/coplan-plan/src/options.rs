@@ -1,0 +1,163 @@
+//! Planner parameters, the seed's values as defaults, and the ablation
+//! switches.
+
+use std::time::Duration;
+
+use serde::Serialize;
+
+/// How the attractive potential is weighted (seed 6.6.4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
+pub enum Weighting {
+    /// Adaptive weight `AG`: multiplied by `n` when the progress `f` of a step
+    /// falls below `u`, divided by `n` when it exceeds `o`; the local planner
+    /// gives up when `AG` exceeds `max`.
+    Adaptive {
+        /// Initial `AG`.
+        initial: f64,
+        /// Lower progress bound `u` (seed ≈ 0.6).
+        lower_u: f64,
+        /// Upper progress bound `o` (seed ≈ 0.9).
+        upper_o: f64,
+        /// Scaling factor `n` (seed ≈ 2).
+        factor_n: f64,
+        /// Largest admissible `AG`.
+        max: f64,
+    },
+    /// A fixed weight `k` (ablation: `POT = k · POT_anziehend + POT_abstoßend`).
+    Fixed(f64),
+}
+
+impl Weighting {
+    /// The seed's adaptive weighting: `u = 0.6`, `o = 0.9`, `n = 2`, start at 1,
+    /// maximum 2^20.
+    pub fn seed_adaptive() -> Self {
+        Weighting::Adaptive {
+            initial: 1.0,
+            lower_u: 0.6,
+            upper_o: 0.9,
+            factor_n: 2.0,
+            max: 1_048_576.0,
+        }
+    }
+}
+
+/// What the global strategy uses as intermediate goals (seed 6.7.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[non_exhaustive]
+pub enum GoalMode {
+    /// Intermediate goal *spaces*: a random free configuration with its
+    /// rotational DOF freed (the seed's prototype).
+    Spaces,
+    /// Ablation: intermediate goal *configurations* (Glavina's random
+    /// subgoals). The task's own goal is used as given.
+    Configurations,
+}
+
+/// When planning stops without a solution. Any limit that is `None` is not
+/// applied; with only `max_checks`/`max_local_plans` set the run is fully
+/// deterministic.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Termination {
+    /// Wall-clock budget.
+    pub max_time: Option<Duration>,
+    /// Budget of world queries (validity checks plus motion checks).
+    pub max_checks: Option<u64>,
+    /// Budget of local-planner calls.
+    pub max_local_plans: Option<u64>,
+}
+
+impl Termination {
+    /// Only a wall-clock budget.
+    pub fn time(max: Duration) -> Self {
+        Self {
+            max_time: Some(max),
+            max_checks: None,
+            max_local_plans: None,
+        }
+    }
+
+    /// Only a budget of world queries (deterministic).
+    pub fn checks(max: u64) -> Self {
+        Self {
+            max_time: None,
+            max_checks: Some(max),
+            max_local_plans: None,
+        }
+    }
+}
+
+/// All planner parameters.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlannerOptions {
+    /// Guard-layer thickness `d_schutz`, metres (seed 6.6.1).
+    pub d_schutz_m: f64,
+    /// Step scaling factor `k < 1` iterated until `d_max < d_schutz` (seed 0.9).
+    pub step_scale_k: f64,
+    /// Weighting of the attractive potential.
+    pub weighting: Weighting,
+    /// Factor on the joint-limit repulsion `Σ 1/(s(1−s))`.
+    pub repulsion_weight: f64,
+    /// Range constraints as potentials `weight / margin^k` (seed 6.9); `None`
+    /// only rejects steps (seed 6.6.6).
+    pub range_potential: Option<RangePotential>,
+    /// Sliding along obstacles (seed 6.6.2, appendix D); `false` is an ablation.
+    pub sliding: bool,
+    /// Intermediate goal spaces or configurations.
+    pub goal_mode: GoalMode,
+    /// Number `N` of nearest goal spaces a new intermediate goal space is
+    /// connected to (seed 5–10).
+    pub nearest_n: usize,
+    /// Shortcut post-processing (beyond the seed).
+    pub post_process: bool,
+    /// Number of random shortcut attempts.
+    pub shortcut_attempts: usize,
+    /// Boundary heuristic scale (seed 6.6.5, `n ≈ 0.8`).
+    pub boundary_scale: f64,
+    /// Incremental gradient steps per guard-layer radius (seed 6.6.5).
+    pub gradient_increments: usize,
+    /// Bisection iterations that locate `q_m` before a sliding step.
+    pub bisection_iterations: usize,
+    /// Largest number of steps of one local-planner run.
+    pub max_local_steps: usize,
+    /// A configuration within this metric distance (m) of a goal space counts
+    /// as arrived (after the final projection step it is 0).
+    pub goal_tolerance_m: f64,
+    /// Random configurations tried per intermediate goal space.
+    pub sample_attempts: usize,
+    /// The budget.
+    pub termination: Termination,
+}
+
+/// Range constraints as potentials (seed 6.9).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RangePotential {
+    /// Weight of each `1/margin^k` term.
+    pub weight: f64,
+    /// Exponent `k > 0`.
+    pub exponent: f64,
+}
+
+impl Default for PlannerOptions {
+    fn default() -> Self {
+        Self {
+            d_schutz_m: 0.01,
+            step_scale_k: 0.9,
+            weighting: Weighting::seed_adaptive(),
+            repulsion_weight: 1.0,
+            range_potential: None,
+            sliding: true,
+            goal_mode: GoalMode::Spaces,
+            nearest_n: 6,
+            post_process: true,
+            shortcut_attempts: 64,
+            boundary_scale: 0.8,
+            gradient_increments: 4,
+            bisection_iterations: 6,
+            max_local_steps: 4000,
+            goal_tolerance_m: 1e-9,
+            sample_attempts: 10_000,
+            termination: Termination::time(Duration::from_secs(10)),
+        }
+    }
+}

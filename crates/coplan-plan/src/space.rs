@@ -1,0 +1,294 @@
+//! The configuration space 2b of seed 6.3: object pose × formal time ×
+//! composite kinematic state.
+//!
+//! A [`Config`] always carries the *full* object pose (`x, y, z` in metres,
+//! `rx, ry, rz` in radians) and the formal time `t ∈ [0, 1]`; the
+//! [`StateSpace`] says which of the pose DOF are free. DOF fixed by value
+//! constraints (seed 6.6.6, `TZ = 1027`, `RX = 0`) keep their value in every
+//! configuration the planner produces, so a world can read the pose without
+//! knowing which DOF were free.
+//!
+//! # Rotation parameterisation
+//!
+//! `rx, ry, rz` are fixed-axis roll–pitch–yaw angles: the object's rotation
+//! is `R = Rz(rz) · Ry(ry) · Rx(rx)` (nalgebra's
+//! `Rotation3::from_euler_angles(rx, ry, rz)`), the convention of the
+//! language's pose literals and of `coplan-world`. The planner treats the
+//! three angles as coordinates (straight interpolation, component
+//! distances as in seed 6.6.3) and leaves them unwrapped; only the rotational
+//! sliding step of appendix D composes rotations on SO(3) and converts back to
+//! the angle triple nearest to the previous one.
+//!
+//! # Metric
+//!
+//! Distances between configurations (attractive potential, progress of a step,
+//! nearest neighbours, path length) use a weighted Euclidean metric in metres:
+//! translations count 1:1, rotations by [`StateSpace::rotation_scale_m_per_rad`]
+//! (a characteristic object radius), formal time by
+//! [`StateSpace::time_scale_m`]. The guard layer is *not* measured in this
+//! metric but by the world ([`crate::MotionValidator`]).
+
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+/// Number of object-pose DOF.
+pub const POSE_DOF: usize = 6;
+/// Number of coordinates of a configuration (pose DOF plus formal time).
+pub const COORDS: usize = 7;
+/// Index of the formal time among the coordinates.
+pub const TIME: usize = 6;
+
+/// One DOF of the object pose (world_from_object), in the order of the
+/// language's pose literal `(x, y, z, rx, ry, rz)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub enum Dof {
+    /// Translation along world x, metres.
+    X,
+    /// Translation along world y, metres.
+    Y,
+    /// Translation along world z, metres.
+    Z,
+    /// Roll about world x, radians.
+    Rx,
+    /// Pitch about world y, radians.
+    Ry,
+    /// Yaw about world z, radians.
+    Rz,
+}
+
+impl Dof {
+    /// All six DOF in coordinate order.
+    pub const ALL: [Dof; POSE_DOF] = [Dof::X, Dof::Y, Dof::Z, Dof::Rx, Dof::Ry, Dof::Rz];
+
+    /// Coordinate index (0..6).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Whether the DOF is rotational.
+    pub fn is_rotational(self) -> bool {
+        matches!(self, Dof::Rx | Dof::Ry | Dof::Rz)
+    }
+}
+
+/// A coordinate of a configuration: a pose DOF or the formal time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub enum Coordinate {
+    /// An object-pose DOF.
+    Pose(Dof),
+    /// The formal time `t ∈ [0, 1]`.
+    Time,
+}
+
+impl Coordinate {
+    /// Coordinate index (0..7, time is 6).
+    pub fn index(self) -> usize {
+        match self {
+            Coordinate::Pose(d) => d.index(),
+            Coordinate::Time => TIME,
+        }
+    }
+}
+
+/// Index of an admissible composite kinematic state `k1 × k2` (seed 6.1.1);
+/// the world defines what the index means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct KinematicStateIndex(pub usize);
+
+/// A configuration: the full object pose and the formal time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Config {
+    /// `x, y, z` (m) and `rx, ry, rz` (rad, roll–pitch–yaw, see module docs).
+    pub pose: [f64; POSE_DOF],
+    /// Formal time, `0 ≤ t ≤ 1`.
+    pub t: f64,
+}
+
+impl Config {
+    /// A configuration from a pose array and a formal time.
+    pub fn new(pose: [f64; POSE_DOF], t: f64) -> Self {
+        Self { pose, t }
+    }
+
+    /// A configuration from a world_from_object isometry and a formal time.
+    pub fn from_isometry(world_from_object: &Isometry3<f64>, t: f64) -> Self {
+        let tr = world_from_object.translation.vector;
+        let (rx, ry, rz) = world_from_object.rotation.euler_angles();
+        Self::new([tr.x, tr.y, tr.z, rx, ry, rz], t)
+    }
+
+    /// Coordinate `i` (0..7; 6 is time).
+    pub fn coord(&self, i: usize) -> f64 {
+        if i == TIME { self.t } else { self.pose[i] }
+    }
+
+    /// Sets coordinate `i` (0..7; 6 is time).
+    pub fn set_coord(&mut self, i: usize, v: f64) {
+        if i == TIME {
+            self.t = v;
+        } else {
+            self.pose[i] = v;
+        }
+    }
+
+    /// The value of one pose DOF.
+    pub fn get(&self, dof: Dof) -> f64 {
+        self.pose[dof.index()]
+    }
+
+    /// The object origin in world coordinates, metres.
+    pub fn translation_m(&self) -> Vector3<f64> {
+        Vector3::new(self.pose[0], self.pose[1], self.pose[2])
+    }
+
+    /// The object rotation `Rz(rz) · Ry(ry) · Rx(rx)`.
+    pub fn rotation(&self) -> Rotation3<f64> {
+        Rotation3::from_euler_angles(self.pose[3], self.pose[4], self.pose[5])
+    }
+
+    /// The object pose as world_from_object.
+    pub fn isometry(&self) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::from(self.translation_m()),
+            UnitQuaternion::from_rotation_matrix(&self.rotation()),
+        )
+    }
+
+    /// The point at fraction `lambda` of the straight line from `self` to `other`
+    /// (coordinate-wise, angles included).
+    pub fn lerp(&self, other: &Config, lambda: f64) -> Config {
+        let mut out = *self;
+        for i in 0..COORDS {
+            out.set_coord(i, self.coord(i) + lambda * (other.coord(i) - self.coord(i)));
+        }
+        out
+    }
+
+    /// Whether every coordinate is finite.
+    pub fn is_finite(&self) -> bool {
+        self.pose.iter().all(|v| v.is_finite()) && self.t.is_finite()
+    }
+}
+
+/// A range constraint on one coordinate (seed 6.6.6: `DOF < c`, `DOF > c`).
+///
+/// Steps into configurations outside the range are rejected before the
+/// validity check, as if they collided; with
+/// [`crate::PlannerOptions::range_potential`] the constraint also enters the
+/// repulsive potential (seed 6.9).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RangeConstraint {
+    /// The constrained coordinate.
+    pub coordinate: Coordinate,
+    /// Lower bound (exclusive), if any, in the coordinate's unit.
+    pub lower: Option<f64>,
+    /// Upper bound (exclusive), if any, in the coordinate's unit.
+    pub upper: Option<f64>,
+}
+
+impl RangeConstraint {
+    /// Whether `q` satisfies the constraint.
+    pub fn holds(&self, q: &Config) -> bool {
+        let v = q.coord(self.coordinate.index());
+        self.lower.is_none_or(|l| v > l) && self.upper.is_none_or(|u| v < u)
+    }
+}
+
+/// The configuration space of one planning problem.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StateSpace {
+    /// Value constraints: a DOF with `Some(v)` is fixed to `v` (seed 6.6.6).
+    pub fixed: [Option<f64>; POSE_DOF],
+    /// Sampling box for the free DOF (random intermediate goal spaces), lower
+    /// and upper bound per DOF (m or rad).
+    pub bounds: [(f64, f64); POSE_DOF],
+    /// Range constraints (seed 6.6.6, 6.9).
+    pub ranges: Vec<RangeConstraint>,
+    /// Metres per radian in the configuration metric (a characteristic object
+    /// radius; default 0.3 m).
+    pub rotation_scale_m_per_rad: f64,
+    /// Metres per unit of formal time in the configuration metric (default 1 m).
+    pub time_scale_m: f64,
+}
+
+impl StateSpace {
+    /// A space with all six DOF free inside `bounds`, no range constraints,
+    /// rotation scale 0.3 m/rad and time scale 1 m.
+    pub fn new(bounds: [(f64, f64); POSE_DOF]) -> Self {
+        Self {
+            fixed: [None; POSE_DOF],
+            bounds,
+            ranges: Vec::new(),
+            rotation_scale_m_per_rad: 0.3,
+            time_scale_m: 1.0,
+        }
+    }
+
+    /// Fixes `dof` to `value` (a value constraint).
+    pub fn fix(mut self, dof: Dof, value: f64) -> Self {
+        self.fixed[dof.index()] = Some(value);
+        self
+    }
+
+    /// Adds a range constraint.
+    pub fn with_range(mut self, range: RangeConstraint) -> Self {
+        self.ranges.push(range);
+        self
+    }
+
+    /// Sets the metric's rotation scale.
+    pub fn with_rotation_scale(mut self, m_per_rad: f64) -> Self {
+        self.rotation_scale_m_per_rad = m_per_rad;
+        self
+    }
+
+    /// Sets the metric's time scale.
+    pub fn with_time_scale(mut self, m: f64) -> Self {
+        self.time_scale_m = m;
+        self
+    }
+
+    /// Whether coordinate `i` (0..7) is free; time is always free.
+    pub fn is_free(&self, i: usize) -> bool {
+        i == TIME || self.fixed[i].is_none()
+    }
+
+    /// Indices of the free coordinates (free pose DOF, then time).
+    pub fn free_coords(&self) -> Vec<usize> {
+        (0..COORDS).filter(|&i| self.is_free(i)).collect()
+    }
+
+    /// Metric weight of coordinate `i`.
+    pub fn weight(&self, i: usize) -> f64 {
+        match i {
+            0..=2 => 1.0,
+            3..=5 => self.rotation_scale_m_per_rad,
+            _ => self.time_scale_m,
+        }
+    }
+
+    /// Weighted distance between two configurations, metres.
+    pub fn distance(&self, a: &Config, b: &Config) -> f64 {
+        (0..COORDS)
+            .map(|i| {
+                let d = self.weight(i) * (a.coord(i) - b.coord(i));
+                d * d
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Whether `q` satisfies every range constraint.
+    pub fn in_ranges(&self, q: &Config) -> bool {
+        self.ranges.iter().all(|r| r.holds(q))
+    }
+
+    /// Copies the fixed values into `q`.
+    pub fn apply_fixed(&self, q: &mut Config) {
+        for (i, f) in self.fixed.iter().enumerate() {
+            if let Some(v) = f {
+                q.pose[i] = *v;
+            }
+        }
+    }
+}

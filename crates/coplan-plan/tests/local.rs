@@ -1,0 +1,214 @@
+//! The local planner on the seed's small examples (6.6.2–6.6.4, Abb. 32–37).
+
+mod common;
+
+use std::sync::atomic::AtomicBool;
+
+use common::*;
+use coplan_plan::*;
+
+const K0: KinematicStateIndex = KinematicStateIndex(0);
+
+fn opts(d_schutz_m: f64) -> PlannerOptions {
+    PlannerOptions {
+        d_schutz_m,
+        ..PlannerOptions::default()
+    }
+}
+
+fn run<W: PlanningWorld>(
+    world: &mut W,
+    space: &StateSpace,
+    o: &PlannerOptions,
+    from: Config,
+    goal: GoalSpace,
+) -> LocalPath {
+    let (p, _) = local_plan(
+        space,
+        world,
+        o,
+        K0,
+        &from,
+        &goal,
+        TimeDirection::Forward,
+        &AtomicBool::new(false),
+    );
+    p
+}
+
+/// Abb. 33/34: between start and goal the joint-limit repulsion of the two line
+/// robots forms a saddle. Fixed weighting ends in the local minimum before
+/// it; adaptive weighting passes it (Abb. 35–37).
+#[test]
+fn abb33_line_robots_saddle_fixed_fails_adaptive_passes() {
+    let space = plane_space(0.01);
+    let start = xy(0.0, 1.0, 0.0);
+    let goal = GoalSpace::configuration(&xy(0.0, -1.0, 1.0));
+    let mut world = LineRobots::abb33();
+
+    // The saddle: the potential at (0, 0) is higher than at start and goal.
+    let mut s = Vec::new();
+    world.normalized_joints(&xy(0.0, 0.0, 0.0), K0, &mut s);
+    let rep = |s: &[f64]| s.iter().map(|v| 1.0 / (v * (1.0 - v)) - 4.0).sum::<f64>();
+    let saddle = rep(&s);
+    s.clear();
+    world.normalized_joints(&start, K0, &mut s);
+    assert!(saddle > 5.0 * rep(&s), "no saddle between start and goal");
+
+    let fixed = PlannerOptions {
+        weighting: Weighting::Fixed(1.0),
+        ..opts(0.02)
+    };
+    let p = run(&mut world, &space, &fixed, start, goal);
+    assert_eq!(
+        p.outcome,
+        LocalOutcome::DeadEnd,
+        "fixed weighting must stop before the saddle"
+    );
+    let end = p.configs.last().unwrap();
+    assert!(
+        end.pose[1] > 0.5,
+        "fixed weighting crossed the saddle: {end:?}"
+    );
+
+    let adaptive = opts(0.02);
+    let p = run(&mut world, &space, &adaptive, start, goal);
+    assert_eq!(
+        p.outcome,
+        LocalOutcome::Arrived,
+        "adaptive weighting must pass the saddle"
+    );
+    assert_eq!(*p.configs.last().unwrap(), xy(0.0, -1.0, 1.0));
+    for w in p.configs.windows(2) {
+        assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.02);
+        assert!(w[1].t >= w[0].t);
+    }
+}
+
+/// 6.6.2: a wall oblique to the straight step; sliding gets along it, without
+/// sliding the local planner stops at the wall.
+#[test]
+fn sliding_gets_around_an_oblique_wall() {
+    let space = plane_space(0.01);
+    let wall = Capsule::new([0.8, -0.6], [1.4, 0.3], 0.05);
+    let mut world = PointWorld::new(vec![wall]);
+    let start = xy(0.0, 0.0, 0.0);
+    let goal = GoalSpace::configuration(&xy(2.0, 0.0, 1.0));
+
+    let no_slide = PlannerOptions {
+        sliding: false,
+        ..opts(0.01)
+    };
+    let p = run(&mut world, &space, &no_slide, start, goal);
+    assert_eq!(p.outcome, LocalOutcome::DeadEnd);
+
+    let (p, stats) = local_plan(
+        &space,
+        &mut world,
+        &opts(0.01),
+        K0,
+        &start,
+        &goal,
+        TimeDirection::Forward,
+        &AtomicBool::new(false),
+    );
+    assert_eq!(p.outcome, LocalOutcome::Arrived);
+    assert!(stats.sliding_steps > 0, "no sliding step taken");
+    for w in p.configs.windows(2) {
+        assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
+        assert!(world.is_valid(&w[1], K0).is_valid());
+    }
+}
+
+/// Abb. 32: a wall across the way. Towards a goal *configuration* sliding
+/// gets stuck (every side step increases the distance); towards the goal
+/// *space* with x free the same local planner slides along the wall and
+/// arrives.
+#[test]
+fn abb32_goal_space_reached_by_sliding_where_goal_configuration_is_not() {
+    let space = plane_space(0.01);
+    let wall = Capsule::new([-0.5, 1.0], [0.5, 1.0], 0.05);
+    let mut world = PointWorld::new(vec![wall]);
+    let start = xy(0.1, 0.0, 0.0);
+    let o = opts(0.01);
+
+    let goal_config = GoalSpace::configuration(&xy(0.1, 2.0, 1.0));
+    let p = run(&mut world, &space, &o, start, goal_config);
+    assert_eq!(
+        p.outcome,
+        LocalOutcome::DeadEnd,
+        "a goal configuration must not be reached"
+    );
+
+    let goal_space = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Y), 2.0);
+    let p = run(&mut world, &space, &o, start, goal_space);
+    assert_eq!(
+        p.outcome,
+        LocalOutcome::Arrived,
+        "the goal space must be reached by sliding"
+    );
+    let end = p.configs.last().unwrap();
+    assert_eq!(end.pose[1], 2.0);
+    assert_eq!(end.t, 1.0);
+    assert!(
+        end.pose[0].abs() > 0.5,
+        "did not go around the wall: {end:?}"
+    );
+}
+
+/// Value constraints are never changed, range constraints are never left.
+#[test]
+fn value_and_range_constraints_hold_along_local_paths() {
+    let space = plane_space(0.01).with_range(RangeConstraint {
+        coordinate: Coordinate::Pose(Dof::Y),
+        lower: Some(-0.2),
+        upper: Some(0.35),
+    });
+    let wall = Capsule::new([0.8, -0.6], [1.4, 0.3], 0.05);
+    let mut world = PointWorld::new(vec![wall]);
+    let start = xy(0.0, 0.0, 0.0);
+    let goal = GoalSpace::configuration(&xy(2.0, 0.0, 1.0));
+    for rp in [
+        None,
+        Some(RangePotential {
+            weight: 1e-3,
+            exponent: 1.0,
+        }),
+    ] {
+        let o = PlannerOptions {
+            range_potential: rp,
+            ..opts(0.01)
+        };
+        let p = run(&mut world, &space, &o, start, goal);
+        for q in &p.configs {
+            assert!(space.in_ranges(q));
+            assert_eq!(
+                (q.pose[2], q.pose[3], q.pose[4], q.pose[5]),
+                (0.0, 0.0, 0.0, 0.0)
+            );
+        }
+    }
+}
+
+/// Appendix D: the bounds on the rotational side angle.
+#[test]
+fn appendix_d_angle_bounds() {
+    use coplan_plan::local::{gamma_bound, gamma_goal};
+    use nalgebra::{Rotation3, Vector3};
+    // Without approach rotation the side angle may be the full step angle.
+    assert!((gamma_bound(0.3, 0.0) - 0.3).abs() < 1e-12);
+    // Condition 1: the composed rotation R(y, γ)·R(x, β) has angle σ'.
+    for (sigma, beta) in [(0.3, 0.1), (0.5, 0.2), (0.2, 0.05)] {
+        let g = gamma_bound(sigma, beta);
+        let r = Rotation3::from_axis_angle(&Vector3::y_axis(), g)
+            * Rotation3::from_axis_angle(&Vector3::x_axis(), beta);
+        assert!(
+            (r.angle() - sigma).abs() < 1e-9,
+            "σ'' = {} ≠ σ' = {sigma}",
+            r.angle()
+        );
+    }
+    // Condition 2: no approach, no side rotation; full approach, γ = δ.
+    assert!(gamma_goal(0.4, 0.0).abs() < 1e-6);
+    assert!((gamma_goal(0.4, 0.4) - 0.4).abs() < 1e-9);
+}
