@@ -1,0 +1,457 @@
+//! Names (CP10xx): frames, relations, descriptions, the environment's
+//! manipulators, objects and named frames, real variables.
+
+use coplan_diagnostics::Span;
+use coplan_syntax::ast::{self, FrameKind, GraphItem};
+use coplan_syntax::suggest::did_you_mean;
+
+use crate::codes::{self, diag};
+use crate::ir::{Frame, FrameRole, Relation, RelationConstraints};
+use crate::{Checker, ir};
+
+impl Checker<'_> {
+    /// `EFFECTOR`/`OBJECT`/`FRAME` lines.
+    pub(crate) fn declare_frames(&mut self) {
+        let Some(graph) = &self.ast.graph else { return };
+        for item in &graph.items {
+            let GraphItem::Frames(decl) = item else {
+                continue;
+            };
+            for name in &decl.names {
+                if let Some(&previous) = self.frame_names.get(&name.text) {
+                    let prev_span = self.ir.frames[previous].span;
+                    self.emit(
+                        diag(
+                            &codes::DUPLICATE_FRAME,
+                            name.span,
+                            format!("frame `{}` is declared twice", name.text),
+                        )
+                        .with_label(prev_span, "first declared here"),
+                    );
+                    continue;
+                }
+                let world = Self::is_world_name(&name.text);
+                if world && decl.kind != FrameKind::Auxiliary {
+                    self.emit(
+                        diag(
+                            &codes::WORLD_DECLARED_AS,
+                            name.span,
+                            format!(
+                                "the world `{}` is declared as {}",
+                                name.text,
+                                decl.kind.keyword()
+                            ),
+                        )
+                        .with_help(
+                            "the world is an auxiliary frame: write `FRAME Welt` or leave it out",
+                        ),
+                    );
+                }
+                let role = if world {
+                    FrameRole::World
+                } else {
+                    match decl.kind {
+                        FrameKind::Effector => {
+                            self.check_manipulator(name);
+                            FrameRole::Effector {
+                                manipulator: name.text.clone(),
+                            }
+                        }
+                        FrameKind::Object => {
+                            self.check_object(name);
+                            FrameRole::Object {
+                                cell_object: name.text.clone(),
+                            }
+                        }
+                        FrameKind::Auxiliary => FrameRole::Auxiliary,
+                    }
+                };
+                let kind = if world {
+                    FrameKind::Auxiliary
+                } else {
+                    decl.kind
+                };
+                self.frame_names
+                    .insert(name.text.clone(), self.ir.frames.len());
+                self.ir.frames.push(Frame {
+                    name: name.text.clone(),
+                    kind,
+                    span: name.span,
+                    role,
+                });
+            }
+        }
+    }
+
+    fn check_manipulator(&mut self, name: &ast::Ident) {
+        let Some(env) = self.env else { return };
+        if env.has_manipulator(&name.text) {
+            return;
+        }
+        let mut d = diag(
+            &codes::UNKNOWN_MANIPULATOR,
+            name.span,
+            format!(
+                "`{}` is not a manipulator of the environment `{}`",
+                name.text, env.name
+            ),
+        );
+        if let Some(s) = did_you_mean(&name.text, env.manipulators.iter().map(String::as_str)) {
+            d = d.with_suggestion(format!("replace with `{s}`"), name.span, s);
+        }
+        d = d.with_help(format!(
+            "the manipulators of `{}` are {}",
+            env.name,
+            list(env.manipulators.iter().map(String::as_str))
+        ));
+        self.emit(d);
+    }
+
+    fn check_object(&mut self, name: &ast::Ident) {
+        let Some(env) = self.env else { return };
+        if env.object(&name.text).is_some() {
+            return;
+        }
+        let mut d = diag(
+            &codes::UNKNOWN_OBJECT,
+            name.span,
+            format!(
+                "`{}` is not an object of the environment `{}`",
+                name.text, env.name
+            ),
+        );
+        if let Some(s) = did_you_mean(&name.text, env.objects.iter().map(|o| o.name.as_str())) {
+            d = d.with_suggestion(format!("replace with `{s}`"), name.span, s);
+        }
+        d = d.with_help(format!(
+            "the objects of `{}` are {}",
+            env.name,
+            list(env.objects.iter().map(|o| o.name.as_str()))
+        ));
+        self.emit(d);
+    }
+
+    /// Resolves a frame name of an edge; the world exists without declaration.
+    fn resolve_edge_frame(&mut self, name: &ast::Ident) -> Option<ir::FrameId> {
+        if let Some(&id) = self.frame_names.get(&name.text) {
+            return Some(id);
+        }
+        if Self::is_world_name(&name.text) {
+            return Some(self.world_frame(name.span, &name.text));
+        }
+        let mut d = diag(
+            &codes::UNDEFINED_FRAME,
+            name.span,
+            format!("frame `{}` is not declared", name.text),
+        );
+        let candidates: Vec<&str> = self.ir.frames.iter().map(|f| f.name.as_str()).collect();
+        if let Some(s) = did_you_mean(&name.text, candidates) {
+            let s = s.to_string();
+            d = d.with_suggestion(format!("replace with `{s}`"), name.span, s);
+        } else {
+            d = d.with_help(format!(
+                "declare it with `EFFECTOR {0}`, `OBJECT {0}` or `FRAME {0}`",
+                name.text
+            ));
+        }
+        self.emit(d);
+        None
+    }
+
+    /// The world frame, added (undeclared) on first use.
+    pub(crate) fn world_frame(&mut self, span: Span, name: &str) -> ir::FrameId {
+        if let Some(id) = self
+            .ir
+            .frames
+            .iter()
+            .position(|f| f.role == FrameRole::World)
+        {
+            return id;
+        }
+        let id = self.ir.frames.len();
+        self.frame_names.insert(name.to_string(), id);
+        self.ir.frames.push(Frame {
+            name: name.to_string(),
+            kind: FrameKind::Auxiliary,
+            span,
+            role: FrameRole::World,
+        });
+        id
+    }
+
+    /// `R : A -> B` lines.
+    pub(crate) fn declare_edges(&mut self) {
+        let Some(graph) = &self.ast.graph else { return };
+        let mut pairs: Vec<((ir::FrameId, ir::FrameId), usize)> = Vec::new();
+        for item in &graph.items {
+            let GraphItem::Edge(edge) = item else {
+                continue;
+            };
+            let source = self.resolve_edge_frame(&edge.source);
+            let target = self.resolve_edge_frame(&edge.target);
+            if let Some(&previous) = self.relation_names.get(&edge.name.text) {
+                let prev = self.ir.relations[previous].edge_span;
+                self.emit(
+                    diag(
+                        &codes::DUPLICATE_RELATION,
+                        edge.name.span,
+                        format!("relation `{}` is an edge twice", edge.name.text),
+                    )
+                    .with_label(prev, "first edge here"),
+                );
+                continue;
+            }
+            let (Some(source), Some(target)) = (source, target) else {
+                continue;
+            };
+            if source == target {
+                self.emit(
+                    diag(
+                        &codes::SELF_LOOP,
+                        edge.span,
+                        format!(
+                            "relation `{}` connects `{}` with itself",
+                            edge.name.text, edge.source.text
+                        ),
+                    )
+                    .with_help("an edge `R : A -> B` gives the pose of A in B; point it at the reference frame"),
+                );
+                continue;
+            }
+            let key = (source.min(target), source.max(target));
+            let id = self.ir.relations.len();
+            if let Some((_, other)) = pairs.iter().find(|(k, _)| *k == key) {
+                let other = *other;
+                let other_rel = &self.ir.relations[other];
+                let (oname, ospan) = (other_rel.name.clone(), other_rel.edge_span);
+                self.emit(
+                    diag(
+                        &codes::DUPLICATE_EDGE,
+                        edge.span,
+                        format!(
+                            "relations `{}` and `{}` both connect `{}` and `{}`",
+                            oname, edge.name.text, edge.source.text, edge.target.text
+                        ),
+                    )
+                    .with_label(ospan, format!("`{oname}` is here"))
+                    .with_help("merge the constraints into one relation with `AND`"),
+                );
+            }
+            pairs.push((key, id));
+            self.relation_names.insert(edge.name.text.clone(), id);
+            self.relation_name_spans.push(edge.name.span);
+            self.ir.relations.push(Relation {
+                name: edge.name.text.clone(),
+                edge_span: edge.span,
+                span: edge.span,
+                source,
+                target,
+                described: false,
+                constraints: RelationConstraints::default(),
+                terminations: Vec::new(),
+            });
+        }
+    }
+
+    /// Maps `RELATIONS` entries to edges.
+    pub(crate) fn attach_descriptions(&mut self) {
+        let Some(relations) = &self.ast.relations else {
+            return;
+        };
+        let mut seen: Vec<Option<Span>> = vec![None; self.ir.relations.len()];
+        for rel in &relations.items {
+            match self.relation_names.get(&rel.name.text) {
+                Some(&id) => {
+                    if let Some(prev) = seen[id] {
+                        self.emit(
+                            diag(
+                                &codes::DUPLICATE_RELATION,
+                                rel.name.span,
+                                format!("relation `{}` is described twice", rel.name.text),
+                            )
+                            .with_label(prev, "first described here")
+                            .with_help("join the constraints with `AND` in one description"),
+                        );
+                        continue;
+                    }
+                    seen[id] = Some(rel.name.span);
+                    self.ir.relations[id].described = true;
+                    self.ir.relations[id].span = rel.span;
+                }
+                None => {
+                    let mut d = diag(
+                        &codes::RELATION_NOT_AN_EDGE,
+                        rel.name.span,
+                        format!("relation `{}` is not an edge of the graph", rel.name.text),
+                    );
+                    let names: Vec<&str> =
+                        self.ir.relations.iter().map(|r| r.name.as_str()).collect();
+                    if let Some(s) = did_you_mean(&rel.name.text, names) {
+                        let s = s.to_string();
+                        d = d.with_suggestion(format!("replace with `{s}`"), rel.name.span, s);
+                    } else {
+                        d = d.with_help(format!(
+                            "add an edge `{} : <frame> -> <reference frame>` to the GRAPH",
+                            rel.name.text
+                        ));
+                    }
+                    self.emit(d);
+                }
+            }
+        }
+        let anchor = relations.keyword_span;
+        for id in 0..self.ir.relations.len() {
+            if !self.ir.relations[id].described {
+                let r = &self.ir.relations[id];
+                let d = diag(
+                    &codes::EDGE_NOT_DESCRIBED,
+                    self.relation_name_spans[id],
+                    format!("edge `{}` is not described in RELATIONS", r.name),
+                )
+                .with_label(anchor, "RELATIONS starts here")
+                .with_help(format!(
+                    "describe it, or write `{} :` for an unconstrained relation",
+                    r.name
+                ));
+                self.emit(d);
+            }
+        }
+    }
+
+    /// Auxiliary frames that no relation positions are named frames of cell
+    /// objects; declared frames without edges are unused.
+    pub(crate) fn classify_named_frames(&mut self) {
+        let n = self.ir.frames.len();
+        let mut is_source = vec![false; n];
+        let mut touched = vec![false; n];
+        for r in &self.ir.relations {
+            is_source[r.source] = true;
+            touched[r.source] = true;
+            touched[r.target] = true;
+        }
+        for id in 0..n {
+            let frame = &self.ir.frames[id];
+            if frame.role == FrameRole::World {
+                continue;
+            }
+            if !touched[id] {
+                let d = diag(
+                    &codes::UNUSED_FRAME,
+                    frame.span,
+                    format!("frame `{}` takes part in no relation", frame.name),
+                )
+                .with_help("remove the declaration or add the relation that uses it");
+                self.emit(d);
+                continue;
+            }
+            if frame.role != FrameRole::Auxiliary || is_source[id] {
+                continue;
+            }
+            let name = frame.name.clone();
+            let span = frame.span;
+            match self.env {
+                None => {
+                    self.ir.frames[id].role = FrameRole::NamedFrame {
+                        object: None,
+                        object_from_frame: None,
+                    };
+                }
+                Some(env) => match env.named_frame(&name) {
+                    Some((object, f)) => {
+                        self.ir.frames[id].role = FrameRole::NamedFrame {
+                            object: Some(object.name.clone()),
+                            object_from_frame: Some(f.object_from_frame),
+                        };
+                    }
+                    None => {
+                        let all: Vec<String> = env
+                            .objects
+                            .iter()
+                            .flat_map(|o| {
+                                o.frames
+                                    .iter()
+                                    .map(move |f| format!("{}.{}", o.name, f.name))
+                            })
+                            .collect();
+                        let short: Vec<&str> = env
+                            .objects
+                            .iter()
+                            .flat_map(|o| o.frames.iter().map(|f| f.name.as_str()))
+                            .collect();
+                        let mut d = diag(
+                            &codes::UNKNOWN_NAMED_FRAME,
+                            span,
+                            format!(
+                                "`{name}` is positioned by no relation and is no named frame of an object of `{}`",
+                                env.name
+                            ),
+                        );
+                        if let Some(s) = did_you_mean(&name, short) {
+                            let s = s.to_string();
+                            d = d.with_suggestion(format!("replace with `{s}`"), span, s);
+                        }
+                        d = d.with_help(if all.is_empty() {
+                            format!("the objects of `{}` have no named frames; position `{name}` by a relation (`R : {name} -> …`)", env.name)
+                        } else {
+                            format!(
+                                "named frames of `{}`: {}; or position `{name}` by a relation",
+                                env.name,
+                                list(all.iter().map(String::as_str))
+                            )
+                        });
+                        self.emit(d);
+                    }
+                },
+            }
+        }
+    }
+
+    /// Records a use of a real variable.
+    pub(crate) fn use_variable(&mut self, name: &str, span: Span) {
+        if let Some(&i) = self.variables.get(name) {
+            self.ir.real_variables[i].uses.push(span);
+            return;
+        }
+        self.variables
+            .insert(name.to_string(), self.ir.real_variables.len());
+        self.ir.real_variables.push(ir::RealVariable {
+            name: name.to_string(),
+            dimension: None,
+            uses: vec![span],
+        });
+    }
+
+    /// One information per real variable.
+    pub(crate) fn report_variables(&mut self) {
+        let vars = self.ir.real_variables.clone();
+        for v in &vars {
+            let quantity = v
+                .dimension
+                .map(|d| format!(" ({})", crate::types::describe_dim(d)))
+                .unwrap_or_default();
+            let mut d = diag(
+                &codes::REAL_VARIABLE,
+                v.uses[0],
+                format!("`{}` is a real variable{quantity}", v.name),
+            )
+            .with_help(format!(
+                "a build needs a value for it (`coplanc build --set {}=…`)",
+                v.name
+            ));
+            for u in &v.uses[1..] {
+                d = d.with_label(*u, "used again here");
+            }
+            self.emit(d);
+        }
+    }
+}
+
+/// `a`, `b` and `c` in backticks.
+pub(crate) fn list<'s>(items: impl IntoIterator<Item = &'s str>) -> String {
+    let items: Vec<String> = items.into_iter().map(|s| format!("`{s}`")).collect();
+    if items.is_empty() {
+        "none".to_string()
+    } else {
+        items.join(", ")
+    }
+}

@@ -1,0 +1,146 @@
+//! The shipped tasks: no errors, no warnings, the right plannability.
+
+mod common;
+
+use coplan_diagnostics::{LineIndex, Severity};
+use coplan_sema::ir::{Plannability, Requirement};
+
+const PLANNABLE: &[&str] = &[
+    "stange.coplan",
+    "stange_tisch.coplan",
+    "platte.coplan",
+    "transport.coplan",
+    "transport_aus_kiste.coplan",
+];
+
+fn tasks() -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = std::fs::read_dir(common::tasks_dir())
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "coplan"))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn shipped_tasks_have_no_errors_or_warnings() {
+    let tasks = tasks();
+    assert_eq!(tasks.len(), 18);
+    let mut problems = Vec::new();
+    for (name, text) in &tasks {
+        let (_, syntax, sema) = common::check(text);
+        let index = LineIndex::new(text);
+        for d in syntax.iter().chain(&sema) {
+            if d.severity != Severity::Info {
+                let lc = index.line_col(text, d.span.start);
+                problems.push(format!(
+                    "{name}:{}: {} {}",
+                    lc.line + 1,
+                    d.code.code,
+                    d.message
+                ));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn plannability_of_the_shipped_tasks() {
+    for (name, text) in tasks() {
+        let (ir, _, _) = common::check(&text);
+        let expected = PLANNABLE.contains(&name.as_str());
+        assert_eq!(
+            ir.plannability.is_plannable(),
+            expected,
+            "{name}: {:?}",
+            ir.plannability
+        );
+        if let Plannability::NotPlannable { reasons } = &ir.plannability {
+            let first = reasons[0].0;
+            let want = match name.as_str() {
+                "bolzen_montage.coplan"
+                | "bolzen_einsetzen.coplan"
+                | "passung_suchen.coplan"
+                | "peilstab_einführen.coplan" => Requirement::ObjectWorldRelation,
+                "glasplattentransport.coplan" | "transport_feder.coplan" => {
+                    Requirement::DeterminedEffectorChain
+                }
+                _ => Requirement::TwoManipulators,
+            };
+            assert_eq!(first, want, "{name}: {reasons:?}");
+        }
+    }
+}
+
+#[test]
+fn glasplattentransport_has_two_closed_chains() {
+    let text =
+        std::fs::read_to_string(common::tasks_dir().join("glasplattentransport.coplan")).unwrap();
+    let (ir, _, _) = common::check(&text);
+    let chains: Vec<Vec<&str>> = ir
+        .graph
+        .cycles
+        .iter()
+        .map(|c| {
+            c.frames
+                .iter()
+                .map(|&f| ir.frames[f].name.as_str())
+                .collect()
+        })
+        .collect();
+    assert_eq!(
+        chains,
+        vec![
+            vec!["Welt", "Glasplatte", "Puma_1"],
+            vec!["Welt", "Glasplatte", "Puma_2"]
+        ]
+    );
+}
+
+#[test]
+fn transport_ir_is_in_si() {
+    let text = std::fs::read_to_string(common::tasks_dir().join("transport.coplan")).unwrap();
+    let (ir, _, _) = common::check(&text);
+    let Plannability::Plannable(spec) = &ir.plannability else {
+        panic!("not plannable")
+    };
+    assert!((spec.world_from_object_start.translation.vector.z - 1.027).abs() < 1e-12);
+    assert_eq!(spec.value_constraints.len(), 3);
+    assert!((spec.value_constraints[0].value_si - 1.027).abs() < 1e-12);
+    assert_eq!(spec.effector_chains.len(), 2);
+}
+
+#[test]
+fn dump() {
+    if std::env::var_os("COPLAN_DUMP").is_none() {
+        return;
+    }
+    for (name, text) in tasks() {
+        let (ir, syntax, sema) = common::check(&text);
+        let index = LineIndex::new(&text);
+        println!("== {name}: plannable {}", ir.plannability.is_plannable());
+        for d in syntax.iter().chain(&sema) {
+            let lc = index.line_col(&text, d.span.start);
+            println!(
+                "  {}:{} {} {:?} {}",
+                lc.line + 1,
+                lc.column + 1,
+                d.code.code,
+                d.severity,
+                d.message
+            );
+            for l in &d.labels {
+                println!("      label: {}", l.message);
+            }
+        }
+    }
+}
