@@ -150,14 +150,15 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
     return false;
   }
 
-  bool line_start = lexer->get_column(lexer) == 0;
+  bool line_start = false;
   while (is_space(lexer->lookahead)) {
     if (lexer->lookahead == '\n' || lexer->lookahead == '\r') {
       line_start = true;
     }
     lexer->advance(lexer, true);
   }
-  if ((recovering || unclosed) && !line_start) {
+  /* get_column walks back to the line start: ask only when it matters. */
+  if ((recovering || unclosed) && !line_start && lexer->get_column(lexer) != 0) {
     return false;
   }
   /* Both tokens are zero-width: they end before the name. */
@@ -166,7 +167,7 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
   if (!is_word_start(lexer->lookahead)) {
     return false; /* a comment, an operator, a number or the end of the file */
   }
-  uint32_t column = lexer->get_column(lexer);
+  uint32_t advanced = 0; /* characters of the word and the blanks after it */
 
   char word[MAX_WORD + 1];
   size_t length = 0;
@@ -181,18 +182,22 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
       word[length++] = (char)lexer->lookahead;
     }
     lexer->advance(lexer, false);
+    advanced++;
   }
   word[length] = '\0';
-  if (ascii && is_keyword(word)) {
-    return false;
-  }
 
   while (lexer->lookahead == ' ' || lexer->lookahead == '\t') {
     lexer->advance(lexer, false);
+    advanced++;
   }
   if (lexer->lookahead != ':') {
     return false; /* an expression that continues a constraint */
   }
+  if (ascii && is_keyword(word)) {
+    return false; /* `START :`, `TERMINATION :`, a section header */
+  }
+  uint32_t here = lexer->get_column(lexer);
+  uint32_t column = here >= advanced ? here - advanced : 0;
 
   bool deeper = scanner->relation_column == NO_COLUMN || column > scanner->relation_column;
   if (recovering || unclosed) {

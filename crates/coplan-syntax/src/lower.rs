@@ -70,6 +70,72 @@ fn section_keyword(kind: &str) -> &'static str {
     }
 }
 
+type FieldId = std::num::NonZeroU16;
+
+/// The grammar's field ids, looked up once (by-name lookups compare strings).
+pub(crate) struct Fields {
+    pub argument: FieldId,
+    pub arguments: FieldId,
+    pub body: FieldId,
+    pub dof: FieldId,
+    pub element: FieldId,
+    pub end: FieldId,
+    pub function: FieldId,
+    pub kind: FieldId,
+    pub left: FieldId,
+    pub lower: FieldId,
+    pub member: FieldId,
+    pub name: FieldId,
+    pub object: FieldId,
+    pub operand: FieldId,
+    pub operator: FieldId,
+    pub pose: FieldId,
+    pub right: FieldId,
+    pub source: FieldId,
+    pub target: FieldId,
+    pub termination: FieldId,
+    pub unit: FieldId,
+    pub upper: FieldId,
+    pub value: FieldId,
+}
+
+pub(crate) fn fields() -> &'static Fields {
+    static FIELDS: std::sync::OnceLock<Fields> = std::sync::OnceLock::new();
+    FIELDS.get_or_init(|| {
+        let language = crate::language();
+        let id = |name: &str| {
+            language
+                .field_id_for_name(name)
+                .unwrap_or_else(|| panic!("grammar has no field `{name}`"))
+        };
+        Fields {
+            argument: id("argument"),
+            arguments: id("arguments"),
+            body: id("body"),
+            dof: id("dof"),
+            element: id("element"),
+            end: id("end"),
+            function: id("function"),
+            kind: id("kind"),
+            left: id("left"),
+            lower: id("lower"),
+            member: id("member"),
+            name: id("name"),
+            object: id("object"),
+            operand: id("operand"),
+            operator: id("operator"),
+            pose: id("pose"),
+            right: id("right"),
+            source: id("source"),
+            target: id("target"),
+            termination: id("termination"),
+            unit: id("unit"),
+            upper: id("upper"),
+            value: id("value"),
+        }
+    })
+}
+
 pub(crate) fn span(node: Node<'_>) -> Span {
     Span::new(node.start_byte(), node.end_byte())
 }
@@ -146,13 +212,15 @@ impl<'a> Lowerer<'a> {
                 highest = Some((order, node));
             }
             match order {
-                0 => task.name = self.ident(node.child_by_field_name("name")),
-                1 => task.environment = self.ident(node.child_by_field_name("name")),
+                0 => task.name = self.ident(node.child_by_field_id(fields().name.get())),
+                1 => task.environment = self.ident(node.child_by_field_id(fields().name.get())),
                 2 => task.graph = Some(self.graph(node, keyword_span)),
                 3 => task.relations = Some(self.relations(node, keyword_span)),
                 4 => {
                     task.global_constraint = Some(GlobalConstraint {
-                        body: node.child_by_field_name("body").map(|b| self.constraint(b)),
+                        body: node
+                            .child_by_field_id(fields().body.get())
+                            .map(|b| self.constraint(b)),
                         keyword_span,
                         span: span(node),
                     })
@@ -182,7 +250,7 @@ impl<'a> Lowerer<'a> {
         for child in node.named_children(&mut cursor) {
             match child.kind() {
                 "frame_declaration" => {
-                    let kind_node = child.child_by_field_name("kind");
+                    let kind_node = child.child_by_field_id(fields().kind.get());
                     let kind = match kind_node.map(|k| self.text(k)) {
                         Some("EFFECTOR") => FrameKind::Effector,
                         Some("OBJECT") => FrameKind::Object,
@@ -190,7 +258,7 @@ impl<'a> Lowerer<'a> {
                     };
                     let mut c = child.walk();
                     let names = child
-                        .children_by_field_name("name", &mut c)
+                        .children_by_field_id(fields().name, &mut c)
                         .filter_map(|n| self.ident(Some(n)))
                         .collect();
                     items.push(GraphItem::Frames(FrameDeclaration {
@@ -202,9 +270,9 @@ impl<'a> Lowerer<'a> {
                 }
                 "edge_declaration" => {
                     let (Some(name), Some(source), Some(target)) = (
-                        self.ident(child.child_by_field_name("name")),
-                        self.ident(child.child_by_field_name("source")),
-                        self.ident(child.child_by_field_name("target")),
+                        self.ident(child.child_by_field_id(fields().name.get())),
+                        self.ident(child.child_by_field_id(fields().source.get())),
+                        self.ident(child.child_by_field_id(fields().target.get())),
                     ) else {
                         continue;
                     };
@@ -232,21 +300,21 @@ impl<'a> Lowerer<'a> {
             if child.kind() != "relation_item" {
                 continue;
             }
-            let Some(name) = self.ident(child.child_by_field_name("name")) else {
+            let Some(name) = self.ident(child.child_by_field_id(fields().name.get())) else {
                 continue;
             };
             let body = child
-                .child_by_field_name("body")
+                .child_by_field_id(fields().body.get())
                 .map(|b| self.constraint(b));
-            let termination = child.child_by_field_name("termination").map(|t| {
+            let termination = child.child_by_field_id(fields().termination.get()).map(|t| {
                 let mut c = t.walk();
                 let items = t
                     .named_children(&mut c)
                     .filter(|i| i.kind() == "termination_item")
                     .filter_map(|i| {
                         Some(TerminationItem {
-                            name: self.ident(i.child_by_field_name("name"))?,
-                            body: i.child_by_field_name("body").map(|b| self.constraint(b)),
+                            name: self.ident(i.child_by_field_id(fields().name.get()))?,
+                            body: i.child_by_field_id(fields().body.get()).map(|b| self.constraint(b)),
                             span: span(i),
                         })
                     })
@@ -285,8 +353,10 @@ impl<'a> Lowerer<'a> {
             .filter(|i| i.kind() == "overall_condition_item")
             .filter_map(|i| {
                 Some(OverallItem {
-                    name: self.ident(i.child_by_field_name("name"))?,
-                    body: i.child_by_field_name("body").map(|b| self.overall(b)),
+                    name: self.ident(i.child_by_field_id(fields().name.get()))?,
+                    body: i
+                        .child_by_field_id(fields().body.get())
+                        .map(|b| self.overall(b)),
                     span: span(i),
                 })
             })
@@ -301,7 +371,7 @@ impl<'a> Lowerer<'a> {
     fn overall(&mut self, node: Node<'_>) -> Overall {
         let kind = match node.kind() {
             "end_condition" => {
-                let value = node.child_by_field_name("value");
+                let value = node.child_by_field_id(fields().value.get());
                 let text = value.map_or("1", |v| self.text(v));
                 if text.parse::<f64>().ok() != Some(1.0) {
                     self.diagnostics.push(
@@ -316,14 +386,17 @@ impl<'a> Lowerer<'a> {
                 Some(i) => OverallKind::Reference(i),
                 None => OverallKind::Missing,
             },
-            "not_condition" => OverallKind::Not(Box::new(self.overall_field(node, "body"))),
+            "not_condition" => OverallKind::Not(Box::new(self.overall_field(node, fields().body))),
             "parenthesized_condition" => {
-                OverallKind::Paren(Box::new(self.overall_field(node, "body")))
+                OverallKind::Paren(Box::new(self.overall_field(node, fields().body)))
             }
             "binary_condition" => {
-                let left = Box::new(self.overall_field(node, "left"));
-                let right = Box::new(self.overall_field(node, "right"));
-                match node.child_by_field_name("operator").map(|o| self.text(o)) {
+                let left = Box::new(self.overall_field(node, fields().left));
+                let right = Box::new(self.overall_field(node, fields().right));
+                match node
+                    .child_by_field_id(fields().operator.get())
+                    .map(|o| self.text(o))
+                {
                     Some("AND") => OverallKind::And(left, right),
                     _ => OverallKind::Or(left, right),
                 }
@@ -336,8 +409,8 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn overall_field(&mut self, node: Node<'_>, field: &str) -> Overall {
-        match node.child_by_field_name(field) {
+    fn overall_field(&mut self, node: Node<'_>, field: FieldId) -> Overall {
+        match node.child_by_field_id(field.get()) {
             Some(n) => self.overall(n),
             None => Overall {
                 kind: OverallKind::Missing,
@@ -346,8 +419,8 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn constraint_field(&mut self, node: Node<'_>, field: &str) -> Constraint {
-        match node.child_by_field_name(field) {
+    fn constraint_field(&mut self, node: Node<'_>, field: FieldId) -> Constraint {
+        match node.child_by_field_id(field.get()) {
             Some(n) => self.constraint(n),
             None => Constraint {
                 kind: ConstraintKind::Missing,
@@ -359,40 +432,45 @@ impl<'a> Lowerer<'a> {
     pub fn constraint(&mut self, node: Node<'_>) -> Constraint {
         let kind = match node.kind() {
             "binary_constraint" => {
-                let left = Box::new(self.constraint_field(node, "left"));
-                let right = Box::new(self.constraint_field(node, "right"));
-                match node.child_by_field_name("operator").map(|o| self.text(o)) {
+                let left = Box::new(self.constraint_field(node, fields().left));
+                let right = Box::new(self.constraint_field(node, fields().right));
+                match node
+                    .child_by_field_id(fields().operator.get())
+                    .map(|o| self.text(o))
+                {
                     Some("AND") => ConstraintKind::And(left, right),
                     _ => ConstraintKind::Or(left, right),
                 }
             }
-            "not_constraint" => ConstraintKind::Not(Box::new(self.constraint_field(node, "body"))),
+            "not_constraint" => {
+                ConstraintKind::Not(Box::new(self.constraint_field(node, fields().body)))
+            }
             "parenthesized_constraint" => {
-                ConstraintKind::Paren(Box::new(self.constraint_field(node, "body")))
+                ConstraintKind::Paren(Box::new(self.constraint_field(node, fields().body)))
             }
             "fixed_constraint" => ConstraintKind::Fixed(self.pose_field(node)),
             "start_constraint" => ConstraintKind::Start(self.pose_field(node)),
             "goal_constraint" => ConstraintKind::Goal(self.pose_field(node)),
             "interpolation_constraint" => self.interpolation(node),
             "comparison_constraint" => {
-                let op_node = node.child_by_field_name("operator");
+                let op_node = node.child_by_field_id(fields().operator.get());
                 ConstraintKind::Compare(Comparison {
-                    left: self.expr_field(node, "left"),
+                    left: self.expr_field(node, fields().left),
                     op: op_node
                         .and_then(|o| CompareOp::from_text(self.text(o)))
                         .unwrap_or(CompareOp::Eq),
                     op_span: op_node.map_or(span(node), span),
-                    right: self.expr_field(node, "right"),
-                    unit: self.unit(node.child_by_field_name("unit")),
+                    right: self.expr_field(node, fields().right),
+                    unit: self.unit(node.child_by_field_id(fields().unit.get())),
                 })
             }
             "range_constraint" => ConstraintKind::Range(RangeConstraint {
-                value: self.expr_field(node, "value"),
-                lower: self.expr_field(node, "lower"),
-                upper: self.expr_field(node, "upper"),
-                unit: self.unit(node.child_by_field_name("unit")),
+                value: self.expr_field(node, fields().value),
+                lower: self.expr_field(node, fields().lower),
+                upper: self.expr_field(node, fields().upper),
+                unit: self.unit(node.child_by_field_id(fields().unit.get())),
             }),
-            "track_constraint" => match self.ident(node.child_by_field_name("dof")) {
+            "track_constraint" => match self.ident(node.child_by_field_id(fields().dof.get())) {
                 Some(dof) => ConstraintKind::Track(dof),
                 None => ConstraintKind::Missing,
             },
@@ -405,15 +483,17 @@ impl<'a> Lowerer<'a> {
     }
 
     fn interpolation(&mut self, node: Node<'_>) -> ConstraintKind {
-        let kind_node = node.child_by_field_name("kind");
+        let kind_node = node.child_by_field_id(fields().kind.get());
         let kind = kind_node
             .and_then(|k| InterpolationKind::from_keyword(self.text(k)))
             .unwrap_or(InterpolationKind::Linear);
         let kind_span = kind_node.map_or(span(node), span);
         let mut cursor = node.walk();
-        let pose_nodes: Vec<Node<'_>> = node.children_by_field_name("pose", &mut cursor).collect();
+        let pose_nodes: Vec<Node<'_>> = node
+            .children_by_field_id(fields().pose, &mut cursor)
+            .collect();
         let poses: Vec<Pose> = pose_nodes.into_iter().map(|p| self.pose(p)).collect();
-        if let Some(end) = node.child_by_field_name("end") {
+        if let Some(end) = node.child_by_field_id(fields().end.get()) {
             let end_text = self.text(end);
             if !end.is_missing()
                 && !end.has_error()
@@ -453,7 +533,7 @@ impl<'a> Lowerer<'a> {
     }
 
     fn pose_field(&mut self, node: Node<'_>) -> Pose {
-        match node.child_by_field_name("value") {
+        match node.child_by_field_id(fields().value.get()) {
             Some(p) => self.pose(p),
             None => Pose {
                 elements: Vec::new(),
@@ -465,7 +545,7 @@ impl<'a> Lowerer<'a> {
     fn pose(&mut self, node: Node<'_>) -> Pose {
         let mut cursor = node.walk();
         let element_nodes: Vec<Node<'_>> = node
-            .children_by_field_name("element", &mut cursor)
+            .children_by_field_id(fields().element, &mut cursor)
             .collect();
         let elements: Vec<Expr> = element_nodes.into_iter().map(|e| self.expr(e)).collect();
         if elements.len() != 6 && !node.has_error() {
@@ -489,8 +569,8 @@ impl<'a> Lowerer<'a> {
         })
     }
 
-    fn expr_field(&mut self, node: Node<'_>, field: &str) -> Expr {
-        match node.child_by_field_name(field) {
+    fn expr_field(&mut self, node: Node<'_>, field: FieldId) -> Expr {
+        match node.child_by_field_id(field.get()) {
             Some(n) => self.expr(n),
             None => Expr {
                 kind: ExprKind::Missing,
@@ -502,7 +582,7 @@ impl<'a> Lowerer<'a> {
     pub fn expr(&mut self, node: Node<'_>) -> Expr {
         let kind = match node.kind() {
             "number_literal" => {
-                let number = node.child_by_field_name("value");
+                let number = node.child_by_field_id(fields().value.get());
                 let text = number.map_or("", |n| self.text(n));
                 let value = match text.parse::<f64>() {
                     Ok(v) if v.is_finite() => v,
@@ -522,7 +602,7 @@ impl<'a> Lowerer<'a> {
                 };
                 ExprKind::Number {
                     value,
-                    unit: self.unit(node.child_by_field_name("unit")),
+                    unit: self.unit(node.child_by_field_id(fields().unit.get())),
                 }
             }
             "pi_literal" => ExprKind::Pi,
@@ -533,7 +613,7 @@ impl<'a> Lowerer<'a> {
             "vector_literal" => {
                 let mut cursor = node.walk();
                 let nodes: Vec<Node<'_>> = node
-                    .children_by_field_name("element", &mut cursor)
+                    .children_by_field_id(fields().element, &mut cursor)
                     .collect();
                 let elements: Vec<Expr> = nodes.into_iter().map(|e| self.expr(e)).collect();
                 if elements.len() != 3 && !node.has_error() {
@@ -544,30 +624,38 @@ impl<'a> Lowerer<'a> {
                 }
                 ExprKind::Vector(elements)
             }
-            "parenthesized_expression" => ExprKind::Paren(Box::new(self.expr_field(node, "body"))),
+            "parenthesized_expression" => {
+                ExprKind::Paren(Box::new(self.expr_field(node, fields().body)))
+            }
             "unary_expression" => ExprKind::Unary {
-                op: match node.child_by_field_name("operator").map(|o| self.text(o)) {
+                op: match node
+                    .child_by_field_id(fields().operator.get())
+                    .map(|o| self.text(o))
+                {
                     Some("+") => UnaryOp::Plus,
                     _ => UnaryOp::Neg,
                 },
-                operand: Box::new(self.expr_field(node, "operand")),
+                operand: Box::new(self.expr_field(node, fields().operand)),
             },
             "binary_expression" => ExprKind::Binary {
-                op: match node.child_by_field_name("operator").map(|o| self.text(o)) {
+                op: match node
+                    .child_by_field_id(fields().operator.get())
+                    .map(|o| self.text(o))
+                {
                     Some("+") => BinaryOp::Add,
                     Some("-") => BinaryOp::Sub,
                     Some("/") => BinaryOp::Div,
                     Some("×") => BinaryOp::Cross,
                     _ => BinaryOp::Mul,
                 },
-                left: Box::new(self.expr_field(node, "left")),
-                right: Box::new(self.expr_field(node, "right")),
+                left: Box::new(self.expr_field(node, fields().left)),
+                right: Box::new(self.expr_field(node, fields().right)),
             },
             "call_expression" => self.call(node),
             "member_expression" => {
                 match (
-                    self.ident(node.child_by_field_name("object")),
-                    self.ident(node.child_by_field_name("member")),
+                    self.ident(node.child_by_field_id(fields().object.get())),
+                    self.ident(node.child_by_field_id(fields().member.get())),
                 ) {
                     (Some(object), Some(member)) => ExprKind::Member { object, member },
                     _ => ExprKind::Missing,
@@ -582,13 +670,13 @@ impl<'a> Lowerer<'a> {
     }
 
     fn call(&mut self, node: Node<'_>) -> ExprKind {
-        let Some(function_node) = node.child_by_field_name("function") else {
+        let Some(function_node) = node.child_by_field_id(fields().function.get()) else {
             return ExprKind::Missing;
         };
         let (qualifier, function) = match function_node.kind() {
             "member_expression" => (
-                self.ident(function_node.child_by_field_name("object")),
-                self.ident(function_node.child_by_field_name("member")),
+                self.ident(function_node.child_by_field_id(fields().object.get())),
+                self.ident(function_node.child_by_field_id(fields().member.get())),
             ),
             _ => (None, self.ident(Some(function_node))),
         };
@@ -596,10 +684,10 @@ impl<'a> Lowerer<'a> {
             return ExprKind::Missing;
         };
         let mut args = Vec::new();
-        if let Some(list) = node.child_by_field_name("arguments") {
+        if let Some(list) = node.child_by_field_id(fields().arguments.get()) {
             let mut cursor = list.walk();
             let nodes: Vec<Node<'_>> = list
-                .children_by_field_name("argument", &mut cursor)
+                .children_by_field_id(fields().argument, &mut cursor)
                 .collect();
             args = nodes.into_iter().map(|a| self.expr(a)).collect();
         }
