@@ -106,6 +106,8 @@ pub struct Obstacle {
     pub name: String,
     pub world_from_obstacle: Pose,
     pub solids: Vec<Solid>,
+    /// Named frames on the obstacle (`Tisch.Tischkante`): `obstacle_from_frame`.
+    pub frames: BTreeMap<String, Pose>,
 }
 
 /// A manipulated object: its origin frame is the object's name in tasks.
@@ -126,6 +128,17 @@ impl Cell {
     }
     pub fn obstacle(&self, name: &str) -> Option<&Obstacle> {
         self.obstacles.iter().find(|o| o.name == name)
+    }
+    /// A named frame of an object (`object_from_frame`) or an obstacle
+    /// (`obstacle_from_frame`), as tasks write `Owner.Frame`.
+    pub fn named_frame(&self, owner: &str, frame: &str) -> Option<&Pose> {
+        self.object(owner)
+            .and_then(|o| o.frames.get(frame))
+            .or_else(|| self.obstacle(owner).and_then(|o| o.frames.get(frame)))
+    }
+    /// Whether `name` is a robot, an obstacle or an object of the cell.
+    pub fn has_name(&self, name: &str) -> bool {
+        self.robot(name).is_some() || self.object(name).is_some() || self.obstacle(name).is_some()
     }
 }
 
@@ -264,6 +277,8 @@ struct RawObstacle {
     #[serde(default)]
     pose: Option<SVec>,
     shape: Vec<RawShape>,
+    #[serde(default)]
+    frames: BTreeMap<String, SVec>,
 }
 
 #[derive(Deserialize)]
@@ -544,10 +559,15 @@ pub(crate) fn load_cell(
             None => Pose::identity(),
         };
         let solids = shapes(&ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
+        let mut frames = BTreeMap::new();
+        for (k, v) in &o.frames {
+            frames.insert(k.clone(), ctx.pose(v, &f(&format!("frames.{k}")))?);
+        }
         obstacles.push(Obstacle {
             name: o.name.get_ref().clone(),
             world_from_obstacle,
             solids,
+            frames,
         });
     }
 

@@ -453,7 +453,7 @@ fn add_arm(b: &mut SceneBuilder, r: &CellRobot) -> Result<Arm, SceneError> {
     }
     for (i, (fi, bi)) in ids.iter().enumerate() {
         for (fj, bj) in ids.iter().skip(i + 1) {
-            if fi.abs_diff(*fj) <= 1 {
+            if fi.abs_diff(*fj) <= 2 {
                 b.allow(*bi, *bj);
             }
         }
