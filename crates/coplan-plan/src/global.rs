@@ -90,7 +90,8 @@ struct Graph {
     parent: Vec<usize>,
     jobs: VecDeque<Job>,
     tried: BTreeSet<(usize, usize)>,
-    best_distance: f64,
+    /// Per node: the smallest goal distance of runs from it towards the goal.
+    run_best: Vec<f64>,
     intermediate: u64,
 }
 
@@ -122,7 +123,7 @@ impl Graph {
             parent: vec![],
             jobs: VecDeque::new(),
             tried: BTreeSet::new(),
-            best_distance: problem.goal.distance(&problem.space, &problem.start),
+            run_best: vec![],
             intermediate: 0,
         };
         g.add_node(problem.start, START);
@@ -146,6 +147,7 @@ impl Graph {
         self.nodes.push(Node { q, space });
         self.adj.push(vec![]);
         self.parent.push(id);
+        self.run_best.push(f64::INFINITY);
         self.spaces[space].members.push(id);
         id
     }
@@ -242,6 +244,29 @@ impl Graph {
             }
         }
         None
+    }
+
+    /// Smallest goal distance among configurations reached from the start by
+    /// time-monotone paths (nodes and the ends of runs from them).
+    fn best_distance(&self, problem: &Problem) -> f64 {
+        let start = self.spaces[START].members[0];
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack = vec![start];
+        seen[start] = true;
+        let mut best = f64::INFINITY;
+        while let Some(u) = stack.pop() {
+            let d = problem.goal.distance(&problem.space, &self.nodes[u].q);
+            best = best.min(d).min(self.run_best[u]);
+            for &e in &self.adj[u] {
+                let edge = &self.edges[e];
+                let v = if edge.a == u { edge.b } else { edge.a };
+                if !seen[v] && self.nodes[v].q.t >= self.nodes[u].q.t {
+                    seen[v] = true;
+                    stack.push(v);
+                }
+            }
+        }
+        best
     }
 
     fn path_from(&self, seq: &[(usize, usize)]) -> Vec<Config> {
@@ -383,7 +408,7 @@ pub fn plan<W: PlanningWorld>(
     let mut turn = 0usize;
     loop {
         if let Some(stop) = ctx.interrupted() {
-            return Ok(stopped(ctx, stop, &graphs, &states));
+            return Ok(stopped(ctx, problem, stop, &graphs, &states));
         }
         let gi = turn % graphs.len();
         turn += 1;
@@ -398,7 +423,7 @@ pub fn plan<W: PlanningWorld>(
                 };
                 return Ok(solved(ctx, path, &graphs, &states, seed));
             }
-            Turn::Stopped(stop) => return Ok(stopped(ctx, stop, &graphs, &states)),
+            Turn::Stopped(stop) => return Ok(stopped(ctx, problem, stop, &graphs, &states)),
             Turn::Worked => {}
         }
     }
@@ -406,6 +431,7 @@ pub fn plan<W: PlanningWorld>(
 
 /// Runs the local planner once outside a global search (for tests and for
 /// callers that want only the local strategy of seed 6.6).
+#[allow(clippy::too_many_arguments)]
 pub fn local_plan<W: PlanningWorld>(
     space: &StateSpace,
     world: &mut W,
@@ -531,13 +557,10 @@ fn after_run<W: PlanningWorld>(
     run: LocalPath,
 ) -> Turn {
     let space = &problem.space;
-    let from_reaches_start = g.find(from_node) == g.find(g.spaces[START].members[0]);
-    if from_reaches_start {
-        let last = run.configs.last().copied().unwrap_or(g.nodes[from_node].q);
-        let d = problem.goal.distance(space, &last).min(run.best_distance_m);
-        if to == GOAL {
-            g.best_distance = g.best_distance.min(d);
-        }
+    if to == GOAL {
+        let d = run.best_distance_m;
+        let b = &mut g.run_best[from_node];
+        *b = b.min(d);
     }
     match run.outcome {
         LocalOutcome::Arrived => {
@@ -554,11 +577,25 @@ fn after_run<W: PlanningWorld>(
                 }
             }
             let first_arrival = g.spaces[to].members.is_empty();
-            let n = g.add_node(q, to);
-            g.add_edge(from_node, n, run.configs, space);
-            if to == GOAL || g.find(n) == g.find(g.spaces[START].members[0]) {
-                g.best_distance = g.best_distance.min(problem.goal.distance(space, &q));
+            // An arrival at an existing configuration (a goal space of
+            // dimension 0, such as the start) joins that node.
+            let same = g.spaces[to]
+                .members
+                .iter()
+                .copied()
+                .find(|&m| space.distance(&g.nodes[m].q, &q) <= ctx.opts.goal_tolerance_m);
+            let n = match same {
+                Some(m) => m,
+                None => g.add_node(q, to),
+            };
+            if n == from_node {
+                return Turn::Worked;
             }
+            let mut configs = run.configs;
+            if let Some(last) = configs.last_mut() {
+                *last = g.nodes[n].q;
+            }
+            g.add_edge(from_node, n, configs, space);
             if let Some(seq) = g.solution() {
                 return Turn::Solved(seq);
             }
@@ -578,7 +615,6 @@ fn after_run<W: PlanningWorld>(
                     to: START,
                 });
             }
-            let _ = ctx;
             Turn::Worked
         }
         LocalOutcome::DeadEnd => Turn::Worked,
@@ -624,7 +660,7 @@ fn new_intermediate<W: PlanningWorld>(
             break;
         }
     }
-    let Some(q) = found else { return None };
+    let q = found?;
     let mut goal = GoalSpace::configuration(&q);
     if ctx.opts.goal_mode == GoalMode::Spaces {
         for dof in [Dof::Rx, Dof::Ry, Dof::Rz] {
@@ -644,11 +680,20 @@ fn new_intermediate<W: PlanningWorld>(
     });
     g.intermediate += 1;
     ctx.stats.intermediate_goal_spaces += 1;
+    // The N nearest goal spaces: by their nearest configuration, or, for a
+    // space without configurations yet, by the distance of the sample to it.
     let mut near: Vec<(f64, usize)> = (0..id)
-        .filter_map(|s| g.space_distance(s, id, space).map(|(d, _)| (d, s)))
+        .map(|s| match g.space_distance(s, id, space) {
+            Some((d, _)) => (d, s),
+            None => (g.spaces[s].goal.distance(space, &q), s),
+        })
         .collect();
     near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     near.truncate(ctx.opts.nearest_n.max(1));
+    // The task's goal space is always among them.
+    if !near.iter().any(|&(_, s)| s == GOAL) {
+        near.push((f64::INFINITY, GOAL));
+    }
     for &(_, s) in &near {
         g.jobs.push_back(Job::Reach { from: s, to: id });
     }
@@ -681,6 +726,7 @@ fn finish<W: PlanningWorld>(
 
 fn stopped<W: PlanningWorld>(
     ctx: Ctx<'_, W>,
+    problem: &Problem,
     stop: Stop,
     graphs: &[Graph],
     states: &[KinematicStateIndex],
@@ -690,7 +736,7 @@ fn stopped<W: PlanningWorld>(
         Stop::Budget => PlanStatus::BudgetExhausted {
             best_distance_to_goal_m: graphs
                 .iter()
-                .map(|g| g.best_distance)
+                .map(|g| g.best_distance(problem))
                 .fold(f64::INFINITY, f64::min),
             intermediate_goal_spaces: ctx.stats.intermediate_goal_spaces,
             validity_checks: ctx.stats.validity_checks,

@@ -71,6 +71,11 @@ pub struct LocalPath {
 
 type V = [f64; COORDS];
 
+/// `a < b`, false when either is NaN.
+fn lt(a: f64, b: f64) -> bool {
+    a < b
+}
+
 fn sub(a: &Config, b: &Config) -> V {
     let mut v = [0.0; COORDS];
     for (i, x) in v.iter_mut().enumerate() {
@@ -195,11 +200,11 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                     break 'run LocalOutcome::DeadEnd;
                 };
                 let dn = self.goal_distance(&next);
-                if dn < best - 1e-6 * opts.d_schutz_m {
+                if dn < best - 0.01 * opts.d_schutz_m {
                     stagnant = 0;
                 } else {
                     stagnant += 1;
-                    if stagnant > 200 {
+                    if stagnant > 100 {
                         break 'run LocalOutcome::DeadEnd;
                     }
                 }
@@ -315,7 +320,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             })
             .sum::<f64>()
             .sqrt();
-        if !(norm > 1e-12) || !norm.is_finite() {
+        if !lt(1e-12, norm) || !norm.is_finite() {
             return None;
         }
         for x in &mut dir {
@@ -347,7 +352,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             let mut n = add_scaled(&c, &dir, ds);
             n.t = n.t.clamp(tint.0, tint.1);
             let pn = self.pot(&n, weight);
-            if !(pn < pc) {
+            if !lt(pn, pc) {
                 // Discretisation overshoot around a minimum: refine, then stop.
                 if ds > ds_full / 8.0 {
                     ds *= 0.5;
@@ -361,7 +366,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                 continue;
             }
             // Boundary reached: stop unless it improves on the last boundary hit.
-            if !(pn < last_boundary) {
+            if !lt(pn, last_boundary) {
                 break;
             }
             last_boundary = pn;
@@ -561,7 +566,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             f64::INFINITY
         };
         let gamma = gamma1.min(gamma2);
-        if !(gamma > 1e-9) {
+        if !lt(1e-9, gamma) {
             return;
         }
         // Side axes orthogonal to the colliding step's rotation axis.

@@ -1,0 +1,341 @@
+//! The global strategy (seed 6.7) on synthetic worlds: intermediate goal
+//! spaces, time monotonicity, guard layer, kinematic states, determinism,
+//! cancellation, budgets and invalid starts or goals.
+
+mod common;
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use common::*;
+use coplan_plan::*;
+
+const D: f64 = 0.02;
+
+fn opts() -> PlannerOptions {
+    PlannerOptions {
+        d_schutz_m: D,
+        termination: Termination::checks(400_000),
+        ..PlannerOptions::default()
+    }
+}
+
+/// A wall across the way: sliding cannot pass it towards the goal
+/// configuration, so intermediate goal spaces are needed.
+fn wall_problem() -> (Problem, PointWorld) {
+    let wall = Capsule::new([1.0, -0.8], [1.0, 0.8], 0.05);
+    let problem = Problem {
+        space: plane_space(0.1),
+        start: xy(0.0, 0.0, 0.0),
+        goal: GoalSpace::configuration(&xy(2.0, 0.0, 1.0)),
+        states: vec![KinematicStateIndex(0)],
+    };
+    (problem, PointWorld::new(vec![wall]))
+}
+
+fn no_cancel() -> AtomicBool {
+    AtomicBool::new(false)
+}
+
+#[test]
+fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
+    let (problem, mut world) = wall_problem();
+    for seed in 0..8 {
+        let r = plan(&problem, &mut world, &opts(), seed, &no_cancel()).unwrap();
+        assert_eq!(r.status, PlanStatus::Solved, "seed {seed}: {:?}", r.status);
+        assert!(
+            r.stats.intermediate_goal_spaces >= 1,
+            "seed {seed}: solved without subgoals?"
+        );
+        let path = r.path.unwrap();
+        assert_path_ok(
+            &mut world,
+            &path,
+            &problem.start,
+            &problem.goal,
+            &problem.space,
+            D,
+        );
+        assert!(r.stats.path_length_m <= r.stats.raw_path_length_m + 1e-12);
+        assert!(r.stats.validity_checks > 0 && r.stats.motion_checks > 0);
+        assert_eq!(r.stats.path_configs as usize, path.configs.len());
+    }
+}
+
+#[test]
+fn goal_space_at_time_one_and_ablations() {
+    let (mut problem, mut world) = wall_problem();
+    problem.goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::X), 2.0);
+    let variants = [
+        opts(),
+        PlannerOptions {
+            goal_mode: GoalMode::Configurations,
+            ..opts()
+        },
+        PlannerOptions {
+            weighting: Weighting::Fixed(1.0),
+            ..opts()
+        },
+        PlannerOptions {
+            sliding: false,
+            ..opts()
+        },
+        PlannerOptions {
+            post_process: false,
+            ..opts()
+        },
+    ];
+    for (i, o) in variants.iter().enumerate() {
+        let r = plan(&problem, &mut world, o, 3, &no_cancel()).unwrap();
+        assert_eq!(r.status, PlanStatus::Solved, "variant {i}: {:?}", r.status);
+        let path = r.path.unwrap();
+        assert_path_ok(
+            &mut world,
+            &path,
+            &problem.start,
+            &problem.goal,
+            &problem.space,
+            D,
+        );
+        if !o.post_process {
+            assert_eq!(r.stats.path_length_m, r.stats.raw_path_length_m);
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_path_different_seeds_differ() {
+    let (problem, mut world) = wall_problem();
+    let a = plan(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
+    let b = plan(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
+    assert_eq!(a.path, b.path);
+    assert_eq!(a.stats.validity_checks, b.stats.validity_checks);
+    assert_eq!(
+        a.stats.intermediate_goal_spaces,
+        b.stats.intermediate_goal_spaces
+    );
+    let paths: Vec<_> = (1..6)
+        .map(|s| {
+            plan(&problem, &mut world, &opts(), s, &no_cancel())
+                .unwrap()
+                .path
+        })
+        .collect();
+    assert!(
+        paths.windows(2).any(|w| w[0] != w[1]),
+        "five seeds gave one path"
+    );
+}
+
+#[test]
+fn cancellation_before_and_during_planning() {
+    let (problem, mut world) = wall_problem();
+    let r = plan(&problem, &mut world, &opts(), 1, &AtomicBool::new(true)).unwrap();
+    assert_eq!(r.status, PlanStatus::Cancelled);
+    assert!(r.path.is_none());
+
+    let flag = Arc::new(AtomicBool::new(false));
+    world.cancel_after = Some((world.checks + 50, flag.clone()));
+    let r = plan(&problem, &mut world, &opts(), 1, &flag).unwrap();
+    assert_eq!(r.status, PlanStatus::Cancelled);
+    // Polled often: few checks after the flag was set.
+    assert!(
+        r.stats.validity_checks < 50 + 200,
+        "{} checks",
+        r.stats.validity_checks
+    );
+}
+
+#[test]
+fn budget_exhaustion_reports_how_far_it_got() {
+    // The goal is enclosed: no path exists.
+    let walls = vec![
+        Capsule::new([1.6, -0.4], [2.4, -0.4], 0.03),
+        Capsule::new([1.6, 0.4], [2.4, 0.4], 0.03),
+        Capsule::new([1.6, -0.4], [1.6, 0.4], 0.03),
+        Capsule::new([2.4, -0.4], [2.4, 0.4], 0.03),
+    ];
+    let mut world = PointWorld::new(walls);
+    let problem = Problem {
+        space: plane_space(0.1),
+        start: xy(0.0, 0.0, 0.0),
+        goal: GoalSpace::configuration(&xy(2.0, 0.0, 1.0)),
+        states: vec![KinematicStateIndex(0)],
+    };
+    let o = PlannerOptions {
+        termination: Termination::checks(30_000),
+        ..opts()
+    };
+    let r = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    match r.status {
+        PlanStatus::BudgetExhausted {
+            best_distance_to_goal_m,
+            intermediate_goal_spaces,
+            validity_checks,
+            motion_checks,
+        } => {
+            assert!(
+                best_distance_to_goal_m > 0.3 && best_distance_to_goal_m < 2.1,
+                "best distance {best_distance_to_goal_m}"
+            );
+            assert!(intermediate_goal_spaces > 0);
+            assert!(validity_checks + motion_checks >= 30_000);
+        }
+        other => panic!("expected budget exhaustion, got {other:?}"),
+    }
+    // Same budget, same outcome (deterministic budget).
+    let r2 = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    assert_eq!(r.status, r2.status);
+
+    let o = PlannerOptions {
+        termination: Termination::time(std::time::Duration::from_millis(50)),
+        ..opts()
+    };
+    let r = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    assert!(matches!(r.status, PlanStatus::BudgetExhausted { .. }));
+    assert!(r.stats.planning_time_s < 5.0);
+}
+
+#[test]
+fn invalid_start_and_goal_carry_the_worlds_reasons() {
+    let wall = Capsule::new([1.0, -0.8], [1.0, 0.8], 0.05);
+    let mut world = PointWorld::per_state(vec![vec![wall], vec![wall]]);
+    let states = vec![KinematicStateIndex(0), KinematicStateIndex(1)];
+    let problem = Problem {
+        space: plane_space(0.1),
+        start: xy(1.0, 0.0, 0.0),
+        goal: GoalSpace::configuration(&xy(2.0, 0.0, 1.0)),
+        states: states.clone(),
+    };
+    let r = plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
+    assert_eq!(
+        r.status,
+        PlanStatus::StartInvalid {
+            reasons: vec![
+                (KinematicStateIndex(0), Why::Obstacle(0)),
+                (KinematicStateIndex(1), Why::Obstacle(0))
+            ]
+        }
+    );
+    let problem = Problem {
+        start: xy(0.0, 0.0, 0.0),
+        goal: GoalSpace::configuration(&xy(1.0, 0.5, 1.0)),
+        ..problem
+    };
+    let r = plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
+    assert!(matches!(r.status, PlanStatus::GoalInvalid { ref reasons } if reasons.len() == 2));
+}
+
+#[test]
+fn problem_errors() {
+    let (mut problem, mut world) = wall_problem();
+    problem.states.clear();
+    assert_eq!(
+        plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap_err(),
+        ProblemError::NoKinematicStates
+    );
+    let (mut problem, _) = wall_problem();
+    problem.start.pose[2] = 0.5;
+    assert!(matches!(
+        plan(&problem, &mut world, &opts(), 0, &no_cancel()),
+        Err(ProblemError::StartContradictsValue { .. })
+    ));
+    let (mut problem, _) = wall_problem();
+    problem.start.t = 0.5;
+    problem.goal = GoalSpace::at_time(0.2);
+    assert!(matches!(
+        plan(&problem, &mut world, &opts(), 0, &no_cancel()),
+        Err(ProblemError::GoalBeforeStart { .. })
+    ));
+    let (problem, _) = wall_problem();
+    let o = PlannerOptions {
+        d_schutz_m: 0.0,
+        ..opts()
+    };
+    assert!(matches!(
+        plan(&problem, &mut world, &o, 0, &no_cancel()),
+        Err(ProblemError::InvalidOption {
+            name: "d_schutz_m",
+            ..
+        })
+    ));
+}
+
+/// 6.7.3: one graph per admissible state, worked quasi-parallel; the state
+/// in which the goal is enclosed does not block the other.
+#[test]
+fn kinematic_states_worked_quasi_parallel() {
+    let wall = Capsule::new([1.0, -0.8], [1.0, 0.8], 0.05);
+    let enclosed = vec![
+        wall,
+        Capsule::new([1.6, -0.4], [2.4, -0.4], 0.03),
+        Capsule::new([1.6, 0.4], [2.4, 0.4], 0.03),
+        Capsule::new([1.6, -0.4], [1.6, 0.4], 0.03),
+        Capsule::new([2.4, -0.4], [2.4, 0.4], 0.03),
+    ];
+    // State 2: start invalid (not admissible).
+    let blocked_start = vec![Capsule::new([-0.1, 0.0], [0.1, 0.0], 0.05)];
+    let mut world = PointWorld::per_state(vec![enclosed, vec![wall], blocked_start]);
+    let problem = Problem {
+        space: plane_space(0.1),
+        start: xy(0.0, 0.0, 0.0),
+        goal: GoalSpace::at_time(1.0)
+            .with(Coordinate::Pose(Dof::X), 2.0)
+            .with(Coordinate::Pose(Dof::Y), 0.0),
+        states: vec![
+            KinematicStateIndex(0),
+            KinematicStateIndex(1),
+            KinematicStateIndex(2),
+        ],
+    };
+    let r = plan(&problem, &mut world, &opts(), 9, &no_cancel()).unwrap();
+    assert_eq!(r.status, PlanStatus::Solved);
+    assert_eq!(
+        r.stats.admissible_states,
+        vec![KinematicStateIndex(0), KinematicStateIndex(1)]
+    );
+    let path = r.path.unwrap();
+    assert_eq!(path.state, KinematicStateIndex(1));
+    assert_path_ok(
+        &mut world,
+        &path,
+        &problem.start,
+        &problem.goal,
+        &problem.space,
+        D,
+    );
+}
+
+/// A range constraint (seed 6.6.6) that the straight way would leave.
+#[test]
+fn range_constraints_reject_and_repel() {
+    let (mut problem, mut world) = wall_problem();
+    problem.space = problem.space.with_range(RangeConstraint {
+        coordinate: Coordinate::Pose(Dof::Y),
+        lower: None,
+        upper: Some(1.2),
+    });
+    for rp in [
+        None,
+        Some(RangePotential {
+            weight: 1e-3,
+            exponent: 1.0,
+        }),
+    ] {
+        let o = PlannerOptions {
+            range_potential: rp,
+            ..opts()
+        };
+        let r = plan(&problem, &mut world, &o, 11, &no_cancel()).unwrap();
+        assert_eq!(r.status, PlanStatus::Solved);
+        let path = r.path.unwrap();
+        assert_path_ok(
+            &mut world,
+            &path,
+            &problem.start,
+            &problem.goal,
+            &problem.space,
+            D,
+        );
+    }
+}
