@@ -114,6 +114,9 @@ pub struct Obstacle {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellObject {
     pub name: String,
+    /// Where the object rests when no task relation moves it (`world_from_object`),
+    /// for tasks whose object pose "comes from the ENVIRONMENT".
+    pub world_from_object: Option<Pose>,
     pub solids: Vec<Solid>,
     /// Named auxiliary frames: `object_from_frame`.
     pub frames: BTreeMap<String, Pose>,
@@ -285,6 +288,8 @@ struct RawObstacle {
 #[serde(deny_unknown_fields)]
 struct RawObject {
     name: Spanned<String>,
+    #[serde(default)]
+    pose: Option<SVec>,
     shape: Vec<RawShape>,
     #[serde(default)]
     frames: BTreeMap<String, SVec>,
@@ -580,7 +585,12 @@ pub(crate) fn load_cell(
         for (k, v) in &o.frames {
             frames.insert(k.clone(), ctx.pose(v, &f(&format!("frames.{k}")))?);
         }
+        let world_from_object = match &o.pose {
+            Some(p) => Some(ctx.pose(p, &f("pose"))?),
+            None => None,
+        };
         objects.push(CellObject {
+            world_from_object,
             name: o.name.get_ref().clone(),
             solids,
             frames,
