@@ -204,7 +204,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                     stagnant = 0;
                 } else {
                     stagnant += 1;
-                    if stagnant > 100 {
+                    if stagnant > opts.max_stagnant_steps {
                         break 'run LocalOutcome::DeadEnd;
                     }
                 }

@@ -120,6 +120,11 @@ pub struct PlannerOptions {
     pub bisection_iterations: usize,
     /// Largest number of steps of one local-planner run.
     pub max_local_steps: usize,
+    /// A local-planner run is a dead end after this many consecutive steps
+    /// that bring it less than `d_schutz / 100` closer than its best so far
+    /// (sliding towards a goal configuration along a wall across the way
+    /// creeps; sliding inside a goal space's free coordinates needs room).
+    pub max_stagnant_steps: usize,
     /// A configuration within this metric distance (m) of a goal space counts
     /// as arrived (after the final projection step it is 0).
     pub goal_tolerance_m: f64,
@@ -155,6 +160,7 @@ impl Default for PlannerOptions {
             gradient_increments: 4,
             bisection_iterations: 6,
             max_local_steps: 4000,
+            max_stagnant_steps: 100,
             goal_tolerance_m: 1e-9,
             sample_attempts: 10_000,
             termination: Termination::time(Duration::from_secs(10)),

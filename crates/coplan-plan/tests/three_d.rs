@@ -1,0 +1,53 @@
+//! The synthetic 3-D slot problem (also the criterion benchmark).
+
+mod common;
+
+#[path = "common/slot.rs"]
+mod slot;
+
+use std::sync::atomic::AtomicBool;
+
+use common::assert_path_ok;
+use coplan_plan::*;
+use slot::*;
+
+fn opts() -> PlannerOptions {
+    PlannerOptions {
+        d_schutz_m: 0.02,
+        termination: Termination::checks(2_000_000),
+        ..PlannerOptions::default()
+    }
+}
+
+#[test]
+fn bar_turns_through_the_slot() {
+    for all_rotations in [false, true] {
+        let problem = slot_problem(all_rotations);
+        let mut world = SlotWorld::default();
+        for seed in [0, 2] {
+            let r = plan(&problem, &mut world, &opts(), seed, &AtomicBool::new(false)).unwrap();
+            assert_eq!(
+                r.status,
+                PlanStatus::Solved,
+                "rot {all_rotations} seed {seed}: {:?}",
+                r.status
+            );
+            let path = r.path.unwrap();
+            assert_path_ok(
+                &mut world,
+                &path,
+                &problem.start,
+                &problem.goal,
+                &problem.space,
+                0.02,
+            );
+            // The bar turned on the way.
+            let min_yaw = path
+                .configs
+                .iter()
+                .map(|q| (q.pose[5] - 1.5708).abs())
+                .fold(0.0, f64::max);
+            assert!(min_yaw > 0.5, "the bar never turned");
+        }
+    }
+}
