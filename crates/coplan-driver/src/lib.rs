@@ -1,45 +1,25 @@
 //! The coplan pipeline: one library API behind `coplanc` and `coplan-lsp`.
 //!
 //! Neither front end holds logic of its own beyond I/O and protocol: they
-//! read files through an [`Io`], call [`check_source`] (and later planning and
+//! read files through an [`Io`], call [`check_source`] / [`check_source_at`]
+//! (syntax, then semantics against the task's cell; and later planning and
 //! code generation), and render what comes back.
 
+mod check;
 mod io;
 
 /// The diagnostics crate, for front ends that render.
 pub use coplan_diagnostics as diagnostics;
+/// The semantic crate: the task IR and the graph pictures.
+pub use coplan_sema as sema;
 /// The syntax crate, for front ends that show trees.
 pub use coplan_syntax as syntax;
+/// The world crate, for the cell search path.
+pub use coplan_world as world;
 
 pub use io::{FsIo, Io, IoError};
 
-use coplan_diagnostics::Diagnostic;
-use coplan_syntax::Parse;
-
-/// Everything known about one task file after checking it.
-#[derive(Debug)]
-pub struct Analysis {
-    /// The parse (tree, AST, syntax diagnostics).
-    pub parse: Parse,
-    /// All diagnostics of every phase that ran, in source order.
-    pub diagnostics: Vec<Diagnostic>,
-}
-
-impl Analysis {
-    /// True when any diagnostic is an error.
-    pub fn has_errors(&self) -> bool {
-        coplan_diagnostics::has_errors(&self.diagnostics)
-    }
-}
-
-/// Checks one task text: syntax, then (when the syntax is clean) semantics.
-///
-/// Never fails: every problem is a diagnostic.
-pub fn check_source(text: &str) -> Analysis {
-    let parse = coplan_syntax::parse(text);
-    let diagnostics = parse.diagnostics.clone();
-    Analysis { parse, diagnostics }
-}
+pub use check::{Analysis, CELL_ERROR, catalogue, check_source, check_source_at};
 
 /// Formats a task text; `Err` when it has syntax errors.
 pub fn format_source(text: &str) -> Result<String, coplan_syntax::format::FormatError> {
@@ -49,6 +29,8 @@ pub fn format_source(text: &str) -> Result<String, coplan_syntax::format::Format
 /// Documentation of every diagnostic code of every phase, in code order.
 pub fn all_codes() -> Vec<coplan_diagnostics::CodeInfo> {
     let mut codes: Vec<_> = coplan_syntax::codes::ALL.to_vec();
+    codes.extend_from_slice(coplan_sema::codes::ALL);
+    codes.extend_from_slice(check::CODES);
     codes.sort_by_key(|c| c.code.code);
     codes
 }

@@ -37,6 +37,8 @@ enum Command {
     Fmt(cmd::fmt::Args),
     /// Print the syntax tree of a task file (for debugging grammars).
     Parse(cmd::parse::Args),
+    /// Draw the relation graph of a task (closed chains highlighted).
+    Graph(cmd::graph::Args),
     /// Explain a diagnostic code, or print the documentation of all codes.
     Explain(cmd::explain::Args),
 }
@@ -59,6 +61,7 @@ fn main() -> ExitCode {
         Command::Check(args) => cmd::check::run(&ctx, args),
         Command::Fmt(args) => cmd::fmt::run(&ctx, args),
         Command::Parse(args) => cmd::parse::run(&ctx, args),
+        Command::Graph(args) => cmd::graph::run(&ctx, args),
         Command::Explain(args) => cmd::explain::run(&ctx, args),
     };
     match result {

@@ -38,7 +38,13 @@ pub fn svg(ir: &TaskIr) -> String {
         adj[e.source].push(e.target);
         adj[e.target].push(e.source);
     }
-    // Layers.
+    // Layers: distance from the world over the task's relations first, so
+    // that the implicit arm edges do not flatten the picture.
+    let mut explicit = vec![Vec::new(); n];
+    for e in ir.graph.edges.iter().filter(|e| !is_implicit(&e.kind)) {
+        explicit[e.source].push(e.target);
+        explicit[e.target].push(e.source);
+    }
     let mut layer = vec![usize::MAX; n];
     let mut roots: Vec<usize> = ir
         .frames
@@ -47,19 +53,38 @@ pub fn svg(ir: &TaskIr) -> String {
         .into_iter()
         .collect();
     roots.extend(0..n);
-    for r in roots {
-        if layer[r] != usize::MAX {
-            continue;
-        }
-        layer[r] = 0;
-        let mut q = VecDeque::from([r]);
+    let bfs = |graph: &Vec<Vec<usize>>, layer: &mut Vec<usize>, q: &mut VecDeque<usize>| {
         while let Some(u) = q.pop_front() {
-            for &v in &adj[u] {
+            for &v in &graph[u] {
                 if layer[v] == usize::MAX {
                     layer[v] = layer[u] + 1;
                     q.push_back(v);
                 }
             }
+        }
+    };
+    let has_world = ir
+        .frames
+        .iter()
+        .any(|f| f.role == crate::ir::FrameRole::World);
+    for (i, &r) in roots.iter().enumerate() {
+        if layer[r] == usize::MAX && (!explicit[r].is_empty() || i == 0) {
+            // Components without the world hang below it.
+            layer[r] = usize::from(has_world && i > 0);
+            bfs(&explicit, &mut layer, &mut VecDeque::from([r]));
+        }
+    }
+    let mut q: VecDeque<usize> = (0..n).filter(|&f| layer[f] != usize::MAX).collect();
+    bfs(&adj, &mut layer, &mut q);
+    for &r in &roots {
+        if layer[r] == usize::MAX {
+            layer[r] = 0;
+            bfs(&adj, &mut layer, &mut VecDeque::from([r]));
+        }
+    }
+    for l in layer.iter_mut() {
+        if *l == usize::MAX {
+            *l = 0;
         }
     }
     let depth = layer.iter().copied().max().unwrap_or(0) + 1;
@@ -120,7 +145,23 @@ pub fn svg(ir: &TaskIr) -> String {
                 + NODE_GAP * (l.len().saturating_sub(1)) as f64
         })
         .collect();
-    let content_w = widths.iter().copied().fold(300.0, f64::max);
+    let legend_w = ir
+        .graph
+        .cycles
+        .iter()
+        .map(|c| {
+            let chars: usize = c
+                .frames
+                .iter()
+                .map(|&f| ir.frames[f].name.chars().count() + 3)
+                .sum();
+            (chars + 30) as f64 * 7.2 + 2.0 * MARGIN
+        })
+        .fold(720.0, f64::max);
+    let content_w = widths
+        .iter()
+        .copied()
+        .fold(legend_w - 2.0 * MARGIN, f64::max);
     let mut xy = vec![(0.0, 0.0); n];
     for (li, l) in layers.iter().enumerate() {
         let mut x = MARGIN + (content_w - widths[li]) / 2.0;
@@ -137,18 +178,6 @@ pub fn svg(ir: &TaskIr) -> String {
     let height =
         MARGIN + 30.0 + depth as f64 * LAYER_GAP - (LAYER_GAP - NODE_H) + legend_h + MARGIN;
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\" font-family=\"Helvetica, Arial, sans-serif\">"
-    );
-    out.push_str("<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" markerWidth=\"8\" markerHeight=\"8\" orient=\"auto-start-reverse\"><path d=\"M 0 0 L 10 5 L 0 10 z\" fill=\"#333\"/></marker></defs>\n");
-    let _ = writeln!(out, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
-    let _ = writeln!(
-        out,
-        "<text x=\"{MARGIN}\" y=\"{:.0}\" font-size=\"16\" font-weight=\"bold\">{}</text>",
-        MARGIN - 8.0,
-        esc(&title(ir))
-    );
     // Edge geometry (with bends for parallel edges).
     let mut geometry = Vec::new();
     for (i, e) in ir.graph.edges.iter().enumerate() {
@@ -165,17 +194,49 @@ pub fn svg(ir: &TaskIr) -> String {
             .collect();
         let k = same.iter().position(|&j| j == i).unwrap_or(0) as f64;
         let bend = (k - (same.len() as f64 - 1.0) / 2.0) * 50.0;
-        let (a, b) = (xy[e.source], xy[e.target]);
-        let (a, b) = (
-            clip(a, b, &ir.frames[e.source].name),
-            clip(b, a, &ir.frames[e.target].name),
-        );
-        let (mx, my) = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let (a0, b0) = (xy[e.source], xy[e.target]);
+        let (mx, my) = ((a0.0 + b0.0) / 2.0, (a0.1 + b0.1) / 2.0);
+        let (dx, dy) = (b0.0 - a0.0, b0.1 - a0.1);
         let len = (dx * dx + dy * dy).sqrt().max(1.0);
-        let (cx, cy) = (mx - dy / len * bend, my + dx / len * bend);
+        let (mut cx, mut cy) = (mx - dy / len * bend, my + dx / len * bend);
+        // Edges that skip layers bend outwards, around the frames between.
+        let skipped = layer[e.source].abs_diff(layer[e.target]);
+        if skipped > 1 || (is_implicit(&e.kind) && skipped == 0) {
+            let centre = MARGIN + content_w / 2.0;
+            let out = 60.0 + 0.45 * dy.abs() + 40.0 * k;
+            cx = if mx < centre - 1.0 {
+                a0.0.min(b0.0) - out
+            } else {
+                a0.0.max(b0.0) + out
+            };
+            cy = my;
+        }
+        let a = clip(a0, (cx, cy), &ir.frames[e.source].name);
+        let b = clip(b0, (cx, cy), &ir.frames[e.target].name);
         geometry.push((a, b, (cx, cy)));
     }
+    let (mut min_x, mut max_x) = (0.0f64, width);
+    for (a, b, c) in &geometry {
+        let x = 0.5 * c.0 + 0.25 * (a.0 + b.0);
+        min_x = min_x.min(x - 50.0);
+        max_x = max_x.max(x + 50.0);
+    }
+    let view_w = max_x - min_x;
+    let _ = writeln!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{view_w:.0}\" height=\"{height:.0}\" viewBox=\"{min_x:.0} 0 {view_w:.0} {height:.0}\" font-family=\"Helvetica, Arial, sans-serif\">"
+    );
+    out.push_str("<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"10\" refY=\"5\" markerWidth=\"8\" markerHeight=\"8\" orient=\"auto-start-reverse\"><path d=\"M 0 0 L 10 5 L 0 10 z\" fill=\"#333\"/></marker></defs>\n");
+    let _ = writeln!(
+        out,
+        "<rect x=\"{min_x:.0}\" width=\"{view_w:.0}\" height=\"100%\" fill=\"white\"/>"
+    );
+    let _ = writeln!(
+        out,
+        "<text x=\"{MARGIN}\" y=\"{:.0}\" font-size=\"16\" font-weight=\"bold\">{}</text>",
+        MARGIN - 8.0,
+        esc(&title(ir))
+    );
     // Chain bands under the edges (wider first).
     for (i, _) in ir.graph.edges.iter().enumerate() {
         let (a, b, c) = geometry[i];
@@ -252,7 +313,7 @@ pub fn svg(ir: &TaskIr) -> String {
     let mut ly = height - MARGIN - legend_h + 20.0;
     let _ = writeln!(
         out,
-        "<text x=\"{MARGIN}\" y=\"{ly:.0}\" font-size=\"11\" fill=\"#555\">thick rounded: effector · thin rounded: object · rectangle: auxiliary frame · dashed: arm / named frame of the cell</text>"
+        "<text x=\"{MARGIN}\" y=\"{ly:.0}\" font-size=\"11\" fill=\"#555\">thick rounded: effector · thin rounded: object · rectangle: auxiliary · dashed: cell (arm, named frame)</text>"
     );
     for (k, c) in ir.graph.cycles.iter().enumerate() {
         ly += 22.0;
