@@ -54,6 +54,23 @@ struct ShapePair {
     reach2: f64,
 }
 
+/// The shape pairs of two bodies, behind the bodies' bounding spheres.
+#[derive(Debug, Clone, Copy)]
+struct BodyPairEntry {
+    a: u32,
+    b: u32,
+    reach2: f64,
+    first: u32,
+    end: u32,
+}
+
+/// A sphere around all shapes of a body, in the body frame.
+#[derive(Debug, Clone, Copy)]
+struct BodySphere {
+    center: Point3<f64>,
+    radius_m: f64,
+}
+
 /// Why a body could not be added.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -164,37 +181,42 @@ impl SceneBuilder {
     pub fn build(mut self) -> CollisionScene {
         self.allowed.sort_unstable();
         self.allowed.dedup();
+        let spheres: Vec<BodySphere> = (0..self.bodies.len())
+            .map(|k| {
+                let mine: Vec<&ShapeEntry> = self.shapes.iter().filter(|s| s.body as usize == k).collect();
+                if mine.is_empty() {
+                    return BodySphere { center: Point3::origin(), radius_m: 0.0 };
+                }
+                let n = mine.len() as f64;
+                let center = Point3::from(mine.iter().map(|s| s.center_in_body.coords).sum::<nalgebra::Vector3<f64>>() / n);
+                let radius_m = mine.iter().map(|s| (s.center_in_body - center).norm() + s.radius_m).fold(0.0, f64::max);
+                BodySphere { center, radius_m }
+            })
+            .collect();
         let mut pairs = Vec::new();
-        for (i, si) in self.shapes.iter().enumerate() {
-            for (j, sj) in self.shapes.iter().enumerate().skip(i + 1) {
-                let (bi, bj) = (si.body.min(sj.body), si.body.max(sj.body));
-                if bi == bj {
-                    continue;
-                }
+        let mut body_pairs = Vec::new();
+        for bi in 0..self.bodies.len() as u32 {
+            for bj in bi + 1..self.bodies.len() as u32 {
                 let (a, b) = (&self.bodies[bi as usize], &self.bodies[bj as usize]);
-                if a.fixed.is_some() && b.fixed.is_some() {
+                if (a.fixed.is_some() && b.fixed.is_some()) || self.allowed.binary_search(&(bi, bj)).is_ok() {
                     continue;
                 }
-                if self.allowed.binary_search(&(bi, bj)).is_ok() {
-                    continue;
+                let margin_m = self.d_schutz_m * (f64::from(u8::from(a.inflated)) + f64::from(u8::from(b.inflated)));
+                let first = pairs.len() as u32;
+                for (i, si) in self.shapes.iter().enumerate().filter(|(_, s)| s.body == bi) {
+                    for (j, sj) in self.shapes.iter().enumerate().filter(|(_, s)| s.body == bj) {
+                        let reach = si.radius_m + sj.radius_m + margin_m;
+                        pairs.push(ShapePair { a: i as u32, b: j as u32, margin_m, reach2: reach * reach });
+                    }
                 }
-                let margin_m = self.d_schutz_m
-                    * (f64::from(u8::from(a.inflated)) + f64::from(u8::from(b.inflated)));
-                let reach = si.radius_m + sj.radius_m + margin_m;
-                pairs.push(ShapePair {
-                    a: i as u32,
-                    b: j as u32,
-                    margin_m,
-                    reach2: reach * reach,
-                });
+                let end = pairs.len() as u32;
+                if end > first {
+                    let reach = spheres[bi as usize].radius_m + spheres[bj as usize].radius_m + margin_m;
+                    body_pairs.push(BodyPairEntry { a: bi, b: bj, reach2: reach * reach, first, end });
+                }
             }
         }
-        CollisionScene {
-            d_schutz_m: self.d_schutz_m,
-            bodies: self.bodies,
-            shapes: self.shapes,
-            pairs,
-        }
+        CollisionScene { d_schutz_m: self.d_schutz_m, bodies: self.bodies, shapes: self.shapes, pairs, body_pairs, spheres }
     }
 }
 
@@ -206,6 +228,8 @@ pub struct CollisionScene {
     bodies: Vec<Body>,
     shapes: Vec<ShapeEntry>,
     pairs: Vec<ShapePair>,
+    body_pairs: Vec<BodyPairEntry>,
+    spheres: Vec<BodySphere>,
 }
 
 /// Poses of every body for one query, plus scratch space; reuse it across
@@ -214,6 +238,7 @@ pub struct CollisionScene {
 pub struct Placement {
     world_from_body: Vec<Pose>,
     centers: Vec<Point3<f64>>,
+    body_centers: Vec<Point3<f64>>,
 }
 
 impl Placement {
@@ -282,6 +307,7 @@ impl CollisionScene {
                 .map(|b| b.fixed.unwrap_or_else(Pose::identity))
                 .collect(),
             centers: vec![Point3::origin(); self.shapes.len()],
+            body_centers: vec![Point3::origin(); self.bodies.len()],
         }
     }
 
@@ -289,6 +315,31 @@ impl CollisionScene {
         for (c, s) in placement.centers.iter_mut().zip(&self.shapes) {
             *c = placement.world_from_body[s.body as usize] * s.center_in_body;
         }
+        for ((c, s), pose) in placement.body_centers.iter_mut().zip(&self.spheres).zip(&placement.world_from_body) {
+            *c = pose * s.center;
+        }
+    }
+
+    /// Whether shape pair `p` is certainly apart, from bounding spheres and,
+    /// for boxes, the other shape's sphere against the box itself.
+    #[inline]
+    fn pair_apart(&self, placement: &Placement, p: &ShapePair) -> bool {
+        let (ca, cb) = (&placement.centers[p.a as usize], &placement.centers[p.b as usize]);
+        if (ca - cb).norm_squared() > p.reach2 {
+            return true;
+        }
+        let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+        for (bx, other, c_other) in [(sa, sb, cb), (sb, sa, ca)] {
+            if let Convex::Cuboid(cub) = &bx.shape {
+                let local = self.world_from_shape(placement, bx).inverse_transform_point(c_other);
+                let outside = (local.coords.abs() - cub.half_extents).sup(&nalgebra::Vector3::zeros());
+                let reach = other.radius_m + p.margin_m;
+                if outside.norm_squared() > reach * reach {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     #[inline]
@@ -303,21 +354,20 @@ impl CollisionScene {
     }
 
     fn first_collision_prepared(&self, placement: &Placement) -> Option<(BodyId, BodyId)> {
-        for p in &self.pairs {
-            let (ca, cb) = (
-                &placement.centers[p.a as usize],
-                &placement.centers[p.b as usize],
-            );
-            if (ca - cb).norm_squared() > p.reach2 {
+        for bp in &self.body_pairs {
+            let (ca, cb) = (&placement.body_centers[bp.a as usize], &placement.body_centers[bp.b as usize]);
+            if (ca - cb).norm_squared() > bp.reach2 {
                 continue;
             }
-            let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-            let (wa, wb) = (
-                self.world_from_shape(placement, sa),
-                self.world_from_shape(placement, sb),
-            );
-            if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
-                return Some((BodyId(sa.body), BodyId(sb.body)));
+            for p in &self.pairs[bp.first as usize..bp.end as usize] {
+                if self.pair_apart(placement, p) {
+                    continue;
+                }
+                let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+                let (wa, wb) = (self.world_from_shape(placement, sa), self.world_from_shape(placement, sb));
+                if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
+                    return Some((BodyId(bp.a), BodyId(bp.b)));
+                }
             }
         }
         None
@@ -335,25 +385,21 @@ impl CollisionScene {
     pub fn all_collisions(&self, placement: &mut Placement, out: &mut Vec<(BodyId, BodyId)>) {
         out.clear();
         self.update_centers(placement);
-        for p in &self.pairs {
-            let (ca, cb) = (
-                &placement.centers[p.a as usize],
-                &placement.centers[p.b as usize],
-            );
-            if (ca - cb).norm_squared() > p.reach2 {
+        for bp in &self.body_pairs {
+            let (ca, cb) = (&placement.body_centers[bp.a as usize], &placement.body_centers[bp.b as usize]);
+            if (ca - cb).norm_squared() > bp.reach2 {
                 continue;
             }
-            let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-            let pair = (BodyId(sa.body), BodyId(sb.body));
-            if out.last() == Some(&pair) || out.contains(&pair) {
-                continue;
-            }
-            let (wa, wb) = (
-                self.world_from_shape(placement, sa),
-                self.world_from_shape(placement, sb),
-            );
-            if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
-                out.push(pair);
+            for p in &self.pairs[bp.first as usize..bp.end as usize] {
+                if self.pair_apart(placement, p) {
+                    continue;
+                }
+                let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+                let (wa, wb) = (self.world_from_shape(placement, sa), self.world_from_shape(placement, sb));
+                if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
+                    out.push((BodyId(bp.a), BodyId(bp.b)));
+                    break;
+                }
             }
         }
     }
