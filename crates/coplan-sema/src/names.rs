@@ -202,9 +202,11 @@ impl Checker<'_> {
                 continue;
             }
             let (Some(source), Some(target)) = (source, target) else {
+                self.dropped_edges.insert(edge.name.text.clone());
                 continue;
             };
             if source == target {
+                self.dropped_edges.insert(edge.name.text.clone());
                 self.emit(
                     diag(
                         &codes::SELF_LOOP,
@@ -278,6 +280,7 @@ impl Checker<'_> {
                     self.ir.relations[id].described = true;
                     self.ir.relations[id].span = rel.span;
                 }
+                None if self.dropped_edges.contains(&rel.name.text) => {}
                 None => {
                     let mut d = diag(
                         &codes::RELATION_NOT_AN_EDGE,

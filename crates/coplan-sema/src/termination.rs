@@ -26,6 +26,10 @@ impl Checker<'_> {
             for item in &tc.items {
                 if let Some((_, prev)) = names.iter().find(|(n, _)| *n == item.name.text) {
                     let prev = *prev;
+                    if let Some(b) = &item.body {
+                        // Resolve its names anyway: no follow-up `unused-termination`.
+                        let _ = self.overall(b, &mut used);
+                    }
                     self.emit(
                         diag(
                             &codes::DUPLICATE_OVERALL,
