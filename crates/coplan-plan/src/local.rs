@@ -280,8 +280,8 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
     fn descent(&mut self, c: &Config, pc: f64, weight: f64, tint: (f64, f64)) -> Option<V> {
         let mut dir = [0.0; COORDS];
         let h_m = 1e-4 * self.ctx.opts.d_schutz_m;
-        let free = self.free.clone();
-        for &i in &free {
+        for k in 0..self.free.len() {
+            let i = self.free[k];
             let w = self.space().weight(i);
             let h = h_m / w;
             let mut probe = *c;

@@ -42,12 +42,12 @@ fn bar_turns_through_the_slot() {
                 0.02,
             );
             // The bar turned on the way.
-            let min_yaw = path
+            let max_turn = path
                 .configs
                 .iter()
-                .map(|q| (q.pose[5] - 1.5708).abs())
+                .map(|q| (q.pose[5] - std::f64::consts::FRAC_PI_2).abs())
                 .fold(0.0, f64::max);
-            assert!(min_yaw > 0.5, "the bar never turned");
+            assert!(max_turn > 0.5, "the bar never turned");
         }
     }
 }
