@@ -6,7 +6,9 @@
 //! code generation), and render what comes back.
 
 mod check;
+pub mod ide;
 mod io;
+pub mod plan;
 
 /// The diagnostics crate, for front ends that render.
 pub use coplan_diagnostics as diagnostics;

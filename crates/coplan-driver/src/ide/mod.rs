@@ -1,0 +1,134 @@
+//! IDE features over byte offsets: everything the language server shows.
+//!
+//! The language server converts LSP positions to byte offsets, calls one of
+//! these functions with a [`Document`], and converts the answer back; none of
+//! the logic of hover texts, navigation targets, completion, outlines,
+//! semantic tokens, code actions, code lenses or the graph view lives in the
+//! protocol layer. Nothing here knows `lsp_types`, and nothing panics on any
+//! text or offset: offsets outside the text or inside a character are
+//! clamped.
+//!
+//! A [`Document`] is one analysed version of a task text: the text, its
+//! [`LineIndex`], the [`Analysis`] of `check` (syntax, then semantics against
+//! the task's cell found through the CLI's search path) and an index of every
+//! name occurrence (frames, relations, termination conditions, real
+//! variables, selectors and keywords).
+
+mod actions;
+mod complete;
+mod docs;
+mod graph_view;
+mod hover;
+mod navigate;
+mod outline;
+mod symbols;
+mod tokens;
+
+use std::path::Path;
+
+use coplan_diagnostics::{Diagnostic, LineIndex, Span};
+use coplan_world::CellSearchPath;
+
+use crate::Analysis;
+
+pub use actions::{CodeAction, CodeLens, LensCommand, code_actions, code_lenses};
+pub use complete::{CompletionItem, CompletionKind, completions};
+pub use docs::{KeywordDoc, keyword_doc, selector_doc};
+pub use graph_view::{GraphView, graph_view};
+pub use hover::{Hover, hover};
+pub use navigate::{RenameError, definition, prepare_rename, references, rename};
+pub use outline::{
+    DocumentSymbol, FoldKind, FoldingRange, SymbolKind, document_symbols, folding_ranges,
+};
+pub use symbols::{NameKind, Occurrence};
+pub use tokens::{SemanticToken, TokenKind, TokenModifier, semantic_tokens};
+
+/// A replacement of `span` (byte offsets in the document's text) by `new_text`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TextEdit {
+    /// What to replace.
+    pub span: Span,
+    /// The new text.
+    pub new_text: String,
+}
+
+/// One analysed version of a task text.
+#[derive(Debug)]
+pub struct Document {
+    text: String,
+    line_index: LineIndex,
+    analysis: Analysis,
+    index: symbols::Index,
+    tokens: Vec<tokens::Lexeme>,
+}
+
+impl Document {
+    /// Analyses `text`. `path` (when the document is a file) adds the task's
+    /// directory and its `coplan.toml` to `search` for finding the
+    /// ENVIRONMENT, exactly as `coplanc check` does.
+    pub fn new(text: impl Into<String>, path: Option<&Path>, search: &CellSearchPath) -> Document {
+        let text = text.into();
+        let analysis = crate::check_source_at(&text, path, search);
+        let line_index = LineIndex::new(&text);
+        let index = symbols::Index::build(&analysis);
+        let tokens = tokens::lex(&text, &analysis);
+        Document {
+            text,
+            line_index,
+            analysis,
+            index,
+            tokens,
+        }
+    }
+
+    /// The text.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Line and column lookup for the text.
+    pub fn line_index(&self) -> &LineIndex {
+        &self.line_index
+    }
+
+    /// The result of `check`.
+    pub fn analysis(&self) -> &Analysis {
+        &self.analysis
+    }
+
+    /// All diagnostics of every phase that ran, in source order.
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.analysis.diagnostics
+    }
+
+    /// Every name occurrence, in source order.
+    pub fn occurrences(&self) -> &[Occurrence] {
+        &self.index.occurrences
+    }
+
+    /// `offset` clamped into the text and back onto a character boundary.
+    pub fn clamp(&self, offset: usize) -> usize {
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        offset
+    }
+}
+
+/// Formats the document with the `coplanc fmt` engine: one edit replacing
+/// the whole text, none when it is already formatted; `Err` when the text
+/// has syntax errors.
+pub fn format(doc: &Document) -> Result<Vec<TextEdit>, coplan_syntax::format::FormatError> {
+    let formatted = crate::format_source(&doc.text)?;
+    if formatted == doc.text {
+        return Ok(Vec::new());
+    }
+    Ok(vec![TextEdit {
+        span: Span::new(0, doc.text.len()),
+        new_text: formatted,
+    }])
+}
+
+#[cfg(test)]
+mod tests;

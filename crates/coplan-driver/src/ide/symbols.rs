@@ -1,0 +1,358 @@
+//! The name index: every occurrence of a frame, relation, termination
+//! condition, real variable and selector, with its role.
+
+use std::collections::HashSet;
+
+use coplan_diagnostics::Span;
+use coplan_syntax::ast::{
+    self, Constraint, ConstraintKind, Expr, ExprKind, GraphItem, Overall, OverallKind, Pose,
+};
+
+use crate::Analysis;
+
+/// What a name names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum NameKind {
+    /// A coordinate frame (declared in GRAPH, or the world).
+    Frame,
+    /// A relation (a GRAPH edge and its RELATIONS entry).
+    Relation,
+    /// A single termination condition of a relation.
+    SingleTermination,
+    /// An overall termination condition (its result name).
+    OverallTermination,
+    /// A real variable (a free parameter of the task).
+    Variable,
+    /// A built-in selector or function (`TZ`, `FORCE`, `ORIGIN`, `DIST`, …).
+    Selector,
+    /// The formal time `t`.
+    Time,
+    /// The task's name.
+    Task,
+    /// The ENVIRONMENT's name (a cell).
+    Environment,
+}
+
+impl NameKind {
+    /// True for the kinds that go-to-definition, references and rename know.
+    pub fn is_navigable(self) -> bool {
+        matches!(
+            self,
+            NameKind::Frame
+                | NameKind::Relation
+                | NameKind::SingleTermination
+                | NameKind::OverallTermination
+                | NameKind::Variable
+        )
+    }
+}
+
+/// One occurrence of a name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Occurrence {
+    /// What it names.
+    pub kind: NameKind,
+    /// The name.
+    pub name: String,
+    /// Where.
+    pub span: Span,
+    /// True at the declaration (a frame in `EFFECTOR/OBJECT/FRAME`, a
+    /// relation's GRAPH edge, a termination entry, the first use of a world
+    /// frame that is not declared, the first use of a real variable).
+    pub is_definition: bool,
+}
+
+/// All occurrences, in source order.
+#[derive(Debug, Default)]
+pub(crate) struct Index {
+    pub(crate) occurrences: Vec<Occurrence>,
+}
+
+/// Selector and function names that an identifier inside an expression can be.
+pub(crate) const SELECTORS: &[&str] = &[
+    "TX",
+    "TY",
+    "TZ",
+    "RX",
+    "RY",
+    "RZ",
+    "FORCE",
+    "TORQUE",
+    "SPEED",
+    "ACCELERATION",
+    "DURATION",
+    "DIST",
+    "DISTANCE",
+    "ANGLE",
+    "CROSS",
+    "ORIGIN",
+    "X_VECTOR",
+    "Y_VECTOR",
+    "Z_VECTOR",
+    "X_AXIS",
+    "Y_AXIS",
+    "Z_AXIS",
+    "XY_PLANE",
+    "XZ_PLANE",
+    "YZ_PLANE",
+    "EXP",
+    "SQRT",
+    "SIN",
+    "COS",
+    "TAN",
+    "ACOS",
+    "ASIN",
+    "ATAN",
+    "LOG",
+    "exp",
+    "sqrt",
+    "sin",
+    "cos",
+    "tan",
+    "acos",
+    "asin",
+    "atan",
+    "log",
+];
+
+/// True for a built-in selector or function name.
+pub(crate) fn is_selector(name: &str) -> bool {
+    SELECTORS.contains(&name)
+}
+
+struct Builder<'a> {
+    frames: HashSet<&'a str>,
+    relations: HashSet<&'a str>,
+    out: Vec<Occurrence>,
+}
+
+impl Index {
+    pub(crate) fn build(analysis: &Analysis) -> Index {
+        let task = &analysis.parse.ast;
+        let mut b = Builder {
+            frames: HashSet::new(),
+            relations: HashSet::new(),
+            out: Vec::new(),
+        };
+        if let Some(ir) = &analysis.ir {
+            for f in &ir.frames {
+                b.frames.insert(f.name.as_str());
+            }
+        }
+        if let Some(n) = &task.name {
+            b.push(NameKind::Task, n, true);
+        }
+        if let Some(n) = &task.environment {
+            b.push(NameKind::Environment, n, true);
+        }
+        if let Some(graph) = &task.graph {
+            for item in &graph.items {
+                match item {
+                    GraphItem::Frames(decl) => {
+                        for n in &decl.names {
+                            b.frames.insert(n.text.as_str());
+                            b.push(NameKind::Frame, n, true);
+                        }
+                    }
+                    GraphItem::Edge(e) => {
+                        b.relations.insert(e.name.text.as_str());
+                        b.frames.insert(e.source.text.as_str());
+                        b.frames.insert(e.target.text.as_str());
+                        b.push(NameKind::Relation, &e.name, true);
+                        b.push(NameKind::Frame, &e.source, false);
+                        b.push(NameKind::Frame, &e.target, false);
+                    }
+                }
+            }
+        }
+        if let Some(rels) = &task.relations {
+            for r in &rels.items {
+                b.push(NameKind::Relation, &r.name, false);
+                if let Some(c) = &r.body {
+                    b.constraint(c);
+                }
+                if let Some(t) = &r.termination {
+                    for item in &t.items {
+                        b.push(NameKind::SingleTermination, &item.name, true);
+                        if let Some(c) = &item.body {
+                            b.constraint(c);
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(g) = &task.global_constraint {
+            if let Some(c) = &g.body {
+                b.constraint(c);
+            }
+        }
+        if let Some(tc) = &task.termination_conditions {
+            for item in &tc.items {
+                b.push(NameKind::OverallTermination, &item.name, true);
+                if let Some(o) = &item.body {
+                    b.overall(o);
+                }
+            }
+        }
+        let mut out = b.out;
+        out.sort_by_key(|o| (o.span.start, o.span.end));
+        // A name that is used but never declared (the world, a real
+        // variable) is defined at its first occurrence.
+        let mut defined: HashSet<(NameKind, String)> = out
+            .iter()
+            .filter(|o| o.is_definition)
+            .map(|o| (o.kind, o.name.clone()))
+            .collect();
+        for o in &mut out {
+            if matches!(o.kind, NameKind::Frame | NameKind::Variable)
+                && defined.insert((o.kind, o.name.clone()))
+            {
+                o.is_definition = true;
+            }
+        }
+        Index { occurrences: out }
+    }
+
+    /// The occurrence under `offset` (the end of a name counts, for cursors
+    /// just after it).
+    pub(crate) fn at(&self, offset: usize) -> Option<&Occurrence> {
+        let inside = self
+            .occurrences
+            .iter()
+            .find(|o| o.span.start <= offset && offset < o.span.end);
+        inside.or_else(|| self.occurrences.iter().find(|o| o.span.end == offset))
+    }
+
+    /// Every occurrence of the same name and kind.
+    pub(crate) fn all_of<'s>(
+        &'s self,
+        kind: NameKind,
+        name: &'s str,
+    ) -> impl Iterator<Item = &'s Occurrence> + 's {
+        self.occurrences
+            .iter()
+            .filter(move |o| o.kind == kind && o.name == name)
+    }
+}
+
+impl<'a> Builder<'a> {
+    fn push(&mut self, kind: NameKind, ident: &ast::Ident, is_definition: bool) {
+        if ident.text.is_empty() {
+            return;
+        }
+        self.out.push(Occurrence {
+            kind,
+            name: ident.text.clone(),
+            span: ident.span,
+            is_definition,
+        });
+    }
+
+    /// A frame or relation name used as a qualifier or member object.
+    fn qualifier(&mut self, ident: &ast::Ident) {
+        let kind = if self.relations.contains(ident.text.as_str()) {
+            NameKind::Relation
+        } else {
+            NameKind::Frame
+        };
+        self.push(kind, ident, false);
+    }
+
+    fn constraint(&mut self, c: &Constraint) {
+        match &c.kind {
+            ConstraintKind::And(a, b) | ConstraintKind::Or(a, b) => {
+                self.constraint(a);
+                self.constraint(b);
+            }
+            ConstraintKind::Not(a) | ConstraintKind::Paren(a) => self.constraint(a),
+            ConstraintKind::Fixed(p) | ConstraintKind::Start(p) | ConstraintKind::Goal(p) => {
+                self.pose(p)
+            }
+            ConstraintKind::Interpolated(i) => {
+                for p in &i.poses {
+                    self.pose(p);
+                }
+            }
+            ConstraintKind::Compare(cmp) => {
+                self.expr(&cmp.left);
+                self.expr(&cmp.right);
+            }
+            ConstraintKind::Range(r) => {
+                self.expr(&r.value);
+                self.expr(&r.lower);
+                self.expr(&r.upper);
+            }
+            ConstraintKind::Track(dof) => self.push(NameKind::Selector, dof, false),
+            ConstraintKind::Missing => {}
+        }
+    }
+
+    fn pose(&mut self, p: &Pose) {
+        for e in &p.elements {
+            self.expr(e);
+        }
+    }
+
+    fn expr(&mut self, e: &Expr) {
+        match &e.kind {
+            ExprKind::Name(ident) => {
+                let name = ident.text.as_str();
+                let kind = if is_selector(name) {
+                    NameKind::Selector
+                } else if name == "t" {
+                    NameKind::Time
+                } else if self.relations.contains(name) {
+                    NameKind::Relation
+                } else if self.frames.contains(name) {
+                    NameKind::Frame
+                } else {
+                    NameKind::Variable
+                };
+                self.push(kind, ident, false);
+            }
+            ExprKind::Vector(items) => {
+                for i in items {
+                    self.expr(i);
+                }
+            }
+            ExprKind::Paren(a) => self.expr(a),
+            ExprKind::Unary { operand, .. } => self.expr(operand),
+            ExprKind::Binary { left, right, .. } => {
+                self.expr(left);
+                self.expr(right);
+            }
+            ExprKind::Call {
+                qualifier,
+                function,
+                args,
+            } => {
+                if let Some(q) = qualifier {
+                    self.qualifier(q);
+                }
+                // `CROSS(a, b)` is lowered to a binary expression; anything
+                // else in function position is a selector or function.
+                self.push(NameKind::Selector, function, false);
+                for a in args {
+                    self.expr(a);
+                }
+            }
+            ExprKind::Member { object, member } => {
+                self.qualifier(object);
+                self.push(NameKind::Selector, member, false);
+            }
+            ExprKind::Number { .. } | ExprKind::Pi | ExprKind::Missing => {}
+        }
+    }
+
+    fn overall(&mut self, o: &Overall) {
+        match &o.kind {
+            OverallKind::Reference(ident) => self.push(NameKind::SingleTermination, ident, false),
+            OverallKind::Not(a) | OverallKind::Paren(a) => self.overall(a),
+            OverallKind::And(a, b) | OverallKind::Or(a, b) => {
+                self.overall(a);
+                self.overall(b);
+            }
+            OverallKind::End | OverallKind::Missing => {}
+        }
+    }
+}

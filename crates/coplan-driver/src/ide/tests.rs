@@ -1,0 +1,161 @@
+//! Tests of the IDE functions on the shipped tasks.
+
+use coplan_world::CellSearchPath;
+
+use super::*;
+
+fn task(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../tasks/{name}.coplan",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn doc(text: &str) -> Document {
+    Document::new(text, None, &CellSearchPath::new())
+}
+
+/// The `nth` occurrence of `needle` after the comments (from `TASK:` on).
+fn at(text: &str, needle: &str, nth: usize) -> usize {
+    let body = text.find("TASK:").unwrap();
+    body + text[body..].match_indices(needle).nth(nth).unwrap().0
+}
+
+#[test]
+fn hover_on_selector_frame_relation_and_keyword() {
+    let text = task("transport");
+    let d = doc(&text);
+    let h = hover(&d, at(&text, "TZ = 1027", 0)).unwrap();
+    assert!(
+        h.markdown.contains("mm") && h.markdown.contains("Transport"),
+        "{}",
+        h.markdown
+    );
+    let h = hover(&d, at(&text, "Block", 0)).unwrap();
+    assert!(h.markdown.contains("OBJECT"), "{}", h.markdown);
+    let h = hover(&d, at(&text, "Transport :", 0)).unwrap();
+    assert!(
+        h.markdown.contains("Welt") && h.markdown.contains("t = 0: `(94, -112, 1027, 0, 0, 0)`"),
+        "{}",
+        h.markdown
+    );
+    assert!(h.markdown.contains("Closed chains"), "{}", h.markdown);
+    let h = hover(&d, at(&text, "GOAL", 0)).unwrap();
+    assert!(h.markdown.contains("seed 5.3.2"), "{}", h.markdown);
+}
+
+#[test]
+fn definition_and_references_join_graph_and_relations() {
+    let text = task("transport");
+    let d = doc(&text);
+    let in_relations = at(&text, "Greifpunkt_1 : FIXED", 0);
+    let def = definition(&d, in_relations).unwrap();
+    assert_eq!(def.start, at(&text, "Greifpunkt_1 : Puma_1", 0));
+    assert_eq!(definition(&d, def.start).unwrap().start, in_relations);
+    assert_eq!(references(&d, in_relations, true).len(), 2);
+    let edits = rename(&d, in_relations, "Griff_1").unwrap();
+    assert_eq!(edits.len(), 2);
+    assert!(rename(&d, in_relations, "TZ").is_err());
+    assert!(rename(&d, in_relations, "Greifpunkt_2").is_err());
+}
+
+#[test]
+fn completion_inside_torque_offers_rotations_only() {
+    let text = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : TORQUE(";
+    let d = doc(text);
+    let labels: Vec<String> = completions(&d, text.len())
+        .into_iter()
+        .map(|c| c.label)
+        .collect();
+    assert_eq!(labels, ["RX", "RY", "RZ"]);
+    let text = format!("{}FORCE(", &text[..text.len() - 7]);
+    let d = doc(&text);
+    let labels: Vec<String> = completions(&d, text.len())
+        .into_iter()
+        .map(|c| c.label)
+        .collect();
+    assert_eq!(labels, ["TX", "TY", "TZ"]);
+    let text2 = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : TORQUE(RX) < 5 ";
+    let d = doc(text2);
+    let labels: Vec<String> = completions(&d, text2.len())
+        .into_iter()
+        .map(|c| c.label)
+        .collect();
+    assert_eq!(labels, ["Nm"]);
+    let text3 = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : RX < 5 ";
+    let d = doc(text3);
+    let labels: Vec<String> = completions(&d, text3.len())
+        .into_iter()
+        .map(|c| c.label)
+        .collect();
+    assert!(
+        labels.contains(&"deg".to_string()) && !labels.contains(&"mm".to_string()),
+        "{labels:?}"
+    );
+    let labels: Vec<String> = completions(&d, 0).into_iter().map(|c| c.label).collect();
+    assert!(labels.contains(&"GRAPH".to_string()));
+}
+
+#[test]
+fn every_task_gives_symbols_folds_tokens_lenses_and_a_graph() {
+    for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tasks")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "coplan") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let d = Document::new(text.as_str(), Some(&path), &CellSearchPath::new());
+        assert!(!document_symbols(&d).is_empty(), "{}", path.display());
+        assert!(!folding_ranges(&d).is_empty(), "{}", path.display());
+        let tokens = semantic_tokens(&d);
+        assert!(
+            tokens.iter().any(|t| t.kind == TokenKind::Frame),
+            "{}",
+            path.display()
+        );
+        assert_eq!(code_lenses(&d).len(), 1);
+        assert!(graph_view(&d).is_some());
+        // Every offset is safe.
+        for off in (0..=text.len() + 2).step_by(7) {
+            let _ = hover(&d, off);
+            let _ = completions(&d, off);
+            let _ = definition(&d, off);
+        }
+    }
+}
+
+#[test]
+fn code_actions_from_suggestions_and_missing_edge() {
+    let text = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  FRAME Welt\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : START : (0, 0, 0, 0, 0, 0)\n  Halten : FIXED : (0, 0, 0, 0, 0, 0)\n";
+    let d = doc(text);
+    let actions = code_actions(&d, Span::new(0, text.len()));
+    let add = actions
+        .iter()
+        .find(|a| a.title.starts_with("Add edge"))
+        .unwrap();
+    let mut fixed = text.to_string();
+    fixed.replace_range(
+        add.edits[0].span.start..add.edits[0].span.end,
+        &add.edits[0].new_text,
+    );
+    assert!(
+        fixed.contains("  Halten : Block -> Welt\nRELATIONS"),
+        "{fixed}"
+    );
+    let text = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  FRAME Welt\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : START : (0, 0, 0, 0, 0, 0) AND TZZ = 0\n";
+    let d = doc(text);
+    let actions = code_actions(&d, Span::new(0, text.len()));
+    assert!(
+        actions.iter().any(|a| a.edits[0].new_text == "TZ"),
+        "{actions:?}"
+    );
+}
+
+#[test]
+fn formatting_is_the_fmt_engine() {
+    let text = "TASK:   T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\nRELATIONS:\n";
+    let d = doc(text);
+    let edits = format(&d).unwrap();
+    assert_eq!(edits[0].new_text, crate::format_source(text).unwrap());
+}
