@@ -23,7 +23,7 @@ pub enum OrientationSampling {
 }
 
 /// Parameters of a measurement.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FreeSpaceParams {
     pub workspace: WorkspaceBox,
     /// Number of sets (the seed: 10).
@@ -33,15 +33,58 @@ pub struct FreeSpaceParams {
     pub orientation: OrientationSampling,
     /// Fixed height of the object origin (TRANSPORT's `TZ = 1027`), metres.
     pub fixed_z_m: Option<f64>,
+    /// Time-dependent grasps (an effector relation `LINEAR_INTERPOLATED` over
+    /// these `object_from_tcp` pairs, equal formal time per segment): the
+    /// formal time `t` is sampled too. `None`: the scene's constant grasps.
+    pub grasp_waypoints: Option<Vec<[Pose; 2]>>,
     pub seed: u64,
 }
 
-/// Result: per-set fractions, their mean and variance (as fractions, not percent).
+impl FreeSpaceParams {
+    /// The seed's protocol (10 sets of 50 000 samples, 6.8) over `workspace`.
+    pub fn seed_protocol(workspace: WorkspaceBox) -> Self {
+        FreeSpaceParams {
+            workspace,
+            sets: 10,
+            samples_per_set: 50_000,
+            orientation: OrientationSampling::Uniform,
+            fixed_z_m: None,
+            grasp_waypoints: None,
+            seed: 1995,
+        }
+    }
+}
+
+/// The grasps at formal time `t ∈ [0, 1]` along piecewise linear waypoints
+/// (translation linear, rotation by slerp).
+pub fn interpolate_grasps(waypoints: &[[Pose; 2]], t: f64) -> [Pose; 2] {
+    match waypoints {
+        [] => [Pose::identity(); 2],
+        [only] => *only,
+        _ => {
+            let segments = (waypoints.len() - 1) as f64;
+            let x = (t.clamp(0.0, 1.0) * segments).min(segments);
+            let k = (x.floor() as usize).min(waypoints.len() - 2);
+            let u = x - k as f64;
+            let (a, b) = (&waypoints[k], &waypoints[k + 1]);
+            [a[0].lerp_slerp(&b[0], u), a[1].lerp_slerp(&b[1], u)]
+        }
+    }
+}
+
+/// Result, as fractions (not percent): per set, mean and variance over the sets.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FreeSpaceFraction {
+    /// Fraction of sampled object poses (× formal time) valid in at least one
+    /// composite kinematic state.
     pub per_set: Vec<f64>,
     pub mean: f64,
     pub variance: f64,
+    /// Fraction of sampled configurations (pose × time × k1 × k2) that are
+    /// free, the seed's measure (6.3: the composite state is a dimension).
+    pub per_set_configurations: Vec<f64>,
+    pub mean_configurations: f64,
+    pub variance_configurations: f64,
     pub samples: usize,
 }
 
@@ -82,33 +125,76 @@ pub fn sample_pose<R: Rng + ?Sized>(rng: &mut R, params: &FreeSpaceParams) -> Po
     Pose::from_parts(Translation3::from(p.coords), r)
 }
 
-/// Measures the free fraction: for every sample, free when at least one
-/// composite kinematic state is valid. Deterministic for a given seed.
+/// Measures the free fraction: every sample (object pose, formal time) is
+/// checked in every composite kinematic state. Deterministic for a given seed.
 pub fn free_space_fraction(scene: &TwoArmScene, params: &FreeSpaceParams) -> FreeSpaceFraction {
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let mut per_set = Vec::with_capacity(params.sets);
+    let mut per_set_configurations = Vec::with_capacity(params.sets);
     let mut scratch = scene.scratch();
+    let states = scene.composite_states().len().max(1);
     for _ in 0..params.sets {
-        let mut free = 0usize;
+        let (mut free, mut free_configurations) = (0usize, 0usize);
         for _ in 0..params.samples_per_set {
             let pose = sample_pose(&mut rng, params);
-            if scene.any_state_valid(&mut scratch, &pose) {
-                free += 1;
-            }
+            let grasps = match &params.grasp_waypoints {
+                Some(w) => interpolate_grasps(w, rng.random()),
+                None => *scene.object_from_tcp(),
+            };
+            let n = scene
+                .composite_states()
+                .iter()
+                .filter(|k| scene.check_with_grasps(&mut scratch, **k, &pose, &grasps).is_valid())
+                .count();
+            free += usize::from(n > 0);
+            free_configurations += n;
         }
-        per_set.push(if params.samples_per_set == 0 {
-            0.0
-        } else {
-            free as f64 / params.samples_per_set as f64
-        });
+        let m = params.samples_per_set.max(1) as f64;
+        per_set.push(free as f64 / m);
+        per_set_configurations.push(free_configurations as f64 / (m * states as f64));
     }
-    let n = per_set.len().max(1) as f64;
-    let mean = per_set.iter().sum::<f64>() / n;
-    let variance = per_set.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n;
+    let (mean, variance) = mean_variance(&per_set);
+    let (mean_configurations, variance_configurations) = mean_variance(&per_set_configurations);
     FreeSpaceFraction {
         per_set,
         mean,
         variance,
+        per_set_configurations,
+        mean_configurations,
+        variance_configurations,
         samples: params.sets * params.samples_per_set,
+    }
+}
+
+fn mean_variance(x: &[f64]) -> (f64, f64) {
+    let n = x.len().max(1) as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (mean, x.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::pose_from_language;
+
+    #[test]
+    fn grasp_interpolation_hits_waypoints() {
+        let w = [
+            [pose_from_language(&[0.0; 6]), pose_from_language(&[0.0, 0.0, -1000.0, 0.0, 0.0, 0.0])],
+            [pose_from_language(&[0.0; 6]), pose_from_language(&[0.0, 0.0, 1000.0, 0.0, 0.0, 0.0])],
+        ];
+        assert!((interpolate_grasps(&w, 0.5)[1].translation.vector.z).abs() < 1e-12);
+        assert!((interpolate_grasps(&w, 1.0)[1].translation.vector.z - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn random_rotations_are_unit_and_seeded() {
+        let mut a = ChaCha8Rng::seed_from_u64(7);
+        let mut b = ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..100 {
+            let (x, y) = (random_rotation(&mut a), random_rotation(&mut b));
+            assert_eq!(x, y);
+            assert!((x.quaternion().norm() - 1.0).abs() < 1e-12);
+        }
     }
 }

@@ -26,7 +26,8 @@ pub use cell::{
     WorkspaceBox,
 };
 pub use cspace::{
-    FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction, random_rotation,
+    FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction, interpolate_grasps,
+    random_rotation,
     sample_pose,
 };
 pub use geometry::{Geometry, Solid, obj_vertices};
