@@ -9,9 +9,21 @@ use coplan_world::{CellSearchPath, TwoArmScene, Validity, pose_from_language as 
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn transport() -> TwoArmScene {
-    let cell = CellSearchPath::new().load("Zwei_Pumas_mit_Tisch").expect("shipped cell");
-    let grasps = [p(&[320.0, -5.0, 58.0, 174.0, 1.0, 22.0]), p(&[-255.0, 35.0, 60.0, 174.0, 1.0, 22.0])];
-    TwoArmScene::new(&cell, "Block", ["Puma_1", "Puma_2"], grasps, cell.guard_layer_m).expect("scene")
+    let cell = CellSearchPath::new()
+        .load("Zwei_Pumas_mit_Tisch")
+        .expect("shipped cell");
+    let grasps = [
+        p(&[320.0, -5.0, 58.0, 174.0, 1.0, 22.0]),
+        p(&[-255.0, 35.0, 60.0, 174.0, 1.0, 22.0]),
+    ];
+    TwoArmScene::new(
+        &cell,
+        "Block",
+        ["Puma_1", "Puma_2"],
+        grasps,
+        cell.guard_layer_m,
+    )
+    .expect("scene")
 }
 
 fn bench(c: &mut Criterion) {
@@ -23,8 +35,15 @@ fn bench(c: &mut Criterion) {
         .iter()
         .find(|k| scene.check(&mut scratch, **k, &start).is_valid())
         .expect("START valid in some state");
-    let Validity::Valid { q } = scene.check(&mut scratch, state, &start) else { unreachable!() };
-    println!("TRANSPORT START: state {} × {}, {} shape pairs", state[0], state[1], scene.collision_scene().pair_count());
+    let Validity::Valid { q } = scene.check(&mut scratch, state, &start) else {
+        unreachable!()
+    };
+    println!(
+        "TRANSPORT START: state {} × {}, {} shape pairs",
+        state[0],
+        state[1],
+        scene.collision_scene().pair_count()
+    );
 
     c.bench_function("two_arm_check_transport_start_valid", |b| {
         b.iter(|| black_box(scene.check(&mut scratch, black_box(state), black_box(&start))))

@@ -46,12 +46,57 @@ shape = [{ kind = "box", size_mm = [700, 150, 120] }]
 type Case = (&'static str, &'static str, [[f64; 6]; 2], [f64; 6]);
 
 const CASES: [Case; 6] = [
-    ("STANGE start", "Stange", [[-26.0, 0.0, 0.0, 90.0, 0.0, 90.0], [26.0, 0.0, -1000.0, -90.0, 0.0, 90.0]], [67.0, -356.0, 1062.0, 86.0, -157.0, 1.0]),
-    ("PLATTE start", "Platte", [[0.0; 6], [400.0, 400.0, 10.0, -90.0, 0.0, 90.0]], [-98.0, -103.0, 1115.0, -4.0, -179.0, -52.0]),
-    ("TRANSPORT start", "Block", [[320.0, -5.0, 58.0, 174.0, 1.0, 22.0], [-255.0, 35.0, 60.0, 174.0, 1.0, 22.0]], [94.0, -112.0, 1027.0, 0.0, 0.0, 0.0]),
-    ("TRANSPORT goal", "Block", [[320.0, -5.0, 58.0, 174.0, 1.0, 22.0], [-255.0, 35.0, 60.0, 174.0, 1.0, 22.0]], [94.0, 900.0, 1027.0, 0.0, 0.0, 0.0]),
-    ("KISTE start", "Block", [[320.0, -5.0, 65.0, 174.0, 1.0, 22.0], [-320.0, -5.0, 65.0, 174.0, 1.0, 22.0]], [0.0, 880.0, 900.0, 0.0, 0.0, 0.0]),
-    ("KISTE goal", "Block", [[320.0, -5.0, 65.0, 174.0, 1.0, 22.0], [-320.0, -5.0, 65.0, 174.0, 1.0, 22.0]], [94.0, -230.0, 995.0, 0.0, 0.0, 0.0]),
+    (
+        "STANGE start",
+        "Stange",
+        [
+            [-26.0, 0.0, 0.0, 90.0, 0.0, 90.0],
+            [26.0, 0.0, -1000.0, -90.0, 0.0, 90.0],
+        ],
+        [67.0, -356.0, 1062.0, 86.0, -157.0, 1.0],
+    ),
+    (
+        "PLATTE start",
+        "Platte",
+        [[0.0; 6], [400.0, 400.0, 10.0, -90.0, 0.0, 90.0]],
+        [-98.0, -103.0, 1115.0, -4.0, -179.0, -52.0],
+    ),
+    (
+        "TRANSPORT start",
+        "Block",
+        [
+            [320.0, -5.0, 58.0, 174.0, 1.0, 22.0],
+            [-255.0, 35.0, 60.0, 174.0, 1.0, 22.0],
+        ],
+        [94.0, -112.0, 1027.0, 0.0, 0.0, 0.0],
+    ),
+    (
+        "TRANSPORT goal",
+        "Block",
+        [
+            [320.0, -5.0, 58.0, 174.0, 1.0, 22.0],
+            [-255.0, 35.0, 60.0, 174.0, 1.0, 22.0],
+        ],
+        [94.0, 900.0, 1027.0, 0.0, 0.0, 0.0],
+    ),
+    (
+        "KISTE start",
+        "Block",
+        [
+            [320.0, -5.0, 65.0, 174.0, 1.0, 22.0],
+            [-320.0, -5.0, 65.0, 174.0, 1.0, 22.0],
+        ],
+        [0.0, 880.0, 900.0, 0.0, 0.0, 0.0],
+    ),
+    (
+        "KISTE goal",
+        "Block",
+        [
+            [320.0, -5.0, 65.0, 174.0, 1.0, 22.0],
+            [-320.0, -5.0, 65.0, 174.0, 1.0, 22.0],
+        ],
+        [94.0, -230.0, 995.0, 0.0, 0.0, 0.0],
+    ),
 ];
 
 /// Number of valid composite states per case.
@@ -63,9 +108,14 @@ fn valid_counts(pl: Placement) -> Vec<usize> {
         .iter()
         .map(|(_, object, grasps, pose)| {
             let g = [p(&grasps[0]), p(&grasps[1])];
-            let Ok(s) = TwoArmScene::new(&c, object, ["Puma_1", "Puma_2"], g, 0.01) else { return 0 };
+            let Ok(s) = TwoArmScene::new(&c, object, ["Puma_1", "Puma_2"], g, 0.01) else {
+                return 0;
+            };
             let mut scratch = s.scratch();
-            s.composite_states().iter().filter(|k| s.check(&mut scratch, **k, &p(pose)).is_valid()).count()
+            s.composite_states()
+                .iter()
+                .filter(|k| s.check(&mut scratch, **k, &p(pose)).is_valid())
+                .count()
         })
         .collect()
 }
@@ -85,6 +135,9 @@ fn main() {
     found.sort_by_key(|(f, total, _, _)| std::cmp::Reverse((*f, *total)));
     println!("cases: {:?}", CASES.iter().map(|c| c.0).collect::<Vec<_>>());
     for (f, total, pl, counts) in found.iter().take(12) {
-        println!("{f}/{} feasible, {total} valid states {counts:?}: {pl:?}", CASES.len());
+        println!(
+            "{f}/{} feasible, {total} valid states {counts:?}: {pl:?}",
+            CASES.len()
+        );
     }
 }

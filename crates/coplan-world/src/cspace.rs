@@ -144,7 +144,11 @@ pub fn free_space_fraction(scene: &TwoArmScene, params: &FreeSpaceParams) -> Fre
             let n = scene
                 .composite_states()
                 .iter()
-                .filter(|k| scene.check_with_grasps(&mut scratch, **k, &pose, &grasps).is_valid())
+                .filter(|k| {
+                    scene
+                        .check_with_grasps(&mut scratch, **k, &pose, &grasps)
+                        .is_valid()
+                })
                 .count();
             free += usize::from(n > 0);
             free_configurations += n;
@@ -180,8 +184,14 @@ mod tests {
     #[test]
     fn grasp_interpolation_hits_waypoints() {
         let w = [
-            [pose_from_language(&[0.0; 6]), pose_from_language(&[0.0, 0.0, -1000.0, 0.0, 0.0, 0.0])],
-            [pose_from_language(&[0.0; 6]), pose_from_language(&[0.0, 0.0, 1000.0, 0.0, 0.0, 0.0])],
+            [
+                pose_from_language(&[0.0; 6]),
+                pose_from_language(&[0.0, 0.0, -1000.0, 0.0, 0.0, 0.0]),
+            ],
+            [
+                pose_from_language(&[0.0; 6]),
+                pose_from_language(&[0.0, 0.0, 1000.0, 0.0, 0.0, 0.0]),
+            ],
         ];
         assert!((interpolate_grasps(&w, 0.5)[1].translation.vector.z).abs() < 1e-12);
         assert!((interpolate_grasps(&w, 1.0)[1].translation.vector.z - 1.0).abs() < 1e-12);

@@ -183,13 +183,28 @@ impl SceneBuilder {
         self.allowed.dedup();
         let spheres: Vec<BodySphere> = (0..self.bodies.len())
             .map(|k| {
-                let mine: Vec<&ShapeEntry> = self.shapes.iter().filter(|s| s.body as usize == k).collect();
+                let mine: Vec<&ShapeEntry> = self
+                    .shapes
+                    .iter()
+                    .filter(|s| s.body as usize == k)
+                    .collect();
                 if mine.is_empty() {
-                    return BodySphere { center: Point3::origin(), radius_m: 0.0 };
+                    return BodySphere {
+                        center: Point3::origin(),
+                        radius_m: 0.0,
+                    };
                 }
                 let n = mine.len() as f64;
-                let center = Point3::from(mine.iter().map(|s| s.center_in_body.coords).sum::<nalgebra::Vector3<f64>>() / n);
-                let radius_m = mine.iter().map(|s| (s.center_in_body - center).norm() + s.radius_m).fold(0.0, f64::max);
+                let center = Point3::from(
+                    mine.iter()
+                        .map(|s| s.center_in_body.coords)
+                        .sum::<nalgebra::Vector3<f64>>()
+                        / n,
+                );
+                let radius_m = mine
+                    .iter()
+                    .map(|s| (s.center_in_body - center).norm() + s.radius_m)
+                    .fold(0.0, f64::max);
                 BodySphere { center, radius_m }
             })
             .collect();
@@ -198,25 +213,47 @@ impl SceneBuilder {
         for bi in 0..self.bodies.len() as u32 {
             for bj in bi + 1..self.bodies.len() as u32 {
                 let (a, b) = (&self.bodies[bi as usize], &self.bodies[bj as usize]);
-                if (a.fixed.is_some() && b.fixed.is_some()) || self.allowed.binary_search(&(bi, bj)).is_ok() {
+                if (a.fixed.is_some() && b.fixed.is_some())
+                    || self.allowed.binary_search(&(bi, bj)).is_ok()
+                {
                     continue;
                 }
-                let margin_m = self.d_schutz_m * (f64::from(u8::from(a.inflated)) + f64::from(u8::from(b.inflated)));
+                let margin_m = self.d_schutz_m
+                    * (f64::from(u8::from(a.inflated)) + f64::from(u8::from(b.inflated)));
                 let first = pairs.len() as u32;
                 for (i, si) in self.shapes.iter().enumerate().filter(|(_, s)| s.body == bi) {
                     for (j, sj) in self.shapes.iter().enumerate().filter(|(_, s)| s.body == bj) {
                         let reach = si.radius_m + sj.radius_m + margin_m;
-                        pairs.push(ShapePair { a: i as u32, b: j as u32, margin_m, reach2: reach * reach });
+                        pairs.push(ShapePair {
+                            a: i as u32,
+                            b: j as u32,
+                            margin_m,
+                            reach2: reach * reach,
+                        });
                     }
                 }
                 let end = pairs.len() as u32;
                 if end > first {
-                    let reach = spheres[bi as usize].radius_m + spheres[bj as usize].radius_m + margin_m;
-                    body_pairs.push(BodyPairEntry { a: bi, b: bj, reach2: reach * reach, first, end });
+                    let reach =
+                        spheres[bi as usize].radius_m + spheres[bj as usize].radius_m + margin_m;
+                    body_pairs.push(BodyPairEntry {
+                        a: bi,
+                        b: bj,
+                        reach2: reach * reach,
+                        first,
+                        end,
+                    });
                 }
             }
         }
-        CollisionScene { d_schutz_m: self.d_schutz_m, bodies: self.bodies, shapes: self.shapes, pairs, body_pairs, spheres }
+        CollisionScene {
+            d_schutz_m: self.d_schutz_m,
+            bodies: self.bodies,
+            shapes: self.shapes,
+            pairs,
+            body_pairs,
+            spheres,
+        }
     }
 }
 
@@ -315,7 +352,12 @@ impl CollisionScene {
         for (c, s) in placement.centers.iter_mut().zip(&self.shapes) {
             *c = placement.world_from_body[s.body as usize] * s.center_in_body;
         }
-        for ((c, s), pose) in placement.body_centers.iter_mut().zip(&self.spheres).zip(&placement.world_from_body) {
+        for ((c, s), pose) in placement
+            .body_centers
+            .iter_mut()
+            .zip(&self.spheres)
+            .zip(&placement.world_from_body)
+        {
             *c = pose * s.center;
         }
     }
@@ -324,15 +366,21 @@ impl CollisionScene {
     /// for boxes, the other shape's sphere against the box itself.
     #[inline]
     fn pair_apart(&self, placement: &Placement, p: &ShapePair) -> bool {
-        let (ca, cb) = (&placement.centers[p.a as usize], &placement.centers[p.b as usize]);
+        let (ca, cb) = (
+            &placement.centers[p.a as usize],
+            &placement.centers[p.b as usize],
+        );
         if (ca - cb).norm_squared() > p.reach2 {
             return true;
         }
         let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
         for (bx, other, c_other) in [(sa, sb, cb), (sb, sa, ca)] {
             if let Convex::Cuboid(cub) = &bx.shape {
-                let local = self.world_from_shape(placement, bx).inverse_transform_point(c_other);
-                let outside = (local.coords.abs() - cub.half_extents).sup(&nalgebra::Vector3::zeros());
+                let local = self
+                    .world_from_shape(placement, bx)
+                    .inverse_transform_point(c_other);
+                let outside =
+                    (local.coords.abs() - cub.half_extents).sup(&nalgebra::Vector3::zeros());
                 let reach = other.radius_m + p.margin_m;
                 if outside.norm_squared() > reach * reach {
                     return true;
@@ -355,7 +403,10 @@ impl CollisionScene {
 
     fn first_collision_prepared(&self, placement: &Placement) -> Option<(BodyId, BodyId)> {
         for bp in &self.body_pairs {
-            let (ca, cb) = (&placement.body_centers[bp.a as usize], &placement.body_centers[bp.b as usize]);
+            let (ca, cb) = (
+                &placement.body_centers[bp.a as usize],
+                &placement.body_centers[bp.b as usize],
+            );
             if (ca - cb).norm_squared() > bp.reach2 {
                 continue;
             }
@@ -364,7 +415,10 @@ impl CollisionScene {
                     continue;
                 }
                 let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-                let (wa, wb) = (self.world_from_shape(placement, sa), self.world_from_shape(placement, sb));
+                let (wa, wb) = (
+                    self.world_from_shape(placement, sa),
+                    self.world_from_shape(placement, sb),
+                );
                 if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
                     return Some((BodyId(bp.a), BodyId(bp.b)));
                 }
@@ -386,7 +440,10 @@ impl CollisionScene {
         out.clear();
         self.update_centers(placement);
         for bp in &self.body_pairs {
-            let (ca, cb) = (&placement.body_centers[bp.a as usize], &placement.body_centers[bp.b as usize]);
+            let (ca, cb) = (
+                &placement.body_centers[bp.a as usize],
+                &placement.body_centers[bp.b as usize],
+            );
             if (ca - cb).norm_squared() > bp.reach2 {
                 continue;
             }
@@ -395,7 +452,10 @@ impl CollisionScene {
                     continue;
                 }
                 let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-                let (wa, wb) = (self.world_from_shape(placement, sa), self.world_from_shape(placement, sb));
+                let (wa, wb) = (
+                    self.world_from_shape(placement, sa),
+                    self.world_from_shape(placement, sb),
+                );
                 if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
                     out.push((BodyId(bp.a), BodyId(bp.b)));
                     break;

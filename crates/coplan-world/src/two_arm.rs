@@ -377,7 +377,13 @@ impl TwoArmScene {
 impl Arm {
     fn limit_violation(&self, q: &JointVector) -> Option<Reason> {
         let dof = self.robot.dof();
-        for (j, ((v, lo), hi)) in q.iter().zip(&self.lower_rad).zip(&self.upper_rad).take(dof).enumerate() {
+        for (j, ((v, lo), hi)) in q
+            .iter()
+            .zip(&self.lower_rad)
+            .zip(&self.upper_rad)
+            .take(dof)
+            .enumerate()
+        {
             let (v, lo, hi) = (*v, *lo, *hi);
             if v < lo - coplan_robot::LIMIT_TOLERANCE || v > hi + coplan_robot::LIMIT_TOLERANCE {
                 return Some(Reason::JointLimit {
