@@ -228,6 +228,15 @@ fn draw(
     out
 }
 
+/// (cell, object, grasps of Puma_1 and Puma_2, object poses (START first), title)
+type Job = (
+    &'static str,
+    &'static str,
+    [[f64; 6]; 2],
+    Vec<[f64; 6]>,
+    &'static str,
+);
+
 fn main() {
     let dir = std::env::args()
         .nth(1)
@@ -245,7 +254,7 @@ fn main() {
         [-26.0, 0.0, 0.0, 90.0, 0.0, 90.0],
         [26.0, 0.0, -1000.0, -90.0, 0.0, 90.0],
     ];
-    let jobs: [(&str, &str, [[f64; 6]; 2], Vec<[f64; 6]>, &str); 3] = [
+    let jobs: [Job; 3] = [
         (
             "Zwei_Pumas",
             "Stange",
