@@ -26,9 +26,8 @@ pub use cell::{
     WorkspaceBox,
 };
 pub use cspace::{
-    FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction, interpolate_grasps,
-    random_rotation,
-    sample_pose,
+    FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction,
+    interpolate_grasps, random_rotation, sample_pose,
 };
 pub use geometry::{Geometry, Solid, obj_vertices};
 pub use pose::{Pose, pose_from_language, pose_to_language, rotation_from_language_deg};
