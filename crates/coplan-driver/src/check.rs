@@ -160,6 +160,23 @@ pub fn catalogue(cell: &Cell) -> Environment {
                         object_from_frame: *pose,
                     })
                     .collect(),
+                world_from_object: None,
+            })
+            .collect(),
+        obstacles: cell
+            .obstacles
+            .iter()
+            .map(|o| EnvObject {
+                name: o.name.clone(),
+                frames: o
+                    .frames
+                    .iter()
+                    .map(|(name, pose)| NamedFrame {
+                        name: name.clone(),
+                        object_from_frame: *pose,
+                    })
+                    .collect(),
+                world_from_object: Some(o.world_from_obstacle),
             })
             .collect(),
     }

@@ -848,7 +848,7 @@ impl Checker<'_> {
         }
         let mut groups: Vec<(String, Acc, Dim)> = Vec::new();
         for c in conjuncts {
-            let items: Vec<(Expr, Option<(f64, bool)>, Option<(f64, bool)>, bool)> = match &c.kind {
+            let items: Vec<BoundedItem> = match &c.kind {
                 ConditionKind::Compare { left, op, right } => {
                     let (q, op, v) = if right.is_constant() {
                         (left, *op, right)
@@ -1095,6 +1095,9 @@ fn flip(op: CompareOp) -> CompareOp {
         o => o,
     }
 }
+
+/// A bounded quantity: (quantity, lower, upper, is an `=`); a bound is (value, inclusive).
+type BoundedItem = (Expr, Option<(f64, bool)>, Option<(f64, bool)>, bool);
 
 /// The top-level conjuncts.
 pub(crate) fn flatten_and<'c>(c: &'c Condition, out: &mut Vec<&'c Condition>) {

@@ -14,6 +14,9 @@ pub struct Environment {
     pub manipulators: Vec<String>,
     /// The manipulated objects.
     pub objects: Vec<EnvObject>,
+    /// The fixed obstacles (a table, a box); only their named frames matter
+    /// here (`Tisch.Tischkante`).
+    pub obstacles: Vec<EnvObject>,
 }
 
 /// One object of a cell.
@@ -23,6 +26,8 @@ pub struct EnvObject {
     pub name: String,
     /// Its named frames with their fixed pose in the object's origin frame (SI).
     pub frames: Vec<NamedFrame>,
+    /// Its pose in the world when the cell fixes it (obstacles), SI.
+    pub world_from_object: Option<Isometry3<f64>>,
 }
 
 /// A named frame of a cell object (`Tisch.Tischkante`).
@@ -45,11 +50,12 @@ impl Environment {
         self.objects.iter().find(|o| o.name == name)
     }
 
-    /// The object that has a named frame `frame` (the first, in catalogue order),
-    /// with the frame.
+    /// The object (or obstacle) that has a named frame `frame`, with the
+    /// frame: objects first, then obstacles, each in catalogue order.
     pub fn named_frame(&self, frame: &str) -> Option<(&EnvObject, &NamedFrame)> {
         self.objects
             .iter()
+            .chain(&self.obstacles)
             .find_map(|o| o.frames.iter().find(|f| f.name == frame).map(|f| (o, f)))
     }
 }

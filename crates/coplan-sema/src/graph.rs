@@ -70,10 +70,11 @@ impl Checker<'_> {
                     FrameRole::NamedFrame {
                         object: Some(object),
                         object_from_frame,
+                        world_from_frame,
                     } => {
                         let (target, transform) = match self.frame_names.get(object) {
                             Some(&o) => (o, *object_from_frame),
-                            None => (world, None),
+                            None => (world, *world_from_frame),
                         };
                         edges.push(GraphEdge {
                             source: id,

@@ -94,6 +94,8 @@ pub enum FrameRole {
         object: Option<String>,
         /// Its fixed pose in the object's frame (SI), when known.
         object_from_frame: Option<Isometry3<f64>>,
+        /// Its pose in the world when the cell fixes the object (an obstacle).
+        world_from_frame: Option<Isometry3<f64>>,
     },
     /// A task frame, model frame, …: positioned by the task's relations.
     Auxiliary,

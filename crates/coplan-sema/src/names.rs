@@ -357,6 +357,7 @@ impl Checker<'_> {
                     self.ir.frames[id].role = FrameRole::NamedFrame {
                         object: None,
                         object_from_frame: None,
+                        world_from_frame: None,
                     };
                 }
                 Some(env) => match env.named_frame(&name) {
@@ -364,6 +365,9 @@ impl Checker<'_> {
                         self.ir.frames[id].role = FrameRole::NamedFrame {
                             object: Some(object.name.clone()),
                             object_from_frame: Some(f.object_from_frame),
+                            world_from_frame: object
+                                .world_from_object
+                                .map(|w| w * f.object_from_frame),
                         };
                     }
                     None => {
@@ -379,6 +383,7 @@ impl Checker<'_> {
                         let short: Vec<&str> = env
                             .objects
                             .iter()
+                            .chain(&env.obstacles)
                             .flat_map(|o| o.frames.iter().map(|f| f.name.as_str()))
                             .collect();
                         let mut d = diag(

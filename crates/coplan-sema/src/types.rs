@@ -1297,10 +1297,8 @@ impl Checker<'_> {
             _ => expected,
         };
         match &mut e.kind {
-            ExprKind::Number { written, value_si } => {
-                if own.is_some_and(|d| d.free) {
-                    *value_si = *written * exp.1;
-                }
+            ExprKind::Number { written, value_si } if own.is_some_and(|d| d.free) => {
+                *value_si = *written * exp.1;
             }
             ExprKind::Variable(name) => {
                 if !exp.0.free

@@ -144,3 +144,28 @@ fn dump() {
         }
     }
 }
+
+/// Analysis never panics: every prefix of every task (cut every few bytes),
+/// and every task with one line removed, is analysed without panicking.
+#[test]
+fn analysis_survives_truncated_and_damaged_tasks() {
+    for (_, text) in tasks() {
+        let mut cut = 0;
+        while cut < text.len() {
+            if text.is_char_boundary(cut) {
+                let _ = common::check(&text[..cut]);
+            }
+            cut += 5;
+        }
+        let lines: Vec<&str> = text.lines().collect();
+        for skip in 0..lines.len() {
+            let damaged: Vec<&str> = lines
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != skip)
+                .map(|(_, l)| *l)
+                .collect();
+            let _ = common::check(&damaged.join("\n"));
+        }
+    }
+}

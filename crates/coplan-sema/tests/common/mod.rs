@@ -22,6 +22,7 @@ fn object(name: &str, frames: &[(&str, [f64; 3])]) -> EnvObject {
                 ),
             })
             .collect(),
+        world_from_object: None,
     }
 }
 
@@ -38,16 +39,17 @@ pub fn environment(name: &str) -> Option<Environment> {
         object("Platte", &[]),
         object("Objekt", &[]),
     ];
+    let mut obstacles = Vec::new();
     match name {
         "Zwei_Pumas" => {}
         "Zwei_Pumas_mit_Tisch" => {
-            objects.push(object("Tisch", &[("Tischkante", [0.0, 0.4, 0.8])]));
+            obstacles.push(object("Tisch", &[("Tischkante", [0.0, 0.4, 0.8])]));
             objects.push(object("Stab", &[]));
             objects.push(object("Block", &[]));
         }
         "Zwei_Pumas_mit_Tisch_und_Kiste" => {
-            objects.push(object("Tisch", &[("Tischkante", [0.0, 0.4, 0.8])]));
-            objects.push(object("Kiste", &[]));
+            obstacles.push(object("Tisch", &[("Tischkante", [0.0, 0.4, 0.8])]));
+            obstacles.push(object("Kiste", &[]));
             objects.push(object("Block", &[]));
         }
         _ => return None,
@@ -56,6 +58,7 @@ pub fn environment(name: &str) -> Option<Environment> {
         name: name.into(),
         manipulators: vec!["Puma_1".into(), "Puma_2".into()],
         objects,
+        obstacles,
     })
 }
 
