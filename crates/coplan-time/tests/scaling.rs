@@ -49,8 +49,8 @@ fn check_trajectory(tr: &TimedTrajectory, limits: &[ArmLimits; 2]) {
         assert!(dt <= period * (1.0 + 1e-9), "sample spacing at {k}: {dt}");
         assert!(w[1].s >= w[0].s, "formal time is monotone at {k}");
     }
-    for arm in 0..2 {
-        for (j, l) in limits[arm].joints.iter().enumerate() {
+    for (arm, arm_limits) in limits.iter().enumerate() {
+        for (j, l) in arm_limits.joints.iter().enumerate() {
             let (v, a) = (
                 l.velocity_rad_s * (1.0 + REL),
                 l.acceleration_rad_s2 * (1.0 + REL),

@@ -1,0 +1,273 @@
+//! Emitter tests: RAIL round trip, determinism, golden snapshots of the three
+//! formats for two programs, SVG structure, CSV units, validation errors.
+
+mod common;
+
+use coplan_codegen::rail::parse;
+use coplan_codegen::*;
+
+fn programs() -> Vec<ControllerProgram> {
+    vec![common::transport(), common::bolzen_einsetzen()]
+}
+
+#[test]
+fn rail_parses_back_to_the_same_samples() {
+    for p in programs() {
+        let text = emit_rail(&p).unwrap();
+        let parsed = parse(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(parsed.task, p.task);
+        assert_eq!(parsed.rate_hz, p.trajectory.rate_hz);
+        assert_eq!(parsed.robots.len(), p.robots.len());
+        assert_eq!(parsed.moves.paths, vec!["p1".to_string(), "p2".to_string()]);
+        assert_eq!(
+            parsed.moves.until.last().unwrap(),
+            &("T = 1".to_string(), "OK".to_string())
+        );
+        for (i, (robot, path)) in p.robots.iter().zip(&parsed.paths).enumerate() {
+            assert_eq!(path.group, i + 1);
+            assert_eq!(parsed.robots[i].name, robot.name);
+            assert_eq!(parsed.robots[i].kinematic_state, robot.kinematic_state);
+            assert_eq!(
+                parsed.robots[i].joints,
+                robot
+                    .joints
+                    .iter()
+                    .map(|j| j.name.clone())
+                    .collect::<Vec<_>>()
+            );
+            assert_eq!(path.points.len(), p.trajectory.samples.len());
+            for (point, sample) in path.points.iter().zip(&p.trajectory.samples) {
+                assert!((point.time_s - sample.time_s).abs() <= 5e-10);
+                for (a, b) in point.positions_rad.iter().zip(&sample.positions_rad[i]) {
+                    assert!((a - b).abs() <= 5e-10, "{a} vs {b}");
+                }
+            }
+        }
+        assert_eq!(parsed.result.condition, p.result.condition);
+        assert_eq!(parsed.result.transforms.len(), p.result.relations.len());
+        assert_eq!(parsed.conditions.len(), p.conditions.len());
+        assert_eq!(parsed.monitors.len(), p.monitors.len());
+        assert_eq!(parsed.compliance.len(), p.compliance.len());
+        for (c, pc) in parsed.compliance.iter().zip(&p.compliance) {
+            assert_eq!(c.track, pc.track);
+            assert_eq!(c.set_points.len(), pc.set_points.len());
+        }
+    }
+}
+
+#[test]
+fn rail_and_csv_agree() {
+    for p in programs() {
+        let parsed = parse(&emit_rail(&p).unwrap()).unwrap();
+        let csv = emit_csv(&p, &CsvOptions::default()).unwrap();
+        let rows: Vec<Vec<f64>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), parsed.paths[0].points.len());
+        for (k, row) in rows.iter().enumerate() {
+            let mut expect = vec![parsed.paths[0].points[k].time_s];
+            for path in &parsed.paths {
+                expect.extend(&path.points[k].positions_rad);
+            }
+            assert_eq!(row, &expect);
+        }
+    }
+}
+
+#[test]
+fn same_input_same_bytes() {
+    for p in programs() {
+        let q = p.clone();
+        assert_eq!(emit_rail(&p).unwrap(), emit_rail(&q).unwrap());
+        assert_eq!(
+            emit_csv(&p, &CsvOptions::default()).unwrap(),
+            emit_csv(&q, &CsvOptions::default()).unwrap()
+        );
+        assert_eq!(emit_json(&p).unwrap(), emit_json(&q).unwrap());
+        assert_eq!(emit_svg(&p, 1).unwrap(), emit_svg(&q, 1).unwrap());
+    }
+}
+
+#[test]
+fn snapshots() {
+    for p in programs() {
+        let name = p.task.to_lowercase();
+        insta::assert_snapshot!(format!("{name}.rail"), emit_rail(&p).unwrap());
+        insta::assert_snapshot!(
+            format!("{name}.csv"),
+            emit_csv(&p, &CsvOptions::default()).unwrap()
+        );
+        insta::assert_snapshot!(format!("{name}.json"), emit_json(&p).unwrap());
+    }
+}
+
+#[test]
+fn json_replays_the_program() {
+    for p in programs() {
+        let v: serde_json::Value = serde_json::from_str(&emit_json(&p).unwrap()).unwrap();
+        assert_eq!(v["format"], JSON_FORMAT);
+        assert_eq!(v["version"], JSON_VERSION);
+        let back: ControllerProgram = serde_json::from_value(v["program"].clone()).unwrap();
+        assert_eq!(back, p);
+    }
+}
+
+#[test]
+fn csv_in_degrees() {
+    let p = common::transport();
+    let csv = emit_csv(
+        &p,
+        &CsvOptions {
+            angle_unit: AngleUnit::Degrees,
+        },
+    )
+    .unwrap();
+    let header = csv.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "time_s,Puma_1.joint_1,Puma_1.joint_2,Puma_1.joint_3,Puma_2.joint_1,Puma_2.joint_2,Puma_2.joint_3"
+    );
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!((first[1] - 0.1f64.to_degrees()).abs() < 1e-9);
+    assert_eq!(csv.lines().count(), 1 + p.trajectory.samples.len());
+}
+
+#[test]
+fn svg_has_polylines_and_limit_lines() {
+    let p = common::transport();
+    for robot in 0..2 {
+        let svg = emit_svg(&p, robot).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let polylines: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .collect();
+        let joints = p.robots[robot].joints.len();
+        assert_eq!(polylines.len(), 2 * joints);
+        for kind in ["position", "velocity"] {
+            let of_kind: Vec<_> = polylines
+                .iter()
+                .filter(|n| n.attribute("class") == Some(kind))
+                .collect();
+            assert_eq!(of_kind.len(), joints);
+            for n in of_kind {
+                let points = n.attribute("points").unwrap().split(' ').count();
+                assert_eq!(points, p.trajectory.samples.len());
+            }
+        }
+        let limits: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("line") && n.attribute("class") == Some("limit"))
+            .collect();
+        // Lower and upper position limit and ± velocity limit per joint.
+        assert_eq!(limits.len(), 4 * joints);
+        let v1 = p.robots[robot].joints[0].velocity_rad_s;
+        assert!(
+            limits
+                .iter()
+                .any(|l| l.attribute("data-value") == Some(&format!("{v1:.3}")))
+        );
+    }
+    assert!(matches!(
+        emit_svg(&p, 2),
+        Err(CodegenError::NoSuchRobot { index: 2, count: 2 })
+    ));
+}
+
+#[test]
+fn invalid_programs_are_errors() {
+    let mut p = common::transport();
+    p.task = "two words".into();
+    assert!(matches!(
+        emit_rail(&p),
+        Err(CodegenError::InvalidName {
+            what: "task name",
+            ..
+        })
+    ));
+    let mut p = common::transport();
+    p.trajectory.samples[2].positions_rad[1].pop();
+    assert!(matches!(
+        emit_csv(&p, &CsvOptions::default()),
+        Err(CodegenError::JointCountMismatch { sample: 2, .. })
+    ));
+    let mut p = common::transport();
+    p.trajectory.samples[1].time_s = 0.0;
+    assert!(matches!(
+        emit_json(&p),
+        Err(CodegenError::TimeNotIncreasing { sample: 1, .. })
+    ));
+    let mut p = common::transport();
+    p.trajectory.samples[3].velocities_rad_s[0][0] = f64::NAN;
+    assert!(matches!(
+        emit_rail(&p),
+        Err(CodegenError::NonFinite {
+            sample: Some(3),
+            ..
+        })
+    ));
+    let mut p = common::bolzen_einsetzen();
+    p.monitors[0].condition = "a\nb".into();
+    assert!(matches!(
+        emit_rail(&p),
+        Err(CodegenError::InvalidText { .. })
+    ));
+    let mut p = common::transport();
+    p.trajectory.samples.clear();
+    assert!(matches!(emit_rail(&p), Err(CodegenError::NoSamples)));
+    let mut p = common::transport();
+    p.robots[0].joints[0].upper_rad = f64::INFINITY;
+    assert!(
+        emit_svg(&p, 0).is_ok(),
+        "continuous joints have no drawn upper limit"
+    );
+}
+
+#[test]
+fn parser_reports_broken_programs() {
+    let text = emit_rail(&common::bolzen_einsetzen()).unwrap();
+    let cases = [
+        (
+            "ALONG p2, SIMULTANEOUS",
+            "ALONG p3, SIMULTANEOUS",
+            "names no path",
+        ),
+        (
+            "AT 0.008000000 S (0.166666667, 0.000000000)",
+            "AT 0.008000000 S (0.166666667)",
+            "positions for robot",
+        ),
+        (
+            "AT 0.008000000 S (0.166666667, 0.000000000)",
+            "AT 0.001000000 S (0.166666667, 0.000000000)",
+            "times must increase",
+        ),
+        ("END RES", "", "unexpected end"),
+        (
+            "UNTIL Verklemmt REPORT Verklemmt",
+            "UNTIL Klemmt REPORT Klemmt",
+            "names no condition",
+        ),
+        (
+            "FORCE(TZ) = -10.000000000 N",
+            "FORCE(RZ) = -10.000000000 N",
+            "does not fit",
+        ),
+        ("PROGRAM Bolzen_einsetzen", "PROGRAM 1x", "expected a name"),
+    ];
+    for (from, to, message) in cases {
+        let broken = text.replacen(from, to, 1);
+        let e = parse(&broken).unwrap_err();
+        assert!(e.message.contains(message), "{from} → {to}: {e}");
+    }
+    assert!(parse("").is_err());
+    assert!(parse("PROGRAM x\nRATE NaN HZ").is_err());
+}
