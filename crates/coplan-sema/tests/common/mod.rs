@@ -54,6 +54,9 @@ pub fn environment(name: &str) -> Option<Environment> {
         }
         _ => return None,
     }
+    for o in &mut obstacles {
+        o.world_from_object = Some(Isometry3::translation(0.0, 0.35, 0.0));
+    }
     Some(Environment {
         name: name.into(),
         manipulators: vec!["Puma_1".into(), "Puma_2".into()],
