@@ -5,6 +5,7 @@
 //! (syntax, then semantics against the task's cell; and later planning and
 //! code generation), and render what comes back.
 
+pub mod bridge;
 mod check;
 pub mod ide;
 mod io;
@@ -12,6 +13,8 @@ pub mod plan;
 
 /// The diagnostics crate, for front ends that render.
 pub use coplan_diagnostics as diagnostics;
+/// The planner crate (problem, options, statistics).
+pub use coplan_plan as planner;
 /// The semantic crate: the task IR and the graph pictures.
 pub use coplan_sema as sema;
 /// The syntax crate, for front ends that show trees.
@@ -33,6 +36,8 @@ pub fn all_codes() -> Vec<coplan_diagnostics::CodeInfo> {
     let mut codes: Vec<_> = coplan_syntax::codes::ALL.to_vec();
     codes.extend_from_slice(coplan_sema::codes::ALL);
     codes.extend_from_slice(check::CODES);
+    codes.extend_from_slice(bridge::codes::CODES);
+    codes.extend_from_slice(plan::CODES);
     codes.sort_by_key(|c| c.code.code);
     codes
 }

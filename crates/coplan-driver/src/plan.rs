@@ -3,11 +3,11 @@
 //! `coplan-plan`).
 //!
 //! [`plan_source`] checks a task text and, when it is inside the planner's
-//! class, plans it within a time budget, watching a cancellation flag. The
-//! planner bridge is not part of the driver yet: until it is, a plannable task
-//! gives [`PlanOutcome::Unavailable`], and everything around it (background
-//! execution, progress, cancellation, publishing the outcome) is already in
-//! place and tested. What the bridge fills in is listed on [`plan_analysis`].
+//! class, plans it within a time budget, watching a cancellation flag: the
+//! cell of its ENVIRONMENT is loaded, [`crate::bridge::PlanningTask`] builds
+//! the planning problem and the two-arm world, `coplan-plan` plans, and the
+//! status becomes a [`PlanOutcome`] (a failure carries `CP5xxx` diagnostics at
+//! the responsible relation).
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -64,6 +64,12 @@ pub struct PlanReport {
     pub kinematic_states: Vec<String>,
     /// Nodes of the planner's graphs.
     pub nodes: usize,
+    /// Validity checks spent.
+    pub validity_checks: u64,
+    /// Length of the returned path in the planner's metric, m.
+    pub path_length_m: f64,
+    /// Configurations of the returned path.
+    pub path_configs: usize,
     /// Where to report (the object–world relation).
     pub anchor: Span,
 }
@@ -159,31 +165,30 @@ pub fn plan_source(
         return PlanOutcome::Cancelled;
     }
     let analysis = crate::check_source_at(text, task_path, search);
-    plan_analysis(&analysis, options, cancel)
+    plan_analysis_at(&analysis, task_path, search, options, cancel)
 }
 
-/// Plans a checked task.
-///
-/// What the planner bridge fills in (the only place that changes):
-/// 1. from `analysis.ir.plannability` (a [`coplan_sema::ir::PlanningSpec`])
-///    and the cell loaded for `analysis.environment`, build the planning
-///    problem (`coplan-world`'s two-arm closed-chain validity checker and
-///    motion validator, goal space from the GOAL or the time-dependent
-///    effector relation);
-/// 2. run `coplan-plan` with `options.time_budget`, `options.seed` and a
-///    termination condition that also stops when `cancel` becomes true
-///    (return [`PlanOutcome::Cancelled`] then);
-/// 3. map the status: success → [`PlanOutcome::Planned`] with the planning
-///    time, the number of intermediate goal spaces, the kinematic states along
-///    the path and the anchor [`anchor`] gives; invalid START/GOAL or budget
-///    exhausted → [`PlanOutcome::Failed`] with `CP5xxx` diagnostics at the
-///    responsible relation naming the colliding link pairs or the joint at
-///    its limit per kinematic state;
-/// 4. register its codes (and [`CODES`]) in [`crate::all_codes`] and
-///    regenerate `docs/diagnostics.md`.
+/// Plans a checked task, finding its cell in the shipped cells (see
+/// [`plan_analysis_at`]).
 pub fn plan_analysis(
     analysis: &Analysis,
-    _options: &PlanOptions,
+    options: &PlanOptions,
+    cancel: &AtomicBool,
+) -> PlanOutcome {
+    plan_analysis_at(analysis, None, &CellSearchPath::new(), options, cancel)
+}
+
+/// Plans a checked task: the cell of its ENVIRONMENT (found as `check` finds
+/// it), the planning problem and world of [`crate::bridge::PlanningTask`],
+/// `coplan-plan` with `options.time_budget` and `options.seed`, stopped when
+/// `cancel` becomes true ([`PlanOutcome::Cancelled`]). Invalid START/GOAL and
+/// an exhausted budget are [`PlanOutcome::Failed`] with `CP5xxx` diagnostics
+/// at the responsible relation.
+pub fn plan_analysis_at(
+    analysis: &Analysis,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+    options: &PlanOptions,
     cancel: &AtomicBool,
 ) -> PlanOutcome {
     if cancel.load(Ordering::Relaxed) {
@@ -212,18 +217,58 @@ pub fn plan_analysis(
             anchor,
         },
         Plannability::Plannable(_) => {
+            let env = ir.environment.as_deref().unwrap_or("?");
             if analysis.environment.is_none() {
                 return PlanOutcome::NotPlanned {
-                    reason: format!(
-                        "the cell `{}` was not found",
-                        ir.environment.as_deref().unwrap_or("?")
-                    ),
+                    reason: format!("the cell `{env}` was not found"),
                     anchor,
                 };
             }
-            PlanOutcome::Unavailable {
-                reason: "the task is plannable, but this build has no planner bridge yet".into(),
-                anchor,
+            let cell = match crate::bridge::load_cell(env, task_path, search) {
+                Ok(c) => c,
+                Err(e) => {
+                    return PlanOutcome::NotPlanned {
+                        reason: format!("the cell `{env}` cannot be loaded: {e}"),
+                        anchor,
+                    };
+                }
+            };
+            let task = match crate::bridge::PlanningTask::new(ir, cell) {
+                Ok(t) => t,
+                Err(diagnostics) => return PlanOutcome::Failed { diagnostics },
+            };
+            let mut planner = task.default_options();
+            planner.termination = coplan_plan::Termination::time(options.time_budget);
+            let result = match task.plan(&planner, options.seed, cancel) {
+                Ok(r) => r,
+                Err(e) => {
+                    return PlanOutcome::Failed {
+                        diagnostics: vec![Diagnostic::error(
+                            crate::bridge::codes::SETUP_ERROR.code,
+                            anchor,
+                            format!("the planner refuses the problem: {e}"),
+                        )],
+                    };
+                }
+            };
+            match (&result.status, &result.path) {
+                (coplan_plan::PlanStatus::Solved, Some(path)) => PlanOutcome::Planned(PlanReport {
+                    planning_time: Duration::from_secs_f64(result.stats.planning_time_s),
+                    intermediate_goal_spaces: result.stats.intermediate_goal_spaces as usize,
+                    kinematic_states: vec![task.state_name(path.state)],
+                    nodes: result.stats.nodes as usize,
+                    validity_checks: result.stats.validity_checks,
+                    path_length_m: result.stats.path_length_m,
+                    path_configs: path.configs.len(),
+                    anchor,
+                }),
+                (coplan_plan::PlanStatus::Cancelled, _) => PlanOutcome::Cancelled,
+                (status, _) => PlanOutcome::Failed {
+                    diagnostics: task.failure_diagnostics(
+                        status,
+                        Some(options.time_budget.as_secs_f64() * 1000.0),
+                    ),
+                },
             }
         }
     }
@@ -265,22 +310,49 @@ mod tests {
     }
 
     #[test]
-    fn plannable_task_reports_the_missing_bridge_at_its_object_relation() {
+    fn plannable_task_is_planned_and_reported_at_its_object_relation() {
         let text = transport();
+        let options = PlanOptions {
+            time_budget: Duration::from_secs(20),
+            seed: 1,
+        };
         let out = plan_source(
             &text,
             None,
             &CellSearchPath::new(),
-            &PlanOptions::default(),
+            &options,
             &AtomicBool::new(false),
         );
-        let PlanOutcome::Unavailable { anchor, .. } = &out else {
+        let PlanOutcome::Planned(report) = &out else {
             panic!("{out:?}");
         };
-        assert!(text[anchor.start..anchor.end].starts_with("Transport"));
+        assert!(text[report.anchor.start..report.anchor.end].starts_with("Transport"));
+        assert!(report.validity_checks > 0 && report.path_configs > 1);
         let d = out.diagnostics();
         assert_eq!(d.len(), 1);
         assert_eq!(d[0].code.code, "CP5100");
+    }
+
+    #[test]
+    fn exhausted_budget_is_a_planning_error_at_the_goal() {
+        let text = transport();
+        let options = PlanOptions {
+            time_budget: Duration::from_millis(1),
+            seed: 1,
+        };
+        let out = plan_source(
+            &text,
+            None,
+            &CellSearchPath::new(),
+            &options,
+            &AtomicBool::new(false),
+        );
+        let PlanOutcome::Failed { diagnostics } = &out else {
+            panic!("{out:?}");
+        };
+        assert_eq!(diagnostics[0].code.code, "CP5004");
+        let s = diagnostics[0].span;
+        assert!(text[s.start..s.end].starts_with("(94, 900"));
     }
 
     #[test]

@@ -85,7 +85,10 @@ impl PoseCurve {
     pub fn product(curves: Vec<PoseCurve>) -> PoseCurve {
         match curves.len() {
             0 => PoseCurve::Fixed(Pose::identity()),
-            1 => curves.into_iter().next().unwrap_or(PoseCurve::Fixed(Pose::identity())),
+            1 => curves
+                .into_iter()
+                .next()
+                .unwrap_or(PoseCurve::Fixed(Pose::identity())),
             _ => PoseCurve::Product(curves.into()),
         }
     }
@@ -202,7 +205,11 @@ impl InterpolatedCurve {
                     let y1 = p[k][i];
                     let y2 = p[k + 1][i];
                     let y0 = if k > 0 { p[k - 1][i] } else { 2.0 * y1 - y2 };
-                    let y3 = if k + 2 < n { p[k + 2][i] } else { 2.0 * y2 - y1 };
+                    let y3 = if k + 2 < n {
+                        p[k + 2][i]
+                    } else {
+                        2.0 * y2 - y1
+                    };
                     let (m1, m2) = ((y2 - y0) / 2.0, (y3 - y1) / 2.0);
                     let (u2, u3) = (u * u, u * u * u);
                     (2.0 * u3 - 3.0 * u2 + 1.0) * y1

@@ -10,12 +10,17 @@
 //!   `d_schutz`, allowed pairs, collision and clearance (parry, in one module).
 //! - [`TwoArmScene`]: the closed-chain validity check of a two-arm task
 //!   (both IKs in given kinematic states, joint limits, every collision pair).
+//! - [`TwoArmWorld`]: the planner's validity checker, motion validator and
+//!   joint limits for a two-arm task, with grasps as [`PoseCurve`]s of the
+//!   formal time.
 //! - [`free_space_fraction`]: the seed's free-space measurement (6.8).
 
 mod cell;
 mod collide;
 mod cspace;
+mod curve;
 mod geometry;
+mod planning;
 mod pose;
 mod scene;
 mod search;
@@ -29,7 +34,9 @@ pub use cspace::{
     FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction,
     interpolate_grasps, random_rotation, sample_pose,
 };
+pub use curve::{DofFunction, InterpolatedCurve, Interpolation, PoseCurve, pose_from_dofs};
 pub use geometry::{Geometry, Solid, obj_vertices};
+pub use planning::{TwoArmWorld, WorldCounters, bounding_corners};
 pub use pose::{Pose, pose_from_language, pose_to_language, rotation_from_language_deg};
 pub use scene::{
     BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,

@@ -41,6 +41,10 @@ enum Command {
     Graph(cmd::graph::Args),
     /// Explain a diagnostic code, or print the documentation of all codes.
     Explain(cmd::explain::Args),
+    /// Plan a task: a synchronous, collision-free path for both arms.
+    Plan(cmd::plan::Args),
+    /// Plan tasks many times and report the seed's figures (6.8) side by side.
+    Bench(cmd::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -63,6 +67,8 @@ fn main() -> ExitCode {
         Command::Parse(args) => cmd::parse::run(&ctx, args),
         Command::Graph(args) => cmd::graph::run(&ctx, args),
         Command::Explain(args) => cmd::explain::run(&ctx, args),
+        Command::Plan(args) => cmd::plan::run(&ctx, args),
+        Command::Bench(args) => cmd::bench::run(&ctx, args),
     };
     match result {
         Ok(status) => ExitCode::from(status as u8),

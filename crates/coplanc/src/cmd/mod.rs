@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod check;
 pub mod explain;
 pub mod fmt;
 pub mod graph;
 pub mod parse;
+pub mod plan;

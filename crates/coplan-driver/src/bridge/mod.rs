@@ -1,0 +1,690 @@
+//! The planner bridge: checked task IR + cell → planning problem → plan →
+//! diagnostics.
+//!
+//! [`PlanningTask::new`] turns the [`PlanningSpec`] of a plannable task into
+//! - the two-arm collision scene of the cell ([`TwoArmScene`]) for the task's
+//!   object and the manipulators of its two effector chains;
+//! - both grasps `object_from_tcp(t)` as [`PoseCurve`]s: every relation of an
+//!   effector chain (FIXED, `LINEAR/QUADRATIC/CUBIC/SPLINE_INTERPOLATED`, or
+//!   six DOF given by values and functions of `t`), composed along the chain
+//!   and inverted where the chain runs against a relation;
+//! - the [`Problem`]: START at `t = 0`; value constraints of the object
+//!   relation fix their DOF (`DOF(1) = c` selects it in the goal space); range
+//!   constraints on the relation's own DOF; the goal space is GOAL at `t = 1`
+//!   or, without a GOAL, "any configuration at `t = 1`"; every composite
+//!   kinematic state of the two arms is a candidate (the planner keeps those
+//!   in which START is free).
+//!
+//! [`PlanningTask::plan`] runs `coplan-plan` over a [`TwoArmWorld`], and
+//! [`PlanningTask::failure_diagnostics`] turns an unsuccessful status into
+//! `CP5xxx` diagnostics at the responsible relation. [`walk`] re-validates a
+//! returned path independently of the planner.
+
+pub mod codes;
+pub mod walk;
+
+use std::path::Path as FsPath;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use coplan_diagnostics::{Diagnostic, Span};
+use coplan_plan::{
+    Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlanStatus,
+    PlannerOptions, Problem, ProblemError, RangeConstraint, StateSpace,
+};
+use coplan_sema::ir::{
+    At, BinOp, Expr, ExprKind, FrameRole, Function, InterpolationKind, Plannability, PlanningSpec,
+    Qualifier, Relation, RelationId, TaskIr,
+};
+use coplan_world::{
+    Cell, CellError, CellSearchPath, Interpolation, Pose, PoseCurve, Reason, TwoArmScene,
+    TwoArmWorld,
+};
+
+/// Where the planning problem came from in the source, for diagnostics.
+#[derive(Debug, Clone)]
+pub struct Sources {
+    /// The object–world relation's name (its edge in the graph).
+    pub object_relation: Span,
+    /// Its START pose.
+    pub start: Span,
+    /// Its GOAL pose, if any.
+    pub goal: Option<Span>,
+    /// Per arm: the relations of its effector chain (name spans) and names.
+    pub effector_relations: [Vec<(Span, String)>; 2],
+    /// The object relation's name.
+    pub object_relation_name: String,
+}
+
+/// A plannable task bound to its cell.
+#[derive(Debug)]
+pub struct PlanningTask {
+    /// The cell.
+    pub cell: Cell,
+    /// The collision scene with the grasps at `t = 0`.
+    pub scene: TwoArmScene,
+    /// `object_from_tcp(t)` of both arms, in the order of [`Self::robots`].
+    pub grasps: [PoseCurve; 2],
+    /// The planning problem.
+    pub problem: Problem,
+    /// The manipulators (scene order).
+    pub robots: [String; 2],
+    /// The cell object.
+    pub object: String,
+    /// The guard layer `d_schutz` of the cell, metres.
+    pub d_schutz_m: f64,
+    /// Source locations.
+    pub sources: Sources,
+}
+
+/// Loads the cell named by a task's ENVIRONMENT the way `check` finds it.
+pub fn load_cell(
+    name: &str,
+    task_path: Option<&FsPath>,
+    search: &CellSearchPath,
+) -> Result<Cell, CellError> {
+    let search = match task_path.and_then(FsPath::parent) {
+        Some(dir) => {
+            let dir = if dir.as_os_str().is_empty() {
+                FsPath::new(".")
+            } else {
+                dir
+            };
+            search.clone().discover_from(dir)?
+        }
+        None => search.clone(),
+    };
+    search.load(name)
+}
+
+fn unsupported(span: Span, message: impl Into<String>) -> Diagnostic {
+    Diagnostic::error(codes::UNSUPPORTED.code, span, message)
+}
+
+impl PlanningTask {
+    /// Builds the planning problem of a checked, plannable task in `cell`.
+    /// Every problem is a diagnostic (`CP5005`, `CP5006`).
+    pub fn new(ir: &TaskIr, cell: Cell) -> Result<PlanningTask, Vec<Diagnostic>> {
+        let Plannability::Plannable(spec) = &ir.plannability else {
+            return Err(vec![]);
+        };
+        let rel = &ir.relations[spec.object_relation];
+        let mut errors = Vec::new();
+        let object = match &ir.frames[spec.object].role {
+            FrameRole::Object { cell_object } => cell_object.clone(),
+            _ => ir.frames[spec.object].name.clone(),
+        };
+        if spec.effector_chains.len() != 2 {
+            return Err(vec![unsupported(
+                rel.edge_span,
+                "the planner needs two effector chains",
+            )]);
+        }
+        let mut grasps = Vec::new();
+        let mut effector_relations: [Vec<(Span, String)>; 2] = [Vec::new(), Vec::new()];
+        for (arm, chain) in spec.effector_chains.iter().enumerate() {
+            let mut curves = Vec::new();
+            // The chain runs effector → … → object; object_from_effector is
+            // the product of the relations from the object end.
+            for &(r, against) in chain.relations.iter().rev() {
+                let relation = &ir.relations[r];
+                effector_relations[arm].push((relation.edge_span, relation.name.clone()));
+                match relation_curve(relation, r) {
+                    Ok(c) => curves.push(if against { c.inverse() } else { c }),
+                    Err(d) => errors.push(d),
+                }
+            }
+            grasps.push(PoseCurve::product(curves));
+        }
+        let robots = [
+            spec.effector_chains[0].manipulator.clone(),
+            spec.effector_chains[1].manipulator.clone(),
+        ];
+        let problem = match object_problem(spec, rel, spec.object_relation, &cell) {
+            Ok(p) => Some(p),
+            Err(mut d) => {
+                errors.append(&mut d);
+                None
+            }
+        };
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        let Some(mut problem) = problem else {
+            return Err(errors);
+        };
+        let grasps: [PoseCurve; 2] = [grasps.remove(0), grasps.remove(0)];
+        let d_schutz_m = cell.guard_layer_m;
+        let scene = TwoArmScene::new(
+            &cell,
+            &object,
+            [&robots[0], &robots[1]],
+            [grasps[0].at(0.0), grasps[1].at(0.0)],
+            d_schutz_m,
+        )
+        .map_err(|e| {
+            vec![Diagnostic::error(
+                codes::SETUP_ERROR.code,
+                rel.edge_span,
+                format!(
+                    "the collision world of `{}` cannot be built: {e}",
+                    cell.name
+                ),
+            )]
+        })?;
+        problem.states = (0..scene.composite_states().len())
+            .map(KinematicStateIndex)
+            .collect();
+        let start = rel.constraints.start.as_ref().map_or(rel.span, |p| p.span);
+        let goal = rel.constraints.goal.as_ref().map(|p| p.span);
+        let task = PlanningTask {
+            cell,
+            scene,
+            grasps,
+            problem,
+            robots,
+            object,
+            d_schutz_m,
+            sources: Sources {
+                object_relation: rel.edge_span,
+                start,
+                goal,
+                effector_relations,
+                object_relation_name: rel.name.clone(),
+            },
+        };
+        // The world must build too (object in the cell, robots known).
+        task.world().map_err(|e| {
+            vec![Diagnostic::error(
+                codes::SETUP_ERROR.code,
+                rel.edge_span,
+                format!("the planning world cannot be built: {e}"),
+            )]
+        })?;
+        Ok(task)
+    }
+
+    /// The planning world over the scene (one per planning thread).
+    pub fn world(&self) -> Result<TwoArmWorld<'_>, coplan_world::SceneError> {
+        TwoArmWorld::new(&self.scene, &self.cell, self.grasps.clone())
+    }
+
+    /// Planner options for this task: the defaults with the cell's guard layer.
+    pub fn default_options(&self) -> PlannerOptions {
+        PlannerOptions {
+            d_schutz_m: self.d_schutz_m,
+            ..PlannerOptions::default()
+        }
+    }
+
+    /// Plans with `options` (its `d_schutz_m` should be the task's).
+    pub fn plan(
+        &self,
+        options: &PlannerOptions,
+        seed: u64,
+        cancel: &AtomicBool,
+    ) -> Result<PlanResult<Reason>, ProblemError> {
+        let mut world = match self.world() {
+            Ok(w) => w,
+            Err(_) => return Err(ProblemError::NoKinematicStates),
+        };
+        coplan_plan::plan(&self.problem, &mut world, options, seed, cancel)
+    }
+
+    /// `Puma_1 right/above/noflip × Puma_2 left/below/flip`.
+    pub fn state_name(&self, k: KinematicStateIndex) -> String {
+        match self.scene.composite_states().get(k.0) {
+            Some(s) => format!("{} {} × {} {}", self.robots[0], s[0], self.robots[1], s[1]),
+            None => format!("state {}", k.0),
+        }
+    }
+
+    /// The diagnostics of an unsuccessful planning status (none for a
+    /// success or a cancellation).
+    pub fn failure_diagnostics(
+        &self,
+        status: &PlanStatus<Reason>,
+        budget_ms: Option<f64>,
+    ) -> Vec<Diagnostic> {
+        match status {
+            PlanStatus::StartInvalid { reasons } => vec![self.invalid(
+                &codes::START_INVALID,
+                self.sources.start,
+                format!(
+                    "START of `{}` is not free in any of the {} composite kinematic states",
+                    self.sources.object_relation_name,
+                    reasons.len()
+                ),
+                reasons,
+            )],
+            PlanStatus::GoalInvalid { reasons } => vec![self.invalid(
+                &codes::GOAL_INVALID,
+                self.sources.goal.unwrap_or(self.sources.object_relation),
+                format!(
+                    "GOAL of `{}` is not free in any of the {} composite kinematic states in which START is free",
+                    self.sources.object_relation_name,
+                    reasons.len()
+                ),
+                reasons,
+            )],
+            PlanStatus::BudgetExhausted {
+                best_distance_to_goal_m,
+                intermediate_goal_spaces,
+                validity_checks,
+                motion_checks,
+            } => {
+                let budget = budget_ms.map_or(String::new(), |b| format!(" of {b:.0} ms"));
+                let mut d = Diagnostic::error(
+                    codes::NO_PATH.code,
+                    self.sources.goal.unwrap_or(self.sources.object_relation),
+                    format!(
+                        "no path found within the budget{budget}: closest approach to the goal {:.1} mm",
+                        best_distance_to_goal_m * 1000.0
+                    ),
+                )
+                .with_note(format!(
+                    "{intermediate_goal_spaces} intermediate goal space(s), {validity_checks} validity checks, {motion_checks} guard-layer checks"
+                ))
+                .with_help("raise the budget (`--budget-ms`) or try another `--seed`");
+                if self.sources.goal.is_some() {
+                    d = d.with_label(self.sources.start, "from here");
+                }
+                vec![d]
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    fn invalid(
+        &self,
+        code: &coplan_diagnostics::CodeInfo,
+        span: Span,
+        message: String,
+        reasons: &[(KinematicStateIndex, Reason)],
+    ) -> Diagnostic {
+        let mut d = Diagnostic::error(code.code, span, message);
+        // Group the states by reason; each note names every state of a group.
+        let mut groups: Vec<(String, Vec<KinematicStateIndex>)> = Vec::new();
+        let mut arms_blamed = [false; 2];
+        for (k, r) in reasons {
+            let text = r.to_string();
+            match groups.iter_mut().find(|(t, _)| *t == text) {
+                Some((_, ks)) => ks.push(*k),
+                None => groups.push((text, vec![*k])),
+            }
+            let robot = match r {
+                Reason::NoIk { robot, .. } | Reason::JointLimit { robot, .. } => {
+                    Some(robot.to_string())
+                }
+                _ => None,
+            };
+            if let Some(robot) = robot {
+                if let Some(i) = self.robots.iter().position(|n| *n == robot) {
+                    arms_blamed[i] = true;
+                }
+            }
+        }
+        for (text, ks) in &groups {
+            let states: Vec<String> = ks.iter().map(|k| self.state_name(*k)).collect();
+            d = d.with_note(format!("{text} in {}", states.join(", ")));
+        }
+        for (arm, blamed) in arms_blamed.iter().enumerate() {
+            if !blamed {
+                continue;
+            }
+            if let Some((span, name)) = self.sources.effector_relations[arm].last() {
+                d = d.with_label(
+                    *span,
+                    format!("`{}` holds the object through `{name}`", self.robots[arm]),
+                );
+            }
+        }
+        d.with_help("move the pose, or change the grasps of the effector relations")
+    }
+}
+
+/// The object part of the problem: space, start, goal space, states.
+fn object_problem(
+    spec: &PlanningSpec,
+    rel: &Relation,
+    rel_id: RelationId,
+    cell: &Cell,
+) -> Result<Problem, Vec<Diagnostic>> {
+    let mut errors = Vec::new();
+    let c = &rel.constraints;
+    let inverted = spec.object_relation_inverted;
+    let dofs = |p: Option<&coplan_sema::ir::PoseConstraint>,
+                iso: Option<nalgebra::Isometry3<f64>>|
+     -> Option<[f64; 6]> {
+        if !inverted {
+            if let Some(d) = p.and_then(|p| p.dofs_si) {
+                return Some(d);
+            }
+        }
+        iso.map(|i| Config::from_isometry(&i, 0.0).pose)
+    };
+    let Some(start) = dofs(c.start.as_ref(), Some(spec.world_from_object_start)) else {
+        return Err(vec![unsupported(rel.span, "START is not a constant pose")]);
+    };
+    let goal = dofs(c.goal.as_ref(), spec.world_from_object_goal);
+    if c.goal.is_some() && goal.is_none() {
+        errors.push(unsupported(
+            c.goal.as_ref().map_or(rel.span, |g| g.span),
+            "GOAL is not a constant pose",
+        ));
+    }
+    let mut space = StateSpace::new(bounds(cell, &start, goal.as_ref()));
+    let mut goal_space = match goal {
+        Some(g) => GoalSpace::configuration(&Config::new(g, 1.0)),
+        None => GoalSpace::at_time(1.0),
+    };
+    if inverted && (!spec.value_constraints.is_empty() || !spec.range_constraints.is_empty()) {
+        errors.push(unsupported(
+            rel.edge_span,
+            format!(
+                "value and range constraints on `{}` refer to the world in object coordinates; the planner needs them on the object pose",
+                rel.name
+            ),
+        ).with_help("write the relation as `Obj -> Welt`"));
+    } else {
+        for v in &spec.value_constraints {
+            let dof = Dof::ALL[v.dof.index()];
+            match v.at {
+                At::Always => space = space.fix(dof, v.value_si),
+                At::End => goal_space = goal_space.with(Coordinate::Pose(dof), v.value_si),
+                At::Start => {}
+            }
+        }
+        for r in &spec.range_constraints {
+            match range_constraint(r, rel_id) {
+                Some(rc) => space = space.with_range(rc),
+                None => errors.push(
+                    unsupported(
+                        r.span,
+                        "the planner takes range constraints only on the relation's own DOF with constant bounds",
+                    ),
+                ),
+            }
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let mut start_q = Config::new(start, 0.0);
+    space.apply_fixed(&mut start_q);
+    let states = Vec::new();
+    Ok(Problem {
+        space,
+        start: start_q,
+        goal: goal_space,
+        states,
+    })
+}
+
+fn range_constraint(
+    r: &coplan_sema::ir::RangeConstraint,
+    rel: RelationId,
+) -> Option<RangeConstraint> {
+    let ExprKind::Dof {
+        qualifier,
+        dof,
+        at: At::Always,
+    } = &r.quantity.kind
+    else {
+        return None;
+    };
+    match qualifier {
+        None => {}
+        Some(Qualifier::Relation(q)) if *q == rel => {}
+        _ => return None,
+    }
+    let lower = match &r.lower {
+        Some(b) => Some(b.value_si?),
+        None => None,
+    };
+    let upper = match &r.upper {
+        Some(b) => Some(b.value_si?),
+        None => None,
+    };
+    Some(RangeConstraint {
+        coordinate: Coordinate::Pose(Dof::ALL[dof.index()]),
+        lower,
+        upper,
+    })
+}
+
+/// Sampling box of the object position: the cell's workspace cube (both arms
+/// reach it), START and GOAL, with a margin of 0.2 m; rotations in (−π, π].
+fn bounds(cell: &Cell, start: &[f64; 6], goal: Option<&[f64; 6]>) -> [(f64, f64); 6] {
+    let mut lo = [start[0], start[1], start[2]];
+    let mut hi = lo;
+    let mut grow = |p: [f64; 3]| {
+        for i in 0..3 {
+            lo[i] = lo[i].min(p[i]);
+            hi[i] = hi[i].max(p[i]);
+        }
+    };
+    if let Some(w) = &cell.workspace {
+        grow([w.min_m.x, w.min_m.y, w.min_m.z]);
+        grow([w.max_m.x, w.max_m.y, w.max_m.z]);
+    }
+    if let Some(g) = goal {
+        grow([g[0], g[1], g[2]]);
+    }
+    let m = 0.2;
+    let pi = std::f64::consts::PI;
+    [
+        (lo[0] - m, hi[0] + m),
+        (lo[1] - m, hi[1] + m),
+        (lo[2] - m, hi[2] + m),
+        (-pi, pi),
+        (-pi, pi),
+        (-pi, pi),
+    ]
+}
+
+/// `target_from_source(t)` of a fully determined relation.
+fn relation_curve(r: &Relation, _id: RelationId) -> Result<PoseCurve, Diagnostic> {
+    let c = &r.constraints;
+    if let Some(f) = &c.fixed {
+        return f
+            .target_from_source
+            .map(PoseCurve::Fixed)
+            .ok_or_else(|| unsupported(f.span, "the FIXED pose is not constant"));
+    }
+    if let Some(i) = &c.interpolation {
+        let mut supports = Vec::with_capacity(i.poses.len());
+        for p in &i.poses {
+            supports.push(
+                p.dofs_si
+                    .ok_or_else(|| unsupported(p.span, "a support pose is not constant"))?,
+            );
+        }
+        let kind = match i.kind {
+            InterpolationKind::Linear => Interpolation::Linear,
+            InterpolationKind::Quadratic => Interpolation::Quadratic,
+            InterpolationKind::Cubic => Interpolation::Cubic,
+            _ => Interpolation::Spline,
+        };
+        return Ok(PoseCurve::interpolated(kind, &supports));
+    }
+    // Six DOF, each a value or a function of t.
+    let mut exprs: [Option<Expr>; 6] = Default::default();
+    let mut values: [Option<f64>; 6] = [None; 6];
+    for v in &c.values {
+        if v.at == At::Always {
+            values[v.dof.index()] = Some(v.value_si);
+        }
+    }
+    for f in &c.functions {
+        if f.at == At::Always {
+            if let Err(span) = evaluable(&f.value) {
+                return Err(unsupported(
+                    span,
+                    format!(
+                        "`{}` of `{}` must be a function of `t` and constants for planning",
+                        f.dof.as_str(),
+                        r.name
+                    ),
+                ));
+            }
+            exprs[f.dof.index()] = Some(f.value.clone());
+        }
+    }
+    for i in 0..6 {
+        if values[i].is_none() && exprs[i].is_none() {
+            return Err(unsupported(
+                r.span,
+                format!(
+                    "`{}` of `{}` is not determined",
+                    coplan_sema::ir::Dof::ALL[i].as_str(),
+                    r.name
+                ),
+            ));
+        }
+    }
+    if exprs.iter().all(Option::is_none) {
+        let d: [f64; 6] = std::array::from_fn(|i| values[i].unwrap_or(0.0));
+        return Ok(PoseCurve::Fixed(coplan_world::pose_from_dofs(&d)));
+    }
+    let exprs = Arc::new(exprs);
+    Ok(PoseCurve::Dofs(Arc::new(move |t| {
+        std::array::from_fn(|i| match (&exprs[i], values[i]) {
+            (Some(e), _) => eval(e, t),
+            (None, Some(v)) => v,
+            (None, None) => 0.0,
+        })
+    })))
+}
+
+/// Whether `e` uses only constants, `t`, arithmetic and the built-in functions.
+fn evaluable(e: &Expr) -> Result<(), Span> {
+    match &e.kind {
+        ExprKind::Number { .. } | ExprKind::Time => Ok(()),
+        ExprKind::Neg(x) | ExprKind::Function { arg: x, .. } => evaluable(x),
+        ExprKind::Binary {
+            op: BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div,
+            left,
+            right,
+        } => evaluable(left).and(evaluable(right)),
+        _ => Err(e.span),
+    }
+}
+
+fn eval(e: &Expr, t: f64) -> f64 {
+    match &e.kind {
+        ExprKind::Number { value_si, .. } => *value_si,
+        ExprKind::Time => t,
+        ExprKind::Neg(x) => -eval(x, t),
+        ExprKind::Binary { op, left, right } => {
+            let (a, b) = (eval(left, t), eval(right, t));
+            match op {
+                BinOp::Add => a + b,
+                BinOp::Sub => a - b,
+                BinOp::Mul => a * b,
+                BinOp::Div => a / b,
+                _ => f64::NAN,
+            }
+        }
+        ExprKind::Function { function, arg } => {
+            let x = eval(arg, t);
+            match function {
+                Function::Exp => x.exp(),
+                Function::Sqrt => x.sqrt(),
+                Function::Sin => x.sin(),
+                Function::Cos => x.cos(),
+                Function::Tan => x.tan(),
+                Function::Acos => x.acos(),
+                Function::Asin => x.asin(),
+                Function::Atan => x.atan(),
+                Function::Log => x.ln(),
+            }
+        }
+        _ => f64::NAN,
+    }
+}
+
+/// The pose of the object at a configuration.
+pub fn world_from_object(q: &Config) -> Pose {
+    q.isometry()
+}
+
+/// The planning task of a checked task text, or the diagnostics that say why
+/// there is none: the check's errors, the plannability verdict (`CP5001`), a
+/// missing or broken cell, or a constraint the bridge cannot express.
+pub fn prepare(
+    analysis: &crate::Analysis,
+    task_path: Option<&FsPath>,
+    search: &CellSearchPath,
+) -> Result<PlanningTask, Vec<Diagnostic>> {
+    let Some(ir) = &analysis.ir else {
+        return Err(analysis.diagnostics.clone());
+    };
+    if analysis.has_errors() {
+        return Err(analysis.diagnostics.clone());
+    }
+    if !ir.plannability.is_plannable() {
+        let mut d: Vec<Diagnostic> = analysis
+            .diagnostics
+            .iter()
+            .filter(|d| d.code.code.starts_with("CP5"))
+            .cloned()
+            .collect();
+        if d.is_empty() {
+            d = analysis.diagnostics.clone();
+        }
+        return Err(d);
+    }
+    let span = analysis
+        .parse
+        .ast
+        .environment
+        .as_ref()
+        .map_or(Span::empty(0), |e| e.span);
+    let Some(env) = ir.environment.as_deref() else {
+        return Err(vec![Diagnostic::error(
+            codes::SETUP_ERROR.code,
+            span,
+            "the task names no ENVIRONMENT: there is no cell to plan in",
+        )]);
+    };
+    if analysis.environment.is_none() {
+        let mut d = analysis.diagnostics.clone();
+        d.push(Diagnostic::error(
+            codes::SETUP_ERROR.code,
+            span,
+            format!("no cell named `{env}`: there is no world to plan in"),
+        ));
+        return Err(d);
+    }
+    let cell = load_cell(env, task_path, search).map_err(|e| {
+        vec![Diagnostic::error(
+            crate::CELL_ERROR.code,
+            span,
+            format!("the cell `{env}` cannot be loaded: {e}"),
+        )]
+    })?;
+    PlanningTask::new(ir, cell)
+}
+
+impl PlanningTask {
+    /// The validity checks a straight traversal of `path` at guard-layer
+    /// resolution needs: per step `⌈d_max / d_schutz⌉` (at least one), plus
+    /// the start. The numerator of the check efficiency of `coplanc bench`.
+    pub fn traversal_checks(&self, path: &coplan_plan::Path) -> u64 {
+        use coplan_plan::MotionValidator as _;
+        let Ok(mut world) = self.world() else {
+            return 0;
+        };
+        let mut n = 1u64;
+        for w in path.configs.windows(2) {
+            let d = world.max_displacement_m(&w[0], &w[1], path.state);
+            n += if d.is_finite() {
+                ((d / self.d_schutz_m).ceil() as u64).max(1)
+            } else {
+                1
+            };
+        }
+        n
+    }
+}

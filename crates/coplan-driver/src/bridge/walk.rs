@@ -1,0 +1,276 @@
+//! An independent re-validation of a planned path.
+//!
+//! The walk does not use the planner's step measure. For every configuration
+//! of the path it
+//! - solves both inverse kinematics in the path's kinematic states and checks
+//!   by forward kinematics that each arm's TCP is at `world_from_object ·
+//!   object_from_tcp(t)` and that the solution lies in the chosen state;
+//! - runs the full validity check (joint limits, every collision pair with
+//!   the guard layer);
+//! - bounds the motion of every point between neighbouring configurations by
+//!   rigid-body geometry: per link `|Δorigin| + θ · r` (θ the rotation angle
+//!   between the two link poses, `r` the radius of the link's collision
+//!   shapes about its origin), the same for the flange with the tool's
+//!   extent, and the object's bounding-box corners; the largest must stay
+//!   below `d_schutz`;
+//! - checks that the formal time never decreases;
+//!
+//! and between neighbouring configurations it checks `substeps − 1`
+//! interpolated configurations in a scene without guard layer (the guard layer
+//! argument of seed 6.6.1 promises that they are free).
+
+use coplan_plan::{Config, Path};
+use coplan_world::{JointVector, Pose, Reason, TwoArmScene, Validity};
+
+use super::PlanningTask;
+
+/// What the walk measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkReport {
+    /// Configurations checked (path configurations and interpolated ones).
+    pub samples: usize,
+    /// The largest point displacement between neighbouring path configurations, m.
+    pub max_displacement_m: f64,
+}
+
+/// Why a path fails the walk.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WalkError {
+    /// The path is empty or does not start at START.
+    #[error("the path does not start at START")]
+    BadStart,
+    /// The path does not end in the goal space.
+    #[error("the path ends {distance_m} m from the goal space")]
+    BadEnd {
+        /// Distance of the last configuration to the goal space, m.
+        distance_m: f64,
+    },
+    /// The path's kinematic state is not one of the scene's.
+    #[error("unknown kinematic state {0}")]
+    UnknownState(usize),
+    /// An arm cannot reach its grasp in the chosen state.
+    #[error("configuration {index}: `{robot}` has no inverse kinematics in the chosen state")]
+    NoIk {
+        /// Index of the path configuration.
+        index: usize,
+        /// The arm.
+        robot: String,
+    },
+    /// The IK solution does not put the TCP at the grasp.
+    #[error("configuration {index}: `{robot}` TCP is {error_m} m off its grasp")]
+    ClosedChainBroken {
+        /// Index of the path configuration.
+        index: usize,
+        /// The arm.
+        robot: String,
+        /// Position error, m.
+        error_m: f64,
+    },
+    /// A configuration (or an interpolated one) is not free.
+    #[error("configuration {index} (+{fraction:.2}): {reason}")]
+    Invalid {
+        /// Index of the path configuration before the sample.
+        index: usize,
+        /// Fraction of the way to the next configuration.
+        fraction: f64,
+        /// Why.
+        reason: String,
+    },
+    /// A point moved more than the guard layer between neighbours.
+    #[error("configurations {index}→{}: a point moves {displacement_m} m > d_schutz {d_schutz_m} m", index + 1)]
+    StepTooLong {
+        /// Index of the first configuration.
+        index: usize,
+        /// The displacement, m.
+        displacement_m: f64,
+        /// The guard layer, m.
+        d_schutz_m: f64,
+    },
+    /// Formal time decreased.
+    #[error("configurations {index}→{}: formal time runs backwards", index + 1)]
+    TimeBackwards {
+        /// Index of the first configuration.
+        index: usize,
+    },
+    /// The unguarded scene could not be built.
+    #[error("scene: {0}")]
+    Scene(String),
+}
+
+fn rotation_angle(a: &Pose, b: &Pose) -> f64 {
+    a.rotation.angle_to(&b.rotation)
+}
+
+/// Re-validates `path` for `task`; `substeps ≥ 1` samples per path step.
+pub fn validate_path(
+    task: &PlanningTask,
+    path: &Path,
+    substeps: usize,
+) -> Result<WalkReport, WalkError> {
+    let d_schutz = task.d_schutz_m;
+    let unguarded = TwoArmScene::new(
+        &task.cell,
+        &task.object,
+        [&task.robots[0], &task.robots[1]],
+        *task.scene.object_from_tcp(),
+        0.0,
+    )
+    .map_err(|e| WalkError::Scene(e.to_string()))?;
+    let states = *task
+        .scene
+        .composite_states()
+        .get(path.state.0)
+        .ok_or(WalkError::UnknownState(path.state.0))?;
+    let space = &task.problem.space;
+    let first = path.configs.first().ok_or(WalkError::BadStart)?;
+    if space.distance(first, &task.problem.start) > 1e-9 {
+        return Err(WalkError::BadStart);
+    }
+    let last = path.configs.last().ok_or(WalkError::BadStart)?;
+    let distance_m = task.problem.goal.distance(space, last);
+    if distance_m > 1e-6 {
+        return Err(WalkError::BadEnd { distance_m });
+    }
+    // Per arm and link: radius of its collision shapes about the link origin.
+    let robots = task.scene.robots();
+    let link_radius: Vec<Vec<f64>> = robots
+        .iter()
+        .map(|r| {
+            r.links()
+                .iter()
+                .map(|l| {
+                    l.collision
+                        .iter()
+                        .map(|c| {
+                            c.link_from_shape.translation.vector.norm()
+                                + c.geometry.bounding_radius_m().unwrap_or(0.5)
+                        })
+                        .fold(0.0, f64::max)
+                })
+                .collect()
+        })
+        .collect();
+    let cell_robots = [
+        task.cell.robot(&task.robots[0]),
+        task.cell.robot(&task.robots[1]),
+    ];
+    let tool_extent: Vec<f64> = cell_robots
+        .iter()
+        .map(|r| {
+            r.map_or(0.3, |r| {
+                r.tool
+                    .iter()
+                    .map(|s| {
+                        s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m()
+                    })
+                    .fold(r.flange_from_tcp.translation.vector.norm(), f64::max)
+            })
+        })
+        .collect();
+    let object_corners = task
+        .cell
+        .object(&task.object)
+        .map(|o| coplan_world::bounding_corners(&o.solids))
+        .unwrap_or_default();
+
+    let mut scratch = task.scene.scratch();
+    let mut scratch0 = unguarded.scratch();
+    let mut samples = 0;
+    let mut max_disp: f64 = 0.0;
+    let mut prev: Option<(Config, [JointVector; 2], [Vec<Pose>; 2])> = None;
+    for (index, q) in path.configs.iter().enumerate() {
+        let pose = q.isometry();
+        let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
+        // Both IKs in the chosen states, the closed chain by FK.
+        let mut joints = [[0.0; 6]; 2];
+        let mut links: [Vec<Pose>; 2] = [Vec::new(), Vec::new()];
+        for arm in 0..2 {
+            let r = cell_robots[arm].ok_or(WalkError::UnknownState(path.state.0))?;
+            let world_from_tcp = pose * grasps[arm];
+            let base_from_flange =
+                r.world_from_base.inverse() * world_from_tcp * r.flange_from_tcp.inverse();
+            let sol = r
+                .robot
+                .solve_in_state(&base_from_flange, states[arm])
+                .ok_or_else(|| WalkError::NoIk {
+                    index,
+                    robot: task.robots[arm].clone(),
+                })?;
+            let reached = r.world_from_base * r.robot.forward(&sol.q) * r.flange_from_tcp;
+            let error_m = (reached.translation.vector - world_from_tcp.translation.vector).norm()
+                + rotation_angle(&reached, &world_from_tcp);
+            if error_m > 1e-6 || r.robot.kinematic_state(&sol.q) != states[arm] {
+                return Err(WalkError::ClosedChainBroken {
+                    index,
+                    robot: task.robots[arm].clone(),
+                    error_m,
+                });
+            }
+            joints[arm] = sol.q;
+            r.robot.link_poses(&sol.q, &mut links[arm]);
+            links[arm].push(r.robot.forward(&sol.q));
+        }
+        samples += 1;
+        if let Validity::Invalid(reason) =
+            task.scene
+                .check_with_grasps(&mut scratch, states, &pose, &grasps)
+        {
+            return Err(invalid(index, 0.0, &reason));
+        }
+        if let Some((p, _, plinks)) = &prev {
+            if q.t < p.t {
+                return Err(WalkError::TimeBackwards { index: index - 1 });
+            }
+            let mut d: f64 = object_corners
+                .iter()
+                .map(|c| (pose * c - p.isometry() * c).norm())
+                .fold(0.0, f64::max);
+            for arm in 0..2 {
+                let n = links[arm].len();
+                for (k, (a, b)) in plinks[arm].iter().zip(&links[arm]).enumerate() {
+                    let r = if k + 1 == n {
+                        tool_extent[arm]
+                    } else {
+                        link_radius[arm].get(k).copied().unwrap_or(0.0)
+                    };
+                    let dk = (b.translation.vector - a.translation.vector).norm()
+                        + rotation_angle(a, b) * r;
+                    d = d.max(dk);
+                }
+            }
+            max_disp = max_disp.max(d);
+            if d >= d_schutz {
+                return Err(WalkError::StepTooLong {
+                    index: index - 1,
+                    displacement_m: d,
+                    d_schutz_m: d_schutz,
+                });
+            }
+            for s in 1..substeps {
+                let f = s as f64 / substeps as f64;
+                let m = p.lerp(q, f);
+                let g = [task.grasps[0].at(m.t), task.grasps[1].at(m.t)];
+                samples += 1;
+                if let Validity::Invalid(reason) =
+                    unguarded.check_with_grasps(&mut scratch0, states, &m.isometry(), &g)
+                {
+                    return Err(invalid(index - 1, f, &reason));
+                }
+            }
+        }
+        prev = Some((*q, joints, links));
+    }
+    Ok(WalkReport {
+        samples,
+        max_displacement_m: max_disp,
+    })
+}
+
+fn invalid(index: usize, fraction: f64, reason: &Reason) -> WalkError {
+    WalkError::Invalid {
+        index,
+        fraction,
+        reason: reason.to_string(),
+    }
+}

@@ -1,0 +1,340 @@
+//! The planner's traits for a two-arm closed-chain task (the
+//! `StateValidityChecker`/`MotionValidator` seam of `coplan-plan`).
+//!
+//! A configuration of the planner is the object pose `world_from_object`
+//! (six DOF, Paul roll–pitch–yaw as in the language) and the formal time `t`;
+//! a [`KinematicStateIndex`] is an index into
+//! [`TwoArmScene::composite_states`]. [`TwoArmWorld`] answers
+//!
+//! - validity: the scene's check ([`TwoArmScene::check_with_grasps`]) with
+//!   both grasps `object_from_tcp(t)` evaluated at the configuration's time;
+//! - the step measure of seed 6.6.1: S1, the largest displacement of a corner
+//!   of the object's bounding boxes (a rigid motion moves no point of a convex
+//!   hull farther than its farthest vertex), and S2, `Σ l_i |Δj_i|` per arm with
+//!   the configuration-independent radii of action
+//!   ([`coplan_robot::Robot::max_radii_of_action`], tool included), revolute
+//!   joint differences taken modulo 2π (the same pose of the arm);
+//! - the normalised joint positions for the repulsive potential.
+//!
+//! Inverse kinematics results are cached for the last few configurations
+//! (the planner measures a step and then checks its end); nothing allocates
+//! per query.
+
+use std::sync::Arc;
+
+use coplan_plan::{
+    Config, JointLimits, KinematicStateIndex, MotionValidator, Validity as PlanValidity,
+    ValidityChecker,
+};
+use coplan_robot::{JointKind, JointVector, KinematicState, Robot};
+use nalgebra::Point3;
+
+use crate::cell::Cell;
+use crate::curve::PoseCurve;
+use crate::geometry::{Geometry, Solid};
+use crate::pose::Pose;
+use crate::scene::SceneError;
+use crate::two_arm::{Reason, TwoArmScene, TwoArmScratch, Validity};
+
+const CACHE: usize = 4;
+
+#[derive(Debug, Clone)]
+struct ArmKinematics {
+    robot: Arc<Robot>,
+    base_from_world: Pose,
+    tcp_from_flange: Pose,
+    lower_rad: JointVector,
+    upper_rad: JointVector,
+    revolute: [bool; 6],
+    dof: usize,
+    radii_m: JointVector,
+}
+
+/// Counters of world queries (for statistics; the planner counts its own).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct WorldCounters {
+    /// Calls of the scene's collision check.
+    pub scene_checks: u64,
+    /// Inverse kinematics solutions computed (both arms count one each).
+    pub ik_solutions: u64,
+    /// Inverse kinematics answers served from the cache.
+    pub ik_cache_hits: u64,
+}
+
+/// A two-arm task as a planning world: the scene, both grasps as functions of
+/// the formal time, and the guard-layer measure.
+#[derive(Debug, Clone)]
+pub struct TwoArmWorld<'a> {
+    scene: &'a TwoArmScene,
+    scratch: TwoArmScratch,
+    grasps: [PoseCurve; 2],
+    constant_grasps: Option<[Pose; 2]>,
+    arms: [ArmKinematics; 2],
+    corners: Vec<Point3<f64>>,
+    cache: [(Config, usize, Option<[JointVector; 2]>); CACHE],
+    cache_len: usize,
+    cache_next: usize,
+    counters: WorldCounters,
+}
+
+impl<'a> TwoArmWorld<'a> {
+    /// The world of `scene` (built from `cell` for the scene's object and
+    /// robots) with the grasps `object_from_tcp(t)` of both arms.
+    pub fn new(
+        scene: &'a TwoArmScene,
+        cell: &Cell,
+        grasps: [PoseCurve; 2],
+    ) -> Result<Self, SceneError> {
+        let names = scene.robot_names();
+        let mut arms = Vec::with_capacity(2);
+        for name in names {
+            let r = cell.robot(name).ok_or_else(|| SceneError::UnknownRobot {
+                name: name.to_string(),
+            })?;
+            let tool_extent_m = r.flange_from_tcp.translation.vector.norm().max(
+                r.tool
+                    .iter()
+                    .map(|s| {
+                        s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m()
+                    })
+                    .fold(0.0, f64::max),
+            );
+            let robot = r.robot.clone();
+            let mut revolute = [false; 6];
+            for (i, j) in robot.joints().iter().enumerate().take(6) {
+                revolute[i] = j.kind != JointKind::Prismatic;
+            }
+            arms.push(ArmKinematics {
+                base_from_world: r.world_from_base.inverse(),
+                tcp_from_flange: r.flange_from_tcp.inverse(),
+                lower_rad: r.lower_rad(),
+                upper_rad: r.upper_rad(),
+                revolute,
+                dof: robot.dof().min(6),
+                radii_m: robot.max_radii_of_action(tool_extent_m),
+                robot,
+            });
+        }
+        let object = cell
+            .object(scene.object_name())
+            .ok_or_else(|| SceneError::UnknownObject {
+                name: scene.object_name().to_string(),
+            })?;
+        let corners = bounding_corners(&object.solids);
+        let constant_grasps = (grasps[0].is_constant() && grasps[1].is_constant())
+            .then(|| [grasps[0].at(0.0), grasps[1].at(0.0)]);
+        let arms: [ArmKinematics; 2] = [arms.remove(0), arms.remove(0)];
+        Ok(TwoArmWorld {
+            scratch: scene.scratch(),
+            scene,
+            grasps,
+            constant_grasps,
+            arms,
+            corners,
+            cache: [(Config::new([0.0; 6], 0.0), usize::MAX, None); CACHE],
+            cache_len: 0,
+            cache_next: 0,
+            counters: WorldCounters::default(),
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &'a TwoArmScene {
+        self.scene
+    }
+
+    /// The corners of the object's bounding boxes (object frame), for S1.
+    pub fn object_corners(&self) -> &[Point3<f64>] {
+        &self.corners
+    }
+
+    /// Query counters so far.
+    pub fn counters(&self) -> WorldCounters {
+        self.counters
+    }
+
+    /// The composite kinematic state of a planner state index.
+    pub fn states(&self, k: KinematicStateIndex) -> Option<[KinematicState; 2]> {
+        self.scene.composite_states().get(k.0).copied()
+    }
+
+    /// All planner state indices, in the scene's order.
+    pub fn state_indices(&self) -> Vec<KinematicStateIndex> {
+        (0..self.scene.composite_states().len())
+            .map(KinematicStateIndex)
+            .collect()
+    }
+
+    /// Both grasps `object_from_tcp` at formal time `t`.
+    pub fn grasps_at(&self, t: f64) -> [Pose; 2] {
+        match self.constant_grasps {
+            Some(g) => g,
+            None => [self.grasps[0].at(t), self.grasps[1].at(t)],
+        }
+    }
+
+    /// The full validity check of `q` in `k`, with the joint vectors when valid.
+    pub fn check(&mut self, q: &Config, k: KinematicStateIndex) -> Validity {
+        let Some(states) = self.states(k) else {
+            return Validity::Invalid(Reason::NoIk {
+                robot: self.scene.robot_names()[0].clone(),
+                state: KinematicState::ALL[0],
+            });
+        };
+        let grasps = self.grasps_at(q.t);
+        self.counters.scene_checks += 1;
+        self.scene
+            .check_with_grasps(&mut self.scratch, states, &q.isometry(), &grasps)
+    }
+
+    /// The joint vectors of both arms at `q` in `k` (inverse kinematics only,
+    /// limits not checked); `None` when an arm cannot reach its grasp.
+    pub fn joints(&mut self, q: &Config, k: KinematicStateIndex) -> Option<[JointVector; 2]> {
+        for i in 0..self.cache_len {
+            let (c, s, j) = &self.cache[i];
+            if *s == k.0 && c == q {
+                self.counters.ik_cache_hits += 1;
+                return *j;
+            }
+        }
+        let j = self.solve(q, k);
+        self.cache[self.cache_next] = (*q, k.0, j);
+        self.cache_next = (self.cache_next + 1) % CACHE;
+        self.cache_len = (self.cache_len + 1).min(CACHE);
+        j
+    }
+
+    fn solve(&mut self, q: &Config, k: KinematicStateIndex) -> Option<[JointVector; 2]> {
+        let states = self.states(k)?;
+        let world_from_object = q.isometry();
+        let grasps = self.grasps_at(q.t);
+        let mut out = [[0.0; 6]; 2];
+        for i in 0..2 {
+            let arm = &self.arms[i];
+            let base_from_flange =
+                arm.base_from_world * world_from_object * grasps[i] * arm.tcp_from_flange;
+            self.counters.ik_solutions += 1;
+            out[i] = arm.robot.solve_in_state(&base_from_flange, states[i])?.q;
+        }
+        Some(out)
+    }
+
+    /// S1: the largest displacement of an object bounding-box corner, metres.
+    pub fn object_displacement_m(&self, a: &Config, b: &Config) -> f64 {
+        let (pa, pb) = (a.isometry(), b.isometry());
+        self.corners
+            .iter()
+            .map(|c| (pb * c - pa * c).norm())
+            .fold(0.0, f64::max)
+    }
+
+    /// S2 of one arm: `Σ l_i |Δj_i|`, metres.
+    pub fn arm_displacement_m(&self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
+        let a = &self.arms[arm];
+        (0..a.dof)
+            .map(|i| {
+                let mut d = (jb[i] - ja[i]).abs();
+                if a.revolute[i] {
+                    d %= std::f64::consts::TAU;
+                    d = d.min(std::f64::consts::TAU - d);
+                }
+                a.radii_m[i] * d
+            })
+            .sum()
+    }
+}
+
+impl ValidityChecker for TwoArmWorld<'_> {
+    type Reason = Reason;
+
+    fn is_valid(&mut self, q: &Config, state: KinematicStateIndex) -> PlanValidity<Reason> {
+        match self.check(q, state) {
+            Validity::Valid { q: j } => {
+                // The check solved the IK: keep it for the next step measure.
+                self.cache[self.cache_next] = (*q, state.0, Some(j));
+                self.cache_next = (self.cache_next + 1) % CACHE;
+                self.cache_len = (self.cache_len + 1).min(CACHE);
+                PlanValidity::Valid
+            }
+            Validity::Invalid(r) => PlanValidity::Invalid(r),
+        }
+    }
+}
+
+impl MotionValidator for TwoArmWorld<'_> {
+    fn max_displacement_m(
+        &mut self,
+        from: &Config,
+        to: &Config,
+        state: KinematicStateIndex,
+    ) -> f64 {
+        let d_obj = self.object_displacement_m(from, to);
+        let (Some(ja), Some(jb)) = (self.joints(from, state), self.joints(to, state)) else {
+            return f64::INFINITY;
+        };
+        d_obj
+            .max(self.arm_displacement_m(0, &ja[0], &jb[0]))
+            .max(self.arm_displacement_m(1, &ja[1], &jb[1]))
+    }
+}
+
+impl JointLimits for TwoArmWorld<'_> {
+    fn normalized_joints(
+        &mut self,
+        q: &Config,
+        state: KinematicStateIndex,
+        out: &mut Vec<f64>,
+    ) -> bool {
+        let Some(j) = self.joints(q, state) else {
+            return false;
+        };
+        for (arm, ji) in self.arms.iter().zip(&j) {
+            for i in 0..arm.dof {
+                let (lo, hi) = (arm.lower_rad[i], arm.upper_rad[i]);
+                if hi > lo && hi.is_finite() && lo.is_finite() {
+                    out.push((ji[i] - lo) / (hi - lo));
+                }
+            }
+        }
+        true
+    }
+}
+
+/// The corners of the bounding boxes of `solids` (body frame).
+pub fn bounding_corners(solids: &[Solid]) -> Vec<Point3<f64>> {
+    let mut out = Vec::new();
+    for s in solids {
+        let (lo, hi) = match &s.geometry {
+            Geometry::Box { half_extents_m } => (-*half_extents_m, *half_extents_m),
+            Geometry::Cylinder { radius_m, length_m } => {
+                let h = nalgebra::Vector3::new(*radius_m, *radius_m, length_m / 2.0);
+                (-h, h)
+            }
+            Geometry::Sphere { radius_m } => {
+                let h = nalgebra::Vector3::repeat(*radius_m);
+                (-h, h)
+            }
+            Geometry::ConvexMesh { vertices_m, .. } => {
+                let mut lo = nalgebra::Vector3::repeat(f64::INFINITY);
+                let mut hi = -lo;
+                for v in vertices_m.iter() {
+                    lo = lo.inf(&v.coords);
+                    hi = hi.sup(&v.coords);
+                }
+                (lo, hi)
+            }
+        };
+        if !(lo.iter().all(|v| v.is_finite()) && hi.iter().all(|v| v.is_finite())) {
+            continue;
+        }
+        for c in 0..8 {
+            let p = Point3::new(
+                if c & 1 == 0 { lo.x } else { hi.x },
+                if c & 2 == 0 { lo.y } else { hi.y },
+                if c & 4 == 0 { lo.z } else { hi.z },
+            );
+            out.push(s.body_from_shape * p);
+        }
+    }
+    out
+}

@@ -1,0 +1,256 @@
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use coplan_driver::Io as _;
+use coplan_driver::bridge::{self, PlanningTask};
+use coplan_driver::diagnostics::Diagnostic;
+use coplan_driver::diagnostics::render::{self, Source};
+use coplan_driver::planner::{
+    GoalMode, PlanResult, PlanStatus, PlannerOptions, Termination, Weighting,
+};
+use coplan_driver::world::{CellSearchPath, Reason};
+
+use crate::output::{Context, Status};
+
+/// `coplanc plan`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The task file (`.coplan`).
+    file: PathBuf,
+    /// Seed of the planner's random numbers (runs are reproducible).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Wall-clock budget, milliseconds.
+    #[arg(long, default_value_t = 10_000)]
+    budget_ms: u64,
+    /// Print one JSON object instead of the human-readable report.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    ablation: Ablation,
+}
+
+/// The ablation switches of the planner (seed claims under test).
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct Ablation {
+    /// Intermediate goal configurations instead of goal spaces (seed 6.4, 6.7.2).
+    #[arg(long)]
+    pub goal_configurations: bool,
+    /// Fixed instead of adaptive weighting of the attraction (seed 6.6.4).
+    #[arg(long)]
+    pub fixed_weighting: bool,
+    /// No sliding along obstacles (seed 6.6.2).
+    #[arg(long)]
+    pub no_sliding: bool,
+    /// No shortcut post-processing of the path.
+    #[arg(long)]
+    pub no_post_process: bool,
+}
+
+impl Ablation {
+    /// The planner options of `task` with these switches and the budget.
+    pub fn options(&self, task: &PlanningTask, budget: Duration) -> PlannerOptions {
+        let mut o = task.default_options();
+        o.termination = Termination::time(budget);
+        if self.goal_configurations {
+            o.goal_mode = GoalMode::Configurations;
+        }
+        if self.fixed_weighting {
+            o.weighting = Weighting::Fixed(1.0);
+        }
+        o.sliding = !self.no_sliding;
+        o.post_process = !self.no_post_process;
+        o
+    }
+
+    /// The switches that are on, for reports.
+    pub fn label(&self) -> String {
+        let mut v = Vec::new();
+        if self.goal_configurations {
+            v.push("goal configurations");
+        }
+        if self.fixed_weighting {
+            v.push("fixed weighting");
+        }
+        if self.no_sliding {
+            v.push("no sliding");
+        }
+        if self.no_post_process {
+            v.push("no post-processing");
+        }
+        if v.is_empty() {
+            "defaults".into()
+        } else {
+            v.join(", ")
+        }
+    }
+}
+
+/// Reads, checks and prepares one task file; `Err` carries the text and the
+/// diagnostics that say why it cannot be planned.
+pub fn load(
+    ctx: &Context,
+    path: &Path,
+) -> anyhow::Result<(String, Result<PlanningTask, Vec<Diagnostic>>)> {
+    let text = ctx.io.read_text(path)?;
+    let analysis = coplan_driver::check_source_at(&text, Some(path), &CellSearchPath::new());
+    let task = bridge::prepare(&analysis, Some(path), &CellSearchPath::new());
+    Ok((text, task))
+}
+
+pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
+    let (text, task) = load(ctx, &args.file)?;
+    let shown = args.file.display().to_string();
+    let source = Source {
+        path: &shown,
+        text: &text,
+    };
+    let task = match task {
+        Ok(t) => t,
+        Err(diagnostics) => {
+            report_diagnostics(ctx, source, &diagnostics, args.json);
+            return Ok(Status::Errors);
+        }
+    };
+    let budget = Duration::from_millis(args.budget_ms);
+    let options = args.ablation.options(&task, budget);
+    let cancel = AtomicBool::new(false);
+    let result = match task.plan(&options, args.seed, &cancel) {
+        Ok(r) => r,
+        Err(e) => anyhow::bail!("the planner refuses the problem: {e}"),
+    };
+    let diagnostics = task.failure_diagnostics(&result.status, Some(args.budget_ms as f64));
+    if args.json {
+        let mut v = summary_json(&task, &result);
+        v["file"] = shown.clone().into();
+        v["seed"] = args.seed.into();
+        v["budget_ms"] = args.budget_ms.into();
+        v["options"] = args.ablation.label().into();
+        v["diagnostics"] = diagnostics_json(source, &diagnostics);
+        crate::outln!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        if !diagnostics.is_empty() {
+            let options = render::human::Options { color: ctx.color };
+            crate::out!(
+                "{}",
+                render::human::render_all(source, &diagnostics, options)
+            );
+        }
+        crate::out!("{}", human_summary(&shown, &task, &result, args.seed));
+    }
+    Ok(if matches!(result.status, PlanStatus::Solved) {
+        Status::Clean
+    } else {
+        Status::Errors
+    })
+}
+
+fn status_name(s: &PlanStatus<Reason>) -> &'static str {
+    match s {
+        PlanStatus::Solved => "solved",
+        PlanStatus::StartInvalid { .. } => "start-invalid",
+        PlanStatus::GoalInvalid { .. } => "goal-invalid",
+        PlanStatus::BudgetExhausted { .. } => "budget-exhausted",
+        PlanStatus::Cancelled => "cancelled",
+        _ => "other",
+    }
+}
+
+fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: u64) -> String {
+    use std::fmt::Write as _;
+    let s = &r.stats;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{file}: {} in {:.1} ms (seed {seed})",
+        status_name(&r.status),
+        s.planning_time_s * 1000.0
+    );
+    if let Some(p) = &r.path {
+        let _ = writeln!(
+            out,
+            "  kinematic states          {}",
+            task.state_name(p.state)
+        );
+        let _ = writeln!(
+            out,
+            "  path                      {} configurations, {:.3} m (before post-processing {:.3} m)",
+            p.configs.len(),
+            s.path_length_m,
+            s.raw_path_length_m
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  intermediate goal spaces  {}",
+        s.intermediate_goal_spaces
+    );
+    let _ = writeln!(
+        out,
+        "  validity checks           {} (guard-layer checks {}, potential evaluations {})",
+        s.validity_checks, s.motion_checks, s.potential_evaluations
+    );
+    let _ = writeln!(
+        out,
+        "  local plans               {} ({} arrived), {} sliding steps",
+        s.local_plans, s.local_plans_arrived, s.sliding_steps
+    );
+    let _ = writeln!(
+        out,
+        "  admissible states         {} of {}",
+        s.admissible_states.len(),
+        task.problem.states.len()
+    );
+    out
+}
+
+/// The figures of one run as JSON.
+pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::Value {
+    let s = &r.stats;
+    serde_json::json!({
+        "task": task_name(task),
+        "status": status_name(&r.status),
+        "planning_time_ms": s.planning_time_s * 1000.0,
+        "intermediate_goal_spaces": s.intermediate_goal_spaces,
+        "validity_checks": s.validity_checks,
+        "motion_checks": s.motion_checks,
+        "potential_evaluations": s.potential_evaluations,
+        "local_plans": s.local_plans,
+        "nodes": s.nodes,
+        "path_length_m": s.path_length_m,
+        "raw_path_length_m": s.raw_path_length_m,
+        "path_configs": r.path.as_ref().map_or(0, |p| p.configs.len()),
+        "kinematic_states": r.path.as_ref().map(|p| task.state_name(p.state)),
+        "admissible_states": s.admissible_states.len(),
+    })
+}
+
+/// The object relation's name stands for the task in reports when the IR is
+/// gone; the bench passes the TASK name itself.
+fn task_name(task: &PlanningTask) -> String {
+    task.sources.object_relation_name.clone()
+}
+
+fn diagnostics_json(source: Source<'_>, diagnostics: &[Diagnostic]) -> serde_json::Value {
+    let text = render::json::render_files(&[(source, diagnostics)]);
+    serde_json::from_str(&text).unwrap_or(serde_json::Value::Null)
+}
+
+fn report_diagnostics(ctx: &Context, source: Source<'_>, diagnostics: &[Diagnostic], json: bool) {
+    if json {
+        let v = serde_json::json!({
+            "file": source.path,
+            "status": "not-planned",
+            "diagnostics": diagnostics_json(source, diagnostics),
+        });
+        crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        let options = render::human::Options { color: ctx.color };
+        crate::out!(
+            "{}",
+            render::human::render_all(source, diagnostics, options)
+        );
+        crate::outln!("{}: not planned", source.path);
+    }
+}
