@@ -50,6 +50,22 @@ pub fn diagnostics_markdown() -> String {
          Every diagnostic has a stable code, banded by phase: `CP0xxx` syntax, `CP1xxx` names and graph, \
          `CP2xxx` types and units, `CP3xxx` constraint consistency, `CP4xxx` world/robots/cells, \
          `CP5xxx` planning, `CP6xxx` timing, `CP7xxx` code generation. `coplanc explain CODE` prints one entry.\n\n\
+         ## The JSON form\n\n\
+         `coplanc check --format json FILE…` prints one document for all files:\n\n\
+         ```json\n\
+         {\"files\": [{\"path\": \"tasks/x.coplan\", \"diagnostics\": [{\n\
+           \"code\": \"CP0003\", \"name\": \"unclosed-interpolation\", \"severity\": \"error\",\n\
+           \"message\": \"…\", \"span\": {\"start\": 120, \"end\": 120},\n\
+           \"range\": {\"start\": {\"line\": 9, \"column\": 25}, \"end\": {\"line\": 9, \"column\": 25}},\n\
+           \"labels\": [{\"span\": …, \"range\": …, \"message\": \"…\"}],\n\
+           \"help\": [\"…\"], \"notes\": [\"…\"],\n\
+           \"suggestions\": [{\"message\": \"…\", \"span\": …, \"range\": …, \"replacement\": \"…\"}]}]}],\n\
+          \"summary\": {\"errors\": 1, \"warnings\": 0, \"infos\": 0}}\n\
+         ```\n\n\
+         `span` is a half-open byte range; `range` has one-based lines and columns counted in Unicode scalar \
+         values. `severity` is `error`, `warning` or `info`. `suggestions` are machine-applicable replacements \
+         (the language server offers them as code actions). The exit code is 1 when any file has an error.\n\n\
+         ## All codes\n\n\
          | code | name | severity | summary |\n|---|---|---|---|\n",
     );
     let codes = all_codes();
