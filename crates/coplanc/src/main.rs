@@ -45,6 +45,8 @@ enum Command {
     Plan(cmd::plan::Args),
     /// Plan tasks many times and report the seed's figures (6.8) side by side.
     Bench(cmd::bench::Args),
+    /// Run the language server (LSP over stdio), as `coplan-lsp` does.
+    Lsp(cmd::lsp::Args),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +69,7 @@ fn main() -> ExitCode {
         Command::Parse(args) => cmd::parse::run(&ctx, args),
         Command::Graph(args) => cmd::graph::run(&ctx, args),
         Command::Explain(args) => cmd::explain::run(&ctx, args),
+        Command::Lsp(args) => cmd::lsp::run(&ctx, args),
         Command::Plan(args) => cmd::plan::run(&ctx, args),
         Command::Bench(args) => cmd::bench::run(&ctx, args),
     };

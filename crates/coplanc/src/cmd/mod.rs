@@ -5,5 +5,6 @@ pub mod check;
 pub mod explain;
 pub mod fmt;
 pub mod graph;
+pub mod lsp;
 pub mod parse;
 pub mod plan;

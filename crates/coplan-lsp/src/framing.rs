@@ -1,0 +1,147 @@
+//! A guard in front of tower-lsp's reader.
+//!
+//! tower-lsp 0.20 stops reading its input after the first message that is not
+//! JSON or not a JSON-RPC message (its framed stream ends after a decode
+//! error), so one malformed message would leave the server deaf. This guard
+//! reads the framed messages itself and forwards the well-formed ones; in
+//! place of a malformed one it forwards a request with id `null` to the
+//! internal method [`PARSE_ERROR`] or [`INVALID_REQUEST`], whose handlers
+//! answer with the JSON-RPC error that the message deserves (id `null`, as
+//! JSON-RPC prescribes when the id cannot be known). The server keeps serving.
+//! After `exit` the guard ends the server's input, so the server stops even
+//! when the client keeps its end of the pipe open.
+
+use serde_json::Value;
+use tokio::io::{AsyncBufReadExt, AsyncRead, AsyncReadExt, AsyncWrite, AsyncWriteExt, BufReader};
+
+/// The internal method that answers "parse error" (-32700).
+pub const PARSE_ERROR: &str = "coplan/internal/parseError";
+/// The internal method that answers "invalid request" (-32600).
+pub const INVALID_REQUEST: &str = "coplan/internal/invalidRequest";
+
+/// The largest message accepted (bigger ones are discarded and answered with an error).
+const MAX_BODY: usize = 256 * 1024 * 1024;
+
+fn frame(body: &[u8]) -> Vec<u8> {
+    let mut out = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
+    out.extend_from_slice(body);
+    out
+}
+
+fn replacement(method: &str) -> Vec<u8> {
+    frame(format!(r#"{{"jsonrpc":"2.0","id":null,"method":"{method}"}}"#).as_bytes())
+}
+
+/// True for a JSON-RPC 2.0 request, notification or response.
+fn is_message(v: &Value) -> bool {
+    let Some(o) = v.as_object() else { return false };
+    if o.get("jsonrpc").and_then(Value::as_str) != Some("2.0") {
+        return false;
+    }
+    let id_ok = o
+        .get("id")
+        .is_none_or(|id| id.is_string() || id.is_i64() || id.is_u64() || id.is_null());
+    let method = o.get("method").map(Value::is_string);
+    match method {
+        Some(true) => id_ok,
+        Some(false) => false,
+        None => o.contains_key("id") && (o.contains_key("result") || o.contains_key("error")),
+    }
+}
+
+/// Copies framed messages from `input` to `output`, replacing malformed ones.
+pub async fn guard<I, O>(input: I, mut output: O)
+where
+    I: AsyncRead + Unpin,
+    O: AsyncWrite + Unpin,
+{
+    let mut reader = BufReader::new(input);
+    loop {
+        // Headers up to the blank line.
+        let mut length: Option<usize> = None;
+        let mut saw_header = false;
+        loop {
+            let mut line = Vec::new();
+            match reader.read_until(b'\n', &mut line).await {
+                Ok(0) | Err(_) => return,
+                Ok(_) => {}
+            }
+            let line = String::from_utf8_lossy(&line);
+            let line = line.trim();
+            if line.is_empty() {
+                if saw_header {
+                    break;
+                }
+                continue;
+            }
+            saw_header = true;
+            if let Some((name, value)) = line.split_once(':') {
+                if name.trim().eq_ignore_ascii_case("content-length") {
+                    length = value.trim().parse().ok();
+                }
+            }
+        }
+        let mut exit = false;
+        let forward = match length {
+            None => replacement(PARSE_ERROR),
+            Some(n) if n > MAX_BODY => {
+                // Skip the body without keeping it.
+                let mut rest = (&mut reader).take(n as u64);
+                if tokio::io::copy(&mut rest, &mut tokio::io::sink())
+                    .await
+                    .is_err()
+                {
+                    return;
+                }
+                replacement(INVALID_REQUEST)
+            }
+            Some(n) => {
+                let mut body = vec![0; n];
+                if reader.read_exact(&mut body).await.is_err() {
+                    return;
+                }
+                match serde_json::from_slice::<Value>(&body) {
+                    Err(_) => replacement(PARSE_ERROR),
+                    Ok(v) if !is_message(&v) => replacement(INVALID_REQUEST),
+                    Ok(v) => {
+                        exit = v.get("method").and_then(Value::as_str) == Some("exit");
+                        frame(&body)
+                    }
+                }
+            }
+        };
+        if output.write_all(&forward).await.is_err() || output.flush().await.is_err() {
+            return;
+        }
+        if exit {
+            // Nothing after `exit` means anything: end the server's input.
+            return;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_are_recognised() {
+        assert!(is_message(
+            &serde_json::json!({"jsonrpc": "2.0", "id": 1, "method": "x"})
+        ));
+        assert!(is_message(
+            &serde_json::json!({"jsonrpc": "2.0", "method": "x"})
+        ));
+        assert!(is_message(
+            &serde_json::json!({"jsonrpc": "2.0", "id": 1, "result": null})
+        ));
+        assert!(!is_message(&serde_json::json!([])));
+        assert!(!is_message(
+            &serde_json::json!({"jsonrpc": "2.0", "id": [1], "method": "x"})
+        ));
+        assert!(!is_message(&serde_json::json!({"id": 1, "method": "x"})));
+        assert!(!is_message(
+            &serde_json::json!({"jsonrpc": "2.0", "method": 3})
+        ));
+    }
+}

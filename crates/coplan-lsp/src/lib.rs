@@ -1,0 +1,806 @@
+//! `coplan-lsp`: the coplan language server (tower-lsp over stdio).
+//!
+//! Every handler converts LSP types, calls the driver
+//! ([`coplan_driver::ide`], [`coplan_driver::plan`]) and converts back; the
+//! server itself only keeps documents, schedules work and talks the protocol:
+//!
+//! - **Versions.** tower-lsp runs handlers concurrently and can reorder
+//!   notifications (tower-lsp#284). The server uses full-text sync, keeps the
+//!   newest version of every document and ignores older ones; analysis runs
+//!   after a debounce, in a blocking task, and its result is published only
+//!   while its version is still the newest one, under a per-document gate so
+//!   that two publications never overtake each other.
+//! - **Planning on save** runs in a blocking task with `$/progress`
+//!   begin/end; a change of the document cancels it, and a cancelled or
+//!   stale outcome is never published.
+//!
+//! `docs/lsp.md` lists every capability and setting.
+
+mod config;
+mod convert;
+mod framing;
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use coplan_driver::diagnostics::Diagnostic;
+use coplan_driver::ide::{self, Document};
+use coplan_driver::plan::{self, PlanOptions};
+use coplan_driver::world::CellSearchPath;
+use serde::{Deserialize, Serialize};
+use tower_lsp::jsonrpc::{Error, ErrorCode, Result};
+use tower_lsp::lsp_types::{self as lsp, notification, request};
+use tower_lsp::{Client, LanguageServer, LspService, Server};
+
+pub use config::Config;
+use convert::Encoding;
+
+/// The custom request `coplan/graph`.
+pub const GRAPH_METHOD: &str = "coplan/graph";
+
+/// Parameters of `coplan/graph`.
+#[derive(Debug, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct GraphParams {
+    /// The document.
+    pub text_document: lsp::TextDocumentIdentifier,
+}
+
+/// The result of `coplan/graph`: the forms of `coplanc graph` with the cycles.
+#[derive(Debug, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct GraphResult {
+    /// The task's name.
+    pub task: String,
+    /// Graphviz DOT.
+    pub dot: String,
+    /// SVG.
+    pub svg: String,
+    /// Nodes, edges and closed chains (the JSON of `coplanc graph --format json`).
+    pub json: serde_json::Value,
+    /// The closed chains as `A → B → … → A`.
+    pub cycles: Vec<String>,
+    /// The document version the graph is of.
+    pub version: i32,
+}
+
+/// One open document.
+#[derive(Debug)]
+struct DocState {
+    version: i32,
+    text: Arc<String>,
+    path: Option<PathBuf>,
+    /// The newest analysis and its version.
+    analysis: Option<(i32, Arc<Document>)>,
+    /// The diagnostics of the last plan outcome and the version planned.
+    plan: Option<(i32, Vec<Diagnostic>, String)>,
+    /// Set to cancel the running plan.
+    plan_cancel: Option<Arc<AtomicBool>>,
+    /// Serialises publications; holds the last version published.
+    gate: Arc<tokio::sync::Mutex<Option<i32>>>,
+}
+
+#[derive(Debug, Default)]
+struct State {
+    docs: Mutex<HashMap<lsp::Url, DocState>>,
+    config: Mutex<Config>,
+    encoding: Mutex<Option<Encoding>>,
+    progress_supported: AtomicBool,
+    next_token: AtomicU64,
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// The language server.
+#[derive(Debug, Clone)]
+pub struct Backend {
+    client: Client,
+    state: Arc<State>,
+}
+
+fn not_open(uri: &lsp::Url) -> Error {
+    Error {
+        code: ErrorCode::InvalidParams,
+        message: format!("document `{uri}` is not open").into(),
+        data: None,
+    }
+}
+
+impl Backend {
+    /// A server talking to `client`.
+    pub fn new(client: Client) -> Backend {
+        Backend {
+            client,
+            state: Arc::new(State::default()),
+        }
+    }
+
+    fn encoding(&self) -> Encoding {
+        lock(&self.state.encoding).unwrap_or(Encoding::Utf16)
+    }
+
+    /// The analysed newest version of `uri` (`None`: not open).
+    async fn document(&self, uri: &lsp::Url) -> Option<Arc<Document>> {
+        let (version, text, path) = {
+            let docs = lock(&self.state.docs);
+            let d = docs.get(uri)?;
+            if let Some((v, doc)) = &d.analysis {
+                if *v == d.version {
+                    return Some(doc.clone());
+                }
+            }
+            (d.version, d.text.clone(), d.path.clone())
+        };
+        let doc = analyse(text, path).await?;
+        let mut docs = lock(&self.state.docs);
+        if let Some(d) = docs.get_mut(uri) {
+            if d.version == version {
+                d.analysis = Some((version, doc.clone()));
+            }
+        }
+        Some(doc)
+    }
+
+    /// Analyses `version` of `uri` after `delay` and publishes its
+    /// diagnostics if it is still the newest version.
+    fn schedule_check(&self, uri: lsp::Url, version: i32, delay: std::time::Duration) {
+        let this = self.clone();
+        tokio::spawn(async move {
+            if !delay.is_zero() {
+                tokio::time::sleep(delay).await;
+            }
+            if !this.is_current(&uri, version) {
+                return;
+            }
+            if this.document(&uri).await.is_some() {
+                this.publish(&uri, version).await;
+            }
+        });
+    }
+
+    fn is_current(&self, uri: &lsp::Url, version: i32) -> bool {
+        lock(&self.state.docs)
+            .get(uri)
+            .is_some_and(|d| d.version == version)
+    }
+
+    /// Publishes the check (and plan) diagnostics of `version`, unless a
+    /// newer version exists or a newer one was published already.
+    async fn publish(&self, uri: &lsp::Url, version: i32) {
+        let Some(gate) = lock(&self.state.docs).get(uri).map(|d| d.gate.clone()) else {
+            return;
+        };
+        let mut last = gate.lock().await;
+        let diagnostics = {
+            let docs = lock(&self.state.docs);
+            let Some(d) = docs.get(uri) else { return };
+            let Some((v, doc)) = &d.analysis else { return };
+            if *v != version || d.version != version || last.is_some_and(|l| l > version) {
+                return;
+            }
+            let enc = self.encoding();
+            let mut out: Vec<lsp::Diagnostic> = doc
+                .diagnostics()
+                .iter()
+                .map(|x| convert::diagnostic(doc, enc, uri, x))
+                .collect();
+            if let Some((pv, plan, _)) = &d.plan {
+                if *pv == version {
+                    out.extend(plan.iter().map(|x| convert::diagnostic(doc, enc, uri, x)));
+                }
+            }
+            out
+        };
+        self.client
+            .publish_diagnostics(uri.clone(), diagnostics, Some(version))
+            .await;
+        *last = Some(version);
+    }
+
+    /// Plans the newest version of `uri` in the background.
+    async fn plan_on_save(&self, uri: lsp::Url) {
+        let config = lock(&self.state.config).clone();
+        if !config.plan_on_save {
+            return;
+        }
+        let cancel = Arc::new(AtomicBool::new(false));
+        let (version, text, path) = {
+            let mut docs = lock(&self.state.docs);
+            let Some(d) = docs.get_mut(&uri) else { return };
+            if let Some(old) = d.plan_cancel.replace(cancel.clone()) {
+                old.store(true, Ordering::SeqCst);
+            }
+            (d.version, d.text.clone(), d.path.clone())
+        };
+        let this = self.clone();
+        tokio::spawn(async move {
+            let token = this.begin_progress(&uri).await;
+            let options = PlanOptions {
+                time_budget: config.plan_time_budget,
+                seed: config.plan_seed,
+            };
+            let flag = cancel.clone();
+            let outcome = tokio::task::spawn_blocking(move || {
+                plan::plan_source(
+                    &text,
+                    path.as_deref(),
+                    &CellSearchPath::new(),
+                    &options,
+                    &flag,
+                )
+            })
+            .await
+            .unwrap_or(plan::PlanOutcome::Cancelled);
+            let cancelled =
+                cancel.load(Ordering::SeqCst) || matches!(outcome, plan::PlanOutcome::Cancelled);
+            let summary = if cancelled {
+                "planning cancelled: the document changed".to_string()
+            } else {
+                outcome.summary()
+            };
+            this.end_progress(token, summary.clone()).await;
+            if cancelled || !this.is_current(&uri, version) {
+                return;
+            }
+            {
+                let mut docs = lock(&this.state.docs);
+                let Some(d) = docs.get_mut(&uri) else { return };
+                d.plan = Some((version, outcome.diagnostics(), summary));
+            }
+            if this.document(&uri).await.is_some() {
+                this.publish(&uri, version).await;
+            }
+        });
+    }
+
+    async fn begin_progress(&self, uri: &lsp::Url) -> Option<lsp::NumberOrString> {
+        if !self.state.progress_supported.load(Ordering::SeqCst) {
+            return None;
+        }
+        let n = self.state.next_token.fetch_add(1, Ordering::SeqCst);
+        let token = lsp::NumberOrString::String(format!("coplan/plan/{n}"));
+        let created = self
+            .client
+            .send_request::<request::WorkDoneProgressCreate>(lsp::WorkDoneProgressCreateParams {
+                token: token.clone(),
+            })
+            .await;
+        if created.is_err() {
+            return None;
+        }
+        let name = uri
+            .path_segments()
+            .and_then(|mut s| s.next_back())
+            .unwrap_or("task");
+        self.client
+            .send_notification::<notification::Progress>(lsp::ProgressParams {
+                token: token.clone(),
+                value: lsp::ProgressParamsValue::WorkDone(lsp::WorkDoneProgress::Begin(
+                    lsp::WorkDoneProgressBegin {
+                        title: format!("Planning {name}"),
+                        cancellable: Some(false),
+                        message: None,
+                        percentage: None,
+                    },
+                )),
+            })
+            .await;
+        Some(token)
+    }
+
+    async fn end_progress(&self, token: Option<lsp::NumberOrString>, message: String) {
+        let Some(token) = token else { return };
+        self.client
+            .send_notification::<notification::Progress>(lsp::ProgressParams {
+                token,
+                value: lsp::ProgressParamsValue::WorkDone(lsp::WorkDoneProgress::End(
+                    lsp::WorkDoneProgressEnd {
+                        message: Some(message),
+                    },
+                )),
+            })
+            .await;
+    }
+
+    /// Answers a message that was not JSON (see the framing guard).
+    async fn parse_error(&self) -> Result<()> {
+        Err(Error::parse_error())
+    }
+
+    /// Answers a message that was JSON but no JSON-RPC message.
+    async fn invalid_request(&self) -> Result<()> {
+        Err(Error::invalid_request())
+    }
+
+    /// `coplan/graph`.
+    pub async fn graph(&self, params: GraphParams) -> Result<GraphResult> {
+        let uri = params.text_document.uri;
+        let doc = self.document(&uri).await.ok_or_else(|| not_open(&uri))?;
+        let version = lock(&self.state.docs).get(&uri).map_or(0, |d| d.version);
+        let view = ide::graph_view(&doc).ok_or_else(|| Error {
+            code: ErrorCode::InvalidParams,
+            message: "the document has syntax errors: no graph".into(),
+            data: None,
+        })?;
+        Ok(GraphResult {
+            task: view.task,
+            dot: view.dot,
+            svg: view.svg,
+            json: serde_json::from_str(&view.json).unwrap_or(serde_json::Value::Null),
+            cycles: view.cycles,
+            version,
+        })
+    }
+}
+
+async fn analyse(text: Arc<String>, path: Option<PathBuf>) -> Option<Arc<Document>> {
+    tokio::task::spawn_blocking(move || {
+        Arc::new(Document::new(
+            text.as_str(),
+            path.as_deref(),
+            &CellSearchPath::new(),
+        ))
+    })
+    .await
+    .ok()
+}
+
+fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
+    lsp::ServerCapabilities {
+        position_encoding: Some(match encoding {
+            Encoding::Utf8 => lsp::PositionEncodingKind::UTF8,
+            Encoding::Utf16 => lsp::PositionEncodingKind::UTF16,
+        }),
+        text_document_sync: Some(lsp::TextDocumentSyncCapability::Options(
+            lsp::TextDocumentSyncOptions {
+                open_close: Some(true),
+                change: Some(lsp::TextDocumentSyncKind::FULL),
+                will_save: None,
+                will_save_wait_until: None,
+                save: Some(lsp::TextDocumentSyncSaveOptions::SaveOptions(
+                    lsp::SaveOptions {
+                        include_text: Some(false),
+                    },
+                )),
+            },
+        )),
+        hover_provider: Some(lsp::HoverProviderCapability::Simple(true)),
+        definition_provider: Some(lsp::OneOf::Left(true)),
+        references_provider: Some(lsp::OneOf::Left(true)),
+        rename_provider: Some(lsp::OneOf::Right(lsp::RenameOptions {
+            prepare_provider: Some(true),
+            work_done_progress_options: Default::default(),
+        })),
+        completion_provider: Some(lsp::CompletionOptions {
+            trigger_characters: Some(vec!["(".into(), ".".into(), ":".into()]),
+            ..Default::default()
+        }),
+        document_symbol_provider: Some(lsp::OneOf::Left(true)),
+        folding_range_provider: Some(lsp::FoldingRangeProviderCapability::Simple(true)),
+        semantic_tokens_provider: Some(
+            lsp::SemanticTokensServerCapabilities::SemanticTokensOptions(
+                lsp::SemanticTokensOptions {
+                    legend: lsp::SemanticTokensLegend {
+                        token_types: convert::TOKEN_TYPES.to_vec(),
+                        token_modifiers: convert::TOKEN_MODIFIERS.to_vec(),
+                    },
+                    full: Some(lsp::SemanticTokensFullOptions::Bool(true)),
+                    range: None,
+                    work_done_progress_options: Default::default(),
+                },
+            ),
+        ),
+        document_formatting_provider: Some(lsp::OneOf::Left(true)),
+        code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
+            lsp::CodeActionOptions {
+                code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX]),
+                ..Default::default()
+            },
+        )),
+        code_lens_provider: Some(lsp::CodeLensOptions {
+            resolve_provider: Some(false),
+        }),
+        experimental: Some(serde_json::json!({ "coplanGraph": GRAPH_METHOD })),
+        ..Default::default()
+    }
+}
+
+#[tower_lsp::async_trait]
+impl LanguageServer for Backend {
+    async fn initialize(&self, params: lsp::InitializeParams) -> Result<lsp::InitializeResult> {
+        let utf8 = params
+            .capabilities
+            .general
+            .as_ref()
+            .and_then(|g| g.position_encodings.as_ref())
+            .is_some_and(|e| e.contains(&lsp::PositionEncodingKind::UTF8));
+        let encoding = if utf8 {
+            Encoding::Utf8
+        } else {
+            Encoding::Utf16
+        };
+        *lock(&self.state.encoding) = Some(encoding);
+        let progress = params
+            .capabilities
+            .window
+            .as_ref()
+            .and_then(|w| w.work_done_progress)
+            .unwrap_or(false);
+        self.state
+            .progress_supported
+            .store(progress, Ordering::SeqCst);
+        if let Some(options) = &params.initialization_options {
+            lock(&self.state.config).update(options);
+        }
+        Ok(lsp::InitializeResult {
+            capabilities: capabilities(encoding),
+            server_info: Some(lsp::ServerInfo {
+                name: "coplan-lsp".into(),
+                version: Some(env!("CARGO_PKG_VERSION").into()),
+            }),
+        })
+    }
+
+    async fn shutdown(&self) -> Result<()> {
+        for d in lock(&self.state.docs).values() {
+            if let Some(c) = &d.plan_cancel {
+                c.store(true, Ordering::SeqCst);
+            }
+        }
+        Ok(())
+    }
+
+    async fn did_open(&self, params: lsp::DidOpenTextDocumentParams) {
+        let item = params.text_document;
+        let path = item.uri.to_file_path().ok();
+        {
+            let mut docs = lock(&self.state.docs);
+            docs.insert(
+                item.uri.clone(),
+                DocState {
+                    version: item.version,
+                    text: Arc::new(item.text),
+                    path,
+                    analysis: None,
+                    plan: None,
+                    plan_cancel: None,
+                    gate: Arc::default(),
+                },
+            );
+        }
+        self.schedule_check(item.uri, item.version, std::time::Duration::ZERO);
+    }
+
+    async fn did_change(&self, params: lsp::DidChangeTextDocumentParams) {
+        let uri = params.text_document.uri;
+        let version = params.text_document.version;
+        // Full sync: the last change holds the whole text.
+        let Some(change) = params.content_changes.into_iter().next_back() else {
+            return;
+        };
+        {
+            let mut docs = lock(&self.state.docs);
+            let Some(d) = docs.get_mut(&uri) else { return };
+            if version <= d.version {
+                return; // reordered or repeated: an older version than we have
+            }
+            d.version = version;
+            d.text = Arc::new(change.text);
+            d.plan = None;
+            if let Some(c) = d.plan_cancel.take() {
+                c.store(true, Ordering::SeqCst);
+            }
+        }
+        let delay = lock(&self.state.config).debounce;
+        self.schedule_check(uri, version, delay);
+    }
+
+    async fn did_save(&self, params: lsp::DidSaveTextDocumentParams) {
+        self.plan_on_save(params.text_document.uri).await;
+    }
+
+    async fn did_close(&self, params: lsp::DidCloseTextDocumentParams) {
+        let uri = params.text_document.uri;
+        let removed = lock(&self.state.docs).remove(&uri);
+        if let Some(d) = removed {
+            if let Some(c) = d.plan_cancel {
+                c.store(true, Ordering::SeqCst);
+            }
+            let _gate = d.gate.lock().await;
+            self.client.publish_diagnostics(uri, Vec::new(), None).await;
+        }
+    }
+
+    async fn did_change_configuration(&self, params: lsp::DidChangeConfigurationParams) {
+        lock(&self.state.config).update(&params.settings);
+    }
+
+    async fn hover(&self, params: lsp::HoverParams) -> Result<Option<lsp::Hover>> {
+        let p = params.text_document_position_params;
+        let Some(doc) = self.document(&p.text_document.uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let offset = convert::offset(&doc, enc, p.position);
+        Ok(ide::hover(&doc, offset).map(|h| lsp::Hover {
+            contents: lsp::HoverContents::Markup(lsp::MarkupContent {
+                kind: lsp::MarkupKind::Markdown,
+                value: h.markdown,
+            }),
+            range: Some(convert::range(&doc, enc, h.span)),
+        }))
+    }
+
+    async fn goto_definition(
+        &self,
+        params: lsp::GotoDefinitionParams,
+    ) -> Result<Option<lsp::GotoDefinitionResponse>> {
+        let p = params.text_document_position_params;
+        let uri = p.text_document.uri;
+        let Some(doc) = self.document(&uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let offset = convert::offset(&doc, enc, p.position);
+        Ok(ide::definition(&doc, offset).map(|span| {
+            lsp::GotoDefinitionResponse::Scalar(lsp::Location::new(
+                uri.clone(),
+                convert::range(&doc, enc, span),
+            ))
+        }))
+    }
+
+    async fn references(&self, params: lsp::ReferenceParams) -> Result<Option<Vec<lsp::Location>>> {
+        let p = params.text_document_position;
+        let uri = p.text_document.uri;
+        let Some(doc) = self.document(&uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let offset = convert::offset(&doc, enc, p.position);
+        let spans = ide::references(&doc, offset, params.context.include_declaration);
+        Ok(Some(
+            spans
+                .into_iter()
+                .map(|s| lsp::Location::new(uri.clone(), convert::range(&doc, enc, s)))
+                .collect(),
+        ))
+    }
+
+    async fn prepare_rename(
+        &self,
+        params: lsp::TextDocumentPositionParams,
+    ) -> Result<Option<lsp::PrepareRenameResponse>> {
+        let Some(doc) = self.document(&params.text_document.uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let offset = convert::offset(&doc, enc, params.position);
+        Ok(ide::prepare_rename(&doc, offset)
+            .map(|s| lsp::PrepareRenameResponse::Range(convert::range(&doc, enc, s))))
+    }
+
+    async fn rename(&self, params: lsp::RenameParams) -> Result<Option<lsp::WorkspaceEdit>> {
+        let p = params.text_document_position;
+        let uri = p.text_document.uri;
+        let doc = self.document(&uri).await.ok_or_else(|| not_open(&uri))?;
+        let enc = self.encoding();
+        let offset = convert::offset(&doc, enc, p.position);
+        let edits = ide::rename(&doc, offset, &params.new_name).map_err(|e| Error {
+            code: ErrorCode::InvalidParams,
+            message: e.to_string().into(),
+            data: None,
+        })?;
+        let mut changes = HashMap::new();
+        changes.insert(uri, convert::edits(&doc, enc, &edits));
+        Ok(Some(lsp::WorkspaceEdit::new(changes)))
+    }
+
+    async fn completion(
+        &self,
+        params: lsp::CompletionParams,
+    ) -> Result<Option<lsp::CompletionResponse>> {
+        let p = params.text_document_position;
+        let Some(doc) = self.document(&p.text_document.uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let offset = convert::offset(&doc, enc, p.position);
+        let items = ide::completions(&doc, offset)
+            .into_iter()
+            .map(|c| lsp::CompletionItem {
+                label: c.label,
+                kind: Some(convert::completion_kind(c.kind)),
+                detail: c.detail,
+                ..Default::default()
+            })
+            .collect();
+        Ok(Some(lsp::CompletionResponse::Array(items)))
+    }
+
+    async fn document_symbol(
+        &self,
+        params: lsp::DocumentSymbolParams,
+    ) -> Result<Option<lsp::DocumentSymbolResponse>> {
+        let Some(doc) = self.document(&params.text_document.uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let symbols = ide::document_symbols(&doc)
+            .iter()
+            .map(|s| convert::document_symbol(&doc, enc, s))
+            .collect();
+        Ok(Some(lsp::DocumentSymbolResponse::Nested(symbols)))
+    }
+
+    async fn folding_range(
+        &self,
+        params: lsp::FoldingRangeParams,
+    ) -> Result<Option<Vec<lsp::FoldingRange>>> {
+        let Some(doc) = self.document(&params.text_document.uri).await else {
+            return Ok(None);
+        };
+        Ok(Some(
+            ide::folding_ranges(&doc)
+                .into_iter()
+                .map(|f| lsp::FoldingRange {
+                    start_line: f.start_line as u32,
+                    start_character: None,
+                    end_line: f.end_line as u32,
+                    end_character: None,
+                    kind: Some(match f.kind {
+                        ide::FoldKind::Comment => lsp::FoldingRangeKind::Comment,
+                        ide::FoldKind::Region => lsp::FoldingRangeKind::Region,
+                    }),
+                    collapsed_text: None,
+                })
+                .collect(),
+        ))
+    }
+
+    async fn semantic_tokens_full(
+        &self,
+        params: lsp::SemanticTokensParams,
+    ) -> Result<Option<lsp::SemanticTokensResult>> {
+        let Some(doc) = self.document(&params.text_document.uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let data = convert::semantic_tokens(&doc, enc, &ide::semantic_tokens(&doc));
+        Ok(Some(lsp::SemanticTokensResult::Tokens(
+            lsp::SemanticTokens {
+                result_id: None,
+                data,
+            },
+        )))
+    }
+
+    async fn formatting(
+        &self,
+        params: lsp::DocumentFormattingParams,
+    ) -> Result<Option<Vec<lsp::TextEdit>>> {
+        let Some(doc) = self.document(&params.text_document.uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        match ide::format(&doc) {
+            Ok(edits) => Ok(Some(convert::edits(&doc, enc, &edits))),
+            // A file with syntax errors is left as it is (its diagnostics say why).
+            Err(_) => Ok(None),
+        }
+    }
+
+    async fn code_action(
+        &self,
+        params: lsp::CodeActionParams,
+    ) -> Result<Option<lsp::CodeActionResponse>> {
+        let uri = params.text_document.uri;
+        let Some(doc) = self.document(&uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let span = convert::span(&doc, enc, params.range);
+        let actions = ide::code_actions(&doc, span)
+            .into_iter()
+            .map(|a| {
+                let mut changes = HashMap::new();
+                changes.insert(uri.clone(), convert::edits(&doc, enc, &a.edits));
+                let diagnostics = a
+                    .diagnostic
+                    .and_then(|i| doc.diagnostics().get(i))
+                    .map(|d| vec![convert::diagnostic(&doc, enc, &uri, d)]);
+                lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
+                    title: a.title,
+                    kind: Some(lsp::CodeActionKind::QUICKFIX),
+                    diagnostics,
+                    edit: Some(lsp::WorkspaceEdit::new(changes)),
+                    command: None,
+                    is_preferred: Some(a.preferred),
+                    disabled: None,
+                    data: None,
+                })
+            })
+            .collect();
+        Ok(Some(actions))
+    }
+
+    async fn code_lens(&self, params: lsp::CodeLensParams) -> Result<Option<Vec<lsp::CodeLens>>> {
+        let uri = params.text_document.uri;
+        let Some(doc) = self.document(&uri).await else {
+            return Ok(None);
+        };
+        let enc = self.encoding();
+        let mut lenses: Vec<lsp::CodeLens> = ide::code_lenses(&doc)
+            .into_iter()
+            .map(|l| lsp::CodeLens {
+                range: convert::range(&doc, enc, l.span),
+                command: Some(lsp::Command {
+                    title: l.title,
+                    command: match l.command {
+                        ide::LensCommand::ShowGraph => "coplan.showGraph".into(),
+                    },
+                    arguments: Some(vec![serde_json::json!(uri.as_str())]),
+                }),
+                data: None,
+            })
+            .collect();
+        let plan = {
+            let docs = lock(&self.state.docs);
+            docs.get(&uri).and_then(|d| match &d.plan {
+                Some((v, diags, summary)) if *v == d.version => {
+                    Some((diags.first().map(|x| x.span), summary.clone()))
+                }
+                _ => None,
+            })
+        };
+        if let Some((Some(span), summary)) = plan {
+            lenses.push(lsp::CodeLens {
+                range: convert::range(&doc, enc, span),
+                command: Some(lsp::Command {
+                    title: summary,
+                    command: "coplan.showPlan".into(),
+                    arguments: Some(vec![serde_json::json!(uri.as_str())]),
+                }),
+                data: None,
+            });
+        }
+        Ok(Some(lenses))
+    }
+}
+
+/// Serves LSP on `input`/`output` until the client exits.
+pub async fn serve<I, O>(input: I, output: O)
+where
+    I: tokio::io::AsyncRead + Unpin + Send + 'static,
+    O: tokio::io::AsyncWrite,
+{
+    let (service, socket) = LspService::build(Backend::new)
+        .custom_method(GRAPH_METHOD, Backend::graph)
+        .custom_method(framing::PARSE_ERROR, Backend::parse_error)
+        .custom_method(framing::INVALID_REQUEST, Backend::invalid_request)
+        .finish();
+    let (guarded, server_input) = tokio::io::duplex(1 << 16);
+    let guard = tokio::spawn(framing::guard(input, guarded));
+    Server::new(server_input, output, socket)
+        .serve(service)
+        .await;
+    guard.abort();
+}
+
+/// Serves LSP over standard input and output (the `coplan-lsp` binary and
+/// `coplanc lsp`).
+pub fn run_stdio() -> std::io::Result<()> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    runtime.block_on(serve(tokio::io::stdin(), tokio::io::stdout()));
+    // Reading stdin blocks a thread that would keep a normal shutdown waiting
+    // for input that never comes; running plans notice their cancel flag.
+    runtime.shutdown_background();
+    Ok(())
+}

@@ -1,0 +1,16 @@
+//! `coplanc lsp`: the language server of `coplan-lsp`, over stdio.
+
+use crate::output::{Context, Status};
+
+/// `coplanc lsp`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Accepted for editors that pass it; stdio is the only transport.
+    #[arg(long)]
+    stdio: bool,
+}
+
+pub fn run(_ctx: &Context, _args: Args) -> anyhow::Result<Status> {
+    coplan_lsp::run_stdio()?;
+    Ok(Status::Clean)
+}
