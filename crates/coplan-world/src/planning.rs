@@ -48,6 +48,22 @@ struct ArmKinematics {
     revolute: [bool; 6],
     dof: usize,
     radii_m: JointVector,
+    tool_extent_m: f64,
+}
+
+/// Which radii of action S2 uses (seed 6.6.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum RadiiOfAction {
+    /// The radii at both ends of the step, the larger per joint
+    /// ([`coplan_robot::Robot::radii_of_action`]; the seed's `l_i`, exact to
+    /// first order for the small steps the guard layer allows).
+    AtConfiguration,
+    /// Configuration-independent bounds
+    /// ([`coplan_robot::Robot::max_radii_of_action`]; valid for steps of any
+    /// size, more conservative).
+    #[default]
+    Maximal,
 }
 
 /// Counters of world queries (for statistics; the planner counts its own).
@@ -75,9 +91,16 @@ pub struct TwoArmWorld<'a> {
     cache_len: usize,
     cache_next: usize,
     counters: WorldCounters,
+    radii: RadiiOfAction,
 }
 
 impl<'a> TwoArmWorld<'a> {
+    /// Chooses the radii of action of S2.
+    pub fn with_radii(mut self, radii: RadiiOfAction) -> Self {
+        self.radii = radii;
+        self
+    }
+
     /// The world of `scene` (built from `cell` for the scene's object and
     /// robots) with the grasps `object_from_tcp(t)` of both arms.
     pub fn new(
@@ -112,6 +135,7 @@ impl<'a> TwoArmWorld<'a> {
                 revolute,
                 dof: robot.dof().min(6),
                 radii_m: robot.max_radii_of_action(tool_extent_m),
+                tool_extent_m,
                 robot,
             });
         }
@@ -135,6 +159,7 @@ impl<'a> TwoArmWorld<'a> {
             cache_len: 0,
             cache_next: 0,
             counters: WorldCounters::default(),
+            radii: RadiiOfAction::default(),
         })
     }
 
@@ -231,6 +256,14 @@ impl<'a> TwoArmWorld<'a> {
     /// S2 of one arm: `Σ l_i |Δj_i|`, metres.
     pub fn arm_displacement_m(&self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
         let a = &self.arms[arm];
+        let radii = match self.radii {
+            RadiiOfAction::Maximal => a.radii_m,
+            RadiiOfAction::AtConfiguration => {
+                let ra = a.robot.radii_of_action(ja, a.tool_extent_m);
+                let rb = a.robot.radii_of_action(jb, a.tool_extent_m);
+                std::array::from_fn(|i| ra[i].max(rb[i]))
+            }
+        };
         (0..a.dof)
             .map(|i| {
                 let mut d = (jb[i] - ja[i]).abs();
@@ -238,7 +271,7 @@ impl<'a> TwoArmWorld<'a> {
                     d %= std::f64::consts::TAU;
                     d = d.min(std::f64::consts::TAU - d);
                 }
-                a.radii_m[i] * d
+                radii[i] * d
             })
             .sum()
     }
@@ -289,10 +322,10 @@ impl JointLimits for TwoArmWorld<'_> {
             return false;
         };
         for (arm, ji) in self.arms.iter().zip(&j) {
-            for i in 0..arm.dof {
+            for (i, v) in ji.iter().enumerate().take(arm.dof) {
                 let (lo, hi) = (arm.lower_rad[i], arm.upper_rad[i]);
                 if hi > lo && hi.is_finite() && lo.is_finite() {
-                    out.push((ji[i] - lo) / (hi - lo));
+                    out.push((v - lo) / (hi - lo));
                 }
             }
         }

@@ -484,6 +484,7 @@ fn bounds(cell: &Cell, start: &[f64; 6], goal: Option<&[f64; 6]>) -> [(f64, f64)
 }
 
 /// `target_from_source(t)` of a fully determined relation.
+#[allow(clippy::result_large_err)]
 fn relation_curve(r: &Relation, _id: RelationId) -> Result<PoseCurve, Diagnostic> {
     let c = &r.constraints;
     if let Some(f) = &c.fixed {

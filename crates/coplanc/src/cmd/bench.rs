@@ -350,8 +350,15 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
         );
     }
     for f in all {
-        for (seed, why) in &f.failures {
-            let _ = writeln!(out, "{}: seed {seed} failed: {why}", f.task);
+        if let Some((seed, why)) = f.failures.first() {
+            let seeds: Vec<String> = f.failures.iter().map(|(s, _)| s.to_string()).collect();
+            let _ = writeln!(
+                out,
+                "{}: {} failed run(s) (seeds {}); seed {seed}: {why}",
+                f.task,
+                f.failures.len(),
+                seeds.join(" ")
+            );
         }
     }
     out

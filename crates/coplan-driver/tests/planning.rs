@@ -1,0 +1,171 @@
+//! The planner bridge on the five planning tasks of seed 6.8: problems built
+//! from the task IR, diagnostics of failures, determinism, and every returned
+//! path re-validated by the independent walk (`bridge::walk`).
+//!
+//! The 40-seed runs with the seed's figures are `coplanc bench` (release);
+//! here a few seeds per task with a budget a debug build can afford.
+
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use coplan_driver::bridge::{self, PlanningTask, walk};
+use coplan_driver::planner::{Coordinate, Dof, PlanStatus, Termination};
+use coplan_driver::world::CellSearchPath;
+
+const TASKS: [&str; 5] = [
+    "stange",
+    "stange_tisch",
+    "platte",
+    "transport",
+    "transport_aus_kiste",
+];
+
+fn text(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../tasks/{name}.coplan",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn task_of(text: &str) -> Result<PlanningTask, Vec<coplan_driver::diagnostics::Diagnostic>> {
+    let a = coplan_driver::check_source(text);
+    bridge::prepare(&a, None, &CellSearchPath::new())
+}
+
+#[test]
+fn every_seed_task_becomes_a_planning_problem() {
+    for name in TASKS {
+        let task = task_of(&text(name)).unwrap_or_else(|d| panic!("{name}: {d:?}"));
+        assert_eq!(
+            task.problem.states.len(),
+            64,
+            "{name}: 8 × 8 composite states"
+        );
+        assert_eq!(task.problem.start.t, 0.0);
+        assert_eq!(task.problem.goal.time(), Some(1.0), "{name}");
+        let moving = !task.grasps[0].is_constant() || !task.grasps[1].is_constant();
+        match name {
+            "stange" | "stange_tisch" | "platte" => {
+                // no GOAL: any configuration at t = 1; Bearbeitung moves with t
+                assert_eq!(
+                    task.problem.goal.dimension(&task.problem.space),
+                    6,
+                    "{name}"
+                );
+                assert!(moving, "{name}");
+            }
+            _ => {
+                assert!(
+                    task.problem.goal.is_configuration(&task.problem.space),
+                    "{name}"
+                );
+                assert!(!moving, "{name}");
+            }
+        }
+    }
+    let t = task_of(&text("transport")).unwrap();
+    // TZ = 1027, RX = 0, RY = 0 fix their DOF (seed 6.6.6)
+    assert_eq!(t.problem.space.fixed[Dof::Z.index()], Some(1.027));
+    assert_eq!(t.problem.space.fixed[Dof::Rx.index()], Some(0.0));
+    assert_eq!(t.problem.space.fixed[Dof::Ry.index()], Some(0.0));
+    assert_eq!(t.problem.space.fixed[Dof::X.index()], None);
+    assert_eq!(
+        t.problem.goal.values[Coordinate::Pose(Dof::Y).index()],
+        Some(0.9)
+    );
+}
+
+#[test]
+fn grasps_follow_the_interpolated_relation() {
+    // Bearbeitung of STANGE runs from z = -1000 to 1000 along the rod.
+    let t = task_of(&text("stange")).unwrap();
+    let arm = (0..2)
+        .find(|&i| {
+            t.sources.effector_relations[i]
+                .iter()
+                .any(|(_, n)| n == "Bearbeitung")
+        })
+        .expect("one arm carries the tool");
+    let z = |s: f64| t.grasps[arm].at(s).translation.z;
+    assert!((z(0.0) + 1.0).abs() < 1e-12);
+    assert!((z(0.5)).abs() < 1e-12);
+    assert!((z(1.0) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn start_invalid_everywhere_names_every_state_and_the_grasps() {
+    let src = text("transport").replace(
+        "START : (94, -112, 1027, 0, 0, 0) AND\n    GOAL : (94, 900, 1027, 0, 0, 0) AND\n    TZ = 1027",
+        "START : (94, -112, 2700, 0, 0, 0) AND\n    GOAL : (94, 900, 2700, 0, 0, 0) AND\n    TZ = 2700",
+    );
+    let task = task_of(&src).unwrap();
+    let r = task
+        .plan(&task.default_options(), 0, &AtomicBool::new(false))
+        .unwrap();
+    let PlanStatus::StartInvalid { reasons } = &r.status else {
+        panic!("{:?}", r.status);
+    };
+    assert_eq!(reasons.len(), 64);
+    let d = task.failure_diagnostics(&r.status, None);
+    assert_eq!(d[0].code.code, "CP5002");
+    assert!(src[d[0].span.start..d[0].span.end].starts_with("(94, -112, 2700"));
+    let notes = d[0].notes.join("\n");
+    assert!(notes.contains("cannot reach"), "{notes}");
+    // every state is named once
+    assert_eq!(notes.matches(" × ").count(), 64, "{notes}");
+    assert!(!d[0].labels.is_empty(), "the grasp relations are labelled");
+}
+
+#[test]
+fn exhausted_budget_says_how_far_it_got() {
+    let task = task_of(&text("transport")).unwrap();
+    let mut o = task.default_options();
+    o.termination = Termination::checks(200);
+    let r = task.plan(&o, 0, &AtomicBool::new(false)).unwrap();
+    assert!(
+        matches!(r.status, PlanStatus::BudgetExhausted { .. }),
+        "{:?}",
+        r.status
+    );
+    let d = task.failure_diagnostics(&r.status, None);
+    assert_eq!(d[0].code.code, "CP5004");
+    assert!(
+        d[0].message.contains("closest approach"),
+        "{}",
+        d[0].message
+    );
+}
+
+#[test]
+fn same_task_cell_and_seed_give_the_same_path() {
+    for name in ["stange_tisch", "transport"] {
+        let task = task_of(&text(name)).unwrap();
+        let mut o = task.default_options();
+        o.termination = Termination::checks(60_000);
+        let a = task.plan(&o, 3, &AtomicBool::new(false)).unwrap();
+        let b = task.plan(&o, 3, &AtomicBool::new(false)).unwrap();
+        assert_eq!(a.status, b.status, "{name}");
+        assert_eq!(a.path, b.path, "{name}");
+        assert_eq!(a.stats.validity_checks, b.stats.validity_checks, "{name}");
+    }
+}
+
+#[test]
+fn every_returned_path_passes_the_independent_walk() {
+    let mut walked = 0;
+    for name in TASKS {
+        let task = task_of(&text(name)).unwrap();
+        let mut o = task.default_options();
+        o.termination = Termination::time(Duration::from_secs(8));
+        for seed in 0..2 {
+            let r = task.plan(&o, seed, &AtomicBool::new(false)).unwrap();
+            let Some(path) = &r.path else { continue };
+            let report = walk::validate_path(&task, path, 4)
+                .unwrap_or_else(|e| panic!("{name} seed {seed}: {e}"));
+            assert!(report.max_displacement_m < task.d_schutz_m);
+            walked += 1;
+        }
+    }
+    assert!(walked > 0, "no task was solved within the test budget");
+}
