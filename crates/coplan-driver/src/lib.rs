@@ -6,10 +6,12 @@
 //! code generation), and render what comes back.
 
 pub mod bridge;
+pub mod build;
 mod check;
 pub mod ide;
 mod io;
 pub mod plan;
+pub mod verify;
 
 /// The diagnostics crate, for front ends that render.
 pub use coplan_diagnostics as diagnostics;
@@ -38,6 +40,7 @@ pub fn all_codes() -> Vec<coplan_diagnostics::CodeInfo> {
     codes.extend_from_slice(check::CODES);
     codes.extend_from_slice(bridge::codes::CODES);
     codes.extend_from_slice(plan::CODES);
+    codes.extend_from_slice(build::CODES);
     codes.sort_by_key(|c| c.code.code);
     codes
 }

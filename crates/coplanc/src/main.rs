@@ -43,6 +43,10 @@ enum Command {
     Explain(cmd::explain::Args),
     /// Plan a task: a synchronous, collision-free path for both arms.
     Plan(cmd::plan::Args),
+    /// Build tasks: plan, time-scale and write controller programs (RAIL, CSV, JSON).
+    Build(cmd::build::Args),
+    /// Verify emitted programs without the planner: limits, closed chain, collisions, START/GOAL.
+    Verify(cmd::verify::Args),
     /// Plan tasks many times and report the seed's figures (6.8) side by side.
     Bench(cmd::bench::Args),
     /// Run the language server (LSP over stdio), as `coplan-lsp` does.
@@ -72,6 +76,8 @@ fn main() -> ExitCode {
         Command::Lsp(args) => cmd::lsp::run(&ctx, args),
         Command::Plan(args) => cmd::plan::run(&ctx, args),
         Command::Bench(args) => cmd::bench::run(&ctx, args),
+        Command::Build(args) => cmd::build::run(&ctx, args),
+        Command::Verify(args) => cmd::verify::run(&ctx, args),
     };
     match result {
         Ok(status) => ExitCode::from(status as u8),

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod build;
 pub mod check;
 pub mod explain;
 pub mod fmt;
@@ -8,3 +9,4 @@ pub mod graph;
 pub mod lsp;
 pub mod parse;
 pub mod plan;
+pub mod verify;

@@ -1,0 +1,176 @@
+//! `coplanc build`: task files → controller programs (RAIL, CSV, JSON, plots).
+
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use coplan_driver::Io as _;
+use coplan_driver::build::{self, BuildOptions};
+use coplan_driver::diagnostics::render::{self, Source};
+use coplan_driver::diagnostics::{Diagnostic, Span};
+use coplan_driver::world::CellSearchPath;
+
+use crate::output::{Context, Status};
+
+/// `coplanc build`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The task files (`.coplan`).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output directory (created when missing).
+    #[arg(short = 'o', long = "out", default_value = ".")]
+    out: PathBuf,
+    /// Formats to write, comma-separated: rail, csv, json.
+    #[arg(long, value_delimiter = ',', default_value = "rail,csv,json")]
+    format: Vec<String>,
+    /// A value for a real variable, in the language's units (mm, degrees, N …); repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Seed of the planner's random numbers.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Controller rate, Hz.
+    #[arg(long, default_value_t = coplan_driver::build::default_rate_hz())]
+    rate: f64,
+    /// Also write an SVG plot per robot (joint positions and velocities with their limits).
+    #[arg(long)]
+    plot: bool,
+    /// CSV joint columns in degrees instead of radians.
+    #[arg(long)]
+    degrees: bool,
+    /// Wall-clock guard of the planner, milliseconds (a run that reaches it fails).
+    #[arg(long, default_value_t = 120_000)]
+    budget_ms: u64,
+    /// Write the time-scaling problems (path, limits, constraints) with coplan's
+    /// result as JSON, for `tests/toppra_compare.py`.
+    #[arg(long, value_name = "FILE")]
+    export_scaling: Option<PathBuf>,
+}
+
+fn parse_set(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`--set {s}`: expected NAME=VALUE"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("`--set {s}`: `{value}` is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("`--set {s}`: the value must be finite"));
+    }
+    Ok((name.trim().to_string(), v))
+}
+
+pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
+    let mut formats = Vec::new();
+    for f in &args.format {
+        match build::Format::parse(f.trim()) {
+            Some(x) => formats.push(x),
+            None => anyhow::bail!("unknown format `{f}` (expected rail, csv, json)"),
+        }
+    }
+    if !(args.rate.is_finite() && args.rate > 0.0) {
+        anyhow::bail!("--rate must be a positive number of Hz");
+    }
+    let set = args
+        .set
+        .iter()
+        .map(|s| parse_set(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(anyhow::Error::msg)?;
+    let options = BuildOptions {
+        seed: args.seed,
+        rate_hz: args.rate,
+        time_budget: Duration::from_millis(args.budget_ms),
+        set,
+        formats,
+        degrees: args.degrees,
+        plot: args.plot,
+        ..BuildOptions::default()
+    };
+    let cancel = AtomicBool::new(false);
+    let render_options = render::human::Options { color: ctx.color };
+    let mut outputs: Vec<(PathBuf, String)> = Vec::new();
+    let mut exports = Vec::new();
+    let mut status = Status::Clean;
+    let mut reports = Vec::new();
+    for file in &args.files {
+        let text = ctx.io.read_text(file)?;
+        let shown = file.display().to_string();
+        match build::build_source(&text, Some(file), &CellSearchPath::new(), &options, &cancel) {
+            Ok(built) => {
+                let names: Vec<String> = built
+                    .files
+                    .iter()
+                    .map(|f| args.out.join(&f.name).display().to_string())
+                    .collect();
+                reports.push(format!(
+                    "{shown}: {} samples at {} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}; planned in {:.2} s\n  wrote {}",
+                    built.program.trajectory.samples.len(),
+                    options.rate_hz,
+                    built.duration_s,
+                    built.fastest_duration_s,
+                    built.path_configs,
+                    built.kinematic_state,
+                    built.planning_time_s,
+                    names.join(", ")
+                ));
+                for f in built.files {
+                    outputs.push((args.out.join(&f.name), f.contents));
+                }
+                exports.push(serde_json::json!({
+                    "problem": built.scaling,
+                    "coplan": {
+                        "fastest_duration_s": built.fastest_duration_s,
+                        "certification_stretch": built.certification_stretch,
+                    },
+                }));
+            }
+            Err(failure) => {
+                let source = Source {
+                    path: &shown,
+                    text: &failure.text,
+                };
+                crate::out!(
+                    "{}",
+                    render::human::render_all(source, &failure.diagnostics, render_options)
+                );
+                crate::outln!("{shown}: not built");
+                status = Status::Errors;
+            }
+        }
+    }
+    if status != Status::Clean {
+        crate::outln!("nothing written");
+        return Ok(status);
+    }
+    if let Some(path) = &args.export_scaling {
+        let mut s = serde_json::to_string_pretty(&exports)?;
+        s.push('\n');
+        outputs.push((path.clone(), s));
+    }
+    let files: Vec<(PathBuf, &[u8])> = outputs
+        .iter()
+        .map(|(p, s)| (p.clone(), s.as_bytes()))
+        .collect();
+    if let Err(e) = build::write_all(&files) {
+        let d = Diagnostic::error(
+            build::OUTPUT_NOT_WRITABLE.code,
+            Span::empty(0),
+            format!("cannot write `{}`: {}", e.path.display(), e.source),
+        )
+        .with_note("no output file was changed");
+        let shown = args.files[0].display().to_string();
+        let source = Source {
+            path: &shown,
+            text: "",
+        };
+        crate::out!("{}", render::human::render_all(source, &[d], render_options));
+        return Ok(Status::Failure);
+    }
+    for r in reports {
+        crate::outln!("{r}");
+    }
+    Ok(Status::Clean)
+}
