@@ -228,3 +228,108 @@ fn output_into_a_closed_pipe_does_not_panic() {
     let out = child.wait_with_output().unwrap();
     assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
 }
+
+/// A user cell: the shipped `Zwei_Pumas` under another name, in a directory of its own.
+fn user_cell(dir: &Path, name: &str) {
+    let text = std::fs::read_to_string(root().join("robots/cells/Zwei_Pumas.toml")).unwrap();
+    let text = text.replacen("name = \"Zwei_Pumas\"", &format!("name = \"{name}\""), 1);
+    std::fs::write(dir.join(format!("{name}.toml")), text).unwrap();
+}
+
+#[test]
+fn user_cells_come_from_cell_path_and_coplan_toml() {
+    let dir = tempfile::tempdir().unwrap();
+    let cells = dir.path().join("meine_zellen");
+    std::fs::create_dir(&cells).unwrap();
+    user_cell(&cells, "Meine_Zelle");
+    let task = std::fs::read_to_string(root().join("tasks/stange.coplan"))
+        .unwrap()
+        .replace("ENVIRONMENT: Zwei_Pumas", "ENVIRONMENT: Meine_Zelle");
+    let task_path = dir.path().join("stange.coplan");
+    std::fs::write(&task_path, &task).unwrap();
+
+    let unknown = coplanc(&["check", task_path.to_str().unwrap()]);
+    assert!(stdout(&unknown).contains("CP1010"), "{}", stdout(&unknown));
+
+    let with_flag = coplanc(&[
+        "--cell-path",
+        cells.to_str().unwrap(),
+        "check",
+        task_path.to_str().unwrap(),
+    ]);
+    assert_eq!(with_flag.status.code(), Some(0));
+    assert!(
+        !stdout(&with_flag).contains("CP1010"),
+        "{}",
+        stdout(&with_flag)
+    );
+
+    std::fs::write(
+        dir.path().join("coplan.toml"),
+        "[cells]\npath = [\"meine_zellen\"]\n",
+    )
+    .unwrap();
+    let with_project = coplanc(&["check", task_path.to_str().unwrap()]);
+    assert_eq!(with_project.status.code(), Some(0));
+    assert!(
+        !stdout(&with_project).contains("CP1010"),
+        "{}",
+        stdout(&with_project)
+    );
+
+    std::fs::write(dir.path().join("coplan.toml"), "[cells]\npath = 3\n").unwrap();
+    let broken = coplanc(&["check", task_path.to_str().unwrap()]);
+    assert_eq!(broken.status.code(), Some(2));
+    assert!(
+        stderr(&broken).contains("coplan.toml"),
+        "{}",
+        stderr(&broken)
+    );
+}
+
+#[test]
+fn environment_names_cannot_leave_the_search_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let task = std::fs::read_to_string(root().join("tasks/stange.coplan"))
+        .unwrap()
+        .replace("ENVIRONMENT: Zwei_Pumas", "ENVIRONMENT: ..");
+    let path = dir.path().join("t.coplan");
+    std::fs::write(&path, task).unwrap();
+    let out = coplanc(&["check", path.to_str().unwrap()]);
+    assert_ne!(out.status.code(), Some(0), "{}", stdout(&out));
+}
+
+#[test]
+fn cspace_measures_the_free_fraction() {
+    let out = coplanc(&[
+        "cspace",
+        "--sets",
+        "2",
+        "--samples",
+        "400",
+        "--json",
+        "tasks/transport.coplan",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}{}",
+        stdout(&out),
+        stderr(&out)
+    );
+    let v: serde_json::Value = serde_json::from_str(stdout(&out).lines().next().unwrap()).unwrap();
+    assert_eq!(v["task"], "Transport");
+    assert_eq!(v["samples"], 800);
+    let free = v["free_configurations_percent"].as_f64().unwrap();
+    assert!((0.0..100.0).contains(&free));
+    // Not plannable: a diagnostic and exit 1.
+    let out = coplanc(&[
+        "cspace",
+        "--sets",
+        "1",
+        "--samples",
+        "10",
+        "tasks/glasplattentransport.coplan",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+}

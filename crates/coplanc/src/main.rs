@@ -25,6 +25,10 @@ struct Cli {
     /// When to colour output.
     #[arg(long, global = true, value_enum, default_value_t = output::ColorChoice::Auto)]
     color: output::ColorChoice,
+    /// A directory of cells (ENVIRONMENTs) searched before the `coplan.toml`
+    /// directories and the shipped cells; may be given several times.
+    #[arg(long = "cell-path", global = true, value_name = "DIR")]
+    cell_path: Vec<std::path::PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -43,6 +47,8 @@ enum Command {
     Explain(cmd::explain::Args),
     /// Plan a task: a synchronous, collision-free path for both arms.
     Plan(cmd::plan::Args),
+    /// Measure the free fraction of a task's configuration space (seed 6.8).
+    Cspace(cmd::cspace::Args),
     /// Build tasks: plan, time-scale and write controller programs (RAIL, CSV, JSON).
     Build(cmd::build::Args),
     /// Verify emitted programs without the planner: limits, closed chain, collisions, START/GOAL.
@@ -66,7 +72,7 @@ fn main() -> ExitCode {
             };
         }
     };
-    let ctx = output::Context::new(cli.color);
+    let ctx = output::Context::new(cli.color, cli.cell_path);
     let result = match cli.command {
         Command::Check(args) => cmd::check::run(&ctx, args),
         Command::Fmt(args) => cmd::fmt::run(&ctx, args),
@@ -75,6 +81,7 @@ fn main() -> ExitCode {
         Command::Explain(args) => cmd::explain::run(&ctx, args),
         Command::Lsp(args) => cmd::lsp::run(&ctx, args),
         Command::Plan(args) => cmd::plan::run(&ctx, args),
+        Command::Cspace(args) => cmd::cspace::run(&ctx, args),
         Command::Bench(args) => cmd::bench::run(&ctx, args),
         Command::Build(args) => cmd::build::run(&ctx, args),
         Command::Verify(args) => cmd::verify::run(&ctx, args),

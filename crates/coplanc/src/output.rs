@@ -20,10 +20,21 @@ pub struct Context {
     pub color: bool,
     /// The file system.
     pub io: coplan_driver::FsIo,
+    /// `--cell-path` directories.
+    pub cell_paths: Vec<std::path::PathBuf>,
 }
 
 impl Context {
-    pub fn new(choice: ColorChoice) -> Context {
+    /// The cell search path for a task file (`--cell-path`, `coplan.toml`, shipped cells).
+    pub fn search(
+        &self,
+        task: &std::path::Path,
+    ) -> anyhow::Result<coplan_driver::world::CellSearchPath> {
+        coplan_driver::cell_search_path(Some(task), &self.cell_paths)
+            .map_err(|e| anyhow::anyhow!("{e}"))
+    }
+
+    pub fn new(choice: ColorChoice, cell_paths: Vec<std::path::PathBuf>) -> Context {
         let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
         let color = match choice {
             ColorChoice::Always => true,
@@ -33,6 +44,7 @@ impl Context {
         Context {
             color,
             io: coplan_driver::FsIo,
+            cell_paths,
         }
     }
 }

@@ -29,7 +29,14 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     for path in &args.files {
         match ctx.io.read_text(path) {
             Ok(text) => {
-                let analysis = coplan_driver::check_source(&text);
+                let analysis = match ctx.search(path) {
+                    Ok(search) => coplan_driver::check_source_at(&text, Some(path), &search),
+                    Err(e) => {
+                        eprintln!("coplanc: error: {e}");
+                        status = Status::Failure;
+                        continue;
+                    }
+                };
                 if analysis.has_errors() {
                     status = status.max(Status::Errors);
                 }

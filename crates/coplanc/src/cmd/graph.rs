@@ -32,7 +32,7 @@ enum Format {
 
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let text = ctx.io.read_text(&args.file)?;
-    let search = coplan_driver::world::CellSearchPath::new();
+    let search = ctx.search(&args.file)?;
     let analysis = coplan_driver::check_source_at(&text, Some(&args.file), &search);
     let Some(ir) = &analysis.ir else {
         let path = args.file.display().to_string();

@@ -9,7 +9,7 @@ use coplan_driver::diagnostics::render::{self, Source};
 use coplan_driver::planner::{
     GoalMode, PlanResult, PlanStatus, PlannerOptions, Termination, Weighting,
 };
-use coplan_driver::world::{CellSearchPath, Reason};
+use coplan_driver::world::Reason;
 
 use crate::output::{Context, Status};
 
@@ -94,8 +94,9 @@ pub fn load(
     path: &Path,
 ) -> anyhow::Result<(String, Result<PlanningTask, Vec<Diagnostic>>)> {
     let text = ctx.io.read_text(path)?;
-    let analysis = coplan_driver::check_source_at(&text, Some(path), &CellSearchPath::new());
-    let task = bridge::prepare(&analysis, Some(path), &CellSearchPath::new());
+    let search = ctx.search(path)?;
+    let analysis = coplan_driver::check_source_at(&text, Some(path), &search);
+    let task = bridge::prepare(&analysis, Some(path), &search);
     Ok((text, task))
 }
 
