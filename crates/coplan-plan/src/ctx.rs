@@ -5,7 +5,6 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crate::goal::GoalSpace;
 use crate::options::PlannerOptions;
 use crate::result::PlanStats;
 use crate::space::{Config, KinematicStateIndex, StateSpace};
@@ -28,6 +27,7 @@ pub(crate) struct Ctx<'a, W: PlanningWorld> {
     joints: Vec<f64>,
     polls: u32,
     stopped: Option<Stop>,
+    last_displacement: f64,
 }
 
 impl<'a, W: PlanningWorld> Ctx<'a, W> {
@@ -47,6 +47,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             joints: Vec::new(),
             polls: 0,
             stopped: None,
+            last_displacement: f64::INFINITY,
         }
     }
 
@@ -97,7 +98,14 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
     pub fn displacement(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> f64 {
         self.stats.motion_checks += 1;
         let d = self.world.max_displacement_m(a, b, state);
-        if d.is_nan() { f64::INFINITY } else { d }
+        let d = if d.is_nan() { f64::INFINITY } else { d };
+        self.last_displacement = d;
+        d
+    }
+
+    /// `d_max` of the last measured step.
+    pub fn last_displacement(&self) -> f64 {
+        self.last_displacement
     }
 
     /// Whether the step `a → b` keeps the guard layer (`d_max < d_schutz`).
@@ -168,16 +176,5 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             }
         }
         rep
-    }
-
-    /// `POT(q, zr) = AG · POT_anziehend(q, zr) + POT_abstoßend(q) (+ POT_BerConstr)`.
-    pub fn potential(
-        &mut self,
-        q: &Config,
-        state: KinematicStateIndex,
-        goal: &GoalSpace,
-        weight: f64,
-    ) -> f64 {
-        weight * goal.distance(self.space, q) + self.repulsion(q, state)
     }
 }

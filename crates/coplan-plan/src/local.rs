@@ -112,6 +112,19 @@ pub(crate) struct LocalPlanner<'c, 'a, W: PlanningWorld> {
     pub target: GoalSpace,
     pub dir: TimeDirection,
     free: Vec<usize>,
+    /// `d_max / |s|` of the last measured step (predicts the next step's
+    /// length under the guard layer).
+    ratio: f64,
+}
+
+/// The potential's gradients at one configuration (metric coordinates).
+struct Gradient {
+    /// Of `POT_anziehend` (unit length or zero).
+    attract: V,
+    /// Of `POT_abstoßend` (+ `POT_BerConstr`).
+    repulse: V,
+    /// `POT_abstoßend` at the configuration.
+    rep0: f64,
 }
 
 impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
@@ -128,6 +141,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             target,
             dir,
             free,
+            ratio: 1.0,
         }
     }
 
@@ -137,11 +151,6 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
 
     fn goal_distance(&self, q: &Config) -> f64 {
         self.target.distance(self.ctx.space, q)
-    }
-
-    fn pot(&mut self, q: &Config, weight: f64) -> f64 {
-        let target = self.target;
-        self.ctx.potential(q, self.state, &target, weight)
     }
 
     /// Runs the local planner from `from`.
@@ -232,12 +241,20 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
     }
 
     /// Seed 6.6.4: adaptive weighting around the bounded gradient step.
+    ///
+    /// The gradient of both potential terms is computed once per
+    /// configuration ([`Gradient`]); a change of `AG` only re-weights it, so
+    /// the retries of the weighting cost one trial step each, no new
+    /// differences. The retries are capped at
+    /// [`crate::PlannerOptions::max_weighting_retries`].
     fn potential_step(&mut self, q: &Config, weight: &mut f64) -> Option<Config> {
         let d0 = self.goal_distance(q);
         let eps = 1e-9 * (1.0 + d0);
+        let tint = time_interval(q.t, self.dir, &self.target)?;
+        let grad = self.gradient(q, d0, tint)?;
         match self.ctx.opts.weighting {
             Weighting::Fixed(k) => {
-                let s = self.bounded_gradient_step(q, k)?;
+                let s = self.bounded_gradient_step(q, &grad, k, tint)?;
                 (self.goal_distance(&s) < d0 - eps).then_some(s)
             }
             Weighting::Adaptive {
@@ -247,8 +264,8 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                 factor_n,
                 max,
             } => {
-                for _ in 0..128 {
-                    let s = self.bounded_gradient_step(q, *weight);
+                for _ in 0..self.ctx.opts.max_weighting_retries.max(1) {
+                    let s = self.bounded_gradient_step(q, &grad, *weight, tint);
                     let (f, closer) = match &s {
                         Some(s) => {
                             let len = self.space().distance(q, s);
@@ -275,32 +292,54 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         }
     }
 
-    /// Descent direction (metric steepest descent of the potential), unit in
-    /// the metric, respecting the time direction and interval.
-    fn descent(&mut self, c: &Config, pc: f64, weight: f64, tint: (f64, f64)) -> Option<V> {
-        let mut dir = [0.0; COORDS];
+    /// Both gradients of the potential at `c` in metric coordinates: the
+    /// attraction analytically (the weighted distance to the goal space), the
+    /// joint-limit repulsion by one-sided differences over the free
+    /// coordinates only (one inverse kinematics per probe).
+    fn gradient(&mut self, c: &Config, d0: f64, tint: (f64, f64)) -> Option<Gradient> {
+        let rep0 = self.ctx.repulsion(c, self.state);
+        if !rep0.is_finite() {
+            return None;
+        }
+        let mut attract = [0.0; COORDS];
+        let mut repulse = [0.0; COORDS];
         let h_m = 1e-4 * self.ctx.opts.d_schutz_m;
         for k in 0..self.free.len() {
             let i = self.free[k];
             let w = self.space().weight(i);
+            if let Some(v) = self.target.values[i] {
+                if d0 > 1e-300 {
+                    // ∂d/∂q_i = w² (q_i − v) / d; the metric gradient divides by w².
+                    attract[i] = (c.coord(i) - v) / d0;
+                }
+            }
             let h = h_m / w;
             let mut probe = *c;
-            // Differences that stay inside the time interval.
             let (sign, v) = if i == TIME && c.t + h > tint.1 {
                 (-1.0, c.t - h)
             } else {
                 (1.0, c.coord(i) + h)
             };
             probe.set_coord(i, v);
-            let p = self.pot(&probe, weight);
+            let p = self.ctx.repulsion(&probe, self.state);
             let g = if p.is_finite() {
-                sign * (p - pc) / h
+                sign * (p - rep0) / h
             } else {
                 sign * 1e12
             };
-            // Metric gradient: divide by w² (coordinates are scaled by w).
-            dir[i] = -g / (w * w);
+            repulse[i] = g / (w * w);
         }
+        Some(Gradient {
+            attract,
+            repulse,
+            rep0,
+        })
+    }
+
+    /// Unit (metric) descent direction of `AG · POT_anziehend + POT_abstoßend`
+    /// from the gradients, respecting the time direction and interval.
+    fn descent(&self, c: &Config, grad: &Gradient, weight: f64, tint: (f64, f64)) -> Option<V> {
+        let mut dir: V = std::array::from_fn(|i| -(weight * grad.attract[i] + grad.repulse[i]));
         match self.dir {
             TimeDirection::Forward => {
                 if dir[TIME] < 0.0 || c.t >= tint.1 {
@@ -329,63 +368,50 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         Some(dir)
     }
 
-    /// Seed 6.6.5: bounded gradient descent with the boundary heuristic.
-    fn bounded_gradient_step(&mut self, q0: &Config, weight: f64) -> Option<Config> {
+    /// Seed 6.6.5: the gradient step bounded by the guard layer.
+    ///
+    /// The step is sized by the guard layer from the start: its metric length
+    /// is predicted from the ratio `d_max / |s|` of the previous step (seed
+    /// 6.6.2's `f = k · d_schutz / d_max`), then scaled until
+    /// `d_max < d_schutz`. If the potential at its end does not fall below the
+    /// potential at `q0` (curvature), it is shortened by the boundary
+    /// heuristic's factor `n` a few times; the first shorter step that
+    /// lowers the potential is accepted.
+    fn bounded_gradient_step(
+        &mut self,
+        q0: &Config,
+        grad: &Gradient,
+        weight: f64,
+        tint: (f64, f64),
+    ) -> Option<Config> {
         let opts = self.ctx.opts;
-        let tint = time_interval(q0.t, self.dir, &self.target)?;
-        let ds_full = opts.d_schutz_m / opts.gradient_increments.max(1) as f64;
-        let mut ds = ds_full;
-        let mut c = *q0;
-        let mut pc = self.pot(q0, weight);
-        if !pc.is_finite() {
-            return None;
-        }
-        let mut last_boundary = f64::INFINITY;
-        let max_iter = 8 * opts.gradient_increments.max(1) + 16;
-        for _ in 0..max_iter {
+        let dir = self.descent(q0, grad, weight, tint)?;
+        let pc = weight * self.goal_distance(q0) + grad.rep0;
+        let mut len = (opts.step_scale_k * opts.d_schutz_m / self.ratio.max(1e-6))
+            .min(4.0 * opts.d_schutz_m)
+            .max(1e-3 * opts.d_schutz_m);
+        for _ in 0..4 {
             if self.ctx.interrupted().is_some() {
-                break;
+                return None;
             }
-            let Some(dir) = self.descent(&c, pc, weight, tint) else {
-                break;
-            };
-            let mut n = add_scaled(&c, &dir, ds);
+            let mut n = add_scaled(q0, &dir, len);
             n.t = n.t.clamp(tint.0, tint.1);
-            let pn = self.pot(&n, weight);
-            if !lt(pn, pc) {
-                // Discretisation overshoot around a minimum: refine, then stop.
-                if ds > ds_full / 8.0 {
-                    ds *= 0.5;
-                    continue;
-                }
-                break;
+            let s = self.ctx.scale_to_guard(q0, &n, self.state)?;
+            let slen = self.space().distance(q0, &s);
+            if slen <= 1e-300 {
+                return None;
             }
-            if self.ctx.guard_ok(q0, &n, self.state) {
-                c = n;
-                pc = pn;
-                continue;
+            let dmax = self.ctx.last_displacement();
+            if dmax.is_finite() && dmax > 0.0 {
+                self.ratio = dmax / slen;
             }
-            // Boundary reached: stop unless it improves on the last boundary hit.
-            if !lt(pn, last_boundary) {
-                break;
+            let ps = weight * self.goal_distance(&s) + self.ctx.repulsion(&s, self.state);
+            if lt(ps, pc) {
+                return Some(s);
             }
-            last_boundary = pn;
-            let mut s = q0.lerp(&n, opts.boundary_scale);
-            if !self.ctx.guard_ok(q0, &s, self.state) {
-                match self.ctx.scale_to_guard(q0, &s, self.state) {
-                    Some(x) => s = x,
-                    None => break,
-                }
-            }
-            let ps = self.pot(&s, weight);
-            if ps < pc {
-                c = s;
-                pc = ps;
-            } else {
-                break;
-            }
+            len = slen * opts.boundary_scale * 0.5;
         }
-        (c != *q0).then_some(c)
+        None
     }
 
     /// Seed 6.6.2 and appendix D: a sliding step after the step `q → bad`

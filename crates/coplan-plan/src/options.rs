@@ -118,6 +118,9 @@ pub struct PlannerOptions {
     pub gradient_increments: usize,
     /// Bisection iterations that locate `q_m` before a sliding step.
     pub bisection_iterations: usize,
+    /// Largest number of re-weightings of `AG` for one step (seed 6.6.4)
+    /// before the step counts as a dead end.
+    pub max_weighting_retries: usize,
     /// Largest number of steps of one local-planner run.
     pub max_local_steps: usize,
     /// A local-planner run is a dead end after this many consecutive steps
@@ -159,6 +162,7 @@ impl Default for PlannerOptions {
             boundary_scale: 0.8,
             gradient_increments: 4,
             bisection_iterations: 6,
+            max_weighting_retries: 12,
             max_local_steps: 4000,
             max_stagnant_steps: 100,
             goal_tolerance_m: 1e-9,
