@@ -228,7 +228,7 @@ impl Backend {
                 plan::plan_source(
                     &text,
                     path.as_deref(),
-                    &CellSearchPath::new(),
+                    &search_path(path.as_deref()),
                     &options,
                     &flag,
                 )
@@ -337,12 +337,20 @@ impl Backend {
     }
 }
 
+/// The same cell search path as the CLI: `coplan.toml` files from the
+/// document's directory upwards, then the shipped cells. A broken
+/// `coplan.toml` leaves only the shipped cells; the task's ENVIRONMENT then
+/// gets its diagnostic like any unknown cell.
+fn search_path(path: Option<&std::path::Path>) -> CellSearchPath {
+    coplan_driver::cell_search_path(path, &[]).unwrap_or_else(|_| CellSearchPath::new())
+}
+
 async fn analyse(text: Arc<String>, path: Option<PathBuf>) -> Option<Arc<Document>> {
     tokio::task::spawn_blocking(move || {
         Arc::new(Document::new(
             text.as_str(),
             path.as_deref(),
-            &CellSearchPath::new(),
+            &search_path(path.as_deref()),
         ))
     })
     .await
