@@ -36,9 +36,7 @@ use std::time::Duration;
 use coplan_codegen as cg;
 use coplan_diagnostics::{Code, CodeInfo, Diagnostic, Severity, Span};
 use coplan_plan::{PlanStatus, Termination};
-use coplan_sema::ir::{
-    CompareOp, FrameRole, Overall, RealTimeKind, SetPointKind, TaskIr,
-};
+use coplan_sema::ir::{CompareOp, FrameRole, Overall, RealTimeKind, SetPointKind, TaskIr};
 use coplan_time::{
     ArmLimits, DurationConstraint, FramePose, JointRateLimit, PathSample, ScalingOptions,
     ScalingProblem, TaskConstraints, TimeScalingError,
@@ -281,7 +279,11 @@ pub fn apply_set(
                 }
             }
             None => {
-                let span = v.uses.first().copied().unwrap_or_else(|| first_span(analysis));
+                let span = v
+                    .uses
+                    .first()
+                    .copied()
+                    .unwrap_or_else(|| first_span(analysis));
                 let mut d = Diagnostic::error(
                     UNSET_VARIABLE.code,
                     span,
@@ -393,7 +395,8 @@ pub fn build_task(
     let path = match (&result.status, &result.path) {
         (PlanStatus::Solved, Some(p)) => p.clone(),
         (status, _) => {
-            let mut d = task.failure_diagnostics(status, Some(options.time_budget.as_secs_f64() * 1000.0));
+            let mut d =
+                task.failure_diagnostics(status, Some(options.time_budget.as_secs_f64() * 1000.0));
             if d.is_empty() {
                 d.push(Diagnostic::error(
                     bridge::codes::SETUP_ERROR.code,
@@ -431,17 +434,22 @@ pub fn build_task(
 
     // 3. Joint vectors along the (smoothed) path.
     let mut scratch = task.scene.scratch();
-    let configs = densify(&smooth_path(task, states, &path.configs, SMOOTHING_ITERATIONS), DENSIFY);
+    let configs = densify(
+        &smooth_path(task, states, &path.configs, SMOOTHING_ITERATIONS),
+        DENSIFY,
+    );
     let mut joints: Vec<[Vec<f64>; 2]> = Vec::new();
     let mut poses: Vec<Pose> = Vec::new();
     let mut formal: Vec<f64> = Vec::new();
     for (k, c) in configs.iter().enumerate() {
         let world_from_object = c.isometry();
         let grasps = [task.grasps[0].at(c.t), task.grasps[1].at(c.t)];
-        let q = match task
-            .scene
-            .check_with_grasps(&mut scratch, states, &world_from_object, &grasps)
-        {
+        let q = match task.scene.check_with_grasps(
+            &mut scratch,
+            states,
+            &world_from_object,
+            &grasps,
+        ) {
             Validity::Valid { q } => q,
             Validity::Invalid(reason) => {
                 return Err(vec![Diagnostic::error(
@@ -459,7 +467,9 @@ pub fn build_task(
             // is wider continues where it was (no 2π jumps).
             for arm in 0..2 {
                 for (j, v) in q[arm].iter_mut().enumerate() {
-                    let Some(l) = cells[arm].limits.get(j) else { continue };
+                    let Some(l) = cells[arm].limits.get(j) else {
+                        continue;
+                    };
                     let prev = last[arm][j];
                     let tau = std::f64::consts::TAU;
                     while *v - prev > std::f64::consts::PI && *v - tau >= l.lower_rad {
@@ -485,16 +495,21 @@ pub fn build_task(
     for arm in 0..2 {
         for (j, l) in cells[arm].limits.iter().take(dof[arm]).enumerate() {
             let Some(a) = l.acceleration_rad_s2 else {
-                return Err(vec![Diagnostic::error(
-                    MISSING_LIMIT.code,
-                    anchor,
-                    format!(
-                        "joint {} of `{}` has no acceleration limit",
-                        j + 1,
-                        cells[arm].name
-                    ),
-                )
-                .with_help(format!("add `limits = {{ acceleration_deg_s2 = [...] }}` to `{}` in the cell `{}`", cells[arm].name, task.cell.name))]);
+                return Err(vec![
+                    Diagnostic::error(
+                        MISSING_LIMIT.code,
+                        anchor,
+                        format!(
+                            "joint {} of `{}` has no acceleration limit",
+                            j + 1,
+                            cells[arm].name
+                        ),
+                    )
+                    .with_help(format!(
+                        "add `limits = {{ acceleration_deg_s2 = [...] }}` to `{}` in the cell `{}`",
+                        cells[arm].name, task.cell.name
+                    )),
+                ]);
             };
             limits[arm].joints.push(JointRateLimit {
                 velocity_rad_s: l.velocity_rad_s,
@@ -581,7 +596,10 @@ pub fn build_task(
 
     // 5. The program.
     let final_q: [JointVectorLike; 2] = {
-        let last = timed.last().map(|s| s.positions_rad.clone()).unwrap_or_default();
+        let last = timed
+            .last()
+            .map(|s| s.positions_rad.clone())
+            .unwrap_or_default();
         [pad(last.first()), pad(last.get(1))]
     };
     let world_from_tcp_end = [0, 1].map(|i| {
@@ -614,7 +632,10 @@ pub fn build_task(
             }
         })
         .collect();
-    let start_pose = poses.first().copied().unwrap_or_else(|| task.problem.start.isometry());
+    let start_pose = poses
+        .first()
+        .copied()
+        .unwrap_or_else(|| task.problem.start.isometry());
     let end_pose = poses.last().copied().unwrap_or(start_pose);
     let program = cg::ControllerProgram {
         task: ir.name.clone().unwrap_or_else(|| stem.to_string()),
@@ -627,7 +648,14 @@ pub fn build_task(
         monitors: monitors(ir, text),
         conditions: conditions(ir),
         result: result_record(ir, task, &end_pose, &world_from_tcp_end),
-        statistics: statistics(options.seed, &result.stats, duration, fastest, certification, path.configs.len()),
+        statistics: statistics(
+            options.seed,
+            &result.stats,
+            duration,
+            fastest,
+            certification,
+            path.configs.len(),
+        ),
         obstacles: task
             .cell
             .obstacles
@@ -689,8 +717,8 @@ fn smooth_path(
         let old_t = times.clone();
         for i in 1..n - 1 {
             let (a, b, c) = (&old[i - 1], &old[i], &old[i + 1]);
-            let p = (a.translation.vector + c.translation.vector) * 0.25
-                + b.translation.vector * 0.5;
+            let p =
+                (a.translation.vector + c.translation.vector) * 0.25 + b.translation.vector * 0.5;
             let qb = b.rotation.into_inner();
             let align = |q: nalgebra::Quaternion<f64>| if q.dot(&qb) < 0.0 { -q } else { q };
             let q = align(a.rotation.into_inner()) * 0.25
@@ -743,7 +771,10 @@ fn densify(configs: &[coplan_plan::Config], parts: usize) -> Vec<coplan_plan::Co
                 nalgebra::Translation3::from(a.translation.vector.lerp(&b.translation.vector, l)),
                 a.rotation.slerp(&b.rotation, l),
             );
-            out.push(coplan_plan::Config::from_isometry(&p, w[0].t + (w[1].t - w[0].t) * l));
+            out.push(coplan_plan::Config::from_isometry(
+                &p,
+                w[0].t + (w[1].t - w[0].t) * l,
+            ));
         }
     }
     if let Some(last) = configs.last() {
@@ -1088,10 +1119,18 @@ fn result_record(
     for _ in 0..ir.relations.len() {
         let mut changed = false;
         for r in &ir.relations {
-            let Some(t) = r.constraints.fixed.as_ref().and_then(|f| f.target_from_source) else {
+            let Some(t) = r
+                .constraints
+                .fixed
+                .as_ref()
+                .and_then(|f| f.target_from_source)
+            else {
                 continue;
             };
-            match (world_from.get(&r.source).copied(), world_from.get(&r.target).copied()) {
+            match (
+                world_from.get(&r.source).copied(),
+                world_from.get(&r.target).copied(),
+            ) {
                 (None, Some(wt)) => {
                     world_from.insert(r.source, wt * t);
                     changed = true;
@@ -1115,7 +1154,12 @@ fn result_record(
         } else {
             match (world_from.get(&r.source), world_from.get(&r.target)) {
                 (Some(s), Some(t)) => t.inverse() * s,
-                _ => match r.constraints.fixed.as_ref().and_then(|f| f.target_from_source) {
+                _ => match r
+                    .constraints
+                    .fixed
+                    .as_ref()
+                    .and_then(|f| f.target_from_source)
+                {
                     Some(p) => p,
                     None => continue,
                 },
@@ -1178,7 +1222,11 @@ fn statistics(
             e("path_configurations", configs as f64, "1"),
             e("path_length", s.path_length_m, "m"),
             e("raw_path_length", s.raw_path_length_m, "m"),
-            e("intermediate_goal_spaces", s.intermediate_goal_spaces as f64, "1"),
+            e(
+                "intermediate_goal_spaces",
+                s.intermediate_goal_spaces as f64,
+                "1",
+            ),
             e("nodes", s.nodes as f64, "1"),
             e("validity_checks", s.validity_checks as f64, "1"),
             e("motion_checks", s.motion_checks as f64, "1"),
@@ -1191,25 +1239,27 @@ fn statistics(
 /// The object with its shapes, frames and grasps. A grasp that changes with
 /// the formal time (an interpolated effector relation) is written as one
 /// entry per distinct pose along the path, in path order.
-fn object_geometry(task: &PlanningTask, world_from_object: &Pose, formal: &[f64]) -> cg::ObjectGeometry {
+fn object_geometry(
+    task: &PlanningTask,
+    world_from_object: &Pose,
+    formal: &[f64],
+) -> cg::ObjectGeometry {
     let object = task.cell.object(&task.object);
     let mut grasps = Vec::new();
     for (i, robot) in task.robots.iter().enumerate() {
-        let mut last: Option<Pose> = None;
-        let times: Vec<f64> = if formal.is_empty() { vec![0.0] } else { formal.to_vec() };
-        for t in times {
-            let tool_from_object = task.grasps[i].at(t).inverse();
-            if let Some(l) = last {
-                if (l.translation.vector - tool_from_object.translation.vector).norm() < 1e-12
-                    && l.rotation.angle_to(&tool_from_object.rotation) < 1e-12
-                {
-                    continue;
-                }
-            }
-            last = Some(tool_from_object);
+        let times: Vec<f64> = if formal.is_empty() {
+            vec![0.0]
+        } else {
+            formal.to_vec()
+        };
+        let poses: Vec<Pose> = times
+            .iter()
+            .map(|t| task.grasps[i].at(*t).inverse())
+            .collect();
+        for k in simplify(&poses) {
             grasps.push(cg::Grasp {
                 robot: robot.clone(),
-                tool_from_object: cg_pose(&tool_from_object),
+                tool_from_object: cg_pose(&poses[k]),
             });
         }
     }
@@ -1228,6 +1278,59 @@ fn object_geometry(task: &PlanningTask, world_from_object: &Pose, formal: &[f64]
         }),
         grasps,
     }
+}
+
+/// The entries of a pose sequence that a polyline (translation lerp,
+/// rotation slerp) needs to pass every entry within 1 µm and 1 µrad: a
+/// fixed grasp keeps one entry, a linear one its two ends and its corners.
+fn simplify(poses: &[Pose]) -> Vec<usize> {
+    let same = |a: &Pose, b: &Pose| {
+        (a.translation.vector - b.translation.vector).norm() < 1e-6
+            && a.rotation.angle_to(&b.rotation) < 1e-6
+    };
+    if poses.is_empty() {
+        return Vec::new();
+    }
+    if poses.iter().all(|p| same(p, &poses[0])) {
+        return vec![0];
+    }
+    let near_segment = |a: &Pose, b: &Pose, p: &Pose| {
+        // The best parameter from the translation, else from the rotation.
+        let d = b.translation.vector - a.translation.vector;
+        let l = if d.norm_squared() > 1e-18 {
+            (p.translation.vector - a.translation.vector).dot(&d) / d.norm_squared()
+        } else {
+            let total = a.rotation.angle_to(&b.rotation);
+            if total > 1e-12 {
+                a.rotation.angle_to(&p.rotation) / total
+            } else {
+                0.0
+            }
+        };
+        let l = l.clamp(0.0, 1.0);
+        let q = Pose::from_parts(
+            nalgebra::Translation3::from(a.translation.vector.lerp(&b.translation.vector, l)),
+            a.rotation.slerp(&b.rotation, l),
+        );
+        same(&q, p)
+    };
+    let mut keep = vec![0];
+    let mut anchor = 0;
+    let mut j = 1;
+    while j < poses.len() {
+        // Extend the segment from the anchor as far as every entry stays on it.
+        let ok = (anchor + 1..j).all(|m| near_segment(&poses[anchor], &poses[j], &poses[m]));
+        if ok {
+            j += 1;
+        } else {
+            keep.push(j - 1);
+            anchor = j - 1;
+        }
+    }
+    if *keep.last().unwrap_or(&0) != poses.len() - 1 {
+        keep.push(poses.len() - 1);
+    }
+    keep
 }
 
 /// Emits the requested formats (and plots) of a program.
@@ -1298,7 +1401,9 @@ pub fn write_all(files: &[(PathBuf, &[u8])]) -> Result<(), WriteError> {
                 source,
             });
         }
-        let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let name = path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
         let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
         let written = std::fs::File::create(&temp).and_then(|mut f| {
             f.write_all(bytes)?;

@@ -42,7 +42,9 @@ pub const COLLISION_RESOLUTION_M: f64 = 1e-3;
 #[non_exhaustive]
 pub enum Violation {
     /// A joint beyond its position limit.
-    #[error("t = {time_s:.4} s: `{robot}` joint `{joint}` at {value:.6} rad beyond its limit {limit:.6} rad")]
+    #[error(
+        "t = {time_s:.4} s: `{robot}` joint `{joint}` at {value:.6} rad beyond its limit {limit:.6} rad"
+    )]
     PositionLimit {
         /// Time (s).
         time_s: f64,
@@ -56,7 +58,9 @@ pub enum Violation {
         limit: f64,
     },
     /// A sample jumps.
-    #[error("t = {time_s:.4} s: `{robot}` joint `{joint}` jumps {delta_rad:.6} rad in {dt_s:.6} s (teleporting sample; its velocity limit allows {allowed_rad:.6} rad)")]
+    #[error(
+        "t = {time_s:.4} s: `{robot}` joint `{joint}` jumps {delta_rad:.6} rad in {dt_s:.6} s (teleporting sample; its velocity limit allows {allowed_rad:.6} rad)"
+    )]
     Jump {
         /// Time (s).
         time_s: f64,
@@ -72,7 +76,9 @@ pub enum Violation {
         allowed_rad: f64,
     },
     /// A velocity beyond its limit.
-    #[error("t = {time_s:.4} s: `{robot}` joint `{joint}` velocity {value:.6} rad/s beyond its limit {limit:.6} rad/s")]
+    #[error(
+        "t = {time_s:.4} s: `{robot}` joint `{joint}` velocity {value:.6} rad/s beyond its limit {limit:.6} rad/s"
+    )]
     VelocityLimit {
         /// Time (s).
         time_s: f64,
@@ -86,7 +92,9 @@ pub enum Violation {
         limit: f64,
     },
     /// An acceleration beyond its limit.
-    #[error("t = {time_s:.4} s: `{robot}` joint `{joint}` acceleration {value:.6} rad/s² beyond its limit {limit:.6} rad/s²")]
+    #[error(
+        "t = {time_s:.4} s: `{robot}` joint `{joint}` acceleration {value:.6} rad/s² beyond its limit {limit:.6} rad/s²"
+    )]
     AccelerationLimit {
         /// Time (s).
         time_s: f64,
@@ -100,7 +108,9 @@ pub enum Violation {
         limit: f64,
     },
     /// The closed chain is broken.
-    #[error("t = {time_s:.4} s: closed chain broken: `{robot}` is {position_mm:.4} mm and {angle_deg:.4}° off its grasp of `{object}`")]
+    #[error(
+        "t = {time_s:.4} s: closed chain broken: `{robot}` is {position_mm:.4} mm and {angle_deg:.4}° off its grasp of `{object}`"
+    )]
     ClosedChain {
         /// Time (s).
         time_s: f64,
@@ -124,7 +134,9 @@ pub enum Violation {
         b: String,
     },
     /// START or GOAL is not met.
-    #[error("t = {time_s:.4} s: {which} not met: the object is {position_mm:.4} mm and {angle_deg:.4}° away")]
+    #[error(
+        "t = {time_s:.4} s: {which} not met: the object is {position_mm:.4} mm and {angle_deg:.4}° away"
+    )]
     Endpoint {
         /// `START` or `GOAL`.
         which: &'static str,
@@ -236,13 +248,14 @@ pub fn read_csv(
     if got != expected {
         return Err(VerifyError::Csv {
             line: 1,
-            message: format!(
-                "the header is not the program's `{}`",
-                expected.join(",")
-            ),
+            message: format!("the header is not the program's `{}`", expected.join(",")),
         });
     }
-    let scale = if degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
+    let scale = if degrees {
+        std::f64::consts::PI / 180.0
+    } else {
+        1.0
+    };
     let mut out = Vec::new();
     for (k, l) in lines.enumerate() {
         if l.trim().is_empty() {
@@ -262,7 +275,12 @@ pub fn read_csv(
         let mut positions = Vec::new();
         let mut i = 1;
         for r in &program.robots {
-            positions.push(values[i..i + r.joints.len()].iter().map(|v| v * scale).collect());
+            positions.push(
+                values[i..i + r.joints.len()]
+                    .iter()
+                    .map(|v| v * scale)
+                    .collect(),
+            );
             i += r.joints.len();
         }
         out.push(PositionSample {
@@ -310,8 +328,14 @@ fn close(a: &cg::Pose, b: &Pose) -> bool {
 
 /// The cell of the search path whose robots (names, bases, tools), object
 /// and obstacles (names, poses) are the program's.
-pub fn find_cell(program: &cg::ControllerProgram, search: &CellSearchPath) -> Result<Cell, VerifyError> {
-    let mut names: Vec<String> = CellSearchPath::builtin_cells().iter().map(|s| s.to_string()).collect();
+pub fn find_cell(
+    program: &cg::ControllerProgram,
+    search: &CellSearchPath,
+) -> Result<Cell, VerifyError> {
+    let mut names: Vec<String> = CellSearchPath::builtin_cells()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for d in search.dirs() {
         for dir in [d.clone(), d.join("cells")] {
             if let Ok(rd) = std::fs::read_dir(&dir) {
@@ -331,7 +355,9 @@ pub fn find_cell(program: &cg::ControllerProgram, search: &CellSearchPath) -> Re
     }
     names.dedup();
     for name in names {
-        let Ok(cell) = search.load(&name) else { continue };
+        let Ok(cell) = search.load(&name) else {
+            continue;
+        };
         let robots_match = program.robots.iter().all(|r| {
             cell.robot(&r.name).is_some_and(|c| {
                 close(&r.world_from_base, &c.world_from_base)
@@ -344,7 +370,10 @@ pub fn find_cell(program: &cg::ControllerProgram, search: &CellSearchPath) -> Re
                 cell.obstacle(&o.name)
                     .is_some_and(|c| close(&o.world_from_obstacle, &c.world_from_obstacle))
             });
-        let objects_match = program.objects.iter().all(|o| cell.object(&o.name).is_some());
+        let objects_match = program
+            .objects
+            .iter()
+            .all(|o| cell.object(&o.name).is_some());
         if robots_match && obstacles_match && objects_match {
             return Ok(cell);
         }
@@ -378,7 +407,10 @@ pub struct Replay {
     pub states: [coplan_world::KinematicState; 2],
     radii: [[f64; 6]; 2],
     /// Per robot: (link index, body) of its moving links, and its tool body.
-    bodies: [(Vec<(usize, coplan_world::BodyId)>, Option<coplan_world::BodyId>); 2],
+    bodies: [(
+        Vec<(usize, coplan_world::BodyId)>,
+        Option<coplan_world::BodyId>,
+    ); 2],
     object_body: Option<coplan_world::BodyId>,
 }
 
@@ -399,7 +431,10 @@ fn q6(q: &[f64]) -> [f64; 6] {
 
 impl Replay {
     /// Builds the replay model of `program` with the cell from `search`.
-    pub fn new(program: &cg::ControllerProgram, search: &CellSearchPath) -> Result<Replay, VerifyError> {
+    pub fn new(
+        program: &cg::ControllerProgram,
+        search: &CellSearchPath,
+    ) -> Result<Replay, VerifyError> {
         if program.robots.len() != 2 || program.objects.len() != 1 {
             return Err(VerifyError::Unsupported(
                 "a program of two robots holding one object is needed".into(),
@@ -407,7 +442,10 @@ impl Replay {
         }
         let cell = find_cell(program, search)?;
         let object = &program.objects[0];
-        let robots = [program.robots[0].name.clone(), program.robots[1].name.clone()];
+        let robots = [
+            program.robots[0].name.clone(),
+            program.robots[1].name.clone(),
+        ];
         let mut grasps: [Vec<Pose>; 2] = [Vec::new(), Vec::new()];
         for g in &object.grasps {
             if let Some(i) = robots.iter().position(|r| *r == g.robot) {
@@ -422,10 +460,12 @@ impl Replay {
         let carrier = if grasps[0].len() == 1 { 0 } else { 1 };
         let mut states = [coplan_world::KinematicState::default(); 2];
         for i in 0..2 {
-            states[i] = program.robots[i]
-                .kinematic_state
-                .parse()
-                .map_err(|_| VerifyError::Unsupported(format!("kinematic state `{}`", program.robots[i].kinematic_state)))?;
+            states[i] = program.robots[i].kinematic_state.parse().map_err(|_| {
+                VerifyError::Unsupported(format!(
+                    "kinematic state `{}`",
+                    program.robots[i].kinematic_state
+                ))
+            })?;
         }
         let scene = TwoArmScene::new(
             &cell,
@@ -436,17 +476,19 @@ impl Replay {
         )
         .map_err(|e| VerifyError::Unsupported(e.to_string()))?;
         // Radii of action with the object's farthest point as tool extent.
-        let object_radius = cell
-            .object(&object.name)
-            .map_or(0.0, |o| {
-                o.solids
-                    .iter()
-                    .map(|s| s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m())
-                    .fold(0.0, f64::max)
-            });
+        let object_radius = cell.object(&object.name).map_or(0.0, |o| {
+            o.solids
+                .iter()
+                .map(|s| {
+                    s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m()
+                })
+                .fold(0.0, f64::max)
+        });
         let mut radii = [[0.0; 6]; 2];
         for i in 0..2 {
-            let c = cell.robot(&robots[i]).ok_or_else(|| VerifyError::Unsupported("robot".into()))?;
+            let c = cell
+                .robot(&robots[i])
+                .ok_or_else(|| VerifyError::Unsupported("robot".into()))?;
             let reach = grasps[i]
                 .iter()
                 .map(|g| g.translation.vector.norm())
@@ -454,16 +496,23 @@ impl Replay {
             let tool = c
                 .tool
                 .iter()
-                .map(|s| s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m())
+                .map(|s| {
+                    s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m()
+                })
                 .fold(0.0, f64::max);
-            let extent = (c.flange_from_tcp.translation.vector.norm() + reach + object_radius).max(tool);
+            let extent =
+                (c.flange_from_tcp.translation.vector.norm() + reach + object_radius).max(tool);
             radii[i] = c.robot.max_radii_of_action(extent);
         }
         let cs = scene.collision_scene();
-        let mut bodies: [(Vec<(usize, coplan_world::BodyId)>, Option<coplan_world::BodyId>); 2] =
-            Default::default();
+        let mut bodies: [(
+            Vec<(usize, coplan_world::BodyId)>,
+            Option<coplan_world::BodyId>,
+        ); 2] = Default::default();
         for i in 0..2 {
-            let c = cell.robot(&robots[i]).ok_or_else(|| VerifyError::Unsupported("robot".into()))?;
+            let c = cell
+                .robot(&robots[i])
+                .ok_or_else(|| VerifyError::Unsupported("robot".into()))?;
             for (k, link) in c.robot.links().iter().enumerate() {
                 if c.robot.link_joint_count(k) == 0 {
                     continue;
@@ -587,7 +636,11 @@ impl Replay {
 
     /// The first colliding pair at joint vectors `q` (links and tools by
     /// forward kinematics, the object carried by the carrying robot).
-    pub fn collision(&self, scratch: &mut ReplayScratch, q: &[Vec<f64>]) -> Option<(String, String)> {
+    pub fn collision(
+        &self,
+        scratch: &mut ReplayScratch,
+        q: &[Vec<f64>],
+    ) -> Option<(String, String)> {
         for i in 0..2 {
             let Some(c) = self.cell.robot(&self.robots[i]) else {
                 continue;
@@ -649,7 +702,14 @@ pub fn verify_samples(
         max_chain_error_mm: 0.0,
         violation: None,
     };
-    report.violation = check(program, samples, replay, position_eps, time_eps, &mut report);
+    report.violation = check(
+        program,
+        samples,
+        replay,
+        position_eps,
+        time_eps,
+        &mut report,
+    );
     report
 }
 
@@ -675,7 +735,11 @@ fn check(
                         robot: r.name.clone(),
                         joint: j.name.clone(),
                         value: *v,
-                        limit: if *v < j.lower_rad { j.lower_rad } else { j.upper_rad },
+                        limit: if *v < j.lower_rad {
+                            j.lower_rad
+                        } else {
+                            j.upper_rad
+                        },
                     });
                 }
             }
@@ -684,7 +748,10 @@ fn check(
             let p = &samples[k - 1];
             let h = t - p.time_s;
             if h <= 0.0 {
-                return Some(Violation::TimeNotIncreasing { index: k, time_s: t });
+                return Some(Violation::TimeNotIncreasing {
+                    index: k,
+                    time_s: t,
+                });
             }
             // 2. Jumps, 3. velocities.
             for (ri, r) in program.robots.iter().enumerate() {
@@ -781,7 +848,12 @@ fn check(
         }
         // 6. START.
         if k == 0 {
-            if let Some(v) = endpoint("START", t, &replay.world_from_object(&s.positions_rad), &iso(&program.objects[0].world_from_object)) {
+            if let Some(v) = endpoint(
+                "START",
+                t,
+                &replay.world_from_object(&s.positions_rad),
+                &iso(&program.objects[0].world_from_object),
+            ) {
                 return Some(v);
             }
         }
@@ -829,11 +901,60 @@ pub fn verify_input(
     match &input.csv {
         Some(csv) => {
             let samples = read_csv(csv, &program, degrees)?;
-            let eps = if degrees { 5e-10f64.to_radians() } else { 5e-10 };
+            let eps = if degrees {
+                5e-10f64.to_radians()
+            } else {
+                5e-10
+            };
             Ok(verify_samples(&program, &samples, &replay, eps, 5e-10))
         }
-        None => Ok(verify_samples(&program, &program_samples(&program), &replay, 1e-12, 1e-15)),
+        None => Ok(verify_samples(
+            &program,
+            &program_samples(&program),
+            &replay,
+            1e-12,
+            1e-15,
+        )),
     }
+}
+
+/// Parses a RAIL program back (`coplan_codegen::rail::parse`) and compares
+/// its paths point by point with the CSV joint stream of the same program
+/// (radians): the same times and positions, robot `i` in group `i + 1`.
+/// Returns the number of samples compared.
+pub fn rail_matches_csv(
+    rail: &str,
+    csv: &str,
+    program: &cg::ControllerProgram,
+) -> Result<usize, String> {
+    let parsed =
+        cg::rail::parse(rail).map_err(|e| format!("the RAIL program does not parse: {e}"))?;
+    let rows = read_csv(csv, program, false).map_err(|e| e.to_string())?;
+    for (i, _) in program.robots.iter().enumerate() {
+        let path = parsed
+            .paths
+            .iter()
+            .find(|p| p.group == i + 1)
+            .ok_or_else(|| format!("no path in group {}", i + 1))?;
+        if path.points.len() != rows.len() {
+            return Err(format!(
+                "group {}: {} points, the CSV has {} rows",
+                i + 1,
+                path.points.len(),
+                rows.len()
+            ));
+        }
+        for (k, (p, r)) in path.points.iter().zip(&rows).enumerate() {
+            if p.time_s != r.time_s || p.positions_rad != r.positions_rad[i] {
+                return Err(format!(
+                    "group {}: point {k} differs from CSV row {}",
+                    i + 1,
+                    k + 2
+                ));
+            }
+        }
+    }
+    Ok(rows.len())
 }
 
 /// The JSON file that belongs to a CSV (`x.csv` → `x.json`).

@@ -1,1 +1,93 @@
 use super::*;
+
+fn stange() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tasks/stange.coplan"))
+        .unwrap()
+}
+
+#[test]
+fn set_values_replace_every_use_and_unknown_or_missing_names_are_errors() {
+    let text = stange().replace("(67, -356, 1062, 86, -157, 1)", "(67, -356, h, 86, -157, h)");
+    let analysis = crate::check_source(&text);
+    let missing = apply_set(&text, &analysis, &[]).unwrap_err();
+    assert_eq!(missing.len(), 1);
+    assert_eq!(missing[0].code.code, "CP7001");
+    assert!(missing[0].message.contains("`h`"));
+    let unknown = apply_set(&text, &analysis, &[("h".into(), 1.0), ("k".into(), 2.0)]).unwrap_err();
+    assert_eq!(unknown.len(), 1);
+    assert_eq!(unknown[0].code.code, "CP7002");
+    let set = apply_set(&text, &analysis, &[("h".into(), -2.5)]).unwrap().unwrap();
+    assert!(set.contains("(67, -356, (-2.5), 86, -157, (-2.5))"), "{set}");
+    assert_eq!(apply_set(&stange(), &crate::check_source(&stange()), &[]).unwrap(), None);
+}
+
+#[test]
+fn write_all_is_all_or_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("out/a.txt");
+    let b = dir.path().join("out/b.txt");
+    write_all(&[(a.clone(), b"1"), (b.clone(), b"2")]).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), b"1");
+    // The second destination is below a file: nothing may change.
+    let blocked = dir.path().join("out/a.txt/c.txt");
+    let err = write_all(&[(b.clone(), b"new"), (blocked, b"3")]).unwrap_err();
+    assert!(err.path.starts_with(dir.path()));
+    assert_eq!(std::fs::read(&b).unwrap(), b"2");
+    let mut names: Vec<String> = std::fs::read_dir(dir.path().join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["a.txt", "b.txt"], "no temporaries left");
+}
+
+#[test]
+fn grasp_entries_keep_ends_and_corners_only() {
+    let p = |x: f64, rz: f64| {
+        Pose::from_parts(
+            nalgebra::Translation3::new(x, 0.0, 0.0),
+            nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, rz),
+        )
+    };
+    assert_eq!(simplify(&[p(0.0, 0.0); 5]), vec![0]);
+    let line: Vec<Pose> = (0..11).map(|k| p(k as f64 * 0.1, 0.0)).collect();
+    assert_eq!(simplify(&line), vec![0, 10]);
+    let mut corner: Vec<Pose> = (0..6).map(|k| p(k as f64 * 0.1, 0.0)).collect();
+    corner.extend((1..6).map(|k| p(0.5, k as f64 * 0.1)));
+    assert_eq!(simplify(&corner), vec![0, 5, 10]);
+}
+
+#[test]
+fn poses_print_without_negative_zero() {
+    let q = cg_pose(&Pose::from_parts(
+        nalgebra::Translation3::new(-0.0, 1.0, 0.0),
+        nalgebra::UnitQuaternion::identity(),
+    ));
+    assert!(q.translation_m[0].is_sign_positive());
+    assert_eq!(q.rpy_rad, [0.0; 3]);
+}
+
+#[test]
+fn an_unplannable_task_is_not_built() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tasks/bolzen_einsetzen.coplan"
+    ))
+    .unwrap();
+    let out = build_source(
+        &text,
+        None,
+        &CellSearchPath::new(),
+        &BuildOptions::default(),
+        &AtomicBool::new(false),
+    );
+    let failure = out.unwrap_err();
+    assert!(!failure.diagnostics.is_empty());
+}
+
+#[test]
+fn codes_are_in_their_bands() {
+    for c in CODES {
+        assert!(c.code.code.starts_with("CP6") || c.code.code.starts_with("CP7"));
+    }
+}

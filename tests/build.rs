@@ -1,0 +1,368 @@
+//! End-to-end tests of `coplanc build` and `coplanc verify` on the five
+//! planning tasks of the seed: every format, verification of every output,
+//! corrupted joint streams, RAIL against CSV, determinism, snapshots, plots,
+//! and the build errors (real variables, unwritable output, unplannable task).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+use coplan_driver::verify;
+
+const TASKS: [&str; 5] = [
+    "stange",
+    "stange_tisch",
+    "platte",
+    "transport",
+    "transport_aus_kiste",
+];
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn coplanc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_coplanc"))
+        .args(args)
+        .current_dir(root())
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("coplanc runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Every task built once (all formats and plots), shared by the tests.
+struct Fixture {
+    _dir: tempfile::TempDir,
+    out: PathBuf,
+    results: Vec<(String, Output)>,
+}
+
+fn fixture() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().to_path_buf();
+        let results = TASKS
+            .iter()
+            .map(|t| {
+                let file = format!("tasks/{t}.coplan");
+                let o = coplanc(&["build", &file, "-o", out.to_str().unwrap(), "--plot"]);
+                (t.to_string(), o)
+            })
+            .collect();
+        Fixture {
+            _dir: dir,
+            out,
+            results,
+        }
+    })
+}
+
+fn built(task: &str) -> &'static Path {
+    let f = fixture();
+    let (_, o) = f.results.iter().find(|(t, _)| t == task).unwrap();
+    assert!(
+        o.status.success(),
+        "build of {task} failed:\n{}{}",
+        stdout(o),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    &f.out
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+#[test]
+fn five_tasks_build_in_every_format_and_verify() {
+    let mut failures = Vec::new();
+    for task in TASKS {
+        let f = fixture();
+        let (_, o) = f.results.iter().find(|(t, _)| t == task).unwrap();
+        if !o.status.success() {
+            failures.push(format!("{task}: build failed:\n{}", stdout(o)));
+            continue;
+        }
+        for ext in ["rail", "csv", "json", "Puma_1.svg", "Puma_2.svg"] {
+            assert!(f.out.join(format!("{task}.{ext}")).is_file(), "{task}.{ext}");
+        }
+        for file in [format!("{task}.json"), format!("{task}.csv")] {
+            let path = f.out.join(&file);
+            let v = coplanc(&["verify", path.to_str().unwrap()]);
+            let text = stdout(&v);
+            if !v.status.success() || !text.contains(": ok:") {
+                failures.push(format!("verify {file}: {text}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn verify_takes_a_directory() {
+    let dir = built("stange");
+    let v = coplanc(&["verify", dir.to_str().unwrap()]);
+    let text = stdout(&v);
+    assert!(text.contains("stange.json: ok:"), "{text}");
+    assert!(text.contains("stange.csv: ok:"), "{text}");
+}
+
+#[test]
+fn rail_parses_back_to_the_csv_samples() {
+    let mut checked = 0;
+    for task in TASKS {
+        let f = fixture();
+        let (_, o) = f.results.iter().find(|(t, _)| *t == task).unwrap();
+        if !o.status.success() {
+            continue;
+        }
+        let program = verify::read_program_json(&read(&f.out, &format!("{task}.json"))).unwrap();
+        let n = verify::rail_matches_csv(
+            &read(&f.out, &format!("{task}.rail")),
+            &read(&f.out, &format!("{task}.csv")),
+            &program,
+        )
+        .unwrap_or_else(|e| panic!("{task}: {e}"));
+        assert_eq!(n, program.trajectory.samples.len());
+        checked += 1;
+    }
+    assert_eq!(checked, TASKS.len(), "every task must build");
+}
+
+/// Writes a corrupted copy of `task`'s CSV (with its JSON) and verifies it.
+fn verify_corrupted(task: &str, corrupt: impl FnOnce(&mut Vec<Vec<f64>>)) -> String {
+    let dir = built(task);
+    let csv = read(dir, &format!("{task}.csv"));
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap().to_string();
+    let mut rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    corrupt(&mut rows);
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        dir.join(format!("{task}.json")),
+        tmp.path().join(format!("{task}.json")),
+    )
+    .unwrap();
+    let mut text = header + "\n";
+    for r in &rows {
+        let cells: Vec<String> = r.iter().map(|v| format!("{v:.9}")).collect();
+        text.push_str(&cells.join(","));
+        text.push('\n');
+    }
+    let path = tmp.path().join(format!("{task}.csv"));
+    std::fs::write(&path, text).unwrap();
+    let v = coplanc(&["verify", path.to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(1), "{}", stdout(&v));
+    stdout(&v)
+}
+
+#[test]
+fn corrupted_csv_joint_beyond_its_limit_is_rejected() {
+    let program = verify::read_program_json(&read(built("stange_tisch"), "stange_tisch.json")).unwrap();
+    let upper = program.robots[0].joints[1].upper_rad;
+    let out = verify_corrupted("stange_tisch", |rows| rows[40][2] = upper + 0.3);
+    assert!(out.contains("`Puma_1` joint `joint_2`"), "{out}");
+    assert!(out.contains("beyond its limit"), "{out}");
+    assert!(!out.contains("velocity"), "{out}");
+}
+
+#[test]
+fn corrupted_csv_teleporting_sample_is_rejected() {
+    let out = verify_corrupted("stange_tisch", |rows| {
+        let far = rows[rows.len() - 1].clone();
+        let t = rows[100][0];
+        rows[100] = far;
+        rows[100][0] = t;
+    });
+    assert!(out.contains("teleporting sample"), "{out}");
+}
+
+#[test]
+fn corrupted_csv_broken_closed_chain_is_rejected() {
+    // A constant offset of one joint of the second arm: no jump, the same
+    // velocities, but the arms no longer hold the object together.
+    let out = verify_corrupted("stange_tisch", |rows| {
+        for r in rows.iter_mut() {
+            r[7] += 0.002;
+        }
+    });
+    assert!(out.contains("closed chain broken"), "{out}");
+}
+
+#[test]
+fn corrupted_csv_colliding_sample_is_rejected() {
+    // Both arms hold the object (closed chain intact, at rest) where it
+    // collides: below the start pose, into the table.
+    let dir = built("stange_tisch");
+    let program = verify::read_program_json(&read(dir, "stange_tisch.json")).unwrap();
+    let replay =
+        verify::Replay::new(&program, &coplan_driver::world::CellSearchPath::new()).unwrap();
+    let first = program.trajectory.samples[0].positions_rad.clone();
+    let start = replay.world_from_object(&first);
+    let mut scratch = replay.scratch();
+    let mut colliding = None;
+    'search: for dz in 1..60 {
+        for (dx, dy) in [(0.0, 0.0), (0.1, 0.0), (-0.1, 0.0), (0.0, 0.1), (0.0, -0.1)] {
+            let pose = coplan_driver::world::Pose::translation(dx, dy, -0.01 * dz as f64) * start;
+            if let Some(q) = replay.closed_chain_configuration(&pose) {
+                if replay.collision(&mut scratch, &q).is_some() {
+                    colliding = Some(q);
+                    break 'search;
+                }
+            }
+        }
+    }
+    let q = colliding.expect("a reachable colliding pose below the start");
+    let out = verify_corrupted("stange_tisch", |rows| {
+        rows.truncate(20);
+        for r in rows.iter_mut() {
+            let mut k = 1;
+            for arm in &q {
+                for v in arm {
+                    r[k] = *v;
+                    k += 1;
+                }
+            }
+        }
+    });
+    assert!(out.contains("collision:"), "{out}");
+}
+
+#[test]
+fn same_inputs_give_identical_bytes() {
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    for d in [&a, &b] {
+        let o = coplanc(&[
+            "build",
+            "tasks/stange_tisch.coplan",
+            "-o",
+            d.path().to_str().unwrap(),
+            "--rate",
+            "50",
+            "--plot",
+        ]);
+        assert!(o.status.success(), "{}", stdout(&o));
+    }
+    for name in [
+        "stange_tisch.rail",
+        "stange_tisch.csv",
+        "stange_tisch.json",
+        "stange_tisch.Puma_1.svg",
+        "stange_tisch.Puma_2.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(a.path().join(name)).unwrap(),
+            std::fs::read(b.path().join(name)).unwrap(),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn snapshots_of_two_programs() {
+    for task in ["stange", "transport_aus_kiste"] {
+        let d = tempfile::tempdir().unwrap();
+        let o = coplanc(&[
+            "build",
+            &format!("tasks/{task}.coplan"),
+            "-o",
+            d.path().to_str().unwrap(),
+            "--rate",
+            "2",
+        ]);
+        assert!(o.status.success(), "{}", stdout(&o));
+        for ext in ["rail", "csv", "json"] {
+            insta::assert_snapshot!(format!("{task}.{ext}"), read(d.path(), &format!("{task}.{ext}")));
+        }
+    }
+}
+
+#[test]
+fn transport_plot_has_one_svg_per_robot() {
+    let dir = built("transport");
+    let program = verify::read_program_json(&read(dir, "transport.json")).unwrap();
+    for robot in &program.robots {
+        let svg = read(dir, &format!("transport.{}.svg", robot.name));
+        let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        let lines = |class: &str| {
+            doc.descendants()
+                .filter(|n| n.tag_name().name() == "polyline" && n.attribute("class") == Some(class))
+                .count()
+        };
+        assert_eq!(lines("position"), robot.joints.len());
+        assert_eq!(lines("velocity"), robot.joints.len());
+        let limits = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("limit"))
+            .count();
+        assert!(limits >= 2 * robot.joints.len(), "{limits}");
+    }
+}
+
+#[test]
+fn real_variables_need_values_and_take_the_languages_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("tasks/stange.coplan"))
+        .unwrap()
+        .replace("(67, -356, 1062, 86, -157, 1)", "(67, -356, z0, 86, -157, 1)");
+    let task = dir.path().join("stange_var.coplan");
+    std::fs::write(&task, text).unwrap();
+    let out = dir.path().join("out");
+    let o = coplanc(&["build", task.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    let text = stdout(&o);
+    assert!(text.contains("CP7001") && text.contains("`z0`"), "{text}");
+    assert!(!out.exists(), "nothing is written");
+    let o = coplanc(&["build", task.to_str().unwrap(), "-o", out.to_str().unwrap(), "--set", "zz=1"]);
+    assert!(stdout(&o).contains("CP7002"), "{}", stdout(&o));
+    let o = coplanc(&[
+        "build",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        "z0=1062",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    let program = verify::read_program_json(&read(&out, "stange_var.json")).unwrap();
+    let z = program.objects[0].world_from_object.translation_m[2];
+    assert!((z - 1.062).abs() < 1e-9, "{z}");
+}
+
+#[test]
+fn unwritable_output_is_an_error_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, "x").unwrap();
+    let out = blocker.join("out");
+    let o = coplanc(&["build", "tasks/stange_tisch.coplan", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stdout(&o).contains("CP7003"), "{}", stdout(&o));
+    let entries: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(entries.len(), 1, "only the blocking file");
+}
+
+#[test]
+fn unplannable_task_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = coplanc(&[
+        "build",
+        "tasks/bolzen_einsetzen.coplan",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    assert!(stdout(&o).contains("not built"), "{}", stdout(&o));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
