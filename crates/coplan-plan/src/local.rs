@@ -504,7 +504,10 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                 basis.push(e);
             }
         }
-        let skip = usize::from(vn > 1e-12);
+        // A block of one coordinate (RZ alone when RX, RY are fixed by value
+        // constraints) has no direction orthogonal to the step inside it:
+        // its side steps are both senses of that coordinate.
+        let skip = usize::from(vn > 1e-12 && block.len() > 1);
         // u: metric vector q → q_m; r: metric residual of q_m to the goal.
         let u: V = std::array::from_fn(|i| w[i] * (qm.coord(i) - q.coord(i)));
         let r: V = std::array::from_fn(|i| match self.target.values[i] {
