@@ -48,8 +48,9 @@ pub struct CspaceReport {
     pub environment: String,
     /// Percentage of configurations (pose × time × composite state) that are free: the seed's measure.
     pub free_configurations_percent: f64,
-    /// Standard deviation over the sets, in percent.
-    pub free_configurations_std_percent: f64,
+    /// Variance over the sets of the free percentage (in %², the seed's
+    /// "Varianz" of 6.8).
+    pub free_configurations_variance_percent2: f64,
     /// Percentage of object poses free in at least one composite state.
     pub free_poses_percent: f64,
     /// Samples drawn (object poses).
@@ -129,7 +130,7 @@ pub fn cspace_source(
             .map_or_else(String::new, |n| n.text.clone()),
         environment: task.cell.name.clone(),
         free_configurations_percent: result.mean_configurations * 100.0,
-        free_configurations_std_percent: result.variance_configurations.sqrt() * 100.0,
+        free_configurations_variance_percent2: result.variance_configurations * 1e4,
         free_poses_percent: result.mean * 100.0,
         samples: result.samples,
         composite_states: task.scene.composite_states().len(),

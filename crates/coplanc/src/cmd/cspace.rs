@@ -26,14 +26,14 @@ pub struct Args {
     json: bool,
 }
 
-/// The seed's free-space figures (6.8: percentage of the configuration space
-/// that is free, over 10 sets of 50 000 samples).
-const SEED_PERCENT: &[(&str, f64)] = &[
-    ("Stange", 0.17),
-    ("Stange_Tisch", 0.10),
-    ("Platte", 0.18),
-    ("Transport", 0.14),
-    ("Transport_aus_Kiste", 0.07),
+/// The seed's free-space figures (6.8, from 10 sets of 50 000 samples): the
+/// free percentage of the configuration space and its variance.
+const SEED_PERCENT: &[(&str, f64, f64)] = &[
+    ("Stange", 0.17, 0.03),               // 6.8.1
+    ("Stange_Tisch", 0.10, 0.016),        // 6.8.2
+    ("Platte", 0.18, 0.013),              // 6.8.3
+    ("Transport", 0.14, 0.016),           // 6.8.4
+    ("Transport_aus_Kiste", 0.07, 0.007), // 6.8.5
 ];
 
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
@@ -79,31 +79,35 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         }
     } else if !reports.is_empty() {
         crate::outln!(
-            "{:<22} {:>10} {:>8} {:>11} {:>9} {:>7}",
+            "{:<22} {:>8} {:>10} {:>8} {:>10} {:>8} {:>7}",
             "task",
             "free %",
-            "± %",
-            "poses %",
+            "variance",
             "seed %",
+            "variance",
+            "poses %",
             "states"
         );
         for r in &reports {
-            let seed = SEED_PERCENT
+            let (seed, seed_var) = SEED_PERCENT
                 .iter()
-                .find(|(n, _)| *n == r.task)
-                .map_or("–".to_string(), |(_, p)| format!("{p:.2}"));
+                .find(|(n, _, _)| *n == r.task)
+                .map_or(("–".to_string(), "–".to_string()), |(_, p, v)| {
+                    (format!("{p:.2}"), format!("{v:.3}"))
+                });
             crate::outln!(
-                "{:<22} {:>10.3} {:>8.3} {:>11.2} {:>9} {:>7}",
+                "{:<22} {:>8.3} {:>10.4} {:>8} {:>10} {:>8.2} {:>7}",
                 r.task,
                 r.free_configurations_percent,
-                r.free_configurations_std_percent,
-                r.free_poses_percent,
+                r.free_configurations_variance_percent2,
                 seed,
+                seed_var,
+                r.free_poses_percent,
                 r.composite_states
             );
         }
         crate::outln!(
-            "({} object poses per task; free % counts pose × formal time × composite kinematic state, as the seed does)",
+            "({} object poses per task; free % counts pose × formal time × composite kinematic state as the seed does; variance over the sets in %²; poses %: object poses free in at least one state)",
             reports[0].samples
         );
     }
