@@ -93,6 +93,8 @@ struct Graph {
     /// Per node: the smallest goal distance of runs from it towards the goal.
     run_best: Vec<f64>,
     intermediate: u64,
+    /// Where local-planner runs ended in a dead end (last configuration).
+    dead_ends: Vec<Config>,
 }
 
 const START: usize = 0;
@@ -125,6 +127,7 @@ impl Graph {
             tried: BTreeSet::new(),
             run_best: vec![],
             intermediate: 0,
+            dead_ends: vec![],
         };
         g.add_node(problem.start, START);
         if problem.goal.is_configuration(&problem.space) {
@@ -617,7 +620,14 @@ fn after_run<W: PlanningWorld>(
             }
             Turn::Worked
         }
-        LocalOutcome::DeadEnd => Turn::Worked,
+        LocalOutcome::DeadEnd => {
+            if run.configs.len() > 1 {
+                if let Some(&q) = run.configs.last() {
+                    g.dead_ends.push(q);
+                }
+            }
+            Turn::Worked
+        }
         LocalOutcome::BudgetExhausted => Turn::Stopped(Stop::Budget),
         LocalOutcome::Cancelled => Turn::Stopped(Stop::Cancelled),
     }
@@ -655,6 +665,24 @@ fn new_intermediate<W: PlanningWorld>(
         } else {
             t_lo
         };
+        // Every other sample lies near a dead end of an earlier run (its
+        // translation within `near_dead_end_m`, time within ±0.25 of it,
+        // rotation uniform as above): the free space around the blocked
+        // region, where an intermediate goal space helps (6.7.1, 6.7.2).
+        let r = ctx.opts.near_dead_end_m;
+        if r > 0.0 && !g.dead_ends.is_empty() && g.rng.random_bool(0.5) {
+            let k = g.rng.random_range(0..g.dead_ends.len());
+            let c = g.dead_ends[k];
+            for i in 0..3 {
+                if space.is_free(i) {
+                    let (lo, hi) = space.bounds[i];
+                    q.pose[i] = (c.pose[i] + g.rng.random_range(-r..r)).clamp(lo, hi);
+                }
+            }
+            if t_hi > t_lo {
+                q.t = (c.t + g.rng.random_range(-0.25..0.25)).clamp(t_lo, t_hi);
+            }
+        }
         if ctx.admissible(&q, g.state) {
             found = Some(q);
             break;

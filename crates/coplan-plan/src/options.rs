@@ -131,6 +131,10 @@ pub struct PlannerOptions {
     /// A configuration within this metric distance (m) of a goal space counts
     /// as arrived (after the final projection step it is 0).
     pub goal_tolerance_m: f64,
+    /// Half of the intermediate goal spaces are sampled within this
+    /// translational distance (m, per coordinate) of an earlier run's dead
+    /// end; 0 samples all of them uniformly (the seed's 6.7.2).
+    pub near_dead_end_m: f64,
     /// Random configurations tried per intermediate goal space.
     pub sample_attempts: usize,
     /// The budget.
@@ -166,6 +170,7 @@ impl Default for PlannerOptions {
             max_local_steps: 4000,
             max_stagnant_steps: 100,
             goal_tolerance_m: 1e-9,
+            near_dead_end_m: 0.25,
             sample_attempts: 10_000,
             termination: Termination::time(Duration::from_secs(10)),
         }
