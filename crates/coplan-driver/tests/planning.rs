@@ -169,3 +169,31 @@ fn every_returned_path_passes_the_independent_walk() {
     }
     assert!(walked > 0, "no task was solved within the test budget");
 }
+
+/// The target of the planner (issue: every seed task in every run): three
+/// seeds per task under a deterministic check budget, each path through the
+/// independent walk. Not met yet for PLATTE and TRANSPORT (docs/benchmarks.md,
+/// Planner), hence ignored; `cargo test -p coplan-driver --test planning --
+/// --ignored` runs it.
+#[test]
+#[ignore = "PLATTE and TRANSPORT do not plan reliably yet (docs/benchmarks.md, Planner)"]
+fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {
+    let mut failures = Vec::new();
+    for name in TASKS {
+        let task = task_of(&text(name)).unwrap();
+        let mut o = task.default_options();
+        o.termination = Termination::checks(400_000);
+        for seed in 0..3 {
+            let r = task.plan(&o, seed, &AtomicBool::new(false)).unwrap();
+            match &r.path {
+                Some(path) => {
+                    let report = walk::validate_path(&task, path, 4)
+                        .unwrap_or_else(|e| panic!("{name} seed {seed}: {e}"));
+                    assert!(report.max_displacement_m < task.d_schutz_m);
+                }
+                None => failures.push(format!("{name} seed {seed}: {:?}", r.status)),
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
