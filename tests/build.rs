@@ -50,7 +50,15 @@ fn fixture() -> &'static Fixture {
             .iter()
             .map(|t| {
                 let file = format!("tasks/{t}.coplan");
-                let o = coplanc(&["build", &file, "-o", out.to_str().unwrap(), "--plot"]);
+                let o = coplanc(&[
+                    "build",
+                    &file,
+                    "-o",
+                    out.to_str().unwrap(),
+                    "--plot",
+                    "--budget-ms",
+                    "60000",
+                ]);
                 (t.to_string(), o)
             })
             .collect();
@@ -89,7 +97,10 @@ fn five_tasks_build_in_every_format_and_verify() {
             continue;
         }
         for ext in ["rail", "csv", "json", "Puma_1.svg", "Puma_2.svg"] {
-            assert!(f.out.join(format!("{task}.{ext}")).is_file(), "{task}.{ext}");
+            assert!(
+                f.out.join(format!("{task}.{ext}")).is_file(),
+                "{task}.{ext}"
+            );
         }
         for file in [format!("{task}.json"), format!("{task}.csv")] {
             let path = f.out.join(&file);
@@ -165,7 +176,8 @@ fn verify_corrupted(task: &str, corrupt: impl FnOnce(&mut Vec<Vec<f64>>)) -> Str
 
 #[test]
 fn corrupted_csv_joint_beyond_its_limit_is_rejected() {
-    let program = verify::read_program_json(&read(built("stange_tisch"), "stange_tisch.json")).unwrap();
+    let program =
+        verify::read_program_json(&read(built("stange_tisch"), "stange_tisch.json")).unwrap();
     let upper = program.robots[0].joints[1].upper_rad;
     let out = verify_corrupted("stange_tisch", |rows| rows[40][2] = upper + 0.3);
     assert!(out.contains("`Puma_1` joint `joint_2`"), "{out}");
@@ -212,7 +224,13 @@ fn corrupted_csv_colliding_sample_is_rejected() {
         for (dx, dy) in [(0.0, 0.0), (0.1, 0.0), (-0.1, 0.0), (0.0, 0.1), (0.0, -0.1)] {
             let pose = coplan_driver::world::Pose::translation(dx, dy, -0.01 * dz as f64) * start;
             if let Some(q) = replay.closed_chain_configuration(&pose) {
-                if replay.collision(&mut scratch, &q).is_some() {
+                let inside = program.robots.iter().zip(&q).all(|(r, qa)| {
+                    r.joints
+                        .iter()
+                        .zip(qa)
+                        .all(|(j, v)| *v >= j.lower_rad && *v <= j.upper_rad)
+                });
+                if inside && replay.collision(&mut scratch, &q).is_some() {
                     colliding = Some(q);
                     break 'search;
                 }
@@ -280,7 +298,10 @@ fn snapshots_of_two_programs() {
         ]);
         assert!(o.status.success(), "{}", stdout(&o));
         for ext in ["rail", "csv", "json"] {
-            insta::assert_snapshot!(format!("{task}.{ext}"), read(d.path(), &format!("{task}.{ext}")));
+            insta::assert_snapshot!(
+                format!("{task}.{ext}"),
+                read(d.path(), &format!("{task}.{ext}"))
+            );
         }
     }
 }
@@ -295,7 +316,9 @@ fn transport_plot_has_one_svg_per_robot() {
         assert_eq!(doc.root_element().tag_name().name(), "svg");
         let lines = |class: &str| {
             doc.descendants()
-                .filter(|n| n.tag_name().name() == "polyline" && n.attribute("class") == Some(class))
+                .filter(|n| {
+                    n.tag_name().name() == "polyline" && n.attribute("class") == Some(class)
+                })
                 .count()
         };
         assert_eq!(lines("position"), robot.joints.len());
@@ -313,7 +336,10 @@ fn real_variables_need_values_and_take_the_languages_units() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(root().join("tasks/stange.coplan"))
         .unwrap()
-        .replace("(67, -356, 1062, 86, -157, 1)", "(67, -356, z0, 86, -157, 1)");
+        .replace(
+            "(67, -356, 1062, 86, -157, 1)",
+            "(67, -356, z0, 86, -157, 1)",
+        );
     let task = dir.path().join("stange_var.coplan");
     std::fs::write(&task, text).unwrap();
     let out = dir.path().join("out");
@@ -322,7 +348,14 @@ fn real_variables_need_values_and_take_the_languages_units() {
     let text = stdout(&o);
     assert!(text.contains("CP7001") && text.contains("`z0`"), "{text}");
     assert!(!out.exists(), "nothing is written");
-    let o = coplanc(&["build", task.to_str().unwrap(), "-o", out.to_str().unwrap(), "--set", "zz=1"]);
+    let o = coplanc(&[
+        "build",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        "zz=1",
+    ]);
     assert!(stdout(&o).contains("CP7002"), "{}", stdout(&o));
     let o = coplanc(&[
         "build",
@@ -346,7 +379,12 @@ fn unwritable_output_is_an_error_and_leaves_nothing() {
     let blocker = dir.path().join("file");
     std::fs::write(&blocker, "x").unwrap();
     let out = blocker.join("out");
-    let o = coplanc(&["build", "tasks/stange_tisch.coplan", "-o", out.to_str().unwrap()]);
+    let o = coplanc(&[
+        "build",
+        "tasks/stange_tisch.coplan",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
     assert!(stdout(&o).contains("CP7003"), "{}", stdout(&o));
     let entries: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();

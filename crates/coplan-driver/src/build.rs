@@ -209,8 +209,10 @@ pub struct Built {
     pub certification_stretch: f64,
     /// `Puma_1 left/above/flip × Puma_2 …`.
     pub kinematic_state: String,
-    /// Wall-clock planning time (s); not part of any output file.
+    /// Wall-clock planning time (s); not part of any program file.
     pub planning_time_s: f64,
+    /// Wall-clock time of the time scaling (ms); not part of any program file.
+    pub scaling_ms: f64,
     /// Path configurations of the planner.
     pub path_configs: usize,
 }
@@ -550,9 +552,13 @@ pub fn build_task(
         constraints,
         options: ScalingOptions {
             rate_hz: options.rate_hz,
-            ..ScalingOptions::default()
+            // Every sample interval split into at least GRID_PER_INTERVAL
+            // segments: the collocation then needs (almost) no certification stretch.
+            min_grid_segments: coplan_time::DEFAULT_MIN_GRID_SEGMENTS
+                .max(GRID_PER_INTERVAL * joints.len().saturating_sub(1)),
         },
     };
+    let mut scaling_ms = 0.0;
     let (timed, fastest, certification) = if joints.len() < 2 {
         // No motion: one sample at rest.
         let q = joints.first().cloned().unwrap_or_default();
@@ -567,7 +573,10 @@ pub fn build_task(
             1.0,
         )
     } else {
-        let t = scaling.solve().map_err(|e| {
+        let started = std::time::Instant::now();
+        let solved = scaling.solve();
+        scaling_ms = started.elapsed().as_secs_f64() * 1000.0;
+        let t = solved.map_err(|e| {
             let span = match e {
                 TimeScalingError::DurationTooShort { .. }
                 | TimeScalingError::DurationBoundsContradict { .. } => {
@@ -684,9 +693,13 @@ pub fn build_task(
         certification_stretch: certification,
         kinematic_state: task.state_name(path.state),
         planning_time_s: result.stats.planning_time_s,
+        scaling_ms,
         path_configs: path.configs.len(),
     })
 }
+
+/// Grid segments of the time scaling per interval between path samples.
+pub const GRID_PER_INTERVAL: usize = 4;
 
 /// Iterations of the path smoothing before time scaling.
 pub const SMOOTHING_ITERATIONS: usize = 60;
@@ -746,7 +759,7 @@ fn smooth_path(
         .enumerate()
         .map(|(i, (p, t))| {
             if i == 0 || i + 1 == n {
-                configs[i].clone()
+                configs[i]
             } else {
                 coplan_plan::Config::from_isometry(p, *t)
             }
@@ -763,7 +776,7 @@ pub const DENSIFY: usize = 1;
 fn densify(configs: &[coplan_plan::Config], parts: usize) -> Vec<coplan_plan::Config> {
     let mut out = Vec::with_capacity(configs.len() * parts);
     for w in configs.windows(2) {
-        out.push(w[0].clone());
+        out.push(w[0]);
         let (a, b) = (w[0].isometry(), w[1].isometry());
         for k in 1..parts {
             let l = k as f64 / parts as f64;
@@ -778,7 +791,7 @@ fn densify(configs: &[coplan_plan::Config], parts: usize) -> Vec<coplan_plan::Co
         }
     }
     if let Some(last) = configs.last() {
-        out.push(last.clone());
+        out.push(*last);
     }
     out
 }

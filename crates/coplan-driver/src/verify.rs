@@ -24,6 +24,9 @@
 //!
 //! The first violation is reported with its time, robot and joint or pair.
 
+// Loops over the two arms index several per-arm arrays at once.
+#![allow(clippy::needless_range_loop)]
+
 use std::path::Path;
 
 use coplan_codegen as cg;
@@ -407,12 +410,15 @@ pub struct Replay {
     pub states: [coplan_world::KinematicState; 2],
     radii: [[f64; 6]; 2],
     /// Per robot: (link index, body) of its moving links, and its tool body.
-    bodies: [(
-        Vec<(usize, coplan_world::BodyId)>,
-        Option<coplan_world::BodyId>,
-    ); 2],
+    bodies: [ArmBodies; 2],
     object_body: Option<coplan_world::BodyId>,
 }
+
+/// The moving links (link index, body) and the tool body of one arm.
+type ArmBodies = (
+    Vec<(usize, coplan_world::BodyId)>,
+    Option<coplan_world::BodyId>,
+);
 
 /// Scratch space of [`Replay::collision`].
 #[derive(Debug, Clone)]
@@ -505,10 +511,7 @@ impl Replay {
             radii[i] = c.robot.max_radii_of_action(extent);
         }
         let cs = scene.collision_scene();
-        let mut bodies: [(
-            Vec<(usize, coplan_world::BodyId)>,
-            Option<coplan_world::BodyId>,
-        ); 2] = Default::default();
+        let mut bodies: [ArmBodies; 2] = Default::default();
         for i in 0..2 {
             let c = cell
                 .robot(&robots[i])

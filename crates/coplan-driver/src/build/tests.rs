@@ -1,13 +1,19 @@
 use super::*;
 
 fn stange() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tasks/stange.coplan"))
-        .unwrap()
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tasks/stange.coplan"
+    ))
+    .unwrap()
 }
 
 #[test]
 fn set_values_replace_every_use_and_unknown_or_missing_names_are_errors() {
-    let text = stange().replace("(67, -356, 1062, 86, -157, 1)", "(67, -356, h, 86, -157, h)");
+    let text = stange().replace(
+        "(67, -356, 1062, 86, -157, 1)",
+        "(67, -356, h, 86, -157, h)",
+    );
     let analysis = crate::check_source(&text);
     let missing = apply_set(&text, &analysis, &[]).unwrap_err();
     assert_eq!(missing.len(), 1);
@@ -16,9 +22,17 @@ fn set_values_replace_every_use_and_unknown_or_missing_names_are_errors() {
     let unknown = apply_set(&text, &analysis, &[("h".into(), 1.0), ("k".into(), 2.0)]).unwrap_err();
     assert_eq!(unknown.len(), 1);
     assert_eq!(unknown[0].code.code, "CP7002");
-    let set = apply_set(&text, &analysis, &[("h".into(), -2.5)]).unwrap().unwrap();
-    assert!(set.contains("(67, -356, (-2.5), 86, -157, (-2.5))"), "{set}");
-    assert_eq!(apply_set(&stange(), &crate::check_source(&stange()), &[]).unwrap(), None);
+    let set = apply_set(&text, &analysis, &[("h".into(), -2.5)])
+        .unwrap()
+        .unwrap();
+    assert!(
+        set.contains("(67, -356, (-2.5), 86, -157, (-2.5))"),
+        "{set}"
+    );
+    assert_eq!(
+        apply_set(&stange(), &crate::check_source(&stange()), &[]).unwrap(),
+        None
+    );
 }
 
 #[test]

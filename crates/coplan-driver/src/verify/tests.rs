@@ -15,13 +15,26 @@ fn built_program_verifies_and_corruptions_are_named() {
         rate_hz: 50.0,
         ..BuildOptions::default()
     };
-    let built = build_source(&text, None, &CellSearchPath::new(), &options, &AtomicBool::new(false))
-        .unwrap_or_else(|f| panic!("{:?}", f.diagnostics));
+    let built = build_source(
+        &text,
+        None,
+        &CellSearchPath::new(),
+        &options,
+        &AtomicBool::new(false),
+    )
+    .unwrap_or_else(|f| panic!("{:?}", f.diagnostics));
     let program = &built.program;
     // The JSON reads back to the program (numbers to the last digit or so).
-    let json = built.files.iter().find(|f| f.name.ends_with(".json")).unwrap();
+    let json = built
+        .files
+        .iter()
+        .find(|f| f.name.ends_with(".json"))
+        .unwrap();
     let back = read_program_json(&json.contents).unwrap();
-    assert_eq!(back.trajectory.samples.len(), program.trajectory.samples.len());
+    assert_eq!(
+        back.trajectory.samples.len(),
+        program.trajectory.samples.len()
+    );
     assert_eq!(back.robots, program.robots);
     let replay = Replay::new(program, &CellSearchPath::new()).unwrap();
     let samples = program_samples(program);
@@ -32,7 +45,10 @@ fn built_program_verifies_and_corruptions_are_named() {
     let mut beyond = samples.clone();
     beyond[5].positions_rad[1][2] = program.robots[1].joints[2].upper_rad + 0.1;
     let v = verify_samples(program, &beyond, &replay, 1e-12, 1e-15).violation;
-    assert!(matches!(v, Some(Violation::PositionLimit { ref robot, .. }) if robot == "Puma_2"), "{v:?}");
+    assert!(
+        matches!(v, Some(Violation::PositionLimit { ref robot, .. }) if robot == "Puma_2"),
+        "{v:?}"
+    );
 
     let mut jump = samples.clone();
     jump[10].positions_rad = samples[samples.len() - 1].positions_rad.clone();
@@ -49,5 +65,8 @@ fn built_program_verifies_and_corruptions_are_named() {
     let mut late = samples.clone();
     late.truncate(samples.len() / 2);
     let v = verify_samples(program, &late, &replay, 1e-12, 1e-15).violation;
-    assert!(matches!(v, Some(Violation::Endpoint { which: "GOAL", .. }) | None), "{v:?}");
+    assert!(
+        matches!(v, Some(Violation::Endpoint { which: "GOAL", .. }) | None),
+        "{v:?}"
+    );
 }

@@ -8,7 +8,6 @@ use coplan_driver::Io as _;
 use coplan_driver::build::{self, BuildOptions};
 use coplan_driver::diagnostics::render::{self, Source};
 use coplan_driver::diagnostics::{Diagnostic, Span};
-use coplan_driver::world::CellSearchPath;
 
 use crate::output::{Context, Status};
 
@@ -98,7 +97,8 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     for file in &args.files {
         let text = ctx.io.read_text(file)?;
         let shown = file.display().to_string();
-        match build::build_source(&text, Some(file), &CellSearchPath::new(), &options, &cancel) {
+        let search = ctx.search(file)?;
+        match build::build_source(&text, Some(file), &search, &options, &cancel) {
             Ok(built) => {
                 let names: Vec<String> = built
                     .files
@@ -124,6 +124,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                     "coplan": {
                         "fastest_duration_s": built.fastest_duration_s,
                         "certification_stretch": built.certification_stretch,
+                        "scaling_ms": built.scaling_ms,
                     },
                 }));
             }
@@ -166,7 +167,10 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             path: &shown,
             text: "",
         };
-        crate::out!("{}", render::human::render_all(source, &[d], render_options));
+        crate::out!(
+            "{}",
+            render::human::render_all(source, &[d], render_options)
+        );
         return Ok(Status::Failure);
     }
     for r in reports {

@@ -4,7 +4,6 @@ use std::path::{Path, PathBuf};
 
 use coplan_driver::Io as _;
 use coplan_driver::verify::{self, VerifyInput};
-use coplan_driver::world::CellSearchPath;
 
 use crate::output::{Context, Status};
 
@@ -49,8 +48,8 @@ fn is_program(ctx: &Context, path: &Path) -> bool {
 
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let mut status = Status::Clean;
-    let search = CellSearchPath::new();
     for path in inputs(&args.paths)? {
+        let search = ctx.search(&path)?;
         let shown = path.display().to_string();
         let is_csv = path.extension().and_then(|x| x.to_str()) == Some("csv");
         if !is_csv && args.paths.iter().any(|p| p.is_dir()) && !is_program(ctx, &path) {
