@@ -68,7 +68,7 @@ pub fn cspace_source(
 ) -> Result<CspaceReport, Vec<Diagnostic>> {
     let analysis = crate::check_source_at(text, task_path, search);
     let task = bridge::prepare(&analysis, task_path, search)?;
-    let Some(workspace) = task.cell.workspace.clone() else {
+    let Some(workspace) = task.cell.workspace else {
         return Err(vec![
             Diagnostic::error(
                 crate::CELL_ERROR.code,
