@@ -641,10 +641,14 @@ pub fn build_task(
             }
         })
         .collect();
-    let start_pose = poses
-        .first()
-        .copied()
-        .unwrap_or_else(|| task.problem.start.isometry());
+    // START as the task gives it (verify checks the first sample against it).
+    let start_pose = match &ir.plannability {
+        coplan_sema::ir::Plannability::Plannable(spec) => spec.world_from_object_start,
+        _ => poses
+            .first()
+            .copied()
+            .unwrap_or_else(|| task.problem.start.isometry()),
+    };
     let end_pose = poses.last().copied().unwrap_or(start_pose);
     let program = cg::ControllerProgram {
         task: ir.name.clone().unwrap_or_else(|| stem.to_string()),
