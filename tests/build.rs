@@ -404,3 +404,47 @@ fn unplannable_task_is_an_error() {
     assert!(stdout(&o).contains("not built"), "{}", stdout(&o));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn exact_duration_speed_and_degrees() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("tasks/stange_tisch.coplan")).unwrap();
+    let start = "Startposition : START : (67, -356, 1062, 86, -157, 1)";
+    assert!(base.contains(start));
+    let timed = base.replace(
+        start,
+        &format!("{start} AND DURATION = 20 s AND SPEED <= 200 mm/s"),
+    );
+    let task = dir.path().join("timed.coplan");
+    std::fs::write(&task, &timed).unwrap();
+    let out = dir.path().join("out");
+    let o = coplanc(&[
+        "build",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "50",
+        "--degrees",
+    ]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    let program = verify::read_program_json(&read(&out, "timed.json")).unwrap();
+    let last = program.trajectory.samples.last().unwrap().time_s;
+    assert!((last - 20.0).abs() < 1e-9, "{last}");
+    let v = coplanc(&["verify", "--degrees", out.to_str().unwrap()]);
+    assert!(v.status.success(), "{}", stdout(&v));
+    assert!(stdout(&v).contains("timed.csv: ok:"), "{}", stdout(&v));
+    // Too short: an error at the DURATION constraint, nothing written.
+    let short = base.replace(start, &format!("{start} AND DURATION <= 1 s"));
+    std::fs::write(&task, short).unwrap();
+    let out2 = dir.path().join("out2");
+    let o = coplanc(&[
+        "build",
+        task.to_str().unwrap(),
+        "-o",
+        out2.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    assert!(stdout(&o).contains("CP6001"), "{}", stdout(&o));
+    assert!(!out2.exists());
+}
