@@ -448,3 +448,49 @@ fn exact_duration_speed_and_degrees() {
     assert!(stdout(&o).contains("CP6001"), "{}", stdout(&o));
     assert!(!out2.exists());
 }
+
+#[test]
+fn compliance_monitors_conditions_and_result_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("tasks/stange_tisch.coplan"))
+        .unwrap()
+        .replace(
+            "  Greifpunkt : FIXED : (-26, 0, 0, 90, 0, 90)\n",
+            "  Greifpunkt : FIXED : (-26, 0, 0, 90, 0, 90) AND FORCE(TZ) = -10 N AND TRACK(TX)\n    TERMINATION:\n      ANSCHLAG : FORCE(TZ) < -15 N\n",
+        );
+    let text = text.trim_end().to_string() + "\nTERMINATION_CONDITIONS:\n  FERTIG : ANSCHLAG\n";
+    let task = dir.path().join("compliant.coplan");
+    std::fs::write(&task, text).unwrap();
+    let out = dir.path().join("out");
+    let o = coplanc(&[
+        "build",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "10",
+    ]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    let rail = read(&out, "compliant.rail");
+    for line in [
+        "COMPLIANCE Greifpunkt IN FRAME Puma_1",
+        "  FORCE(TZ) = -10.000000000 N",
+        "  TRACK(TX)",
+        "MONITOR ANSCHLAG ON Greifpunkt : FORCE(TZ) < -15 N",
+        "CONDITION FERTIG : ANSCHLAG",
+        "  UNTIL FERTIG REPORT FERTIG",
+        "  TB OK",
+        "  SI Greifpunkt_FORCE_TZ = -10.000000000 N",
+    ] {
+        assert!(
+            rail.lines().any(|l| l == line),
+            "missing `{line}` in\n{rail}"
+        );
+    }
+    let t: Vec<&str> = rail.lines().filter(|l| l.starts_with("  T ")).collect();
+    assert!(
+        t[0].starts_with("  T Startposition "),
+        "the object relation first: {t:?}"
+    );
+    assert_eq!(t.len(), 3);
+}
