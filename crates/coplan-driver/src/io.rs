@@ -100,6 +100,29 @@ impl Io for FsIo {
     }
 }
 
+/// The cell search path for a task. An ENVIRONMENT name is looked up in
+/// `extra_dirs` (the CLI's `--cell-path`), then in the directories named by the
+/// `coplan.toml` files found from the task's directory upwards, then among the
+/// shipped cells; the first match wins (see docs/cells.md).
+pub fn cell_search_path(
+    task_path: Option<&Path>,
+    extra_dirs: &[PathBuf],
+) -> Result<coplan_world::CellSearchPath, coplan_world::CellError> {
+    let mut search = coplan_world::CellSearchPath::new();
+    for dir in extra_dirs {
+        search = search.with_dir(dir.clone());
+    }
+    if let Some(dir) = task_path.and_then(Path::parent) {
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        search = search.discover_from(dir)?;
+    }
+    Ok(search)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,27 +157,4 @@ mod tests {
             Err(IoError::NotUtf8 { offset: 6, .. })
         ));
     }
-}
-
-/// The cell search path for a task. An ENVIRONMENT name is looked up in
-/// `extra_dirs` (the CLI's `--cell-path`), then in the directories named by the
-/// `coplan.toml` files found from the task's directory upwards, then among the
-/// shipped cells; the first match wins (see docs/cells.md).
-pub fn cell_search_path(
-    task_path: Option<&Path>,
-    extra_dirs: &[PathBuf],
-) -> Result<coplan_world::CellSearchPath, coplan_world::CellError> {
-    let mut search = coplan_world::CellSearchPath::new();
-    for dir in extra_dirs {
-        search = search.with_dir(dir.clone());
-    }
-    if let Some(dir) = task_path.and_then(Path::parent) {
-        let dir = if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        };
-        search = search.discover_from(dir)?;
-    }
-    Ok(search)
 }

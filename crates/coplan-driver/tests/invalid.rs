@@ -92,10 +92,15 @@ fn every_invalid_task_gives_exactly_its_annotated_diagnostics() {
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
-    // Every semantic code except the cell loader's has a file.
+    // Every code that `coplanc check` can report past the syntax has a file:
+    // names, graph, types, consistency and the plannability verdict. The
+    // cell loader's code and the planning, timing and code-generation codes
+    // (reported by `plan` and `build`) are tested by the planning and build
+    // tests instead.
     for c in coplan_driver::all_codes() {
         let code = c.code.code;
-        if code.starts_with("CP0") || code == "CP4001" {
+        let checked = ["CP1", "CP2", "CP3"].iter().any(|p| code.starts_with(p)) || code == "CP5001";
+        if !checked {
             continue;
         }
         assert!(
