@@ -68,14 +68,15 @@ pub(crate) struct Index {
     pub(crate) occurrences: Vec<Occurrence>,
 }
 
-/// Selector and function names that an identifier inside an expression can be.
-pub(crate) const SELECTORS: &[&str] = &[
-    "TX",
-    "TY",
-    "TZ",
-    "RX",
-    "RY",
-    "RZ",
+/// DOF selectors and frame components an identifier inside an expression can be.
+const DOF_AND_COMPONENT_SELECTORS: &[&str] = &[
+    "TX", "TY", "TZ", "RX", "RY", "RZ", "ORIGIN", "X_VECTOR", "Y_VECTOR", "Z_VECTOR", "X_AXIS",
+    "Y_AXIS", "Z_AXIS", "XY_PLANE", "XZ_PLANE", "YZ_PLANE",
+];
+
+/// Sensor, real-time, measure and real functions (with their aliases), which
+/// semantic tokens show as functions.
+pub(crate) const FUNCTION_SELECTORS: &[&str] = &[
     "FORCE",
     "TORQUE",
     "SPEED",
@@ -85,16 +86,6 @@ pub(crate) const SELECTORS: &[&str] = &[
     "DISTANCE",
     "ANGLE",
     "CROSS",
-    "ORIGIN",
-    "X_VECTOR",
-    "Y_VECTOR",
-    "Z_VECTOR",
-    "X_AXIS",
-    "Y_AXIS",
-    "Z_AXIS",
-    "XY_PLANE",
-    "XZ_PLANE",
-    "YZ_PLANE",
     "EXP",
     "SQRT",
     "SIN",
@@ -117,7 +108,7 @@ pub(crate) const SELECTORS: &[&str] = &[
 
 /// True for a built-in selector or function name.
 pub(crate) fn is_selector(name: &str) -> bool {
-    SELECTORS.contains(&name)
+    DOF_AND_COMPONENT_SELECTORS.contains(&name) || FUNCTION_SELECTORS.contains(&name)
 }
 
 struct Builder<'a> {

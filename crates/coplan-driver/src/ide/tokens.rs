@@ -65,36 +65,6 @@ pub(crate) struct Lexeme {
     pub(crate) kind: TokenKind,
 }
 
-const FUNCTIONS: &[&str] = &[
-    "FORCE",
-    "TORQUE",
-    "SPEED",
-    "ACCELERATION",
-    "DURATION",
-    "DIST",
-    "DISTANCE",
-    "ANGLE",
-    "CROSS",
-    "EXP",
-    "SQRT",
-    "SIN",
-    "COS",
-    "TAN",
-    "ACOS",
-    "ASIN",
-    "ATAN",
-    "LOG",
-    "exp",
-    "sqrt",
-    "sin",
-    "cos",
-    "tan",
-    "acos",
-    "asin",
-    "atan",
-    "log",
-];
-
 /// Collects the leaves of the tree in source order.
 pub(crate) fn lex(text: &str, analysis: &Analysis) -> Vec<Lexeme> {
     let mut out = Vec::new();
@@ -178,7 +148,9 @@ fn classify(text: &str, lexemes: &[Lexeme], index: &Index) -> Vec<SemanticToken>
                     TokenKind::Termination
                 }
                 NameKind::Variable => TokenKind::Variable,
-                NameKind::Selector if FUNCTIONS.contains(&name) => TokenKind::Function,
+                NameKind::Selector if super::symbols::FUNCTION_SELECTORS.contains(&name) => {
+                    TokenKind::Function
+                }
                 NameKind::Selector => TokenKind::Selector,
                 NameKind::Time => TokenKind::Time,
                 NameKind::Task | NameKind::Environment => TokenKind::Module,
