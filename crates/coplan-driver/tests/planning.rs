@@ -197,3 +197,44 @@ fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The repulsive potential measures joints 3 and 5 against the limits of the
+/// arm's kinematic state: at a valid configuration, every normalised joint
+/// lies strictly inside (0, 1), and joint 5 of an arm in `noflip` is
+/// `q5 / upper` (the state's interval is `0..upper`), in `flip`
+/// `(q5 − lower) / −lower`.
+#[test]
+fn repulsion_uses_the_joint_limits_of_the_kinematic_state() {
+    use coplan_driver::planner::JointLimits;
+    use coplan_driver::world::Validity;
+    let task = task_of(&text("transport")).unwrap();
+    let mut world = task.world().unwrap();
+    let start = task.problem.start;
+    let mut checked = 0;
+    for k in world.state_indices() {
+        let Validity::Valid { q } = world.check(&start, k) else {
+            continue;
+        };
+        let states = world.states(k).unwrap();
+        let mut s = Vec::new();
+        assert!(world.normalized_joints(&start, k, &mut s));
+        assert_eq!(s.len(), 12);
+        assert!(s.iter().all(|&v| v > 0.0 && v < 1.0), "{s:?}");
+        for arm in 0..2 {
+            let robot = task.cell.robot(&task.robots[arm]).unwrap();
+            let (lo, hi) = (robot.lower_rad()[4], robot.upper_rad()[4]);
+            let q5 = q[arm][4];
+            let want = match states[arm].wrist() {
+                coplan_driver::world::Wrist::NoFlip => q5 / hi,
+                coplan_driver::world::Wrist::Flip => (q5 - lo) / -lo,
+            };
+            assert!(
+                (s[arm * 6 + 4] - want).abs() < 1e-6,
+                "{} {want}",
+                s[arm * 6 + 4]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 0);
+}

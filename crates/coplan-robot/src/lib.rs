@@ -748,6 +748,56 @@ impl Robot {
         }
     }
 
+    /// The joint limits `lower..upper` narrowed to what `state` allows.
+    ///
+    /// A kinematic state is bounded by singular configurations, and for a
+    /// solver-backed (PUMA-type) arm two of its terms depend on one joint
+    /// each: the wrist term on joint 5 only (`sin q5`), the elbow term, given
+    /// the arm term, on joint 3 only. Inside `state` those joints can therefore move only
+    /// within the part of their limits where the term matches; this returns
+    /// the largest such contiguous interval (exact to 1e-9 rad) for joints 3
+    /// and 5 and the limits unchanged for the other joints (the arm term
+    /// depends on joints 2 and 3 together and is not a joint interval). A
+    /// path that stays in one state never crosses these bounds, so a planner
+    /// can treat them as joint limits (its repulsive potential then keeps the
+    /// arm away from the wrist and elbow singularities). Robots without an
+    /// analytic solver get the limits unchanged. When the state's term does
+    /// not occur inside the limits at all, the joint's interval is empty
+    /// (`lower == upper`, at the upper limit).
+    pub fn limits_in_state(
+        &self,
+        state: KinematicState,
+        lower: &JointVector,
+        upper: &JointVector,
+    ) -> (JointVector, JointVector) {
+        let (mut lo, mut hi) = (*lower, *upper);
+        if self.analytic.is_none() || self.dof() < 6 {
+            return (lo, hi);
+        }
+        let matches = |joint: usize, v: f64| {
+            let mut q = [0.0; 6];
+            q[joint] = v;
+            let s = self.kinematic_state(&q);
+            match joint {
+                // The elbow term is named in the arm plane: reaching the other
+                // way round (the other arm term) swaps above and below for the
+                // same joint-3 angle.
+                2 => (s.elbow() == state.elbow()) == (s.arm() == state.arm()),
+                _ => s.wrist() == state.wrist(),
+            }
+        };
+        for joint in [2, 4] {
+            let (a, b) = (lower[joint], upper[joint]);
+            if !(a.is_finite() && b.is_finite() && b > a) {
+                continue;
+            }
+            let (l, h) = largest_matching_run(a, b, |v| matches(joint, v));
+            lo[joint] = l;
+            hi[joint] = h;
+        }
+        (lo, hi)
+    }
+
     /// All kinematic states this robot distinguishes, sorted.
     pub fn kinematic_states(&self) -> &[KinematicState] {
         &self.states
@@ -833,4 +883,51 @@ fn nearest_representative(angle: f64, reference: f64, limits: &JointLimits) -> O
         }
     }
     best
+}
+
+/// The largest contiguous sub-interval of `[a, b]` on which `matches` holds,
+/// assuming `matches` changes value only finitely often (found on a grid of
+/// 2048 cells, its ends refined by bisection to 1e-9); `(b, b)` when no grid
+/// point matches.
+fn largest_matching_run(a: f64, b: f64, matches: impl Fn(f64) -> bool) -> (f64, f64) {
+    const CELLS: usize = 2048;
+    let at = |i: usize| a + (b - a) * i as f64 / CELLS as f64;
+    let hits: Vec<bool> = (0..=CELLS).map(|i| matches(at(i))).collect();
+    let mut best: Option<(usize, usize)> = None;
+    let mut i = 0;
+    while i <= CELLS {
+        if hits[i] {
+            let start = i;
+            while i < CELLS && hits[i + 1] {
+                i += 1;
+            }
+            if best.is_none_or(|(s, e)| i - start > e - s) {
+                best = Some((start, i));
+            }
+        }
+        i += 1;
+    }
+    let Some((s, e)) = best else {
+        return (b, b);
+    };
+    // Refine a boundary between a matching grid point `inside` and a
+    // non-matching one `outside`.
+    let refine = |mut inside: f64, mut outside: f64| {
+        while (outside - inside).abs() > 1e-9 {
+            let mid = 0.5 * (inside + outside);
+            if matches(mid) {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        inside
+    };
+    let lo = if s == 0 { a } else { refine(at(s), at(s - 1)) };
+    let hi = if e == CELLS {
+        b
+    } else {
+        refine(at(e), at(e + 1))
+    };
+    (lo, hi)
 }

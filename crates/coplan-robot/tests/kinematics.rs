@@ -335,3 +335,73 @@ fn tilted_wrist_uses_numeric_ik() {
         "numeric IK found only {found} solutions for 10 poses"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// Every joint vector within the limits has its joints 3 and 5 inside the
+    /// narrowed limits of its own state, and the narrowed intervals of the
+    /// two elbow (wrist) terms meet only at the singular angle.
+    #[test]
+    fn a_state_keeps_joints_3_and_5_inside_its_narrowed_limits(q in joint_vector()) {
+        let robot = puma();
+        let lower: JointVector = std::array::from_fn(|i| robot.joints()[i].limits.lower_rad);
+        let upper: JointVector = std::array::from_fn(|i| robot.joints()[i].limits.upper_rad);
+        let state = robot.kinematic_state(&q);
+        let (lo, hi) = robot.limits_in_state(state, &lower, &upper);
+        for j in [2, 4] {
+            prop_assert!(lo[j] - 1e-9 <= q[j] && q[j] <= hi[j] + 1e-9,
+                "joint {} = {} outside {}..{} in {}", j + 1, q[j], lo[j], hi[j], state);
+        }
+        for j in [0, 1, 3, 5] {
+            prop_assert_eq!((lo[j], hi[j]), (lower[j], upper[j]));
+        }
+    }
+}
+
+#[test]
+fn narrowed_limits_split_at_the_wrist_and_elbow_singularities() {
+    let robot = puma();
+    let lower: JointVector = std::array::from_fn(|i| robot.joints()[i].limits.lower_rad);
+    let upper: JointVector = std::array::from_fn(|i| robot.joints()[i].limits.upper_rad);
+    let split = |j: usize, a: KinematicState, b: KinematicState| {
+        let (la, ha) = robot.limits_in_state(a, &lower, &upper);
+        let (lb, hb) = robot.limits_in_state(b, &lower, &upper);
+        // The two halves cover the limits and touch at one angle.
+        let (first, second) = if la[j] < lb[j] {
+            ((la[j], ha[j]), (lb[j], hb[j]))
+        } else {
+            ((lb[j], hb[j]), (la[j], ha[j]))
+        };
+        assert_relative_eq!(first.0, lower[j], epsilon = 1e-12);
+        assert_relative_eq!(second.1, upper[j], epsilon = 1e-12);
+        assert!(
+            (first.1 - second.0).abs() < 1e-6,
+            "joint {}: {first:?} {second:?}",
+            j + 1
+        );
+        first.1
+    };
+    let [s0, s1, s2] = [
+        KinematicState::ALL[0],
+        KinematicState::ALL[1],
+        KinematicState::ALL[2],
+    ];
+    // Wrist: noflip/flip meet at q5 = 0.
+    let q5 = split(4, s0, s1);
+    assert!(q5.abs() < 1e-6, "wrist singularity at q5 = {q5}");
+    // Elbow: above/below meet where the arm is straight.
+    let q3 = split(2, s0, s2);
+    // Independent check: the Jacobian is singular there and not 0.3 rad away
+    // (q5 = 0.5 keeps the wrist regular).
+    let sigma_min = |q3: f64| {
+        let q = [0.3, -0.4, q3, 0.2, 0.5, 0.1];
+        robot.jacobian(&q).singular_values().min()
+    };
+    assert!(
+        sigma_min(q3) < 1e-6,
+        "sigma_min at q3 = {q3}: {}",
+        sigma_min(q3)
+    );
+    assert!(sigma_min(q3 + 0.3) > 1e-3 && sigma_min(q3 - 0.3) > 1e-3);
+}

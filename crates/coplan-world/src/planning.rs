@@ -14,7 +14,12 @@
 //!   the configuration-independent radii of action
 //!   ([`coplan_robot::Robot::max_radii_of_action`], tool included), revolute
 //!   joint differences taken modulo 2π (the same pose of the arm);
-//! - the normalised joint positions for the repulsive potential.
+//! - the normalised joint positions for the repulsive potential, relative to
+//!   the joint limits narrowed to each arm's kinematic state
+//!   ([`Robot::limits_in_state`]: the wrist and elbow singularities bound
+//!   joints 5 and 3), so that the potential keeps a path, which never
+//!   changes state (seed 6.7.3), away from the singular configurations that
+//!   bound its state as well as from the joint limits.
 //!
 //! Inverse kinematics results are cached for the last few configurations
 //! (the planner measures a step and then checks its end); nothing allocates
@@ -43,12 +48,13 @@ struct ArmKinematics {
     robot: Arc<Robot>,
     base_from_world: Pose,
     tcp_from_flange: Pose,
-    lower_rad: JointVector,
-    upper_rad: JointVector,
     revolute: [bool; 6],
     dof: usize,
     radii_m: JointVector,
     tool_extent_m: f64,
+    /// Per [`KinematicState::index`]: the joint limits narrowed to the state
+    /// ([`Robot::limits_in_state`]), for the repulsive potential.
+    state_limits: [(JointVector, JointVector); 8],
 }
 
 /// Which radii of action S2 uses (seed 6.6.1).
@@ -127,11 +133,13 @@ impl<'a> TwoArmWorld<'a> {
             for (i, j) in robot.joints().iter().enumerate().take(6) {
                 revolute[i] = j.kind != JointKind::Prismatic;
             }
+            let (lower_rad, upper_rad) = (r.lower_rad(), r.upper_rad());
+            let state_limits = KinematicState::ALL
+                .map(|state| robot.limits_in_state(state, &lower_rad, &upper_rad));
             arms.push(ArmKinematics {
+                state_limits,
                 base_from_world: r.world_from_base.inverse(),
                 tcp_from_flange: r.flange_from_tcp.inverse(),
-                lower_rad: r.lower_rad(),
-                upper_rad: r.upper_rad(),
                 revolute,
                 dof: robot.dof().min(6),
                 radii_m: robot.max_radii_of_action(tool_extent_m),
@@ -321,9 +329,13 @@ impl JointLimits for TwoArmWorld<'_> {
         let Some(j) = self.joints(q, state) else {
             return false;
         };
-        for (arm, ji) in self.arms.iter().zip(&j) {
+        let Some(states) = self.states(state) else {
+            return false;
+        };
+        for ((arm, ji), s) in self.arms.iter().zip(&j).zip(states) {
+            let (lower, upper) = &arm.state_limits[s.index()];
             for (i, v) in ji.iter().enumerate().take(arm.dof) {
-                let (lo, hi) = (arm.lower_rad[i], arm.upper_rad[i]);
+                let (lo, hi) = (lower[i], upper[i]);
                 if hi > lo && hi.is_finite() && lo.is_finite() {
                     out.push((v - lo) / (hi - lo));
                 }
