@@ -13,6 +13,9 @@ use crate::ctx::Ctx;
 use crate::space::{Config, KinematicStateIndex};
 use crate::world::PlanningWorld;
 
+/// Interior points of a line probed before it is walked, in bisection order.
+const PROBES: [f64; 7] = [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
+
 /// Samples the straight line `a → b` under the guard layer; `None` if a
 /// sample is not admissible or the line needs more than `max_samples`.
 fn straight<W: PlanningWorld>(
@@ -22,6 +25,14 @@ fn straight<W: PlanningWorld>(
     b: &Config,
     max_samples: usize,
 ) -> Option<Vec<Config>> {
+    // Fail fast: most shortcuts that fail cross an obstacle somewhere inside;
+    // a few admissibility probes in bisection order find it before the
+    // guard-layer walk measures every step up to it.
+    for k in PROBES.iter().take(max_samples / 2) {
+        if !ctx.admissible(&a.lerp(b, *k), state) {
+            return None;
+        }
+    }
     let mut out = vec![*a];
     let mut cur = *a;
     let mut lambda = 0.0f64;

@@ -596,11 +596,23 @@ impl Robot {
     /// seed's `Σ l_i |Δq_i|` holds to first order. For a bound valid for steps
     /// of any size use [`Robot::max_radii_of_action`].
     pub fn radii_of_action(&self, q: &JointVector, tool_extent_m: f64) -> JointVector {
+        const MAX_SPHERES: usize = 32;
         let tool = tool_extent_m.max(0.0);
         let frames = self.frames(q);
         let axes = self.axes(&frames);
         let dof = self.segments.len();
         let flange = (frames[dof] * self.last_from_flange).translation.vector;
+        // Sphere centres in the base frame, once for all joints.
+        let mut centres = [(0usize, Vector3::zeros(), 0.0); MAX_SPHERES];
+        let mut n = 0;
+        for s in &self.spheres {
+            if n == MAX_SPHERES {
+                break;
+            }
+            let c = frames[s.frame] * nalgebra::Point3::from(s.center);
+            centres[n] = (s.frame, c.coords, self.sphere_radius(s));
+            n += 1;
+        }
         let mut radii = [0.0; MAX_DOF];
         for (i, seg) in self.segments.iter().enumerate() {
             if seg.kind == JointKind::Prismatic {
@@ -610,7 +622,14 @@ impl Robot {
             let (p, u) = axes[i];
             let dist = |x: &Vector3<f64>| (x - p).cross(&u).norm();
             let mut r = dist(&flange) + tool;
-            for s in self.spheres.iter().filter(|s| s.frame > i) {
+            for (frame, c, radius) in &centres[..n] {
+                if *frame > i {
+                    r = r.max(dist(c) + radius);
+                }
+            }
+            // More spheres than the fixed buffer holds (not for any shipped
+            // robot): the rest the slow way.
+            for s in self.spheres.iter().skip(n).filter(|s| s.frame > i) {
                 let c = frames[s.frame] * nalgebra::Point3::from(s.center);
                 r = r.max(dist(&c.coords) + self.sphere_radius(s));
             }
@@ -887,10 +906,10 @@ fn nearest_representative(angle: f64, reference: f64, limits: &JointLimits) -> O
 
 /// The largest contiguous sub-interval of `[a, b]` on which `matches` holds,
 /// assuming `matches` changes value only finitely often (found on a grid of
-/// 2048 cells, its ends refined by bisection to 1e-9); `(b, b)` when no grid
+/// 256 cells, its ends refined by bisection to 1e-9); `(b, b)` when no grid
 /// point matches.
 fn largest_matching_run(a: f64, b: f64, matches: impl Fn(f64) -> bool) -> (f64, f64) {
-    const CELLS: usize = 2048;
+    const CELLS: usize = 256;
     let at = |i: usize| a + (b - a) * i as f64 / CELLS as f64;
     let hits: Vec<bool> = (0..=CELLS).map(|i| matches(at(i))).collect();
     let mut best: Option<(usize, usize)> = None;

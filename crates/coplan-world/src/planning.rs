@@ -64,11 +64,11 @@ pub enum RadiiOfAction {
     /// The radii at both ends of the step, the larger per joint
     /// ([`coplan_robot::Robot::radii_of_action`]; the seed's `l_i`, exact to
     /// first order for the small steps the guard layer allows).
+    #[default]
     AtConfiguration,
     /// Configuration-independent bounds
     /// ([`coplan_robot::Robot::max_radii_of_action`]; valid for steps of any
     /// size, more conservative).
-    #[default]
     Maximal,
 }
 
@@ -98,6 +98,10 @@ pub struct TwoArmWorld<'a> {
     cache_next: usize,
     counters: WorldCounters,
     radii: RadiiOfAction,
+    /// Per arm: the radii of action of the last few joint vectors (a step is
+    /// measured from the same configuration many times while it is scaled).
+    radii_cache: [[(JointVector, JointVector); CACHE]; 2],
+    radii_next: [usize; 2],
 }
 
 impl<'a> TwoArmWorld<'a> {
@@ -168,6 +172,8 @@ impl<'a> TwoArmWorld<'a> {
             cache_next: 0,
             counters: WorldCounters::default(),
             radii: RadiiOfAction::default(),
+            radii_cache: [[([f64::NAN; 6], [0.0; 6]); CACHE]; 2],
+            radii_next: [0; 2],
         })
     }
 
@@ -262,16 +268,16 @@ impl<'a> TwoArmWorld<'a> {
     }
 
     /// S2 of one arm: `Σ l_i |Δj_i|`, metres.
-    pub fn arm_displacement_m(&self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
-        let a = &self.arms[arm];
+    pub fn arm_displacement_m(&mut self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
         let radii = match self.radii {
-            RadiiOfAction::Maximal => a.radii_m,
+            RadiiOfAction::Maximal => self.arms[arm].radii_m,
             RadiiOfAction::AtConfiguration => {
-                let ra = a.robot.radii_of_action(ja, a.tool_extent_m);
-                let rb = a.robot.radii_of_action(jb, a.tool_extent_m);
+                let ra = self.radii_at(arm, ja);
+                let rb = self.radii_at(arm, jb);
                 std::array::from_fn(|i| ra[i].max(rb[i]))
             }
         };
+        let a = &self.arms[arm];
         (0..a.dof)
             .map(|i| {
                 let mut d = (jb[i] - ja[i]).abs();
@@ -282,6 +288,20 @@ impl<'a> TwoArmWorld<'a> {
                 radii[i] * d
             })
             .sum()
+    }
+
+    /// [`Robot::radii_of_action`] of `arm` at `j`, from the cache when `j`
+    /// was measured recently (NaN keys of empty slots never match).
+    fn radii_at(&mut self, arm: usize, j: &JointVector) -> JointVector {
+        if let Some((_, r)) = self.radii_cache[arm].iter().find(|(k, _)| k == j) {
+            return *r;
+        }
+        let a = &self.arms[arm];
+        let r = a.robot.radii_of_action(j, a.tool_extent_m);
+        let slot = self.radii_next[arm];
+        self.radii_cache[arm][slot] = (*j, r);
+        self.radii_next[arm] = (slot + 1) % CACHE;
+        r
     }
 }
 

@@ -363,7 +363,8 @@ impl CollisionScene {
     }
 
     /// Whether shape pair `p` is certainly apart, from bounding spheres and,
-    /// for boxes, the other shape's sphere against the box itself.
+    /// for boxes and cylinders, the other shape's sphere against the shape
+    /// itself.
     #[inline]
     fn pair_apart(&self, placement: &Placement, p: &ShapePair) -> bool {
         let (ca, cb) = (
@@ -375,16 +376,33 @@ impl CollisionScene {
         }
         let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
         for (bx, other, c_other) in [(sa, sb, cb), (sb, sa, ca)] {
-            if let Convex::Cuboid(cub) = &bx.shape {
-                let local = self
-                    .world_from_shape(placement, bx)
-                    .inverse_transform_point(c_other);
-                let outside =
-                    (local.coords.abs() - cub.half_extents).sup(&nalgebra::Vector3::zeros());
-                let reach = other.radius_m + p.margin_m;
-                if outside.norm_squared() > reach * reach {
-                    return true;
+            // The exact distance from the other shape's bounding-sphere centre
+            // to a box or a cylinder (parry's cylinders stand on their local
+            // y axis): beyond the sphere's radius plus the margin the pair is
+            // apart. For long shapes (the rod, the pedestals) this is far
+            // tighter than the bounding spheres.
+            let outside2 = match &bx.shape {
+                Convex::Cuboid(cub) => {
+                    let local = self
+                        .world_from_shape(placement, bx)
+                        .inverse_transform_point(c_other);
+                    (local.coords.abs() - cub.half_extents)
+                        .sup(&nalgebra::Vector3::zeros())
+                        .norm_squared()
                 }
+                Convex::Cylinder(cyl) => {
+                    let local = self
+                        .world_from_shape(placement, bx)
+                        .inverse_transform_point(c_other);
+                    let radial = (local.x.hypot(local.z) - cyl.radius).max(0.0);
+                    let axial = (local.y.abs() - cyl.half_height).max(0.0);
+                    radial * radial + axial * axial
+                }
+                _ => continue,
+            };
+            let reach = other.radius_m + p.margin_m;
+            if outside2 > reach * reach {
+                return true;
             }
         }
         false
@@ -577,5 +595,67 @@ mod tests {
         let scene = b.build();
         assert_eq!(scene.pair_count(), 0);
         assert_eq!(scene.first_collision(&mut scene.placement()), None);
+    }
+
+    fn solid(geometry: Geometry) -> Vec<Solid> {
+        vec![Solid {
+            body_from_shape: Pose::identity(),
+            geometry,
+        }]
+    }
+
+    fn pose(v: [f64; 6]) -> Pose {
+        Pose::from_parts(
+            nalgebra::Translation3::new(v[0], v[1], v[2]),
+            nalgebra::UnitQuaternion::from_euler_angles(v[3], v[4], v[5]),
+        )
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+
+        /// The bounding prefilters (spheres, and the exact sphere-to-box and
+        /// sphere-to-cylinder distances) never call a pair apart that the
+        /// exact GJK query finds closer than its margin: the scene's answer
+        /// equals the exact query's for a long rod against a box, a
+        /// cylinder and a ball in random poses.
+        #[test]
+        fn prefilters_agree_with_the_exact_query(
+            other in 0usize..3,
+            a in proptest::array::uniform6(-1.0f64..1.0),
+            b in proptest::array::uniform6(-1.0f64..1.0),
+        ) {
+            let mut builder = SceneBuilder::new(0.01).unwrap();
+            let rod = builder
+                .add_body(
+                    "Stange",
+                    &solid(Geometry::Cylinder { radius_m: 0.026, length_m: 2.0 }),
+                    true,
+                    Mobility::Moving,
+                )
+                .unwrap();
+            let geometry = match other {
+                0 => Geometry::Box { half_extents_m: Vector3::new(0.35, 0.075, 0.06) },
+                1 => Geometry::Cylinder { radius_m: 0.18, length_m: 0.8 },
+                _ => Geometry::Sphere { radius_m: 0.05 },
+            };
+            let body = builder.add_body("other", &solid(geometry), false, Mobility::Moving).unwrap();
+            let scene = builder.build();
+            let mut pl = scene.placement();
+            let scale = |v: [f64; 6]| [v[0], v[1], v[2], 3.0 * v[3], 3.0 * v[4], 3.0 * v[5]];
+            pl.set(rod, pose(scale(a)));
+            pl.set(body, pose(scale(b)));
+            let got = scene.first_collision(&mut pl).is_some();
+            let p = &scene.pairs[0];
+            let (sa, sb) = (&scene.shapes[p.a as usize], &scene.shapes[p.b as usize]);
+            let exact = crate::collide::closer_than(
+                &scene.world_from_shape(&pl, sa),
+                &sa.shape,
+                &scene.world_from_shape(&pl, sb),
+                &sb.shape,
+                p.margin_m,
+            );
+            proptest::prop_assert_eq!(got, exact);
+        }
     }
 }
