@@ -84,10 +84,13 @@ module.exports = grammar({
 
   supertypes: $ => [
     $._section,
-    $._constraint,
-    $._expression,
     $._overall_condition,
   ],
+
+  // Constraints and expressions are choices that would otherwise wrap every
+  // constraint and every operand in a hidden node of their own: inlined, the
+  // parser builds (and the lowering walks) about a third fewer nodes.
+  inline: $ => [$._expression, $._constraint],
 
   conflicts: $ => [
     [$.pose_literal, $.vector_literal],

@@ -92,7 +92,17 @@ impl<'a> ErrorCollector<'a> {
     fn missing(&mut self, node: Node<'_>) {
         let kind = node.kind();
         let at = Span::empty(node.start_byte());
-        let parent = node.parent();
+        let mut parent = node.parent();
+        // An operand that is missing altogether is recovered as an empty
+        // number literal around a MISSING number: say what is missing in the
+        // construct around it (a pose, a comparison), not in the literal.
+        if kind == "number" {
+            if let Some(literal) = parent
+                .filter(|p| p.kind() == "number_literal" && p.start_byte() == p.end_byte())
+            {
+                parent = literal.parent();
+            }
+        }
         if kind.starts_with("END_") || kind == "interpolation_end" {
             if let Some(open) =
                 parent.and_then(|p| find_ancestor_with_child(p, "interpolation_kind"))
