@@ -115,6 +115,13 @@ static const char *const KEYWORDS[] = {
 };
 
 static bool is_keyword(const char *word) {
+  /* Every keyword is upper-case ASCII and underscores: most names fail this
+   * test at their first lower-case letter or digit, without a comparison. */
+  for (const char *c = word; *c; c++) {
+    if (!((*c >= 'A' && *c <= 'Z') || *c == '_')) {
+      return false;
+    }
+  }
   for (size_t i = 0; i < sizeof(KEYWORDS) / sizeof(KEYWORDS[0]); i++) {
     if (strcmp(word, KEYWORDS[i]) == 0) {
       return true;
@@ -157,10 +164,6 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
     }
     lexer->advance(lexer, true);
   }
-  /* get_column walks back to the line start: ask only when it matters. */
-  if ((recovering || unclosed) && !line_start && lexer->get_column(lexer) != 0) {
-    return false;
-  }
   /* Both tokens are zero-width: they end before the name. */
   lexer->mark_end(lexer);
 
@@ -196,8 +199,13 @@ bool tree_sitter_coplan_external_scanner_scan(void *payload, TSLexer *lexer,
   if (ascii && is_keyword(word)) {
     return false; /* `START :`, `TERMINATION :`, a section header */
   }
+  /* get_column re-reads the line from its start: ask only for a `Name :`
+   * that is not a keyword, the only place where the column matters. */
   uint32_t here = lexer->get_column(lexer);
   uint32_t column = here >= advanced ? here - advanced : 0;
+  if ((recovering || unclosed) && !line_start && column != 0) {
+    return false; /* not the first token of its line */
+  }
 
   bool deeper = scanner->relation_column == NO_COLUMN || column > scanner->relation_column;
   if (recovering || unclosed) {
