@@ -238,3 +238,21 @@ fn repulsion_uses_the_joint_limits_of_the_kinematic_state() {
     }
     assert!(checked > 0);
 }
+
+/// Formal time is a planning coordinate only where a relation depends on it:
+/// STANGE, STANGE_TISCH and PLATTE interpolate the tool relation over `t`;
+/// TRANSPORT and KISTE have constant grasps and their paths are timed by
+/// length.
+#[test]
+fn time_is_a_coordinate_only_for_time_dependent_tasks() {
+    for (name, independent) in [
+        ("stange", false),
+        ("stange_tisch", false),
+        ("platte", false),
+        ("transport", true),
+        ("transport_aus_kiste", true),
+    ] {
+        let task = task_of(&text(name)).unwrap();
+        assert_eq!(task.problem.space.time_independent, independent, "{name}");
+    }
+}

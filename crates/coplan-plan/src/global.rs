@@ -399,6 +399,19 @@ pub fn plan<W: PlanningWorld>(
     problem.validate()?;
     check_options(options)?;
     check_space(&problem.space)?;
+    // A time-independent problem is searched at the start's time; the goal's
+    // time is restored by `retime` on the found path.
+    let end_t = problem.goal.time().unwrap_or(1.0);
+    let timeless;
+    let problem = if problem.space.time_independent {
+        timeless = Problem {
+            goal: problem.goal.without(Coordinate::Time),
+            ..problem.clone()
+        };
+        &timeless
+    } else {
+        problem
+    };
     let mut ctx = Ctx::new(world, &problem.space, options, cancel);
     let states = match admissible_states(problem, &mut ctx) {
         Ok(s) => s,
@@ -424,7 +437,7 @@ pub fn plan<W: PlanningWorld>(
                     state,
                     configs: raw,
                 };
-                return Ok(solved(ctx, path, &graphs, &states, seed));
+                return Ok(solved(ctx, path, &graphs, &states, seed, end_t));
             }
             Turn::Stopped(stop) => return Ok(stopped(ctx, problem, stop, &graphs, &states)),
             Turn::Worked => {}
@@ -643,7 +656,11 @@ fn new_intermediate<W: PlanningWorld>(
 ) -> Option<Stop> {
     let space = &problem.space;
     let t_lo = problem.start.t;
-    let t_hi = problem.goal.time().unwrap_or(1.0);
+    let t_hi = if space.time_independent {
+        t_lo
+    } else {
+        problem.goal.time().unwrap_or(1.0)
+    };
     let mut found = None;
     for _ in 0..ctx.opts.sample_attempts.max(1) {
         if let Some(stop) = ctx.interrupted() {
@@ -782,6 +799,7 @@ fn solved<W: PlanningWorld>(
     graphs: &[Graph],
     states: &[KinematicStateIndex],
     seed: u64,
+    end_t: f64,
 ) -> PlanResult<W::Reason> {
     let space = ctx.space;
     ctx.stats.raw_path_length_m = path.length_m(space);
@@ -799,7 +817,39 @@ fn solved<W: PlanningWorld>(
     }
     ctx.stats.path_length_m = path.length_m(space);
     ctx.stats.path_configs = path.configs.len() as u64;
+    if space.time_independent {
+        retime(&mut path.configs, space, end_t);
+    }
     let mut r = finish(ctx, PlanStatus::Solved, Some(path), states);
     totals(&mut r.stats, graphs);
     r
+}
+
+/// Times a path of a time-independent problem by its metric arc length: the
+/// first configuration keeps its time, the last gets `end_t`, the others
+/// the share of the length up to them (a path of zero length is spread
+/// evenly by index).
+pub(crate) fn retime(configs: &mut [Config], space: &StateSpace, end_t: f64) {
+    let Some(first) = configs.first() else {
+        return;
+    };
+    let t0 = first.t;
+    let n = configs.len();
+    let mut cumulative = Vec::with_capacity(n);
+    let mut s = 0.0;
+    cumulative.push(0.0);
+    for w in configs.windows(2) {
+        s += space.distance(&w[0], &w[1]);
+        cumulative.push(s);
+    }
+    for (i, (c, si)) in configs.iter_mut().zip(&cumulative).enumerate() {
+        let share = if s > 0.0 {
+            si / s
+        } else if n > 1 {
+            i as f64 / (n - 1) as f64
+        } else {
+            0.0
+        };
+        c.t = t0 + (end_t - t0) * share;
+    }
 }

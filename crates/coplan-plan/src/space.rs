@@ -209,6 +209,15 @@ pub struct StateSpace {
     pub rotation_scale_m_per_rad: f64,
     /// Metres per unit of formal time in the configuration metric (default 1 m).
     pub time_scale_m: f64,
+    /// Nothing in the world depends on formal time (constant grasps, no range
+    /// on `t`). Then `t` is no planning coordinate: the search runs at the
+    /// start's time, with the goal's time requirement dropped, and the found
+    /// path is timed afterwards by its metric arc length from the start's
+    /// time to the goal's (so it is time-monotone by construction). Without
+    /// this, every edge of the global graph would have to run forward in a
+    /// time that means nothing, and intermediate goal spaces at random times
+    /// could only be chained in time order.
+    pub time_independent: bool,
 }
 
 impl StateSpace {
@@ -221,7 +230,15 @@ impl StateSpace {
             ranges: Vec::new(),
             rotation_scale_m_per_rad: 0.3,
             time_scale_m: 1.0,
+            time_independent: false,
         }
+    }
+
+    /// Marks the space as time-independent (see
+    /// [`StateSpace::time_independent`]).
+    pub fn with_time_independent(mut self, yes: bool) -> Self {
+        self.time_independent = yes;
+        self
     }
 
     /// Fixes `dof` to `value` (a value constraint).
@@ -248,9 +265,14 @@ impl StateSpace {
         self
     }
 
-    /// Whether coordinate `i` (0..7) is free; time is always free.
+    /// Whether coordinate `i` (0..7) is free; time is free unless the space
+    /// is [time-independent](StateSpace::time_independent).
     pub fn is_free(&self, i: usize) -> bool {
-        i == TIME || self.fixed[i].is_none()
+        if i == TIME {
+            !self.time_independent
+        } else {
+            self.fixed[i].is_none()
+        }
     }
 
     /// Indices of the free coordinates (free pose DOF, then time).

@@ -339,3 +339,44 @@ fn range_constraints_reject_and_repel() {
         );
     }
 }
+
+/// A time-independent problem is searched at the start's time and its path
+/// timed by arc length afterwards: every seed solves the wall, the path keeps
+/// the guard layer, starts at t = 0, ends in the goal at t = 1, and each
+/// configuration's time is its share of the path length.
+#[test]
+fn time_independent_problems_are_timed_by_arc_length() {
+    let (timed, mut world) = wall_problem();
+    let timeless = Problem {
+        space: timed.space.clone().with_time_independent(true),
+        ..timed.clone()
+    };
+    for seed in 0..8 {
+        let r = plan(&timeless, &mut world, &opts(), seed, &no_cancel()).unwrap();
+        assert_eq!(r.status, PlanStatus::Solved, "seed {seed}: {:?}", r.status);
+        let path = r.path.unwrap();
+        assert_path_ok(
+            &mut world,
+            &path,
+            &timeless.start,
+            &timeless.goal,
+            &timeless.space,
+            D,
+        );
+        let c = &path.configs;
+        assert_eq!(c[0].t, 0.0);
+        assert_eq!(c.last().unwrap().t, 1.0);
+        let step = |w: &[Config]| (w[1].translation_m() - w[0].translation_m()).norm();
+        let total: f64 = c.windows(2).map(step).sum();
+        let mut s = 0.0;
+        for w in c.windows(2) {
+            s += step(w);
+            assert!(
+                (w[1].t - s / total).abs() < 1e-9,
+                "seed {seed}: t {} at share {}",
+                w[1].t,
+                s / total
+            );
+        }
+    }
+}

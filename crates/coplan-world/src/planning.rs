@@ -62,8 +62,10 @@ struct ArmKinematics {
 #[non_exhaustive]
 pub enum RadiiOfAction {
     /// The radii at both ends of the step, the larger per joint
-    /// ([`coplan_robot::Robot::radii_of_action`]; the seed's `l_i`, exact to
-    /// first order for the small steps the guard layer allows).
+    /// ([`coplan_robot::Robot::radii_of_action`]; the seed's `l_i`), widened
+    /// by how much a radius can change along the step (see
+    /// [`TwoArmWorld::arm_displacement_m`]), so the bound holds exactly, not
+    /// only to first order.
     #[default]
     AtConfiguration,
     /// Configuration-independent bounds
@@ -268,26 +270,37 @@ impl<'a> TwoArmWorld<'a> {
     }
 
     /// S2 of one arm: `Σ l_i |Δj_i|`, metres.
+    ///
+    /// With [`RadiiOfAction::AtConfiguration`] `l_i` is the larger radius
+    /// of both ends plus `2·D`, where `D = Σ L_i |Δj_i|` is the bound with the
+    /// configuration-independent radii `L_i`: along the step no point and no
+    /// axis moves farther than `D`, so no radius grows by more than `2·D`
+    /// between the ends. The result never exceeds `D` itself (which is
+    /// valid for any step).
     pub fn arm_displacement_m(&mut self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
-        let radii = match self.radii {
-            RadiiOfAction::Maximal => self.arms[arm].radii_m,
+        let a = &self.arms[arm];
+        let mut delta = [0.0; 6];
+        for (i, d) in delta.iter_mut().enumerate().take(a.dof) {
+            let mut v = (jb[i] - ja[i]).abs();
+            if a.revolute[i] {
+                v %= std::f64::consts::TAU;
+                v = v.min(std::f64::consts::TAU - v);
+            }
+            *d = v;
+        }
+        let dof = a.dof;
+        let maximal: f64 = (0..dof).map(|i| a.radii_m[i] * delta[i]).sum();
+        match self.radii {
+            RadiiOfAction::Maximal => maximal,
             RadiiOfAction::AtConfiguration => {
                 let ra = self.radii_at(arm, ja);
                 let rb = self.radii_at(arm, jb);
-                std::array::from_fn(|i| ra[i].max(rb[i]))
+                let at: f64 = (0..dof)
+                    .map(|i| (ra[i].max(rb[i]) + 2.0 * maximal) * delta[i])
+                    .sum();
+                at.min(maximal)
             }
-        };
-        let a = &self.arms[arm];
-        (0..a.dof)
-            .map(|i| {
-                let mut d = (jb[i] - ja[i]).abs();
-                if a.revolute[i] {
-                    d %= std::f64::consts::TAU;
-                    d = d.min(std::f64::consts::TAU - d);
-                }
-                radii[i] * d
-            })
-            .sum()
+        }
     }
 
     /// [`Robot::radii_of_action`] of `arm` at `j`, from the cache when `j`

@@ -154,6 +154,15 @@ impl PlanningTask {
             return Err(errors);
         };
         let grasps: [PoseCurve; 2] = [grasps.remove(0), grasps.remove(0)];
+        // Constant grasps and no range on `t`: formal time means nothing to
+        // the world, the planner times the path by its length afterwards.
+        let time_independent = grasps.iter().all(PoseCurve::is_constant)
+            && !problem
+                .space
+                .ranges
+                .iter()
+                .any(|r| r.coordinate == Coordinate::Time);
+        problem.space.time_independent = time_independent;
         let d_schutz_m = cell.guard_layer_m;
         let scene = TwoArmScene::new(
             &cell,
