@@ -276,6 +276,9 @@ pub struct Placement {
     world_from_body: Vec<Pose>,
     centers: Vec<Point3<f64>>,
     body_centers: Vec<Point3<f64>>,
+    /// `world_from_shape` of every shape (parry frame), updated with the
+    /// centres before each query.
+    shape_poses: Vec<Pose>,
 }
 
 impl Placement {
@@ -345,12 +348,20 @@ impl CollisionScene {
                 .collect(),
             centers: vec![Point3::origin(); self.shapes.len()],
             body_centers: vec![Point3::origin(); self.bodies.len()],
+            shape_poses: vec![Pose::identity(); self.shapes.len()],
         }
     }
 
     fn update_centers(&self, placement: &mut Placement) {
-        for (c, s) in placement.centers.iter_mut().zip(&self.shapes) {
-            *c = placement.world_from_body[s.body as usize] * s.center_in_body;
+        for ((c, w), s) in placement
+            .centers
+            .iter_mut()
+            .zip(placement.shape_poses.iter_mut())
+            .zip(&self.shapes)
+        {
+            let body = &placement.world_from_body[s.body as usize];
+            *c = body * s.center_in_body;
+            *w = body * s.body_from_parry;
         }
         for ((c, s), pose) in placement
             .body_centers
@@ -375,7 +386,11 @@ impl CollisionScene {
             return true;
         }
         let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-        for (bx, other, c_other) in [(sa, sb, cb), (sb, sa, ca)] {
+        let (wa, wb) = (
+            &placement.shape_poses[p.a as usize],
+            &placement.shape_poses[p.b as usize],
+        );
+        for (bx, w_bx, other, c_other) in [(sa, wa, sb, cb), (sb, wb, sa, ca)] {
             // The exact distance from the other shape's bounding-sphere centre
             // to a box or a cylinder (parry's cylinders stand on their local
             // y axis): beyond the sphere's radius plus the margin the pair is
@@ -383,17 +398,13 @@ impl CollisionScene {
             // tighter than the bounding spheres.
             let outside2 = match &bx.shape {
                 Convex::Cuboid(cub) => {
-                    let local = self
-                        .world_from_shape(placement, bx)
-                        .inverse_transform_point(c_other);
+                    let local = w_bx.inverse_transform_point(c_other);
                     (local.coords.abs() - cub.half_extents)
                         .sup(&nalgebra::Vector3::zeros())
                         .norm_squared()
                 }
                 Convex::Cylinder(cyl) => {
-                    let local = self
-                        .world_from_shape(placement, bx)
-                        .inverse_transform_point(c_other);
+                    let local = w_bx.inverse_transform_point(c_other);
                     let radial = (local.x.hypot(local.z) - cyl.radius).max(0.0);
                     let axial = (local.y.abs() - cyl.half_height).max(0.0);
                     radial * radial + axial * axial
@@ -434,10 +445,10 @@ impl CollisionScene {
                 }
                 let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
                 let (wa, wb) = (
-                    self.world_from_shape(placement, sa),
-                    self.world_from_shape(placement, sb),
+                    &placement.shape_poses[p.a as usize],
+                    &placement.shape_poses[p.b as usize],
                 );
-                if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
+                if closer_than(wa, &sa.shape, wb, &sb.shape, p.margin_m) {
                     return Some((BodyId(bp.a), BodyId(bp.b)));
                 }
             }
