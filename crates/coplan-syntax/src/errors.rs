@@ -97,8 +97,8 @@ impl<'a> ErrorCollector<'a> {
         // number literal around a MISSING number: say what is missing in the
         // construct around it (a pose, a comparison), not in the literal.
         if kind == "number" {
-            if let Some(literal) = parent
-                .filter(|p| p.kind() == "number_literal" && p.start_byte() == p.end_byte())
+            if let Some(literal) =
+                parent.filter(|p| p.kind() == "number_literal" && p.start_byte() == p.end_byte())
             {
                 parent = literal.parent();
             }
