@@ -1,5 +1,6 @@
 //! Splits the parse time of a large generated task into tree-sitter and lowering.
-//! `cargo run --release -p coplan-syntax --example parse_timing`
+//! `cargo run --release -p coplan-syntax --example parse_timing [RUNS]`
+//! (15 runs by default; `1` for a profile under callgrind).
 use std::time::Instant;
 
 #[path = "../benches/generate.rs"]
@@ -11,7 +12,12 @@ fn main() {
     parser.set_language(&coplan_syntax::language()).unwrap();
     let mut ts = Vec::new();
     let mut all = Vec::new();
-    for _ in 0..15 {
+    let runs: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(15);
+    for _ in 0..runs {
         let t = Instant::now();
         let tree = parser.parse(&text, None).unwrap();
         ts.push(t.elapsed().as_secs_f64() * 1e3);
@@ -24,9 +30,10 @@ fn main() {
     ts.sort_by(f64::total_cmp);
     all.sort_by(f64::total_cmp);
     println!(
-        "lines {}  tree-sitter median {:.1} ms  parse+lower median {:.1} ms",
+        "lines {}  bytes {}  tree-sitter median {:.1} ms  parse+lower median {:.1} ms",
         text.lines().count(),
-        ts[7],
-        all[7]
+        text.len(),
+        ts[runs / 2],
+        all[runs / 2]
     );
 }
