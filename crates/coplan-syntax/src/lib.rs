@@ -77,23 +77,25 @@ pub fn parse_with_old_tree(text: &str, old_tree: Option<&tree_sitter::Tree>) -> 
 
 fn lower_tree(text: &str, tree: tree_sitter::Tree) -> Parse {
     let root = tree.root_node();
-    let index = LineIndex::new(text);
-    let language = language();
-    let mut collector = errors::ErrorCollector::new(text, &index, &language);
-    collector.collect(root);
-    let mut diagnostics = collector.diagnostics;
-    let mut lowerer = lower::Lowerer {
-        text,
-        diagnostics: Vec::new(),
+    let mut diagnostics = Vec::new();
+    if root.has_error() {
+        let index = LineIndex::new(text);
+        let language = language();
+        let mut collector = errors::ErrorCollector::new(text, &index, &language);
+        collector.collect(root);
+        diagnostics = collector.diagnostics;
+    }
+    let (ast, lowered) = {
+        let mut lowerer = lower::Lowerer::new(text, root);
+        let ast = lowerer.task(root);
+        (ast, lowerer.diagnostics)
     };
-    let ast = lowerer.task(root);
     // Structural findings are only reported where the text parsed: otherwise
     // they repeat the syntax error in other words.
     if diagnostics.is_empty() {
-        diagnostics = lowerer.diagnostics;
+        diagnostics = lowered;
     } else {
-        let keep: Vec<Diagnostic> = lowerer
-            .diagnostics
+        let keep: Vec<Diagnostic> = lowered
             .into_iter()
             .filter(|d| {
                 d.code == codes::SECTION_OUT_OF_ORDER.code

@@ -4,17 +4,21 @@
 //! tree, and the reasons are reported by [`crate::errors`]. Checks that need
 //! the structure but no names (section order, pose arity, matching
 //! interpolation keywords) are made here.
+//!
+//! Cost: every step through a tree-sitter tree goes through its C API (a
+//! cursor move costs several hundred instructions), so the walk asks for as
+//! little as it can. Node kinds are compared by id, child lookups by field
+//! share one cursor, and nodes without a syntax error take shortcuts: their
+//! children stand where the grammar puts them (positions instead of field
+//! lookups), a number literal without a unit is its own text, and a pose of
+//! plain numbers is read from the text. `tests` checks the shortcuts against
+//! the general path.
 
 use coplan_diagnostics::{Diagnostic, Span};
-use tree_sitter::Node;
+use tree_sitter::{Node, TreeCursor};
 
 use crate::ast::*;
 use crate::codes;
-
-pub(crate) struct Lowerer<'a> {
-    pub text: &'a str,
-    pub diagnostics: Vec<Diagnostic>,
-}
 
 /// Words that are keywords of the language and never names.
 pub(crate) const KEYWORDS: &[&str] = &[
@@ -136,24 +140,269 @@ pub(crate) fn fields() -> &'static Fields {
     })
 }
 
+/// The grammar's node kinds that lowering dispatches on, looked up once
+/// (comparing `kind_id`s is cheaper than comparing `kind()` strings).
+pub(crate) struct Kinds {
+    identifier: u16,
+    comment: u16,
+    unit: u16,
+    transpose: u16,
+    pose_literal: u16,
+    termination_clause: u16,
+    frame_declaration: u16,
+    edge_declaration: u16,
+    relation_item: u16,
+    termination_item: u16,
+    overall_condition_item: u16,
+    /// The sections in the order of [`SECTION_ORDER`].
+    sections: [u16; 6],
+    binary_constraint: u16,
+    not_constraint: u16,
+    parenthesized_constraint: u16,
+    fixed_constraint: u16,
+    start_constraint: u16,
+    goal_constraint: u16,
+    interpolation_constraint: u16,
+    comparison_constraint: u16,
+    range_constraint: u16,
+    track_constraint: u16,
+    number_literal: u16,
+    pi_literal: u16,
+    vector_literal: u16,
+    parenthesized_expression: u16,
+    unary_expression: u16,
+    binary_expression: u16,
+    call_expression: u16,
+    member_expression: u16,
+    end_condition: u16,
+    condition_reference: u16,
+    not_condition: u16,
+    parenthesized_condition: u16,
+    binary_condition: u16,
+}
+
+pub(crate) fn kinds() -> &'static Kinds {
+    static KINDS: std::sync::OnceLock<Kinds> = std::sync::OnceLock::new();
+    KINDS.get_or_init(|| {
+        let language = crate::language();
+        let id = |name: &str| match language.id_for_node_kind(name, true) {
+            0 => panic!("grammar has no node kind `{name}`"),
+            id => id,
+        };
+        Kinds {
+            identifier: id("identifier"),
+            comment: id("comment"),
+            unit: id("unit"),
+            transpose: id("transpose"),
+            pose_literal: id("pose_literal"),
+            termination_clause: id("termination_clause"),
+            frame_declaration: id("frame_declaration"),
+            edge_declaration: id("edge_declaration"),
+            relation_item: id("relation_item"),
+            termination_item: id("termination_item"),
+            overall_condition_item: id("overall_condition_item"),
+            sections: SECTION_ORDER.map(id),
+            binary_constraint: id("binary_constraint"),
+            not_constraint: id("not_constraint"),
+            parenthesized_constraint: id("parenthesized_constraint"),
+            fixed_constraint: id("fixed_constraint"),
+            start_constraint: id("start_constraint"),
+            goal_constraint: id("goal_constraint"),
+            interpolation_constraint: id("interpolation_constraint"),
+            comparison_constraint: id("comparison_constraint"),
+            range_constraint: id("range_constraint"),
+            track_constraint: id("track_constraint"),
+            number_literal: id("number_literal"),
+            pi_literal: id("pi_literal"),
+            vector_literal: id("vector_literal"),
+            parenthesized_expression: id("parenthesized_expression"),
+            unary_expression: id("unary_expression"),
+            binary_expression: id("binary_expression"),
+            call_expression: id("call_expression"),
+            member_expression: id("member_expression"),
+            end_condition: id("end_condition"),
+            condition_reference: id("condition_reference"),
+            not_condition: id("not_condition"),
+            parenthesized_condition: id("parenthesized_condition"),
+            binary_condition: id("binary_condition"),
+        }
+    })
+}
+
 pub(crate) fn span(node: Node<'_>) -> Span {
     Span::new(node.start_byte(), node.end_byte())
 }
 
-impl<'a> Lowerer<'a> {
+/// True for the words of [`KEYWORDS`].
+fn is_keyword(text: &str) -> bool {
+    // Every keyword is upper-case ASCII with underscores: most names fail this
+    // test at their first lower-case letter or digit.
+    text.len() >= 2
+        && text.bytes().all(|b| b.is_ascii_uppercase() || b == b'_')
+        && KEYWORDS.contains(&text)
+}
+
+pub(crate) struct Lowerer<'a, 't> {
+    pub text: &'a str,
+    pub diagnostics: Vec<Diagnostic>,
+    /// The one cursor of the walk: every child lookup resets it to the node
+    /// it reads (no cursor is allocated per node).
+    cursor: TreeCursor<'t>,
+    /// Child nodes of the constructs being lowered (a stack: each call
+    /// pushes the children it needs and truncates back before returning).
+    scratch: Vec<Node<'t>>,
+    /// Take the shortcuts for nodes without syntax errors (positions instead
+    /// of field lookups, numeric poses read from the text). Off only in the
+    /// test that checks them against the general path.
+    fast: bool,
+}
+
+impl<'a, 't> Lowerer<'a, 't> {
+    pub fn new(text: &'a str, root: Node<'t>) -> Self {
+        Lowerer {
+            text,
+            diagnostics: Vec::new(),
+            cursor: root.walk(),
+            scratch: Vec::new(),
+            fast: true,
+        }
+    }
+
     fn text(&self, node: Node<'_>) -> &'a str {
         self.text
             .get(node.start_byte()..node.end_byte())
             .unwrap_or("")
     }
 
+    /// The first child of `node` under each of `wanted` (as
+    /// `child_by_field_id` would find them), in one pass over the children.
+    fn find_fields<const N: usize>(
+        &mut self,
+        node: Node<'t>,
+        wanted: [FieldId; N],
+    ) -> [Option<Node<'t>>; N] {
+        let mut found = [None; N];
+        let cursor = &mut self.cursor;
+        cursor.reset(node);
+        if cursor.goto_first_child() {
+            loop {
+                if let Some(field) = cursor.field_id() {
+                    for (slot, want) in found.iter_mut().zip(wanted) {
+                        if want == field && slot.is_none() {
+                            *slot = Some(cursor.node());
+                        }
+                    }
+                }
+                if !cursor.goto_next_sibling() {
+                    break;
+                }
+            }
+        }
+        found
+    }
+
+    /// Children `indices` of `node` if it has no syntax error and exactly
+    /// `count` children. The grammar then fixes what stands where (a comment
+    /// among the children changes the count), so positions stand in for
+    /// field lookups, each of which walks the children again.
+    fn at<const N: usize>(
+        &self,
+        node: Node<'t>,
+        count: usize,
+        indices: [usize; N],
+    ) -> Option<[Option<Node<'t>>; N]> {
+        if !self.fast || node.child_count() != count || node.has_error() {
+            return None;
+        }
+        Some(indices.map(|i| node.child(i)))
+    }
+
+    /// Whether `node` is a unit.
+    fn is_unit(node: Option<Node<'_>>) -> bool {
+        node.is_some_and(|u| u.kind_id() == kinds().unit)
+    }
+
+    /// The first child of `node` under `field`.
+    fn find_field(&mut self, node: Node<'t>, field: FieldId) -> Option<Node<'t>> {
+        let [found] = self.find_fields(node, [field]);
+        found
+    }
+
+    /// Pushes the children of `node` under `field` (all of them, in order) on
+    /// the scratch stack; returns where they start.
+    fn push_field_children(&mut self, node: Node<'t>, field: FieldId) -> usize {
+        let start = self.scratch.len();
+        let cursor = &mut self.cursor;
+        cursor.reset(node);
+        if cursor.goto_first_child() {
+            loop {
+                if cursor.field_id() == Some(field) {
+                    self.scratch.push(cursor.node());
+                }
+                if !cursor.goto_next_sibling() {
+                    break;
+                }
+            }
+        }
+        start
+    }
+
+    /// Pushes the items of a list (`field` of `node`: the elements of a pose
+    /// or vector, the arguments of a call, the poses of an interpolation) on
+    /// the scratch stack; returns where they start. Without a syntax error the
+    /// items are the named children other than comments (and, for `pose`, the
+    /// interpolation's keywords); otherwise the field decides.
+    fn push_items(&mut self, node: Node<'t>, field: FieldId) -> usize {
+        if !self.fast || node.has_error() {
+            return self.push_field_children(node, field);
+        }
+        let start = self.scratch.len();
+        let k = kinds();
+        let poses = field == fields().pose;
+        for i in 0..node.named_child_count() {
+            let Some(child) = node.named_child(i) else {
+                continue;
+            };
+            let id = child.kind_id();
+            let item = if poses {
+                id == k.pose_literal
+            } else {
+                id != k.comment && id != k.transpose
+            };
+            if item {
+                self.scratch.push(child);
+            }
+        }
+        start
+    }
+
+    /// Pushes the named children of `node` of kind `kind` on the scratch
+    /// stack; returns where they start.
+    fn push_named_children(&mut self, node: Node<'t>, kind: Option<u16>) -> usize {
+        let start = self.scratch.len();
+        let cursor = &mut self.cursor;
+        cursor.reset(node);
+        if cursor.goto_first_child() {
+            loop {
+                let child = cursor.node();
+                if child.is_named() && kind.is_none_or(|k| child.kind_id() == k) {
+                    self.scratch.push(child);
+                }
+                if !cursor.goto_next_sibling() {
+                    break;
+                }
+            }
+        }
+        start
+    }
+
     fn ident(&mut self, node: Option<Node<'_>>) -> Option<Ident> {
         let node = node?;
-        if node.is_missing() || node.kind() != "identifier" {
+        if node.is_missing() || node.kind_id() != kinds().identifier {
             return None;
         }
         let text = self.text(node);
-        if KEYWORDS.contains(&text) {
+        if is_keyword(text) {
             self.diagnostics.push(
                 Diagnostic::error(codes::KEYWORD_AS_NAME.code, span(node), format!("`{text}` is a keyword, not a name"))
                     .with_help("choose another name; keywords are written in upper case, names may use any case"),
@@ -165,19 +414,20 @@ impl<'a> Lowerer<'a> {
         })
     }
 
-    pub fn task(&mut self, root: Node<'_>) -> Task {
+    pub fn task(&mut self, root: Node<'t>) -> Task {
         let mut task = Task {
             span: span(root),
             ..Task::default()
         };
-        let mut cursor = root.walk();
         let mut highest: Option<(usize, Node<'_>)> = None;
         let mut seen: [Option<Span>; 6] = [None; 6];
-        for node in root.named_children(&mut cursor) {
-            let Some(order) = SECTION_ORDER.iter().position(|k| *k == node.kind()) else {
+        let start = self.push_named_children(root, None);
+        for i in start..self.scratch.len() {
+            let node = self.scratch[i];
+            let Some(order) = kinds().sections.iter().position(|k| *k == node.kind_id()) else {
                 continue;
             };
-            let keyword = section_keyword(node.kind());
+            let keyword = section_keyword(SECTION_ORDER[order]);
             let keyword_span = node.child(0).map_or(span(node), span);
             if let Some(first) = seen[order] {
                 self.diagnostics.push(
@@ -212,15 +462,20 @@ impl<'a> Lowerer<'a> {
                 highest = Some((order, node));
             }
             match order {
-                0 => task.name = self.ident(node.child_by_field_id(fields().name.get())),
-                1 => task.environment = self.ident(node.child_by_field_id(fields().name.get())),
+                0 => {
+                    let name = self.find_field(node, fields().name);
+                    task.name = self.ident(name);
+                }
+                1 => {
+                    let name = self.find_field(node, fields().name);
+                    task.environment = self.ident(name);
+                }
                 2 => task.graph = Some(self.graph(node, keyword_span)),
                 3 => task.relations = Some(self.relations(node, keyword_span)),
                 4 => {
+                    let body = self.find_field(node, fields().body);
                     task.global_constraint = Some(GlobalConstraint {
-                        body: node
-                            .child_by_field_id(fields().body.get())
-                            .map(|b| self.constraint(b)),
+                        body: body.map(|b| self.constraint(b)),
                         keyword_span,
                         span: span(node),
                     })
@@ -231,6 +486,7 @@ impl<'a> Lowerer<'a> {
                 }
             }
         }
+        self.scratch.truncate(start);
         let end = Span::empty(self.text.len());
         for (order, required) in [(0, true), (1, true), (2, true), (3, true)] {
             if required && seen[order].is_none() {
@@ -244,48 +500,55 @@ impl<'a> Lowerer<'a> {
         task
     }
 
-    fn graph(&mut self, node: Node<'_>, keyword_span: Span) -> Graph {
+    fn graph(&mut self, node: Node<'t>, keyword_span: Span) -> Graph {
         let mut items = Vec::new();
-        let mut cursor = node.walk();
-        for child in node.named_children(&mut cursor) {
-            match child.kind() {
-                "frame_declaration" => {
-                    let kind_node = child.child_by_field_id(fields().kind.get());
-                    let kind = match kind_node.map(|k| self.text(k)) {
-                        Some("EFFECTOR") => FrameKind::Effector,
-                        Some("OBJECT") => FrameKind::Object,
-                        _ => FrameKind::Auxiliary,
-                    };
-                    let mut c = child.walk();
-                    let names = child
-                        .children_by_field_id(fields().name, &mut c)
-                        .filter_map(|n| self.ident(Some(n)))
-                        .collect();
-                    items.push(GraphItem::Frames(FrameDeclaration {
-                        kind,
-                        kind_span: kind_node.map_or(span(child), span),
-                        names,
-                        span: span(child),
-                    }));
+        let start = self.push_named_children(node, None);
+        for i in start..self.scratch.len() {
+            let child = self.scratch[i];
+            let kind = child.kind_id();
+            if kind == kinds().frame_declaration {
+                let kind_node = self.find_field(child, fields().kind);
+                let kind = match kind_node.map(|k| self.text(k)) {
+                    Some("EFFECTOR") => FrameKind::Effector,
+                    Some("OBJECT") => FrameKind::Object,
+                    _ => FrameKind::Auxiliary,
+                };
+                let names_start = self.push_field_children(child, fields().name);
+                let mut names = Vec::with_capacity(self.scratch.len() - names_start);
+                for j in names_start..self.scratch.len() {
+                    if let Some(name) = self.ident(Some(self.scratch[j])) {
+                        names.push(name);
+                    }
                 }
-                "edge_declaration" => {
-                    let (Some(name), Some(source), Some(target)) = (
-                        self.ident(child.child_by_field_id(fields().name.get())),
-                        self.ident(child.child_by_field_id(fields().source.get())),
-                        self.ident(child.child_by_field_id(fields().target.get())),
-                    ) else {
-                        continue;
-                    };
-                    items.push(GraphItem::Edge(Edge {
-                        name,
-                        source,
-                        target,
-                        span: span(child),
-                    }));
-                }
-                _ => {}
+                self.scratch.truncate(names_start);
+                items.push(GraphItem::Frames(FrameDeclaration {
+                    kind,
+                    kind_span: kind_node.map_or(span(child), span),
+                    names,
+                    span: span(child),
+                }));
+            } else if kind == kinds().edge_declaration {
+                // `name : source -> target`
+                let [name, source, target] = match self.at(child, 5, [0, 2, 4]) {
+                    Some(parts) => parts,
+                    None => {
+                        self.find_fields(child, [fields().name, fields().source, fields().target])
+                    }
+                };
+                let (Some(name), Some(source), Some(target)) =
+                    (self.ident(name), self.ident(source), self.ident(target))
+                else {
+                    continue;
+                };
+                items.push(GraphItem::Edge(Edge {
+                    name,
+                    source,
+                    target,
+                    span: span(child),
+                }));
             }
         }
+        self.scratch.truncate(start);
         Graph {
             items,
             keyword_span,
@@ -293,41 +556,41 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn relations(&mut self, node: Node<'_>, keyword_span: Span) -> Relations {
-        let mut items = Vec::new();
-        let mut cursor = node.walk();
-        for child in node.named_children(&mut cursor) {
-            if child.kind() != "relation_item" {
-                continue;
-            }
-            let Some(name) = self.ident(child.child_by_field_id(fields().name.get())) else {
+    fn relations(&mut self, node: Node<'t>, keyword_span: Span) -> Relations {
+        let start = self.push_named_children(node, Some(kinds().relation_item));
+        let mut items = Vec::with_capacity(self.scratch.len() - start);
+        for i in start..self.scratch.len() {
+            let child = self.scratch[i];
+            // `name : body? termination?`
+            let k = kinds();
+            let fast = match child.child_count() {
+                3 => self.at(child, 3, [0, 2]).and_then(|[name, last]| {
+                    let last = last?;
+                    match last.kind_id() {
+                        id if id == k.comment => None,
+                        id if id == k.termination_clause => Some([name, None, Some(last)]),
+                        _ => Some([name, Some(last), None]),
+                    }
+                }),
+                4 => self
+                    .at(child, 4, [0, 2, 3])
+                    .filter(|[_, body, termination]| {
+                        body.is_some_and(|b| b.kind_id() != k.comment)
+                            && termination.is_some_and(|t| t.kind_id() == k.termination_clause)
+                    }),
+                _ => None,
+            };
+            let [name, body, termination] = match fast {
+                Some(parts) => parts,
+                None => {
+                    self.find_fields(child, [fields().name, fields().body, fields().termination])
+                }
+            };
+            let Some(name) = self.ident(name) else {
                 continue;
             };
-            let body = child
-                .child_by_field_id(fields().body.get())
-                .map(|b| self.constraint(b));
-            let termination = child.child_by_field_id(fields().termination.get()).map(|t| {
-                let mut c = t.walk();
-                let items = t
-                    .named_children(&mut c)
-                    .filter(|i| i.kind() == "termination_item")
-                    .filter_map(|i| {
-                        Some(TerminationItem {
-                            name: self.ident(i.child_by_field_id(fields().name.get()))?,
-                            body: i.child_by_field_id(fields().body.get()).map(|b| self.constraint(b)),
-                            span: span(i),
-                        })
-                    })
-                    .collect::<Vec<_>>();
-                let keyword_span = t.child(0).map_or(span(t), span);
-                if items.is_empty() {
-                    self.diagnostics.push(
-                        Diagnostic::error(codes::EMPTY_TERMINATION.code, keyword_span, "`TERMINATION:` without entries")
-                            .with_help("add entries `NAME : condition`, indented further than the relation's name, or remove `TERMINATION:`"),
-                    );
-                }
-                TerminationClause { items, keyword_span, span: span(t) }
-            });
+            let body = body.map(|b| self.constraint(b));
+            let termination = termination.map(|t| self.termination_clause(t));
             items.push(Relation {
                 name,
                 body,
@@ -335,6 +598,7 @@ impl<'a> Lowerer<'a> {
                 span: span(child),
             });
         }
+        self.scratch.truncate(start);
         Relations {
             items,
             keyword_span,
@@ -342,25 +606,64 @@ impl<'a> Lowerer<'a> {
         }
     }
 
+    fn termination_clause(&mut self, t: Node<'t>) -> TerminationClause {
+        let start = self.push_named_children(t, Some(kinds().termination_item));
+        let mut items = Vec::with_capacity(self.scratch.len() - start);
+        for j in start..self.scratch.len() {
+            let i = self.scratch[j];
+            // `name : body`
+            let [name, body] = match self.at(i, 3, [0, 2]) {
+                Some(parts) => parts,
+                None => self.find_fields(i, [fields().name, fields().body]),
+            };
+            let Some(name) = self.ident(name) else {
+                continue;
+            };
+            items.push(TerminationItem {
+                name,
+                body: body.map(|b| self.constraint(b)),
+                span: span(i),
+            });
+        }
+        self.scratch.truncate(start);
+        let keyword_span = t.child(0).map_or(span(t), span);
+        if items.is_empty() {
+            self.diagnostics.push(
+                Diagnostic::error(codes::EMPTY_TERMINATION.code, keyword_span, "`TERMINATION:` without entries")
+                    .with_help("add entries `NAME : condition`, indented further than the relation's name, or remove `TERMINATION:`"),
+            );
+        }
+        TerminationClause {
+            items,
+            keyword_span,
+            span: span(t),
+        }
+    }
+
     fn termination_conditions(
         &mut self,
-        node: Node<'_>,
+        node: Node<'t>,
         keyword_span: Span,
     ) -> TerminationConditions {
-        let mut cursor = node.walk();
-        let items = node
-            .named_children(&mut cursor)
-            .filter(|i| i.kind() == "overall_condition_item")
-            .filter_map(|i| {
-                Some(OverallItem {
-                    name: self.ident(i.child_by_field_id(fields().name.get()))?,
-                    body: i
-                        .child_by_field_id(fields().body.get())
-                        .map(|b| self.overall(b)),
-                    span: span(i),
-                })
-            })
-            .collect();
+        let start = self.push_named_children(node, Some(kinds().overall_condition_item));
+        let mut items = Vec::with_capacity(self.scratch.len() - start);
+        for j in start..self.scratch.len() {
+            let i = self.scratch[j];
+            // `name : body`
+            let [name, body] = match self.at(i, 3, [0, 2]) {
+                Some(parts) => parts,
+                None => self.find_fields(i, [fields().name, fields().body]),
+            };
+            let Some(name) = self.ident(name) else {
+                continue;
+            };
+            items.push(OverallItem {
+                name,
+                body: body.map(|b| self.overall(b)),
+                span: span(i),
+            });
+        }
+        self.scratch.truncate(start);
         TerminationConditions {
             items,
             keyword_span,
@@ -368,40 +671,42 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn overall(&mut self, node: Node<'_>) -> Overall {
-        let kind = match node.kind() {
-            "end_condition" => {
-                let value = node.child_by_field_id(fields().value.get());
-                let text = value.map_or("1", |v| self.text(v));
-                if text.parse::<f64>().ok() != Some(1.0) {
-                    self.diagnostics.push(
-                        Diagnostic::error(codes::END_CONDITION_NOT_ONE.code, value.map_or(span(node), span), format!("`T = {text}` is not an overall condition"))
-                            .with_help("formal time ends at `T = 1`; other moments are single conditions of a relation (e.g. `DURATION > 20 s`)")
-                            .with_suggestion("write `T = 1`", value.map_or(span(node), span), "1"),
-                    );
-                }
-                OverallKind::End
+    fn overall(&mut self, node: Node<'t>) -> Overall {
+        let k = kinds();
+        let id = node.kind_id();
+        let kind = if id == k.end_condition {
+            let value = self.find_field(node, fields().value);
+            let text = value.map_or("1", |v| self.text(v));
+            if text.parse::<f64>().ok() != Some(1.0) {
+                self.diagnostics.push(
+                    Diagnostic::error(codes::END_CONDITION_NOT_ONE.code, value.map_or(span(node), span), format!("`T = {text}` is not an overall condition"))
+                        .with_help("formal time ends at `T = 1`; other moments are single conditions of a relation (e.g. `DURATION > 20 s`)")
+                        .with_suggestion("write `T = 1`", value.map_or(span(node), span), "1"),
+                );
             }
-            "condition_reference" => match self.ident(node.named_child(0)) {
+            OverallKind::End
+        } else if id == k.condition_reference {
+            match self.ident(node.named_child(0)) {
                 Some(i) => OverallKind::Reference(i),
                 None => OverallKind::Missing,
-            },
-            "not_condition" => OverallKind::Not(Box::new(self.overall_field(node, fields().body))),
-            "parenthesized_condition" => {
-                OverallKind::Paren(Box::new(self.overall_field(node, fields().body)))
             }
-            "binary_condition" => {
-                let left = Box::new(self.overall_field(node, fields().left));
-                let right = Box::new(self.overall_field(node, fields().right));
-                match node
-                    .child_by_field_id(fields().operator.get())
-                    .map(|o| self.text(o))
-                {
-                    Some("AND") => OverallKind::And(left, right),
-                    _ => OverallKind::Or(left, right),
-                }
+        } else if id == k.not_condition {
+            let body = self.find_field(node, fields().body);
+            OverallKind::Not(Box::new(self.overall_or_missing(node, body)))
+        } else if id == k.parenthesized_condition {
+            let body = self.find_field(node, fields().body);
+            OverallKind::Paren(Box::new(self.overall_or_missing(node, body)))
+        } else if id == k.binary_condition {
+            let [left, operator, right] =
+                self.find_fields(node, [fields().left, fields().operator, fields().right]);
+            let left = Box::new(self.overall_or_missing(node, left));
+            let right = Box::new(self.overall_or_missing(node, right));
+            match operator.map(|o| self.text(o)) {
+                Some("AND") => OverallKind::And(left, right),
+                _ => OverallKind::Or(left, right),
             }
-            _ => OverallKind::Missing,
+        } else {
+            OverallKind::Missing
         };
         Overall {
             kind,
@@ -409,8 +714,9 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn overall_field(&mut self, node: Node<'_>, field: FieldId) -> Overall {
-        match node.child_by_field_id(field.get()) {
+    /// `child` lowered, or a missing condition at the end of `node`.
+    fn overall_or_missing(&mut self, node: Node<'t>, child: Option<Node<'t>>) -> Overall {
+        match child {
             Some(n) => self.overall(n),
             None => Overall {
                 kind: OverallKind::Missing,
@@ -419,8 +725,9 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn constraint_field(&mut self, node: Node<'_>, field: FieldId) -> Constraint {
-        match node.child_by_field_id(field.get()) {
+    /// `child` lowered, or a missing constraint at the end of `node`.
+    fn constraint_or_missing(&mut self, node: Node<'t>, child: Option<Node<'t>>) -> Constraint {
+        match child {
             Some(n) => self.constraint(n),
             None => Constraint {
                 kind: ConstraintKind::Missing,
@@ -429,52 +736,105 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    pub fn constraint(&mut self, node: Node<'_>) -> Constraint {
-        let kind = match node.kind() {
-            "binary_constraint" => {
-                let left = Box::new(self.constraint_field(node, fields().left));
-                let right = Box::new(self.constraint_field(node, fields().right));
-                match node
-                    .child_by_field_id(fields().operator.get())
-                    .map(|o| self.text(o))
-                {
-                    Some("AND") => ConstraintKind::And(left, right),
-                    _ => ConstraintKind::Or(left, right),
-                }
+    pub fn constraint(&mut self, node: Node<'t>) -> Constraint {
+        let k = kinds();
+        let id = node.kind_id();
+        let kind = if id == k.binary_constraint {
+            let [left, operator, right] = match self.at(node, 3, [0, 1, 2]) {
+                Some(children) => children,
+                None => self.find_fields(node, [fields().left, fields().operator, fields().right]),
+            };
+            let left = Box::new(self.constraint_or_missing(node, left));
+            let right = Box::new(self.constraint_or_missing(node, right));
+            match operator.map(|o| self.text(o)) {
+                Some("AND") => ConstraintKind::And(left, right),
+                _ => ConstraintKind::Or(left, right),
             }
-            "not_constraint" => {
-                ConstraintKind::Not(Box::new(self.constraint_field(node, fields().body)))
-            }
-            "parenthesized_constraint" => {
-                ConstraintKind::Paren(Box::new(self.constraint_field(node, fields().body)))
-            }
-            "fixed_constraint" => ConstraintKind::Fixed(self.pose_field(node)),
-            "start_constraint" => ConstraintKind::Start(self.pose_field(node)),
-            "goal_constraint" => ConstraintKind::Goal(self.pose_field(node)),
-            "interpolation_constraint" => self.interpolation(node),
-            "comparison_constraint" => {
-                let op_node = node.child_by_field_id(fields().operator.get());
-                ConstraintKind::Compare(Comparison {
-                    left: self.expr_field(node, fields().left),
-                    op: op_node
-                        .and_then(|o| CompareOp::from_text(self.text(o)))
-                        .unwrap_or(CompareOp::Eq),
-                    op_span: op_node.map_or(span(node), span),
-                    right: self.expr_field(node, fields().right),
-                    unit: self.unit(node.child_by_field_id(fields().unit.get())),
-                })
-            }
-            "range_constraint" => ConstraintKind::Range(RangeConstraint {
-                value: self.expr_field(node, fields().value),
-                lower: self.expr_field(node, fields().lower),
-                upper: self.expr_field(node, fields().upper),
-                unit: self.unit(node.child_by_field_id(fields().unit.get())),
-            }),
-            "track_constraint" => match self.ident(node.child_by_field_id(fields().dof.get())) {
+        } else if id == k.not_constraint {
+            let body = match self.at(node, 2, [1]) {
+                Some([body]) => body,
+                None => self.find_field(node, fields().body),
+            };
+            ConstraintKind::Not(Box::new(self.constraint_or_missing(node, body)))
+        } else if id == k.parenthesized_constraint {
+            let body = match self.at(node, 3, [1]) {
+                Some([body]) => body,
+                None => self.find_field(node, fields().body),
+            };
+            ConstraintKind::Paren(Box::new(self.constraint_or_missing(node, body)))
+        } else if id == k.fixed_constraint {
+            ConstraintKind::Fixed(self.pose_field(node))
+        } else if id == k.start_constraint {
+            ConstraintKind::Start(self.pose_field(node))
+        } else if id == k.goal_constraint {
+            ConstraintKind::Goal(self.pose_field(node))
+        } else if id == k.interpolation_constraint {
+            self.interpolation(node)
+        } else if id == k.comparison_constraint {
+            let fast = match node.child_count() {
+                3 => self.at(node, 3, [0, 1, 2]).map(|[l, o, r]| [l, o, r, None]),
+                _ => self
+                    .at(node, 4, [0, 1, 2, 3])
+                    .filter(|c| Self::is_unit(c[3])),
+            };
+            let [left, operator, right, unit] = match fast {
+                Some(children) => children,
+                None => self.find_fields(
+                    node,
+                    [
+                        fields().left,
+                        fields().operator,
+                        fields().right,
+                        fields().unit,
+                    ],
+                ),
+            };
+            ConstraintKind::Compare(Comparison {
+                left: self.expr_or_missing(node, left),
+                op: operator
+                    .and_then(|o| CompareOp::from_text(self.text(o)))
+                    .unwrap_or(CompareOp::Eq),
+                op_span: operator.map_or(span(node), span),
+                right: self.expr_or_missing(node, right),
+                unit: self.unit(unit),
+            })
+        } else if id == k.range_constraint {
+            // `value IN [ lower , upper ] unit?`
+            let fast = match node.child_count() {
+                7 => self.at(node, 7, [0, 3, 5]).map(|[v, l, u]| [v, l, u, None]),
+                _ => self
+                    .at(node, 8, [0, 3, 5, 7])
+                    .filter(|c| Self::is_unit(c[3])),
+            };
+            let [value, lower, upper, unit] = match fast {
+                Some(children) => children,
+                None => self.find_fields(
+                    node,
+                    [
+                        fields().value,
+                        fields().lower,
+                        fields().upper,
+                        fields().unit,
+                    ],
+                ),
+            };
+            ConstraintKind::Range(RangeConstraint {
+                value: self.expr_or_missing(node, value),
+                lower: self.expr_or_missing(node, lower),
+                upper: self.expr_or_missing(node, upper),
+                unit: self.unit(unit),
+            })
+        } else if id == k.track_constraint {
+            let dof = match self.at(node, 4, [2]) {
+                Some([dof]) => dof,
+                None => self.find_field(node, fields().dof),
+            };
+            match self.ident(dof) {
                 Some(dof) => ConstraintKind::Track(dof),
                 None => ConstraintKind::Missing,
-            },
-            _ => ConstraintKind::Missing,
+            }
+        } else {
+            ConstraintKind::Missing
         };
         Constraint {
             kind,
@@ -482,23 +842,25 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn interpolation(&mut self, node: Node<'_>) -> ConstraintKind {
-        let kind_node = node.child_by_field_id(fields().kind.get());
+    fn interpolation(&mut self, node: Node<'t>) -> ConstraintKind {
+        let [kind_node, end] = self.find_fields(node, [fields().kind, fields().end]);
         let kind = kind_node
             .and_then(|k| InterpolationKind::from_keyword(self.text(k)))
             .unwrap_or(InterpolationKind::Linear);
         let kind_span = kind_node.map_or(span(node), span);
-        let mut cursor = node.walk();
-        let pose_nodes: Vec<Node<'_>> = node
-            .children_by_field_id(fields().pose, &mut cursor)
-            .collect();
-        let poses: Vec<Pose> = pose_nodes.into_iter().map(|p| self.pose(p)).collect();
-        if let Some(end) = node.child_by_field_id(fields().end.get()) {
+        let start = self.push_items(node, fields().pose);
+        let mut poses = Vec::with_capacity(self.scratch.len() - start);
+        for i in start..self.scratch.len() {
+            let pose = self.pose(self.scratch[i]);
+            poses.push(pose);
+        }
+        self.scratch.truncate(start);
+        if let Some(end) = end {
             let end_text = self.text(end);
             if !end.is_missing()
                 && !end.has_error()
                 && end_text != "END_INTERPOLATED"
-                && end_text != format!("END_{}", kind.keyword())
+                && end_text.strip_prefix("END_") != Some(kind.keyword())
             {
                 self.diagnostics.push(
                     Diagnostic::error(
@@ -532,8 +894,20 @@ impl<'a> Lowerer<'a> {
         })
     }
 
-    fn pose_field(&mut self, node: Node<'_>) -> Pose {
-        match node.child_by_field_id(fields().value.get()) {
+    fn pose_field(&mut self, node: Node<'t>) -> Pose {
+        // `START : pose`, `GOAL : pose`, `FIXED :? pose` or the pose alone.
+        let last = node.child_count().wrapping_sub(1);
+        let fast = match last {
+            0..=2 => self
+                .at(node, last + 1, [last])
+                .filter(|[p]| p.is_some_and(|p| p.kind_id() == kinds().pose_literal)),
+            _ => None,
+        };
+        let value = match fast {
+            Some([value]) => value,
+            None => self.find_field(node, fields().value),
+        };
+        match value {
             Some(p) => self.pose(p),
             None => Pose {
                 elements: Vec::new(),
@@ -542,12 +916,23 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn pose(&mut self, node: Node<'_>) -> Pose {
-        let mut cursor = node.walk();
-        let element_nodes: Vec<Node<'_>> = node
-            .children_by_field_id(fields().element, &mut cursor)
-            .collect();
-        let elements: Vec<Expr> = element_nodes.into_iter().map(|e| self.expr(e)).collect();
+    /// The expressions under the repeated `field` of `node`.
+    fn exprs(&mut self, node: Node<'t>, field: FieldId) -> Vec<Expr> {
+        let start = self.push_items(node, field);
+        let mut exprs = Vec::with_capacity(self.scratch.len() - start);
+        for i in start..self.scratch.len() {
+            let expr = self.expr(self.scratch[i]);
+            exprs.push(expr);
+        }
+        self.scratch.truncate(start);
+        exprs
+    }
+
+    fn pose(&mut self, node: Node<'t>) -> Pose {
+        let elements = match self.numeric_pose(node) {
+            Some(elements) => elements,
+            None => self.exprs(node, fields().element),
+        };
         if elements.len() != 6 && !node.has_error() {
             self.diagnostics.push(
                 Diagnostic::error(codes::POSE_ARITY.code, span(node), format!("a pose has six values, this one has {}", elements.len()))
@@ -560,6 +945,29 @@ impl<'a> Lowerer<'a> {
         }
     }
 
+    /// The elements of a pose of plain numbers with optional signs, such as
+    /// `(0, -450.5, 100, 0, 0, 90)`, read from the text: most poses are like
+    /// that, and walking the tree's list nodes costs more than the parse of
+    /// the pose. `None` for anything else (comments, units, expressions, a
+    /// number out of range, a syntax error), which the general path lowers.
+    /// Without a syntax error the tree of such a pose is fixed: an element is
+    /// a `number_literal` or a `unary_expression` of one.
+    fn numeric_pose(&self, node: Node<'t>) -> Option<Vec<Expr>> {
+        if !self.fast || node.has_error() {
+            return None;
+        }
+        let start = node.start_byte();
+        let text = self.text(node);
+        let inner = text.strip_prefix('(')?.strip_suffix(')')?;
+        let mut elements = Vec::with_capacity(6);
+        let mut offset = start + 1;
+        for part in inner.split(',') {
+            elements.push(numeric_element(part, offset)?);
+            offset += part.len() + 1;
+        }
+        Some(elements)
+    }
+
     fn unit(&mut self, node: Option<Node<'_>>) -> Option<UnitLit> {
         let node = node?;
         let unit = Unit::parse(self.text(node))?;
@@ -569,8 +977,9 @@ impl<'a> Lowerer<'a> {
         })
     }
 
-    fn expr_field(&mut self, node: Node<'_>, field: FieldId) -> Expr {
-        match node.child_by_field_id(field.get()) {
+    /// `child` lowered, or a missing expression at the end of `node`.
+    fn expr_or_missing(&mut self, node: Node<'t>, child: Option<Node<'t>>) -> Expr {
+        match child {
             Some(n) => self.expr(n),
             None => Expr {
                 kind: ExprKind::Missing,
@@ -579,89 +988,99 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    pub fn expr(&mut self, node: Node<'_>) -> Expr {
-        let kind = match node.kind() {
-            "number_literal" => {
-                let number = node.child_by_field_id(fields().value.get());
-                let text = number.map_or("", |n| self.text(n));
-                let value = match text.parse::<f64>() {
-                    Ok(v) if v.is_finite() => v,
-                    _ => {
-                        if !text.is_empty() {
-                            self.diagnostics.push(
-                                Diagnostic::error(
-                                    codes::NUMBER_OUT_OF_RANGE.code,
-                                    span(node),
-                                    format!("number `{text}` is out of range"),
-                                )
-                                .with_help("numbers must be finite 64-bit floating-point values"),
-                            );
-                        }
-                        0.0
+    pub fn expr(&mut self, node: Node<'t>) -> Expr {
+        let k = kinds();
+        let id = node.kind_id();
+        let kind = if id == k.number_literal {
+            // Without a unit the literal is its number (no child to look up).
+            let [number, unit] = match node.child_count() {
+                1 if self.fast && !node.has_error() => [Some(node), None],
+                _ => match self.at(node, 2, [0, 1]).filter(|c| Self::is_unit(c[1])) {
+                    Some(children) => children,
+                    None => self.find_fields(node, [fields().value, fields().unit]),
+                },
+            };
+            let text = number.map_or("", |n| self.text(n));
+            let value = match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => v,
+                _ => {
+                    if !text.is_empty() {
+                        self.diagnostics.push(
+                            Diagnostic::error(
+                                codes::NUMBER_OUT_OF_RANGE.code,
+                                span(node),
+                                format!("number `{text}` is out of range"),
+                            )
+                            .with_help("numbers must be finite 64-bit floating-point values"),
+                        );
                     }
-                };
-                ExprKind::Number {
-                    value,
-                    unit: self.unit(node.child_by_field_id(fields().unit.get())),
+                    0.0
                 }
+            };
+            ExprKind::Number {
+                value,
+                unit: self.unit(unit),
             }
-            "pi_literal" => ExprKind::Pi,
-            "identifier" => match self.ident(Some(node)) {
+        } else if id == k.pi_literal {
+            ExprKind::Pi
+        } else if id == k.identifier {
+            match self.ident(Some(node)) {
                 Some(i) => ExprKind::Name(i),
                 None => ExprKind::Missing,
-            },
-            "vector_literal" => {
-                let mut cursor = node.walk();
-                let nodes: Vec<Node<'_>> = node
-                    .children_by_field_id(fields().element, &mut cursor)
-                    .collect();
-                let elements: Vec<Expr> = nodes.into_iter().map(|e| self.expr(e)).collect();
-                if elements.len() != 3 && !node.has_error() {
-                    self.diagnostics.push(
-                        Diagnostic::error(codes::VECTOR_ARITY.code, span(node), format!("a vector has three components, this one has {}", elements.len()))
-                            .with_help("write `(x, y, z)`; a pose `(TX, TY, TZ, RX, RY, RZ)` is a constraint of its own, not a value"),
-                    );
-                }
-                ExprKind::Vector(elements)
             }
-            "parenthesized_expression" => {
-                ExprKind::Paren(Box::new(self.expr_field(node, fields().body)))
+        } else if id == k.vector_literal {
+            let elements = self.exprs(node, fields().element);
+            if elements.len() != 3 && !node.has_error() {
+                self.diagnostics.push(
+                    Diagnostic::error(codes::VECTOR_ARITY.code, span(node), format!("a vector has three components, this one has {}", elements.len()))
+                        .with_help("write `(x, y, z)`; a pose `(TX, TY, TZ, RX, RY, RZ)` is a constraint of its own, not a value"),
+                );
             }
-            "unary_expression" => ExprKind::Unary {
-                op: match node
-                    .child_by_field_id(fields().operator.get())
-                    .map(|o| self.text(o))
-                {
+            ExprKind::Vector(elements)
+        } else if id == k.parenthesized_expression {
+            let body = match self.at(node, 3, [1]) {
+                Some([body]) => body,
+                None => self.find_field(node, fields().body),
+            };
+            ExprKind::Paren(Box::new(self.expr_or_missing(node, body)))
+        } else if id == k.unary_expression {
+            let [operator, operand] = match self.at(node, 2, [0, 1]) {
+                Some(children) => children,
+                None => self.find_fields(node, [fields().operator, fields().operand]),
+            };
+            ExprKind::Unary {
+                op: match operator.map(|o| self.text(o)) {
                     Some("+") => UnaryOp::Plus,
                     _ => UnaryOp::Neg,
                 },
-                operand: Box::new(self.expr_field(node, fields().operand)),
-            },
-            "binary_expression" => ExprKind::Binary {
-                op: match node
-                    .child_by_field_id(fields().operator.get())
-                    .map(|o| self.text(o))
-                {
+                operand: Box::new(self.expr_or_missing(node, operand)),
+            }
+        } else if id == k.binary_expression {
+            let [left, operator, right] = match self.at(node, 3, [0, 1, 2]) {
+                Some(children) => children,
+                None => self.find_fields(node, [fields().left, fields().operator, fields().right]),
+            };
+            ExprKind::Binary {
+                op: match operator.map(|o| self.text(o)) {
                     Some("+") => BinaryOp::Add,
                     Some("-") => BinaryOp::Sub,
                     Some("/") => BinaryOp::Div,
                     Some("×") => BinaryOp::Cross,
                     _ => BinaryOp::Mul,
                 },
-                left: Box::new(self.expr_field(node, fields().left)),
-                right: Box::new(self.expr_field(node, fields().right)),
-            },
-            "call_expression" => self.call(node),
-            "member_expression" => {
-                match (
-                    self.ident(node.child_by_field_id(fields().object.get())),
-                    self.ident(node.child_by_field_id(fields().member.get())),
-                ) {
-                    (Some(object), Some(member)) => ExprKind::Member { object, member },
-                    _ => ExprKind::Missing,
-                }
+                left: Box::new(self.expr_or_missing(node, left)),
+                right: Box::new(self.expr_or_missing(node, right)),
             }
-            _ => ExprKind::Missing,
+        } else if id == k.call_expression {
+            self.call(node)
+        } else if id == k.member_expression {
+            let [object, member] = self.member_parts(node);
+            match (self.ident(object), self.ident(member)) {
+                (Some(object), Some(member)) => ExprKind::Member { object, member },
+                _ => ExprKind::Missing,
+            }
+        } else {
+            ExprKind::Missing
         };
         Expr {
             kind,
@@ -669,28 +1088,35 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn call(&mut self, node: Node<'_>) -> ExprKind {
-        let Some(function_node) = node.child_by_field_id(fields().function.get()) else {
+    /// `object . member`.
+    fn member_parts(&mut self, node: Node<'t>) -> [Option<Node<'t>>; 2] {
+        match self.at(node, 3, [0, 2]) {
+            Some(parts) => parts,
+            None => self.find_fields(node, [fields().object, fields().member]),
+        }
+    }
+
+    fn call(&mut self, node: Node<'t>) -> ExprKind {
+        let [function_node, arguments] = match self.at(node, 2, [0, 1]) {
+            Some(children) => children,
+            None => self.find_fields(node, [fields().function, fields().arguments]),
+        };
+        let Some(function_node) = function_node else {
             return ExprKind::Missing;
         };
-        let (qualifier, function) = match function_node.kind() {
-            "member_expression" => (
-                self.ident(function_node.child_by_field_id(fields().object.get())),
-                self.ident(function_node.child_by_field_id(fields().member.get())),
-            ),
-            _ => (None, self.ident(Some(function_node))),
+        let (qualifier, function) = if function_node.kind_id() == kinds().member_expression {
+            let [object, member] = self.member_parts(function_node);
+            (self.ident(object), self.ident(member))
+        } else {
+            (None, self.ident(Some(function_node)))
         };
         let Some(mut function) = function else {
             return ExprKind::Missing;
         };
-        let mut args = Vec::new();
-        if let Some(list) = node.child_by_field_id(fields().arguments.get()) {
-            let mut cursor = list.walk();
-            let nodes: Vec<Node<'_>> = list
-                .children_by_field_id(fields().argument, &mut cursor)
-                .collect();
-            args = nodes.into_iter().map(|a| self.expr(a)).collect();
-        }
+        let mut args = match arguments {
+            Some(list) => self.exprs(list, fields().argument),
+            None => Vec::new(),
+        };
         if qualifier.is_none() {
             let canonical = canonical_function(&function.text);
             if canonical != function.text {
@@ -713,5 +1139,204 @@ impl<'a> Lowerer<'a> {
             function,
             args,
         }
+    }
+}
+
+/// The blanks between tokens (the grammar's extras other than comments).
+fn is_blank(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | b'\r' | b'\x0b' | b'\x0c')
+}
+
+/// Length of the `number` token at the start of `s` (the grammar's
+/// `(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?`), if there is one.
+fn number_length(s: &[u8]) -> Option<usize> {
+    let digits = |from: usize| s[from..].iter().take_while(|b| b.is_ascii_digit()).count();
+    let mut i = digits(0);
+    if s.get(i) == Some(&b'.') {
+        let fraction = digits(i + 1);
+        if i == 0 && fraction == 0 {
+            return None;
+        }
+        i += 1 + fraction;
+    } else if i == 0 {
+        return None;
+    }
+    if matches!(s.get(i), Some(b'e' | b'E')) {
+        let mut j = i + 1;
+        if matches!(s.get(j), Some(b'+' | b'-')) {
+            j += 1;
+        }
+        let exponent = digits(j);
+        if exponent > 0 {
+            i = j + exponent;
+        }
+    }
+    Some(i)
+}
+
+/// One element of a numeric pose: `part` is the text between two commas (or
+/// a parenthesis and a comma), starting at byte `offset`. A number, or `-`/`+`
+/// and a number, with blanks around; `None` for anything else.
+fn numeric_element(part: &str, offset: usize) -> Option<Expr> {
+    let bytes = part.as_bytes();
+    let lead = bytes.iter().take_while(|b| is_blank(**b)).count();
+    let trail = bytes.iter().rev().take_while(|b| is_blank(**b)).count();
+    if lead + trail >= bytes.len() {
+        return None;
+    }
+    let token = &bytes[lead..bytes.len() - trail];
+    let (op, number_start) = match token[0] {
+        b'-' | b'+' => {
+            let blanks = token[1..].iter().take_while(|b| is_blank(**b)).count();
+            (Some(token[0]), 1 + blanks)
+        }
+        _ => (None, 0),
+    };
+    let number = &token[number_start..];
+    if number_length(number)? != number.len() {
+        return None;
+    }
+    let number_text = std::str::from_utf8(number).ok()?;
+    let value = number_text.parse::<f64>().ok().filter(|v| v.is_finite())?;
+    let token_start = offset + lead;
+    let number_span = Span::new(token_start + number_start, token_start + token.len());
+    let literal = Expr {
+        kind: ExprKind::Number { value, unit: None },
+        span: number_span,
+    };
+    Some(match op {
+        None => literal,
+        Some(op) => Expr {
+            kind: ExprKind::Unary {
+                op: if op == b'+' {
+                    UnaryOp::Plus
+                } else {
+                    UnaryOp::Neg
+                },
+                operand: Box::new(literal),
+            },
+            span: Span::new(token_start, token_start + token.len()),
+        },
+    })
+}
+
+#[cfg(test)]
+#[path = "../benches/generate.rs"]
+mod bench_task;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lowers `text` with and without the shortcuts; both must agree.
+    fn check(name: &str, text: &str) {
+        let mut parser = tree_sitter::Parser::new();
+        parser.set_language(&crate::language()).unwrap();
+        let tree = parser.parse(text, None).unwrap();
+        let root = tree.root_node();
+        let mut fast = Lowerer::new(text, root);
+        let fast_ast = fast.task(root);
+        let mut general = Lowerer::new(text, root);
+        general.fast = false;
+        let general_ast = general.task(root);
+        assert_eq!(
+            fast_ast, general_ast,
+            "{name}: the shortcuts change the AST"
+        );
+        assert_eq!(
+            fast.diagnostics, general.diagnostics,
+            "{name}: the shortcuts change the diagnostics"
+        );
+    }
+
+    fn files(dir: &str, extension: &str) -> Vec<(String, String)> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+        let mut out: Vec<(String, String)> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == extension))
+            .map(|p| {
+                (
+                    p.display().to_string(),
+                    std::fs::read_to_string(&p).unwrap(),
+                )
+            })
+            .collect();
+        out.sort();
+        out
+    }
+
+    #[test]
+    fn shortcuts_agree_with_the_general_path_on_files() {
+        let mut inputs = files("../../tasks", "coplan");
+        inputs.extend(files("tests/broken", "coplan"));
+        for (path, corpus) in files("../../tree-sitter-coplan/test/corpus", "txt") {
+            // The input of a case runs from its header to the `---` line.
+            for (i, case) in corpus.split("\n---").enumerate() {
+                let input = case.rsplit("=\n").next().unwrap_or("");
+                inputs.push((format!("{path} case {i}"), input.to_string()));
+            }
+        }
+        for (name, text) in &inputs {
+            check(name, text);
+        }
+    }
+
+    #[test]
+    fn shortcuts_agree_with_the_general_path_on_edited_tasks() {
+        // Every line removed, every word removed, truncated after every word:
+        // syntax errors in all places, next to error-free constructs.
+        for (name, text) in files("../../tasks", "coplan") {
+            let lines: Vec<&str> = text.lines().collect();
+            for k in 0..lines.len() {
+                let mut edited = lines.clone();
+                edited.remove(k);
+                check(&format!("{name} without line {k}"), &edited.join("\n"));
+            }
+            let mut at = 0;
+            for word in text.split_inclusive(char::is_whitespace) {
+                let w = word.trim_end();
+                if !w.is_empty() {
+                    let removed = format!("{}{}", &text[..at], &text[at + w.len()..]);
+                    check(&format!("{name} without the word at {at}"), &removed);
+                    check(
+                        &format!("{name} cut at {}", at + w.len()),
+                        &text[..at + w.len()],
+                    );
+                }
+                at += word.len();
+            }
+        }
+    }
+
+    #[test]
+    fn numeric_poses_read_from_the_text_match_the_tree() {
+        let poses = [
+            "(0, -450.5, 100, 0, 0, 90)",
+            "(1., .5, 1e5, 1E+5, 2.5e-3, 7)",
+            "( - 5 , + 6,\n\t-7\n)",
+            "(1, 2)",
+            "(1, 2, 3, 4, 5, 6, 7, 8)",
+            "(1e999, 0, 0, 0, 0, 0)",
+            "(1, 2 mm, 3, 0, 0, 0)",
+            "(1, # note\n 2, 3, 0, 0, 0)",
+            "(1 + 2, -x, (3), 0, 0, 0)",
+            "(--1, 0, 0, 0, 0, 0)",
+            "(1e, 0, 0, 0, 0, 0)",
+            "(1,, 0, 0, 0, 0)",
+            "(., 0, 0, 0, 0, 0)",
+            "(١, 0, 0, 0, 0, 0)",
+        ];
+        for pose in poses {
+            let text = format!(
+                "TASK: T\nENVIRONMENT: E\nGRAPH:\n  R : A -> B\nRELATIONS:\n  R : START : {pose} AND\n    LINEAR_INTERPOLATED : {pose}, {pose} END_INTERPOLATED\n"
+            );
+            check(pose, &text);
+        }
+    }
+
+    #[test]
+    fn shortcuts_agree_with_the_general_path_on_the_benchmark_task() {
+        check("generated task", &super::bench_task::generated_task(300));
     }
 }
