@@ -63,7 +63,12 @@ function commaSep(rule) {
 module.exports = grammar({
   name: 'coplan',
 
-  extras: $ => [/\s/, $.comment],
+  // Blanks as two patterns, a space and the other blanks (together `\s`): with
+  // one pattern the generated lexer compares every blank against a table of
+  // all the characters that can start a token before it skips it; with the
+  // space on its own, the space (the most frequent character of a task file)
+  // is tested first.
+  extras: $ => [/ /, /[\t\n\r\f\v]+/, $.comment],
 
   externals: $ => [
     // Zero-width token before the name of a relation (layout rule, LANGUAGE.md §2.2).
