@@ -383,8 +383,14 @@ module.exports = grammar({
     )),
 
     // Unicode identifiers (XID_Start XID_Continue* without U+00B7 `·`, which is
-    // the product operator); a hyphen is not part of a name.
-    identifier: _ => /[_\p{L}\p{Nl}][_\p{L}\p{Nl}\p{Mn}\p{Mc}\p{Nd}\p{Pc}]*/,
+    // the product operator); a hyphen is not part of a name. The ASCII
+    // alternative matches nothing the Unicode one does not; it gives ASCII
+    // names their own lexer states, where a character is tested with a few
+    // comparisons instead of a binary search through ~800 Unicode ranges.
+    identifier: _ => token(choice(
+      /[A-Za-z_][A-Za-z0-9_]*/,
+      /[_\p{L}\p{Nl}][_\p{L}\p{Nl}\p{Mn}\p{Mc}\p{Nd}\p{Pc}]*/,
+    )),
 
     comment: _ => token(seq('#', /.*/)),
   },

@@ -1970,7 +1970,7 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
     case 0:
       if (eof) ADVANCE(82);
       if (lookahead == ' ') SKIP(0);
-      if (lookahead == '#') ADVANCE(226);
+      if (lookahead == '#') ADVANCE(227);
       if (lookahead == '(') ADVANCE(105);
       if (lookahead == ')') ADVANCE(106);
       if (lookahead == '*') ADVANCE(130);
@@ -2011,11 +2011,14 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       if (lookahead == 0x2265) ADVANCE(114);
       if (('\t' <= lookahead && lookahead <= '\r')) SKIP(0);
       if (('0' <= lookahead && lookahead <= '9')) ADVANCE(121);
-      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(225);
+      if (('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(226);
       END_STATE();
     case 1:
       if (lookahead == ' ') SKIP(1);
-      if (lookahead == '#') ADVANCE(226);
+      if (lookahead == '#') ADVANCE(227);
       if (lookahead == '(') ADVANCE(105);
       if (lookahead == ')') ADVANCE(106);
       if (lookahead == '+') ADVANCE(129);
@@ -2024,7 +2027,10 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       if (lookahead == '.') ADVANCE(76);
       if (('\t' <= lookahead && lookahead <= '\r')) SKIP(1);
       if (('0' <= lookahead && lookahead <= '9')) ADVANCE(121);
-      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(225);
+      if (('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(226);
       END_STATE();
     case 2:
       if (lookahead == '2') ADVANCE(136);
@@ -2261,7 +2267,7 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
     case 78:
       if (eof) ADVANCE(82);
       if (lookahead == ' ') SKIP(78);
-      if (lookahead == '#') ADVANCE(226);
+      if (lookahead == '#') ADVANCE(227);
       if (lookahead == '(') ADVANCE(105);
       if (lookahead == ')') ADVANCE(106);
       if (lookahead == '*') ADVANCE(130);
@@ -2279,12 +2285,15 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       if (lookahead == 0xd7) ADVANCE(133);
       if (('\t' <= lookahead && lookahead <= '\r')) SKIP(78);
       if (('0' <= lookahead && lookahead <= '9')) ADVANCE(121);
-      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(225);
+      if (('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(226);
       END_STATE();
     case 79:
       if (eof) ADVANCE(82);
       if (lookahead == ' ') SKIP(79);
-      if (lookahead == '#') ADVANCE(226);
+      if (lookahead == '#') ADVANCE(227);
       if (lookahead == '(') ADVANCE(105);
       if (lookahead == ')') ADVANCE(106);
       if (lookahead == '*') ADVANCE(130);
@@ -2325,7 +2334,7 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
     case 80:
       if (eof) ADVANCE(82);
       if (lookahead == ' ') SKIP(80);
-      if (lookahead == '#') ADVANCE(226);
+      if (lookahead == '#') ADVANCE(227);
       if (lookahead == ',') ADVANCE(90);
       if (lookahead == '-') ADVANCE(3);
       if (lookahead == 'E') ADVANCE(178);
@@ -2334,12 +2343,15 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       if (lookahead == 'T') ADVANCE(146);
       if (lookahead == 0x2192) ADVANCE(92);
       if (('\t' <= lookahead && lookahead <= '\r')) SKIP(80);
-      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(225);
+      if (('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(226);
       END_STATE();
     case 81:
       if (eof) ADVANCE(82);
       if (lookahead == ' ') SKIP(81);
-      if (lookahead == '#') ADVANCE(226);
+      if (lookahead == '#') ADVANCE(227);
       if (lookahead == 'A') ADVANCE(177);
       if (lookahead == 'E') ADVANCE(178);
       if (lookahead == 'G') ADVANCE(171);
@@ -2347,7 +2359,10 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       if (lookahead == 'R') ADVANCE(158);
       if (lookahead == 'T') ADVANCE(146);
       if (('\t' <= lookahead && lookahead <= '\r')) SKIP(81);
-      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(225);
+      if (('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_1, 681, lookahead)) ADVANCE(226);
       END_STATE();
     case 82:
       ACCEPT_TOKEN(ts_builtin_sym_end);
@@ -2357,7 +2372,11 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 84:
       ACCEPT_TOKEN(anon_sym_TASK);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 85:
       ACCEPT_TOKEN(anon_sym_COLON);
@@ -2367,14 +2386,22 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 87:
       ACCEPT_TOKEN(anon_sym_ENVIRONMENT);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 88:
       ACCEPT_TOKEN(anon_sym_GRAPH);
       END_STATE();
     case 89:
       ACCEPT_TOKEN(anon_sym_GRAPH);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 90:
       ACCEPT_TOKEN(anon_sym_COMMA);
@@ -2390,12 +2417,19 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 94:
       ACCEPT_TOKEN(anon_sym_RELATIONS);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 95:
       ACCEPT_TOKEN(anon_sym_TERMINATION);
       if (lookahead == '_') ADVANCE(154);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 96:
       ACCEPT_TOKEN(anon_sym_TERMINATION);
@@ -2406,28 +2440,44 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 98:
       ACCEPT_TOKEN(anon_sym_GLOBAL_CONSTRAINT);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 99:
       ACCEPT_TOKEN(anon_sym_TERMINATION_CONDITIONS);
       END_STATE();
     case 100:
       ACCEPT_TOKEN(anon_sym_TERMINATION_CONDITIONS);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 101:
       ACCEPT_TOKEN(anon_sym_OR);
       END_STATE();
     case 102:
       ACCEPT_TOKEN(anon_sym_OR);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 103:
       ACCEPT_TOKEN(anon_sym_AND);
       END_STATE();
     case 104:
       ACCEPT_TOKEN(anon_sym_AND);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 105:
       ACCEPT_TOKEN(anon_sym_LPAREN);
@@ -2470,7 +2520,11 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 117:
       ACCEPT_TOKEN(anon_sym_IN);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 118:
       ACCEPT_TOKEN(anon_sym_u2208);
@@ -2506,7 +2560,7 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 126:
       ACCEPT_TOKEN(anon_sym_u1d40);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 127:
       ACCEPT_TOKEN(anon_sym_DASH);
@@ -2553,12 +2607,20 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       ACCEPT_TOKEN(sym_unit);
       if (lookahead == '/') ADVANCE(74);
       if (lookahead == 'm') ADVANCE(140);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 140:
       ACCEPT_TOKEN(sym_unit);
       if (lookahead == '/') ADVANCE(74);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 141:
       ACCEPT_TOKEN(sym_unit);
@@ -2568,7 +2630,11 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
     case 142:
       ACCEPT_TOKEN(sym_unit);
       if (lookahead == 'm') ADVANCE(144);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 143:
       ACCEPT_TOKEN(sym_unit);
@@ -2576,419 +2642,749 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       END_STATE();
     case 144:
       ACCEPT_TOKEN(sym_unit);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 145:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(205);
       if (lookahead == 'E') ADVANCE(201);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 146:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(205);
       if (lookahead == 'E') ADVANCE(204);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 147:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(199);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 148:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(211);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 149:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(172);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 150:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(163);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 151:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(213);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 152:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'A') ADVANCE(215);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('B' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 153:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'B') ADVANCE(149);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 154:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'C') ADVANCE(198);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 155:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'C') ADVANCE(194);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 156:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'D') ADVANCE(104);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 157:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'D') ADVANCE(168);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 158:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'E') ADVANCE(173);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 159:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'E') ADVANCE(184);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 160:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'H') ADVANCE(89);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 161:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(202);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 162:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(189);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 163:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(187);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 164:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(193);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 165:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(195);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 166:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(196);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 167:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(197);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 168:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(214);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 169:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'I') ADVANCE(190);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 170:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'K') ADVANCE(84);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 171:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'L') ADVANCE(191);
       if (lookahead == 'R') ADVANCE(147);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 172:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'L') ADVANCE(217);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 173:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'L') ADVANCE(148);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 174:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'M') ADVANCE(159);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 175:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'M') ADVANCE(162);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 176:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'M') ADVANCE(169);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 177:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(156);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 178:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(216);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 179:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(117);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 180:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(95);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 181:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(157);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 182:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(206);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 183:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(174);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 184:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(209);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 185:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(208);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 186:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(207);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 187:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(210);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 188:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(218);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 189:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(151);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 190:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'N') ADVANCE(152);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 191:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(153);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 192:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(183);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 193:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(182);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 194:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(185);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 195:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(180);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 196:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(186);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 197:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(188);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 198:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'O') ADVANCE(181);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 199:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'P') ADVANCE(160);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 200:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'R') ADVANCE(102);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 201:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'R') ADVANCE(175);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 202:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'R') ADVANCE(192);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 203:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'R') ADVANCE(150);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 204:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'R') ADVANCE(176);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 205:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'S') ADVANCE(170);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 206:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'S') ADVANCE(94);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 207:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'S') ADVANCE(100);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 208:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'S') ADVANCE(212);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 209:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(87);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 210:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(98);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 211:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(164);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 212:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(203);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 213:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(165);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 214:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(166);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 215:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'T') ADVANCE(167);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 216:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'V') ADVANCE(161);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 217:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == '_') ADVANCE(155);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 218:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == '_') ADVANCE(154);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 219:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'a') ADVANCE(220);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('b' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 220:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'd') ADVANCE(140);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 221:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'e') ADVANCE(222);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 222:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'g') ADVANCE(140);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 223:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'm') ADVANCE(140);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 224:
       ACCEPT_TOKEN(sym_identifier);
       if (lookahead == 'r') ADVANCE(219);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 225:
       ACCEPT_TOKEN(sym_identifier);
-      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(225);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(225);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
       END_STATE();
     case 226:
+      ACCEPT_TOKEN(sym_identifier);
+      if (set_contains(sym_identifier_character_set_2, 795, lookahead)) ADVANCE(226);
+      END_STATE();
+    case 227:
       ACCEPT_TOKEN(sym_comment);
       if (lookahead != 0 &&
-          lookahead != '\n') ADVANCE(226);
+          lookahead != '\n') ADVANCE(227);
       END_STATE();
     default:
       return false;
