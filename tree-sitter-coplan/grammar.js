@@ -60,6 +60,24 @@ function commaSep(rule) {
   return optional(commaSep1(rule));
 }
 
+/**
+ * `, rule` up to `flat` times as nested optionals, then a repetition: the
+ * first items of a list become children of the list itself instead of entries
+ * of tree-sitter's hidden repetition nodes (two reductions per item). Kept
+ * small: items that are not reduced stay on the parse stack, and error
+ * recovery only looks a limited depth down the stack for a place to resume.
+ *
+ * @param {RuleOrLiteral} rule
+ * @param {number} flat
+ * @returns {Rule}
+ */
+function commaTail(rule, flat) {
+  if (flat === 0) {
+    return repeat(seq(',', rule));
+  }
+  return optional(seq(',', rule, commaTail(rule, flat - 1)));
+}
+
 module.exports = grammar({
   name: 'coplan',
 
@@ -245,7 +263,8 @@ module.exports = grammar({
       '(',
       field('element', $._expression),
       ',',
-      commaSep1(field('element', $._expression)),
+      field('element', $._expression),
+      commaTail(field('element', $._expression), 2),
       ')',
     ),
 
@@ -301,7 +320,8 @@ module.exports = grammar({
       '(',
       field('element', $._expression),
       ',',
-      commaSep1(field('element', $._expression)),
+      field('element', $._expression),
+      commaTail(field('element', $._expression), 2),
       ')',
       optional(field('transpose', $.transpose)),
     ),
