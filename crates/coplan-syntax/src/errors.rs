@@ -415,6 +415,11 @@ impl<'a> ErrorCollector<'a> {
             if name.starts_with('_') || matches!(name, "comment" | "ERROR" | "end") {
                 continue;
             }
+            // tree-sitter's helper symbols for repetitions (`pose_literal_repeat1`)
+            // are no construct a user writes.
+            if is_repetition_helper(name) {
+                continue;
+            }
             let described = describe_symbol(name);
             if !names.contains(&described) {
                 names.push(described);
@@ -429,6 +434,13 @@ impl<'a> ErrorCollector<'a> {
             _ => format!("one of {}", names.join(", ")),
         })
     }
+}
+
+/// `name_repeat1`, `name_repeat2`, …: the hidden symbols tree-sitter makes for
+/// `repeat(…)`, which appear among the symbols a parse state accepts.
+fn is_repetition_helper(name: &str) -> bool {
+    name.rsplit_once("_repeat")
+        .is_some_and(|(_, n)| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
 }
 
 fn is_upper_word(word: &str) -> bool {
