@@ -256,3 +256,39 @@ fn time_is_a_coordinate_only_for_time_dependent_tasks() {
         assert_eq!(task.problem.space.time_independent, independent, "{name}");
     }
 }
+
+/// Joint 6 of the PUMA (±266°, wider than a turn) is planned inside the 2π
+/// window centred on its START angle: the world reports START's joints as
+/// the scene does (the window is centred there).
+#[test]
+fn wide_joints_are_planned_in_a_turn_window_around_start() {
+    use coplan_driver::world::Validity;
+    let task = task_of(&text("transport_aus_kiste")).unwrap();
+    let mut world = task.world().unwrap();
+    let start = task.problem.start;
+    let mut scratch = task.scene.scratch();
+    let mut seen = 0;
+    for k in world.state_indices() {
+        let Validity::Valid { q } = world.check(&start, k) else {
+            continue;
+        };
+        let states = world.states(k).unwrap();
+        let grasps = [task.grasps[0].at(0.0), task.grasps[1].at(0.0)];
+        let Validity::Valid { q: plain } =
+            task.scene
+                .check_with_grasps(&mut scratch, states, &start.isometry(), &grasps)
+        else {
+            panic!("the scene disagrees on START");
+        };
+        for arm in 0..2 {
+            for j in 0..6 {
+                assert!(
+                    (q[arm][j] - plain[arm][j]).abs() < 1e-12,
+                    "the window is centred on the START angle: {q:?} vs {plain:?}"
+                );
+            }
+        }
+        seen += 1;
+    }
+    assert!(seen > 0);
+}

@@ -44,4 +44,4 @@ pub use scene::{
 pub use search::{CellIo, CellSearchPath, PROJECT_FILE, StdIo};
 pub use two_arm::{Reason, TwoArmScene, TwoArmScratch, Validity};
 
-pub use coplan_robot::{Arm, Elbow, JointVector, KinematicState, Wrist};
+pub use coplan_robot::{Arm, Elbow, JointKind, JointVector, KinematicState, Wrist};

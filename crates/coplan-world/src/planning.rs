@@ -25,6 +25,7 @@
 //! (the planner measures a step and then checks its end); nothing allocates
 //! per query.
 
+use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
 
 use coplan_plan::{
@@ -52,6 +53,8 @@ struct ArmKinematics {
     dof: usize,
     radii_m: JointVector,
     tool_extent_m: f64,
+    lower_rad: JointVector,
+    upper_rad: JointVector,
     /// Per [`KinematicState::index`]: the joint limits narrowed to the state
     /// ([`Robot::limits_in_state`]), for the repulsive potential.
     state_limits: [(JointVector, JointVector); 8],
@@ -65,12 +68,16 @@ pub enum RadiiOfAction {
     /// ([`coplan_robot::Robot::radii_of_action`]; the seed's `l_i`), widened
     /// by how much a radius can change along the step (see
     /// [`TwoArmWorld::arm_displacement_m`]), so the bound holds exactly, not
-    /// only to first order.
-    #[default]
+    /// only to first order. Not the default: on KISTE the independent walk
+    /// (`coplan-driver`'s `bridge::walk`, rigid-body bound per link) measured
+    /// a step at 10.13 mm against this bound's 10 mm; the two bounds come
+    /// from different geometry (bounding spheres of the links here, the
+    /// collision shapes there).
     AtConfiguration,
     /// Configuration-independent bounds
     /// ([`coplan_robot::Robot::max_radii_of_action`]; valid for steps of any
-    /// size, more conservative).
+    /// size, more conservative; the default).
+    #[default]
     Maximal,
 }
 
@@ -104,6 +111,10 @@ pub struct TwoArmWorld<'a> {
     /// measured from the same configuration many times while it is scaled).
     radii_cache: [[(JointVector, JointVector); CACHE]; 2],
     radii_next: [usize; 2],
+    /// Per composite state and arm: the 2π window of each joint whose range
+    /// is wider than a turn (`None` for the others), see
+    /// [`TwoArmWorld::with_turn_windows`].
+    windows: Vec<[[Option<(f64, f64)>; 6]; 2]>,
 }
 
 impl<'a> TwoArmWorld<'a> {
@@ -111,6 +122,68 @@ impl<'a> TwoArmWorld<'a> {
     pub fn with_radii(mut self, radii: RadiiOfAction) -> Self {
         self.radii = radii;
         self
+    }
+
+    /// Plans joints whose range is wider than a full turn (the PUMA's joint
+    /// 6, ±266°) inside the 2π window centred on their value at `start` (in
+    /// each composite state; moved inside the limits where it would stick
+    /// out).
+    ///
+    /// The inverse kinematics answers angles modulo 2π, so without windows a
+    /// path could turn such a joint continuously past its limit while every
+    /// configuration looks valid (the angle reported modulo 2π lies inside
+    /// the limits). Inside a window the joint's angle is a function of the
+    /// configuration, S2 measures it without the modulo (a crossing of the
+    /// window's edge is a 2π jump, which no step under the guard layer
+    /// makes). Every path of the planner is then continuous in joint space
+    /// and inside the limits. The price: such a joint turns at most ±180°
+    /// from its START value (less where the window had to be moved inside
+    /// the limits). The repulsive potential keeps the joint's own limits
+    /// (with the window's edges as its limits STANGE's direct path was lost:
+    /// 1 of 4 runs instead of 4 of 4).
+    pub fn with_turn_windows(mut self, start: &Config) -> Self {
+        let n = self.scene.composite_states().len();
+        let mut windows = vec![[[None; 6]; 2]; n];
+        for (k, w) in windows.iter_mut().enumerate() {
+            let Some(j) = self.solve(start, KinematicStateIndex(k)) else {
+                continue;
+            };
+            for arm in 0..2 {
+                let a = &self.arms[arm];
+                for i in 0..a.dof {
+                    let (lo, hi) = (a.lower_rad[i], a.upper_rad[i]);
+                    if !a.revolute[i]
+                        || !(hi - lo > TAU + 1e-9)
+                        || !lo.is_finite()
+                        || !hi.is_finite()
+                    {
+                        continue;
+                    }
+                    // The start's angle: its turn inside the limits nearest to
+                    // the middle of the range.
+                    let mid = 0.5 * (lo + hi);
+                    let q = mid + (j[arm][i] - mid + PI).rem_euclid(TAU) - PI;
+                    let c = q.clamp(lo + PI, hi - PI);
+                    w[arm][i] = Some((c - PI, c + PI));
+                }
+            }
+        }
+        self.windows = windows;
+        self
+    }
+
+    /// Moves the joints of `j` with a turn window in state `k` into it.
+    fn into_windows(&self, k: KinematicStateIndex, j: &mut [JointVector; 2]) {
+        let Some(w) = self.windows.get(k.0) else {
+            return;
+        };
+        for arm in 0..2 {
+            for (v, win) in j[arm].iter_mut().zip(&w[arm]) {
+                if let Some((lo, _)) = win {
+                    *v = lo + (*v - lo).rem_euclid(TAU);
+                }
+            }
+        }
     }
 
     /// The world of `scene` (built from `cell` for the scene's object and
@@ -144,6 +217,8 @@ impl<'a> TwoArmWorld<'a> {
                 .map(|state| robot.limits_in_state(state, &lower_rad, &upper_rad));
             arms.push(ArmKinematics {
                 state_limits,
+                lower_rad,
+                upper_rad,
                 base_from_world: r.world_from_base.inverse(),
                 tcp_from_flange: r.flange_from_tcp.inverse(),
                 revolute,
@@ -176,6 +251,7 @@ impl<'a> TwoArmWorld<'a> {
             radii: RadiiOfAction::default(),
             radii_cache: [[([f64::NAN; 6], [0.0; 6]); CACHE]; 2],
             radii_next: [0; 2],
+            windows: Vec::new(),
         })
     }
 
@@ -224,8 +300,16 @@ impl<'a> TwoArmWorld<'a> {
         };
         let grasps = self.grasps_at(q.t);
         self.counters.scene_checks += 1;
-        self.scene
+        match self
+            .scene
             .check_with_grasps(&mut self.scratch, states, &q.isometry(), &grasps)
+        {
+            Validity::Valid { mut q } => {
+                self.into_windows(k, &mut q);
+                Validity::Valid { q }
+            }
+            invalid => invalid,
+        }
     }
 
     /// The joint vectors of both arms at `q` in `k` (inverse kinematics only,
@@ -257,6 +341,7 @@ impl<'a> TwoArmWorld<'a> {
             self.counters.ik_solutions += 1;
             out[i] = arm.robot.solve_in_state(&base_from_flange, states[i])?.q;
         }
+        self.into_windows(k, &mut out);
         Some(out)
     }
 
@@ -278,11 +363,23 @@ impl<'a> TwoArmWorld<'a> {
     /// between the ends. The result never exceeds `D` itself (which is
     /// valid for any step).
     pub fn arm_displacement_m(&mut self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
+        self.arm_step_m(arm, ja, jb, &[false; 6])
+    }
+
+    /// [`TwoArmWorld::arm_displacement_m`]; joints with `raw[i]` (a turn
+    /// window) are measured without the modulo 2π.
+    fn arm_step_m(
+        &mut self,
+        arm: usize,
+        ja: &JointVector,
+        jb: &JointVector,
+        raw: &[bool; 6],
+    ) -> f64 {
         let a = &self.arms[arm];
         let mut delta = [0.0; 6];
         for (i, d) in delta.iter_mut().enumerate().take(a.dof) {
             let mut v = (jb[i] - ja[i]).abs();
-            if a.revolute[i] {
+            if a.revolute[i] && !raw[i] {
                 v %= std::f64::consts::TAU;
                 v = v.min(std::f64::consts::TAU - v);
             }
@@ -346,9 +443,15 @@ impl MotionValidator for TwoArmWorld<'_> {
         let (Some(ja), Some(jb)) = (self.joints(from, state), self.joints(to, state)) else {
             return f64::INFINITY;
         };
+        let raw = |arm: usize| -> [bool; 6] {
+            self.windows
+                .get(state.0)
+                .map_or([false; 6], |w| std::array::from_fn(|i| w[arm][i].is_some()))
+        };
+        let (raw0, raw1) = (raw(0), raw(1));
         d_obj
-            .max(self.arm_displacement_m(0, &ja[0], &jb[0]))
-            .max(self.arm_displacement_m(1, &ja[1], &jb[1]))
+            .max(self.arm_step_m(0, &ja[0], &jb[0], &raw0))
+            .max(self.arm_step_m(1, &ja[1], &jb[1], &raw1))
     }
 }
 

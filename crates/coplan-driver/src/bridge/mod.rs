@@ -215,7 +215,10 @@ impl PlanningTask {
 
     /// The planning world over the scene (one per planning thread).
     pub fn world(&self) -> Result<TwoArmWorld<'_>, coplan_world::SceneError> {
-        TwoArmWorld::new(&self.scene, &self.cell, self.grasps.clone())
+        Ok(
+            TwoArmWorld::new(&self.scene, &self.cell, self.grasps.clone())?
+                .with_turn_windows(&self.problem.start),
+        )
     }
 
     /// Planner options for this task: the defaults with the cell's guard layer.

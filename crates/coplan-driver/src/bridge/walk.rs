@@ -14,6 +14,8 @@
 //!   extent, and the object's bounding-box corners; the largest must stay
 //!   below `d_schutz`;
 //! - checks that the formal time never decreases;
+//! - follows every revolute joint continuously from the start (the nearest
+//!   turn of each new angle) and checks those angles against the limits;
 //!
 //! and between neighbouring configurations it checks `substeps − 1`
 //! interpolated configurations in a scene without guard layer (the guard layer
@@ -86,6 +88,23 @@ pub enum WalkError {
         displacement_m: f64,
         /// The guard layer, m.
         d_schutz_m: f64,
+    },
+    /// Followed continuously from the start, a joint turns beyond its limit
+    /// (the inverse kinematics returns angles modulo 2π inside the limits,
+    /// so a path that turns a wide joint such as the PUMA's joint 6 by more
+    /// than its range looks valid configuration by configuration).
+    #[error(
+        "configuration {index}: `{robot}` joint {joint}, followed from the start, turns to {value_deg:.1}° beyond its limits"
+    )]
+    JointTurnsBeyondLimit {
+        /// Index of the path configuration.
+        index: usize,
+        /// The arm.
+        robot: String,
+        /// The joint, 1-based.
+        joint: usize,
+        /// The continuous angle, degrees.
+        value_deg: f64,
     },
     /// Formal time decreased.
     #[error("configurations {index}→{}: formal time runs backwards", index + 1)]
@@ -179,6 +198,7 @@ pub fn validate_path(
     let mut samples = 0;
     let mut max_disp: f64 = 0.0;
     let mut prev: Option<(Config, [JointVector; 2], [Vec<Pose>; 2])> = None;
+    let mut unwrapped: [JointVector; 2] = [[0.0; 6]; 2];
     for (index, q) in path.configs.iter().enumerate() {
         let pose = q.isometry();
         let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
@@ -217,6 +237,30 @@ pub fn validate_path(
                 .check_with_grasps(&mut scratch, states, &pose, &grasps)
         {
             return Err(invalid(index, 0.0, &reason));
+        }
+        // Every joint followed continuously (the nearest turn of each new
+        // angle to the previous continuous one) stays inside its limits.
+        for arm in 0..2 {
+            let r = cell_robots[arm].ok_or(WalkError::UnknownState(path.state.0))?;
+            let (lower, upper) = (r.lower_rad(), r.upper_rad());
+            for (i, joint) in r.robot.joints().iter().enumerate().take(6) {
+                if joint.kind == coplan_world::JointKind::Prismatic {
+                    continue;
+                }
+                let v = match &prev {
+                    Some(_) => continuous_angle(unwrapped[arm][i], joints[arm][i]),
+                    None => joints[arm][i],
+                };
+                if v < lower[i] - 1e-9 || v > upper[i] + 1e-9 {
+                    return Err(WalkError::JointTurnsBeyondLimit {
+                        index,
+                        robot: task.robots[arm].clone(),
+                        joint: i + 1,
+                        value_deg: v.to_degrees(),
+                    });
+                }
+                unwrapped[arm][i] = v;
+            }
         }
         if let Some((p, _, plinks)) = &prev {
             if q.t < p.t {
@@ -267,10 +311,40 @@ pub fn validate_path(
     })
 }
 
+/// The turn of `angle` nearest to the continuous angle `previous`.
+fn continuous_angle(previous: f64, angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    previous + (angle - previous + PI).rem_euclid(TAU) - PI
+}
+
 fn invalid(index: usize, fraction: f64, reason: &Reason) -> WalkError {
     WalkError::Invalid {
         index,
         fraction,
         reason: reason.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::continuous_angle;
+
+    #[test]
+    fn joints_are_followed_through_the_turn() {
+        let deg = f64::to_radians;
+        // 250° → the solver reports −100° (inside ±266°): followed, 260°.
+        let a = continuous_angle(deg(250.0), deg(-100.0));
+        assert!((a - deg(260.0)).abs() < 1e-12, "{}", a.to_degrees());
+        // A full sweep in 10° steps accumulates 360°.
+        let mut u = 0.0;
+        for k in 1..=36 {
+            let reported = (deg(10.0 * k as f64) + std::f64::consts::PI)
+                .rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            u = continuous_angle(u, reported);
+        }
+        assert!((u - deg(360.0)).abs() < 1e-9, "{}", u.to_degrees());
+        // Small steps either way stay small.
+        assert!((continuous_angle(deg(-179.0), deg(179.0)) - deg(-181.0)).abs() < 1e-12);
     }
 }
