@@ -60,6 +60,10 @@ struct ArmKinematics {
     state_limits: [(JointVector, JointVector); 8],
 }
 
+/// Per arm and joint: the 2π window `(lower, upper)` of a joint wider than a
+/// turn, `None` for the others.
+type ArmWindows = [[Option<(f64, f64)>; 6]; 2];
+
 /// Which radii of action S2 uses (seed 6.6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
@@ -114,7 +118,7 @@ pub struct TwoArmWorld<'a> {
     /// Per composite state and arm: the 2π window of each joint whose range
     /// is wider than a turn (`None` for the others), see
     /// [`TwoArmWorld::with_turn_windows`].
-    windows: Vec<[[Option<(f64, f64)>; 6]; 2]>,
+    windows: Vec<ArmWindows>,
 }
 
 impl<'a> TwoArmWorld<'a> {
@@ -152,10 +156,7 @@ impl<'a> TwoArmWorld<'a> {
                 let a = &self.arms[arm];
                 for i in 0..a.dof {
                     let (lo, hi) = (a.lower_rad[i], a.upper_rad[i]);
-                    if !a.revolute[i]
-                        || !(hi - lo > TAU + 1e-9)
-                        || !lo.is_finite()
-                        || !hi.is_finite()
+                    if !a.revolute[i] || hi - lo <= TAU + 1e-9 || !lo.is_finite() || !hi.is_finite()
                     {
                         continue;
                     }
@@ -173,7 +174,7 @@ impl<'a> TwoArmWorld<'a> {
     }
 
     /// Moves the joints of `j` with a turn window in state `k` into it.
-    fn into_windows(&self, k: KinematicStateIndex, j: &mut [JointVector; 2]) {
+    fn place_in_windows(&self, k: KinematicStateIndex, j: &mut [JointVector; 2]) {
         let Some(w) = self.windows.get(k.0) else {
             return;
         };
@@ -305,7 +306,7 @@ impl<'a> TwoArmWorld<'a> {
             .check_with_grasps(&mut self.scratch, states, &q.isometry(), &grasps)
         {
             Validity::Valid { mut q } => {
-                self.into_windows(k, &mut q);
+                self.place_in_windows(k, &mut q);
                 Validity::Valid { q }
             }
             invalid => invalid,
@@ -341,7 +342,7 @@ impl<'a> TwoArmWorld<'a> {
             self.counters.ik_solutions += 1;
             out[i] = arm.robot.solve_in_state(&base_from_flange, states[i])?.q;
         }
-        self.into_windows(k, &mut out);
+        self.place_in_windows(k, &mut out);
         Some(out)
     }
 
