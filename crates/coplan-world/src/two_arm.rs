@@ -331,6 +331,14 @@ impl TwoArmScene {
                 let world_from_flange = arm.world_from_base * arm.robot.forward(qi);
                 scratch.placement.set(t, world_from_flange);
             }
+            arm.robot.link_poses(qi, &mut scratch.link_poses);
+            for (body, base_from_link) in arm.link_bodies.iter().zip(&scratch.link_poses) {
+                if let Some(body) = body {
+                    scratch
+                        .placement
+                        .set(*body, arm.world_from_base * base_from_link);
+                }
+            }
         }
         scratch.placement.set(self.object_body, *world_from_object);
     }

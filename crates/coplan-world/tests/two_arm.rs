@@ -115,3 +115,34 @@ fn guard_layer_turns_a_near_miss_into_a_collision() {
     let c = thin.clearance(&mut thin.scratch(), &q, &pose).unwrap();
     assert!(c.distance_m <= 0.030 + 1e-9, "{c:?}");
 }
+
+#[test]
+fn clearance_and_collision_only_place_the_links_themselves() {
+    // Both take joint vectors: their answer must not depend on the link
+    // poses a scratch kept from an earlier check.
+    let s = scene(0.01);
+    let pose = pose_from_language(&[0.0, 0.0, 800.0, 0.0, 0.0, 0.0]);
+    let other = pose_from_language(&[100.0, -150.0, 900.0, 0.0, 0.0, 30.0]);
+    let mut scratch = s.scratch();
+    let state = s
+        .composite_states()
+        .iter()
+        .find(|k| s.check(&mut scratch, **k, &pose).is_valid())
+        .copied()
+        .unwrap();
+    let Validity::Valid { q } = s.check(&mut scratch, state, &pose) else {
+        unreachable!()
+    };
+    let reference = s.clearance(&mut scratch, &q, &pose).unwrap();
+    // a fresh scratch, and one that last saw another pose
+    let mut stale = s.scratch();
+    let _ = s.check(&mut stale, state, &other);
+    for mut sc in [s.scratch(), stale] {
+        let c = s.clearance(&mut sc, &q, &pose).unwrap();
+        assert!(
+            (c.distance_m - reference.distance_m).abs() < 1e-12,
+            "{c:?} vs {reference:?}"
+        );
+        assert_eq!(s.collision_only(&mut sc, &q, &pose), None);
+    }
+}
