@@ -332,7 +332,7 @@ fn main() {
                         du *= 1.3;
                     }
                 }
-                report(&task.state_name(k), u, &trace, fail);
+                report(&task.state_name(k), (u - 1.0).max(0.0), &trace, fail);
                 println!(
                     "    {} configurations, {checks} checks, largest step {:.2} mm (guard layer {:.0} mm), smallest clearance margin {:.1} mm",
                     trace.len(),
