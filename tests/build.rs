@@ -11,11 +11,11 @@ use coplan_driver::verify;
 
 /// The planning tasks that plan at the default seed today, built once for
 /// the tests below.
-const TASKS: [&str; 3] = ["stange", "stange_tisch", "transport_aus_kiste"];
+const TASKS: [&str; 4] = ["stange", "stange_tisch", "transport", "transport_aus_kiste"];
 
-/// The planning tasks whose plan the planner does not find yet (issue 5;
-/// docs/benchmarks.md, Planner): tested by the ignored tests at the end.
-const NOT_YET_PLANNED: [&str; 2] = ["platte", "transport"];
+/// The planning task whose plan the planner does not find yet (issue 5;
+/// docs/benchmarks.md, Planner): tested by the ignored test below.
+const NOT_YET_PLANNED: [&str; 1] = ["platte"];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -123,8 +123,8 @@ fn planned_tasks_build_in_every_format_and_verify() {
 }
 
 #[test]
-#[ignore = "PLATTE and TRANSPORT do not plan yet (issue 5; docs/benchmarks.md, Planner)"]
-fn platte_and_transport_build_in_every_format_and_verify() {
+#[ignore = "PLATTE does not plan yet (issue 5; docs/benchmarks.md, Planner)"]
+fn platte_builds_in_every_format_and_verifies() {
     let f = build_all(&NOT_YET_PLANNED);
     all_formats_verify(&f, &NOT_YET_PLANNED);
     let dir = &f.out;
@@ -138,7 +138,7 @@ fn platte_and_transport_build_in_every_format_and_verify() {
         .unwrap_or_else(|e| panic!("{task}: {e}"));
         assert_eq!(n, program.trajectory.samples.len());
     }
-    plot_has_one_svg_per_robot(dir, "transport");
+    plot_has_one_svg_per_robot(dir, "platte");
 }
 
 #[test]
@@ -333,11 +333,11 @@ fn snapshots_of_two_programs() {
     }
 }
 
-/// TRANSPORT's plot is checked by the ignored test above until it plans; the
-/// same check runs on TRANSPORT_AUS_KISTE (the same block, grasps and cell
-/// family) in the default run.
+/// `--plot` writes one SVG per robot (issue: checked on TRANSPORT), and on
+/// the transport from the box.
 #[test]
-fn plot_has_one_svg_per_robot_for_the_transport_from_the_box() {
+fn plot_has_one_svg_per_robot_for_transport() {
+    plot_has_one_svg_per_robot(built("transport"), "transport");
     plot_has_one_svg_per_robot(built("transport_aus_kiste"), "transport_aus_kiste");
 }
 
