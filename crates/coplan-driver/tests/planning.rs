@@ -172,11 +172,12 @@ fn every_returned_path_passes_the_independent_walk() {
 
 /// The target of the planner (issue: every seed task in every run): three
 /// seeds per task under a deterministic check budget, each path through the
-/// independent walk. Not met yet for PLATTE and TRANSPORT (docs/benchmarks.md,
+/// independent walk. Not met yet for PLATTE, and TRANSPORT and KISTE plan in
+/// 60–70 % of the runs (docs/benchmarks.md,
 /// Planner), hence ignored; `cargo test -p coplan-driver --test planning --
 /// --ignored` runs it.
 #[test]
-#[ignore = "PLATTE and TRANSPORT do not plan reliably yet (docs/benchmarks.md, Planner)"]
+#[ignore = "PLATTE does not plan and TRANSPORT/KISTE not in every run yet (docs/benchmarks.md, Planner)"]
 fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {
     let mut failures = Vec::new();
     for name in TASKS {
