@@ -606,8 +606,15 @@ impl<'a, 't> Lowerer<'a, 't> {
         }
     }
 
-    fn termination_clause(&mut self, t: Node<'t>) -> TerminationClause {
-        let start = self.push_named_children(t, Some(kinds().termination_item));
+    /// The `name : body` children of `node` of kind `kind`, each made into
+    /// an item by `make` (entries without a name are skipped).
+    fn named_items<T>(
+        &mut self,
+        node: Node<'t>,
+        kind: u16,
+        make: impl Fn(&mut Self, Ident, Option<Node<'t>>, Span) -> T,
+    ) -> Vec<T> {
+        let start = self.push_named_children(node, Some(kind));
         let mut items = Vec::with_capacity(self.scratch.len() - start);
         for j in start..self.scratch.len() {
             let i = self.scratch[j];
@@ -619,13 +626,20 @@ impl<'a, 't> Lowerer<'a, 't> {
             let Some(name) = self.ident(name) else {
                 continue;
             };
-            items.push(TerminationItem {
-                name,
-                body: body.map(|b| self.constraint(b)),
-                span: span(i),
-            });
+            items.push(make(self, name, body, span(i)));
         }
         self.scratch.truncate(start);
+        items
+    }
+
+    fn termination_clause(&mut self, t: Node<'t>) -> TerminationClause {
+        let items = self.named_items(t, kinds().termination_item, |this, name, body, span| {
+            TerminationItem {
+                name,
+                body: body.map(|b| this.constraint(b)),
+                span,
+            }
+        });
         let keyword_span = t.child(0).map_or(span(t), span);
         if items.is_empty() {
             self.diagnostics.push(
@@ -645,25 +659,15 @@ impl<'a, 't> Lowerer<'a, 't> {
         node: Node<'t>,
         keyword_span: Span,
     ) -> TerminationConditions {
-        let start = self.push_named_children(node, Some(kinds().overall_condition_item));
-        let mut items = Vec::with_capacity(self.scratch.len() - start);
-        for j in start..self.scratch.len() {
-            let i = self.scratch[j];
-            // `name : body`
-            let [name, body] = match self.at(i, 3, [0, 2]) {
-                Some(parts) => parts,
-                None => self.find_fields(i, [fields().name, fields().body]),
-            };
-            let Some(name) = self.ident(name) else {
-                continue;
-            };
-            items.push(OverallItem {
+        let items = self.named_items(
+            node,
+            kinds().overall_condition_item,
+            |this, name, body, span| OverallItem {
                 name,
-                body: body.map(|b| self.overall(b)),
-                span: span(i),
-            });
-        }
-        self.scratch.truncate(start);
+                body: body.map(|b| this.overall(b)),
+                span,
+            },
+        );
         TerminationConditions {
             items,
             keyword_span,

@@ -331,19 +331,13 @@ impl TwoArmScene {
                 let world_from_flange = arm.world_from_base * arm.robot.forward(qi);
                 scratch.placement.set(t, world_from_flange);
             }
-            arm.robot.link_poses(qi, &mut scratch.link_poses);
-            for (body, base_from_link) in arm.link_bodies.iter().zip(&scratch.link_poses) {
-                if let Some(body) = body {
-                    scratch
-                        .placement
-                        .set(*body, arm.world_from_base * base_from_link);
-                }
-            }
         }
+        self.place_links(scratch, q);
         scratch.placement.set(self.object_body, *world_from_object);
     }
 
-    fn collide(&self, scratch: &mut TwoArmScratch, q: &[JointVector; 2]) -> Option<Reason> {
+    /// Places the link bodies of both arms at the joint vectors `q`.
+    fn place_links(&self, scratch: &mut TwoArmScratch, q: &[JointVector; 2]) {
         for (arm, qi) in self.arms.iter().zip(q) {
             arm.robot.link_poses(qi, &mut scratch.link_poses);
             for (body, base_from_link) in arm.link_bodies.iter().zip(&scratch.link_poses) {
@@ -354,6 +348,10 @@ impl TwoArmScene {
                 }
             }
         }
+    }
+
+    fn collide(&self, scratch: &mut TwoArmScratch, q: &[JointVector; 2]) -> Option<Reason> {
+        self.place_links(scratch, q);
         self.scene
             .first_collision_after_update(&mut scratch.placement)
             .map(|(a, b)| Reason::Collision {
