@@ -311,13 +311,12 @@ mod tests {
 
     #[test]
     fn plannable_task_is_planned_and_reported_at_its_object_relation() {
-        // TRANSPORT does not plan within a short budget yet (docs/benchmarks.md,
-        // Planner): the outcome is a plan or a planning error at the task's
-        // object relation, never "unavailable".
+        // TRANSPORT plans at seed 0 (0.2 s in a release build); the budget
+        // is a guard for slow debug builds, not the limit.
         let text = transport();
         let options = PlanOptions {
-            time_budget: Duration::from_secs(2),
-            seed: 1,
+            time_budget: Duration::from_secs(120),
+            seed: 0,
         };
         let out = plan_source(
             &text,
@@ -326,22 +325,14 @@ mod tests {
             &options,
             &AtomicBool::new(false),
         );
-        match &out {
-            PlanOutcome::Planned(report) => {
-                assert!(text[report.anchor.start..report.anchor.end].starts_with("Transport"));
-                assert!(report.validity_checks > 0 && report.path_configs > 1);
-                let d = out.diagnostics();
-                assert_eq!(d.len(), 1);
-                assert_eq!(d[0].code.code, "CP5100");
-            }
-            PlanOutcome::Failed { diagnostics } => {
-                assert!(
-                    diagnostics[0].code.code.starts_with("CP5"),
-                    "{diagnostics:?}"
-                );
-            }
-            other => panic!("{other:?}"),
-        }
+        let PlanOutcome::Planned(report) = &out else {
+            panic!("{out:?}");
+        };
+        assert!(text[report.anchor.start..report.anchor.end].starts_with("Transport"));
+        assert!(report.validity_checks > 0 && report.path_configs > 1);
+        let d = out.diagnostics();
+        assert_eq!(d.len(), 1);
+        assert_eq!(d[0].code.code, "CP5100");
     }
 
     #[test]

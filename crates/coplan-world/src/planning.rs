@@ -364,23 +364,23 @@ impl<'a> TwoArmWorld<'a> {
     /// between the ends. The result never exceeds `D` itself (which is
     /// valid for any step).
     pub fn arm_displacement_m(&mut self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
-        self.arm_step_m(arm, ja, jb, &[false; 6])
+        self.arm_step_m(arm, ja, jb, &[None; 6])
     }
 
-    /// [`TwoArmWorld::arm_displacement_m`]; joints with `raw[i]` (a turn
-    /// window) are measured without the modulo 2π.
+    /// [`TwoArmWorld::arm_displacement_m`]; joints with a turn window are
+    /// measured without the modulo 2π.
     fn arm_step_m(
         &mut self,
         arm: usize,
         ja: &JointVector,
         jb: &JointVector,
-        raw: &[bool; 6],
+        windows: &[Option<(f64, f64)>; 6],
     ) -> f64 {
         let a = &self.arms[arm];
         let mut delta = [0.0; 6];
         for (i, d) in delta.iter_mut().enumerate().take(a.dof) {
             let mut v = (jb[i] - ja[i]).abs();
-            if a.revolute[i] && !raw[i] {
+            if a.revolute[i] && windows[i].is_none() {
                 v %= std::f64::consts::TAU;
                 v = v.min(std::f64::consts::TAU - v);
             }
@@ -444,15 +444,10 @@ impl MotionValidator for TwoArmWorld<'_> {
         let (Some(ja), Some(jb)) = (self.joints(from, state), self.joints(to, state)) else {
             return f64::INFINITY;
         };
-        let raw = |arm: usize| -> [bool; 6] {
-            self.windows
-                .get(state.0)
-                .map_or([false; 6], |w| std::array::from_fn(|i| w[arm][i].is_some()))
-        };
-        let (raw0, raw1) = (raw(0), raw(1));
+        let w = self.windows.get(state.0).copied().unwrap_or([[None; 6]; 2]);
         d_obj
-            .max(self.arm_step_m(0, &ja[0], &jb[0], &raw0))
-            .max(self.arm_step_m(1, &ja[1], &jb[1], &raw1))
+            .max(self.arm_step_m(0, &ja[0], &jb[0], &w[0]))
+            .max(self.arm_step_m(1, &ja[1], &jb[1], &w[1]))
     }
 }
 
@@ -519,4 +514,51 @@ pub fn bounding_corners(solids: &[Solid]) -> Vec<Point3<f64>> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::CellSearchPath;
+    use std::path::PathBuf;
+
+    /// A joint with a turn window is measured without the modulo 2π: two
+    /// joint vectors 0.1 rad apart on the circle but on either side of the
+    /// window's edge are a (2π − 0.1) rad step, while the plain measure
+    /// calls them 0.1 rad apart; and angles are moved into the window.
+    #[test]
+    fn a_turn_window_edge_is_a_full_turn_for_s2() {
+        let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+        let cell = CellSearchPath::new()
+            .without_builtin()
+            .with_dir(fixtures)
+            .load("Testzelle")
+            .unwrap();
+        let block = cell.object("Block").unwrap();
+        let grasps = [block.frames["Griff_1"], block.frames["Griff_2"]];
+        let scene = TwoArmScene::new(&cell, "Block", ["Arm_1", "Arm_2"], grasps, 0.01).unwrap();
+        let mut world = TwoArmWorld::new(
+            &scene,
+            &cell,
+            [PoseCurve::Fixed(grasps[0]), PoseCurve::Fixed(grasps[1])],
+        )
+        .unwrap();
+        let lo = -PI + 0.1;
+        let mut window = [[None; 6]; 2];
+        window[0][5] = Some((lo, lo + TAU));
+        world.windows = vec![window; scene.composite_states().len()];
+
+        let ja = [0.0, 0.0, 0.0, 0.0, 0.0, PI + 0.05];
+        let jb = [0.0, 0.0, 0.0, 0.0, 0.0, -PI + 0.15];
+        let plain = world.arm_displacement_m(0, &ja, &jb);
+        let windowed = world.arm_step_m(0, &ja, &jb, &window[0]);
+        let l6 = world.arms[0].radii_m[5];
+        assert!((plain - l6 * 0.1).abs() < 1e-9, "{plain} vs {}", l6 * 0.1);
+        assert!((windowed - l6 * (TAU - 0.1)).abs() < 1e-9, "{windowed}");
+
+        let mut j = [[0.0, 0.0, 0.0, 0.0, 0.0, 3.0 * PI + 0.05], [0.0; 6]];
+        world.place_in_windows(KinematicStateIndex(0), &mut j);
+        assert!((j[0][5] - (PI + 0.05)).abs() < 1e-12, "{}", j[0][5]);
+        assert_eq!(j[1], [0.0; 6]);
+    }
 }
