@@ -37,11 +37,46 @@ fn task_of(text: &str) -> Result<PlanningTask, Vec<coplan_driver::diagnostics::D
 fn every_seed_task_becomes_a_planning_problem() {
     for name in TASKS {
         let task = task_of(&text(name)).unwrap_or_else(|d| panic!("{name}: {d:?}"));
+        // PLATTE's tool frame turns 270° about the plate's normal: both
+        // ends' turn windows of each arm's joint 6 (2 × 2) per composite
+        // state, and rotation weighted less (half of the time axis for the
+        // whole turn); the others turn no grasp.
+        let turn = coplan_driver::bridge::total_turn_rad(&task.grasps[1]);
+        let (windows, turn_deg) = if name == "platte" {
+            (4, 270.0)
+        } else {
+            (1, 0.0)
+        };
+        assert!(
+            (turn.to_degrees() - turn_deg).abs() < 1e-6,
+            "{name}: {}",
+            turn.to_degrees()
+        );
         assert_eq!(
             task.problem.states.len(),
-            64,
-            "{name}: 8 × 8 composite states"
+            64 * windows,
+            "{name}: 8 × 8 composite states × {windows}"
         );
+        assert_eq!(task.planning_states.len(), task.problem.states.len());
+        let expected_scale = if name == "platte" { 0.5 / turn } else { 0.3 };
+        assert!(
+            (task.problem.space.rotation_scale_m_per_rad - expected_scale).abs() < 1e-12,
+            "{name}"
+        );
+        if name == "platte" {
+            let deg = f64::to_radians;
+            for p in &task.planning_states {
+                for arm in 0..2 {
+                    let (lo, hi) = p.windows[arm][5].expect("joint 6 has a window");
+                    assert!((hi - lo - std::f64::consts::TAU).abs() < 1e-9);
+                    assert!(
+                        (lo - deg(-266.0)).abs() < 1e-9 || (hi - deg(266.0)).abs() < 1e-9,
+                        "{lo} {hi}"
+                    );
+                    assert!(p.windows[arm][..5].iter().all(Option::is_none));
+                }
+            }
+        }
         assert_eq!(task.problem.start.t, 0.0);
         assert_eq!(task.problem.goal.time(), Some(1.0), "{name}");
         let moving = !task.grasps[0].is_constant() || !task.grasps[1].is_constant();

@@ -36,7 +36,10 @@ pub use cspace::{
 };
 pub use curve::{DofFunction, InterpolatedCurve, Interpolation, PoseCurve, pose_from_dofs};
 pub use geometry::{Geometry, Solid, obj_vertices};
-pub use planning::{RadiiOfAction, TwoArmWorld, WorldCounters, bounding_corners};
+pub use planning::{
+    ArmWindows, PlanningState, RadiiOfAction, TurnWindows, TwoArmWorld, WorldCounters,
+    bounding_corners,
+};
 pub use pose::{Pose, pose_from_language, pose_to_language, rotation_from_language_deg};
 pub use scene::{
     BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,

@@ -62,7 +62,67 @@ struct ArmKinematics {
 
 /// Per arm and joint: the 2π window `(lower, upper)` of a joint wider than a
 /// turn, `None` for the others.
-type ArmWindows = [[Option<(f64, f64)>; 6]; 2];
+pub type ArmWindows = [[Option<(f64, f64)>; 6]; 2];
+
+/// Which 2π windows a joint wider than a full turn is planned in (see
+/// [`TwoArmWorld::with_turn_windows`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum TurnWindows {
+    /// One window per composite state, centred on the joint's START angle
+    /// (moved inside the limits where it would stick out): the joint turns
+    /// at most ±180° from START. One planner state per composite state.
+    #[default]
+    AroundStart,
+    /// Two windows per such joint, the lowest `[lower, lower + 2π)` and the
+    /// highest `(upper − 2π, upper]` of its range, each combination of them
+    /// a planner state of its own (seed 6.7.3 plans one graph per state):
+    /// the joint may turn through nearly its whole range (the PUMA's joint
+    /// 6: 352° of 532°), at the price of more graphs.
+    BothEnds,
+}
+
+/// A state of the planner ([`KinematicStateIndex`] indexes the world's
+/// [`TwoArmWorld::planning_states`]): a composite kinematic state of the
+/// scene and the turn window of every joint wider than a full turn.
+///
+/// The inverse kinematics answers a joint angle only modulo 2π; inside a
+/// window the angle is a function of the configuration, so a path in one
+/// planner state is continuous in joint space, and a joint can leave its
+/// window only by a 2π jump, which no step under the guard layer makes (the
+/// windows are sheets of the covering of the circle, like the seed's
+/// kinematic states are branches of the inverse kinematics).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanningState {
+    /// Index into [`TwoArmScene::composite_states`].
+    pub composite: usize,
+    /// Both arms' kinematic states.
+    pub states: [KinematicState; 2],
+    /// The windows, per arm and joint (`None`: measured modulo 2π).
+    pub windows: ArmWindows,
+}
+
+impl PlanningState {
+    /// `"joint 6 in [-86°, 266°]"` per windowed joint of `arm`, comma
+    /// separated (empty without windows).
+    pub fn window_label(&self, arm: usize) -> String {
+        self.windows[arm]
+            .iter()
+            .enumerate()
+            .filter_map(|(i, w)| {
+                w.map(|(lo, hi)| {
+                    format!(
+                        "joint {} in [{:.0}°, {:.0}°]",
+                        i + 1,
+                        lo.to_degrees(),
+                        hi.to_degrees()
+                    )
+                })
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
 
 /// Which radii of action S2 uses (seed 6.6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -115,10 +175,10 @@ pub struct TwoArmWorld<'a> {
     /// measured from the same configuration many times while it is scaled).
     radii_cache: [[(JointVector, JointVector); CACHE]; 2],
     radii_next: [usize; 2],
-    /// Per composite state and arm: the 2π window of each joint whose range
-    /// is wider than a turn (`None` for the others), see
+    /// The planner's states ([`KinematicStateIndex`] indexes them): per
+    /// composite state and choice of turn windows, see
     /// [`TwoArmWorld::with_turn_windows`].
-    windows: Vec<ArmWindows>,
+    planning: Vec<PlanningState>,
 }
 
 impl<'a> TwoArmWorld<'a> {
@@ -129,9 +189,9 @@ impl<'a> TwoArmWorld<'a> {
     }
 
     /// Plans joints whose range is wider than a full turn (the PUMA's joint
-    /// 6, ±266°) inside the 2π window centred on their value at `start` (in
-    /// each composite state; moved inside the limits where it would stick
-    /// out).
+    /// 6, ±266°) inside 2π windows ([`TurnWindows`]); `start` chooses the
+    /// window of [`TurnWindows::AroundStart`]. Replaces the planner states:
+    /// see [`TwoArmWorld::planning_states`].
     ///
     /// The inverse kinematics answers angles modulo 2π, so without windows a
     /// path could turn such a joint continuously past its limit while every
@@ -140,18 +200,22 @@ impl<'a> TwoArmWorld<'a> {
     /// configuration, S2 measures it without the modulo (a crossing of the
     /// window's edge is a 2π jump, which no step under the guard layer
     /// makes). Every path of the planner is then continuous in joint space
-    /// and inside the limits. The price: such a joint turns at most ±180°
-    /// from its START value (less where the window had to be moved inside
-    /// the limits). The repulsive potential keeps the joint's own limits
-    /// (with the window's edges as its limits STANGE's direct path was lost:
-    /// 1 of 4 runs instead of 4 of 4).
-    pub fn with_turn_windows(mut self, start: &Config) -> Self {
-        let n = self.scene.composite_states().len();
-        let mut windows = vec![[[None; 6]; 2]; n];
-        for (k, w) in windows.iter_mut().enumerate() {
-            let Some(j) = self.solve(start, KinematicStateIndex(k)) else {
-                continue;
-            };
+    /// and inside the limits. The repulsive potential keeps the joint's own
+    /// limits (with the window's edges as its limits STANGE's direct path was
+    /// lost: 1 of 4 runs instead of 4 of 4).
+    pub fn with_turn_windows(mut self, start: &Config, turns: TurnWindows) -> Self {
+        let composite = self.scene.composite_states().to_vec();
+        let mut planning = Vec::new();
+        for (c, states) in composite.iter().enumerate() {
+            // Without windows while the joint vectors are solved.
+            self.planning = vec![PlanningState {
+                composite: c,
+                states: *states,
+                windows: [[None; 6]; 2],
+            }];
+            self.cache_len = 0;
+            let start_joints = self.solve(start, KinematicStateIndex(0));
+            let mut variants: Vec<ArmWindows> = vec![[[None; 6]; 2]];
             for arm in 0..2 {
                 let a = &self.arms[arm];
                 for i in 0..a.dof {
@@ -160,26 +224,65 @@ impl<'a> TwoArmWorld<'a> {
                     {
                         continue;
                     }
-                    // The start's angle: its turn inside the limits nearest to
-                    // the middle of the range.
-                    let mid = 0.5 * (lo + hi);
-                    let q = mid + (j[arm][i] - mid + PI).rem_euclid(TAU) - PI;
-                    let c = q.clamp(lo + PI, hi - PI);
-                    w[arm][i] = Some((c - PI, c + PI));
+                    let choices: Vec<(f64, f64)> = match (turns, &start_joints) {
+                        (TurnWindows::AroundStart, Some(j)) => {
+                            // The start's angle: its turn inside the limits
+                            // nearest to the middle of the range.
+                            let mid = 0.5 * (lo + hi);
+                            let q = mid + (j[arm][i] - mid + PI).rem_euclid(TAU) - PI;
+                            let c = q.clamp(lo + PI, hi - PI);
+                            vec![(c - PI, c + PI)]
+                        }
+                        // START is not reachable in this state: it is not
+                        // admissible, the windows do not matter.
+                        (TurnWindows::AroundStart, None) => continue,
+                        (TurnWindows::BothEnds, _) => vec![(lo, lo + TAU), (hi - TAU, hi)],
+                    };
+                    variants = variants
+                        .iter()
+                        .flat_map(|v| {
+                            choices.iter().map(move |w| {
+                                let mut v = *v;
+                                v[arm][i] = Some(*w);
+                                v
+                            })
+                        })
+                        .collect();
                 }
             }
+            planning.extend(variants.into_iter().map(|windows| PlanningState {
+                composite: c,
+                states: *states,
+                windows,
+            }));
         }
-        self.windows = windows;
+        self.planning = planning;
+        self.cache_len = 0;
         self
+    }
+
+    /// Replaces the planner states (for example by those of another world
+    /// of the same task, [`TwoArmWorld::planning_states`]).
+    pub fn with_planning_states(mut self, states: Vec<PlanningState>) -> Self {
+        self.planning = states;
+        self.cache_len = 0;
+        self
+    }
+
+    /// The planner's states: [`KinematicStateIndex`] `k` is
+    /// `planning_states()[k]`. Without turn windows, one per composite state
+    /// of the scene, in its order.
+    pub fn planning_states(&self) -> &[PlanningState] {
+        &self.planning
     }
 
     /// Moves the joints of `j` with a turn window in state `k` into it.
     fn place_in_windows(&self, k: KinematicStateIndex, j: &mut [JointVector; 2]) {
-        let Some(w) = self.windows.get(k.0) else {
+        let Some(p) = self.planning.get(k.0) else {
             return;
         };
-        for arm in 0..2 {
-            for (v, win) in j[arm].iter_mut().zip(&w[arm]) {
+        for (ja, wa) in j.iter_mut().zip(&p.windows) {
+            for (v, win) in ja.iter_mut().zip(wa) {
                 if let Some((lo, _)) = win {
                     *v = lo + (*v - lo).rem_euclid(TAU);
                 }
@@ -252,7 +355,16 @@ impl<'a> TwoArmWorld<'a> {
             radii: RadiiOfAction::default(),
             radii_cache: [[([f64::NAN; 6], [0.0; 6]); CACHE]; 2],
             radii_next: [0; 2],
-            windows: Vec::new(),
+            planning: scene
+                .composite_states()
+                .iter()
+                .enumerate()
+                .map(|(composite, states)| PlanningState {
+                    composite,
+                    states: *states,
+                    windows: [[None; 6]; 2],
+                })
+                .collect(),
         })
     }
 
@@ -273,14 +385,13 @@ impl<'a> TwoArmWorld<'a> {
 
     /// The composite kinematic state of a planner state index.
     pub fn states(&self, k: KinematicStateIndex) -> Option<[KinematicState; 2]> {
-        self.scene.composite_states().get(k.0).copied()
+        self.planning.get(k.0).map(|p| p.states)
     }
 
-    /// All planner state indices, in the scene's order.
+    /// All planner state indices, in the order of
+    /// [`TwoArmWorld::planning_states`].
     pub fn state_indices(&self) -> Vec<KinematicStateIndex> {
-        (0..self.scene.composite_states().len())
-            .map(KinematicStateIndex)
-            .collect()
+        (0..self.planning.len()).map(KinematicStateIndex).collect()
     }
 
     /// Both grasps `object_from_tcp` at formal time `t`.
@@ -444,7 +555,10 @@ impl MotionValidator for TwoArmWorld<'_> {
         let (Some(ja), Some(jb)) = (self.joints(from, state), self.joints(to, state)) else {
             return f64::INFINITY;
         };
-        let w = self.windows.get(state.0).copied().unwrap_or([[None; 6]; 2]);
+        let w = self
+            .planning
+            .get(state.0)
+            .map_or([[None; 6]; 2], |p| p.windows);
         d_obj
             .max(self.arm_step_m(0, &ja[0], &jb[0], &w[0]))
             .max(self.arm_step_m(1, &ja[1], &jb[1], &w[1]))
@@ -546,7 +660,7 @@ mod tests {
         let lo = -PI + 0.1;
         let mut window = [[None; 6]; 2];
         window[0][5] = Some((lo, lo + TAU));
-        world.windows = vec![window; scene.composite_states().len()];
+        world.planning.iter_mut().for_each(|p| p.windows = window);
 
         let ja = [0.0, 0.0, 0.0, 0.0, 0.0, PI + 0.05];
         let jb = [0.0, 0.0, 0.0, 0.0, 0.0, -PI + 0.15];

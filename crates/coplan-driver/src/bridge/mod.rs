@@ -13,7 +13,13 @@
 //!   constraints on the relation's own DOF; the goal space is GOAL at `t = 1`
 //!   or, without a GOAL, "any configuration at `t = 1`"; every composite
 //!   kinematic state of the two arms is a candidate (the planner keeps those
-//!   in which START is free).
+//!   in which START is free);
+//! - the turn windows of joints wider than a full turn
+//!   ([`coplan_world::TurnWindows`]): around START, or — when a grasp turns
+//!   by more than half a turn over the formal time, as PLATTE's tool frame
+//!   does (270° about the plate's normal) — the lowest and the highest 2π
+//!   window of each such joint, each combination a planner state of its own
+//!   ([`PlanningTask::planning_states`]).
 //!
 //! [`PlanningTask::plan`] runs `coplan-plan` over a [`TwoArmWorld`], and
 //! [`PlanningTask::failure_diagnostics`] turns an unsuccessful status into
@@ -37,8 +43,8 @@ use coplan_sema::ir::{
     Qualifier, Relation, RelationId, TaskIr,
 };
 use coplan_world::{
-    Cell, CellError, CellSearchPath, Interpolation, Pose, PoseCurve, Reason, TwoArmScene,
-    TwoArmWorld,
+    Cell, CellError, CellSearchPath, Interpolation, KinematicState, PlanningState, Pose, PoseCurve,
+    Reason, TurnWindows, TwoArmScene, TwoArmWorld,
 };
 
 /// Where the planning problem came from in the source, for diagnostics.
@@ -75,6 +81,30 @@ pub struct PlanningTask {
     pub d_schutz_m: f64,
     /// Source locations.
     pub sources: Sources,
+    /// Which turn windows the planner states use.
+    pub turn_windows: TurnWindows,
+    /// The planner's states: composite kinematic state and turn windows
+    /// ([`KinematicStateIndex`] `k` is `planning_states[k]`).
+    pub planning_states: Vec<PlanningState>,
+}
+
+/// A grasp that turns by more than this in total over `t ∈ [0, 1]` may need
+/// a wrist joint to turn by more than the ±180° around START of
+/// [`TurnWindows::AroundStart`].
+const HALF_TURN_RAD: f64 = std::f64::consts::PI;
+
+/// The total angle a curve's orientation travels over `t ∈ [0, 1]` (sampled
+/// at 1024 steps; the angle between consecutive samples summed).
+pub fn total_turn_rad(curve: &PoseCurve) -> f64 {
+    const STEPS: usize = 1024;
+    let mut total = 0.0;
+    let mut prev = curve.at(0.0);
+    for i in 1..=STEPS {
+        let p = curve.at(i as f64 / STEPS as f64);
+        total += prev.rotation.angle_to(&p.rotation);
+        prev = p;
+    }
+    total
 }
 
 /// Loads the cell named by a task's ENVIRONMENT the way `check` finds it.
@@ -181,12 +211,27 @@ impl PlanningTask {
                 ),
             )]
         })?;
-        problem.states = (0..scene.composite_states().len())
-            .map(KinematicStateIndex)
-            .collect();
+        let turn_rad = grasps.iter().map(total_turn_rad).fold(0.0, f64::max);
+        // A grasp that turns with the formal time: the object has to turn
+        // along, driven only by the descent towards the goal's time and the
+        // joint-limit repulsion (a time goal space has no rotational
+        // attraction). The turn, measured in the metric, is kept to at most
+        // half the formal-time axis; the default weight of rotation (0.3
+        // m/rad) made PLATTE's 270° weigh 1.4 m against 1 m of time, and the
+        // plate's turn lagged behind the rim until a wrist ran into its
+        // limit (docs/benchmarks.md, "PLATTE").
+        let space = &mut problem.space;
+        if turn_rad * space.rotation_scale_m_per_rad > 0.5 * space.time_scale_m {
+            space.rotation_scale_m_per_rad = 0.5 * space.time_scale_m / turn_rad;
+        }
+        let turn_windows = if turn_rad > HALF_TURN_RAD {
+            TurnWindows::BothEnds
+        } else {
+            TurnWindows::AroundStart
+        };
         let start = rel.constraints.start.as_ref().map_or(rel.span, |p| p.span);
         let goal = rel.constraints.goal.as_ref().map(|p| p.span);
-        let task = PlanningTask {
+        let mut task = PlanningTask {
             cell,
             scene,
             grasps,
@@ -201,15 +246,28 @@ impl PlanningTask {
                 effector_relations,
                 object_relation_name: rel.name.clone(),
             },
+            turn_windows,
+            planning_states: Vec::new(),
         };
-        // The world must build too (object in the cell, robots known).
-        task.world().map_err(|e| {
-            vec![Diagnostic::error(
-                codes::SETUP_ERROR.code,
-                rel.edge_span,
-                format!("the planning world cannot be built: {e}"),
-            )]
-        })?;
+        // The world must build too (object in the cell, robots known); it
+        // decides the planner states.
+        let planning_states = TwoArmWorld::new(&task.scene, &task.cell, task.grasps.clone())
+            .map(|w| {
+                w.with_turn_windows(&task.problem.start, turn_windows)
+                    .planning_states()
+                    .to_vec()
+            })
+            .map_err(|e| {
+                vec![Diagnostic::error(
+                    codes::SETUP_ERROR.code,
+                    rel.edge_span,
+                    format!("the planning world cannot be built: {e}"),
+                )]
+            })?;
+        task.problem.states = (0..planning_states.len())
+            .map(KinematicStateIndex)
+            .collect();
+        task.planning_states = planning_states;
         Ok(task)
     }
 
@@ -217,8 +275,13 @@ impl PlanningTask {
     pub fn world(&self) -> Result<TwoArmWorld<'_>, coplan_world::SceneError> {
         Ok(
             TwoArmWorld::new(&self.scene, &self.cell, self.grasps.clone())?
-                .with_turn_windows(&self.problem.start),
+                .with_planning_states(self.planning_states.clone()),
         )
+    }
+
+    /// Both arms' kinematic states of planner state `k`.
+    pub fn kinematic_states(&self, k: KinematicStateIndex) -> Option<[KinematicState; 2]> {
+        self.planning_states.get(k.0).map(|p| p.states)
     }
 
     /// Planner options for this task: the defaults with the cell's guard layer.
@@ -244,11 +307,22 @@ impl PlanningTask {
     }
 
     /// `Puma_1 right/above/noflip × Puma_2 left/below/flip`.
+    /// With turn windows other than around START, each arm's windowed
+    /// joints follow in parentheses:
+    /// `Puma_1 right/above/flip (joint 6 in [-266°, 94°]) × …`.
     pub fn state_name(&self, k: KinematicStateIndex) -> String {
-        match self.scene.composite_states().get(k.0) {
-            Some(s) => format!("{} {} × {} {}", self.robots[0], s[0], self.robots[1], s[1]),
-            None => format!("state {}", k.0),
-        }
+        let Some(p) = self.planning_states.get(k.0) else {
+            return format!("state {}", k.0);
+        };
+        let arm = |i: usize| {
+            let label = p.window_label(i);
+            if self.turn_windows == TurnWindows::AroundStart || label.is_empty() {
+                format!("{} {}", self.robots[i], p.states[i])
+            } else {
+                format!("{} {} ({label})", self.robots[i], p.states[i])
+            }
+        };
+        format!("{} × {}", arm(0), arm(1))
     }
 
     /// The diagnostics of an unsuccessful planning status (none for a

@@ -15,7 +15,9 @@
 //!   below `d_schutz`;
 //! - checks that the formal time never decreases;
 //! - follows every revolute joint continuously from the start (the nearest
-//!   turn of each new angle) and checks those angles against the limits;
+//!   turn of each new angle) and checks that one turn of the start angle
+//!   keeps the whole motion inside the limits ([`turn_into_limits`]: a joint
+//!   wider than a full turn can start at either of two angles);
 //!
 //! and between neighbouring configurations it checks `substeps − 1`
 //! interpolated configurations in a scene without guard layer (the guard layer
@@ -136,10 +138,8 @@ pub fn validate_path(
         0.0,
     )
     .map_err(|e| WalkError::Scene(e.to_string()))?;
-    let states = *task
-        .scene
-        .composite_states()
-        .get(path.state.0)
+    let states = task
+        .kinematic_states(path.state)
         .ok_or(WalkError::UnknownState(path.state.0))?;
     let space = &task.problem.space;
     let first = path.configs.first().ok_or(WalkError::BadStart)?;
@@ -199,6 +199,10 @@ pub fn validate_path(
     let mut max_disp: f64 = 0.0;
     let mut prev: Option<(Config, [JointVector; 2], [Vec<Pose>; 2])> = None;
     let mut unwrapped: [JointVector; 2] = [[0.0; 6]; 2];
+    // Per joint: the range of the continuous angle so far, and the turn of
+    // the start that keeps it inside the limits.
+    let mut span: [[(f64, f64); 6]; 2] = [[(0.0, 0.0); 6]; 2];
+    let mut turns = [[0i64; 6]; 2];
     for (index, q) in path.configs.iter().enumerate() {
         let pose = q.isometry();
         let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
@@ -239,7 +243,8 @@ pub fn validate_path(
             return Err(invalid(index, 0.0, &reason));
         }
         // Every joint followed continuously (the nearest turn of each new
-        // angle to the previous continuous one) stays inside its limits.
+        // angle to the previous continuous one) stays inside its limits for
+        // one choice of the start's turn.
         for arm in 0..2 {
             let r = cell_robots[arm].ok_or(WalkError::UnknownState(path.state.0))?;
             let (lower, upper) = (r.lower_rad(), r.upper_rad());
@@ -251,14 +256,21 @@ pub fn validate_path(
                     Some(_) => continuous_angle(unwrapped[arm][i], joints[arm][i]),
                     None => joints[arm][i],
                 };
-                if v < lower[i] - 1e-9 || v > upper[i] + 1e-9 {
+                let (lo, hi) = match &prev {
+                    Some(_) => (span[arm][i].0.min(v), span[arm][i].1.max(v)),
+                    None => (v, v),
+                };
+                let Some(turn) = turn_into_limits(lo, hi, lower[i], upper[i]) else {
+                    let shift = turns[arm][i] as f64 * std::f64::consts::TAU;
                     return Err(WalkError::JointTurnsBeyondLimit {
                         index,
                         robot: task.robots[arm].clone(),
                         joint: i + 1,
-                        value_deg: v.to_degrees(),
+                        value_deg: (v + shift).to_degrees(),
                     });
-                }
+                };
+                turns[arm][i] = turn;
+                span[arm][i] = (lo, hi);
                 unwrapped[arm][i] = v;
             }
         }
@@ -311,8 +323,24 @@ pub fn validate_path(
     })
 }
 
+/// The number of full turns `m` (nearest to zero) that moves a joint motion
+/// spanning `[min, max]` (continuous angles) inside `[lower, upper]`, or
+/// `None` when no turn fits (the motion needs more range than the joint
+/// has).
+pub fn turn_into_limits(min: f64, max: f64, lower: f64, upper: f64) -> Option<i64> {
+    use std::f64::consts::TAU;
+    const EPS: f64 = 1e-9;
+    let m_low = ((lower - EPS - min) / TAU).ceil();
+    let m_high = ((upper + EPS - max) / TAU).floor();
+    // Also `None` for NaN.
+    if m_low.partial_cmp(&m_high).is_none_or(|o| o.is_gt()) {
+        return None;
+    }
+    Some(0f64.clamp(m_low, m_high) as i64)
+}
+
 /// The turn of `angle` nearest to the continuous angle `previous`.
-fn continuous_angle(previous: f64, angle: f64) -> f64 {
+pub fn continuous_angle(previous: f64, angle: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     previous + (angle - previous + PI).rem_euclid(TAU) - PI
 }
@@ -327,7 +355,31 @@ fn invalid(index: usize, fraction: f64, reason: &Reason) -> WalkError {
 
 #[cfg(test)]
 mod tests {
-    use super::continuous_angle;
+    use super::{continuous_angle, turn_into_limits};
+
+    /// The PUMA's joint 6 (±266°): a motion from −82° to 242° fits as it is;
+    /// one from 100° to 300° fits one turn down (−260° … −60°); one through
+    /// 540° fits no turn; a joint with a range below a turn fits only
+    /// unshifted.
+    #[test]
+    fn a_motion_fits_the_limits_by_a_whole_turn_or_not_at_all() {
+        let deg = f64::to_radians;
+        let (lo, hi) = (deg(-266.0), deg(266.0));
+        assert_eq!(turn_into_limits(deg(-82.0), deg(242.0), lo, hi), Some(0));
+        assert_eq!(turn_into_limits(deg(100.0), deg(300.0), lo, hi), Some(-1));
+        assert_eq!(turn_into_limits(deg(-300.0), deg(-100.0), lo, hi), Some(1));
+        assert_eq!(turn_into_limits(deg(-270.0), deg(270.0), lo, hi), None);
+        assert_eq!(turn_into_limits(deg(0.0), deg(540.0), lo, hi), None);
+        let (lo, hi) = (deg(-160.0), deg(160.0));
+        assert_eq!(turn_into_limits(deg(-10.0), deg(10.0), lo, hi), Some(0));
+        assert_eq!(turn_into_limits(deg(170.0), deg(170.0), lo, hi), None);
+        assert_eq!(turn_into_limits(deg(-190.0), deg(-170.0), lo, hi), None);
+        assert_eq!(turn_into_limits(f64::NAN, 0.0, lo, hi), None);
+        assert_eq!(
+            turn_into_limits(deg(-500.0), deg(500.0), f64::NEG_INFINITY, f64::INFINITY),
+            Some(0)
+        );
+    }
 
     #[test]
     fn joints_are_followed_through_the_turn() {
