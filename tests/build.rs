@@ -9,13 +9,14 @@ use std::sync::OnceLock;
 
 use coplan_driver::verify;
 
-/// The planning tasks that plan at the default seed today, built once for
-/// the tests below.
-const TASKS: [&str; 4] = ["stange", "stange_tisch", "transport", "transport_aus_kiste"];
-
-/// The planning task whose plan the planner does not find yet (issue 5;
-/// docs/benchmarks.md, Planner): tested by the ignored test below.
-const NOT_YET_PLANNED: [&str; 1] = ["platte"];
+/// The five planning tasks of seed 6.8, built once for the tests below.
+const TASKS: [&str; 5] = [
+    "stange",
+    "stange_tisch",
+    "platte",
+    "transport",
+    "transport_aus_kiste",
+];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -122,23 +123,31 @@ fn planned_tasks_build_in_every_format_and_verify() {
     all_formats_verify(fixture(), &TASKS);
 }
 
+/// PLATTE turns the plate through most of a turn (joint 6 of the holding
+/// arm planned in one of its end windows): the plot draws its joint 6 over
+/// more than 180°, inside the ±266° limits.
 #[test]
-#[ignore = "PLATTE does not plan yet (issue 5; docs/benchmarks.md, Planner)"]
-fn platte_builds_in_every_format_and_verifies() {
-    let f = build_all(&NOT_YET_PLANNED);
-    all_formats_verify(&f, &NOT_YET_PLANNED);
-    let dir = &f.out;
-    for task in NOT_YET_PLANNED {
-        let program = verify::read_program_json(&read(dir, &format!("{task}.json"))).unwrap();
-        let n = verify::rail_matches_csv(
-            &read(dir, &format!("{task}.rail")),
-            &read(dir, &format!("{task}.csv")),
-            &program,
-        )
-        .unwrap_or_else(|e| panic!("{task}: {e}"));
-        assert_eq!(n, program.trajectory.samples.len());
-    }
-    plot_has_one_svg_per_robot(dir, "platte");
+fn plot_has_one_svg_per_robot_for_platte() {
+    plot_has_one_svg_per_robot(built("platte"), "platte");
+    let program = verify::read_program_json(&read(built("platte"), "platte.json")).unwrap();
+    let j6: Vec<f64> = program
+        .trajectory
+        .samples
+        .iter()
+        .map(|s| s.positions_rad[0][5])
+        .collect();
+    let (lo, hi) = j6
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    assert!(
+        hi - lo > std::f64::consts::PI,
+        "{} … {}",
+        lo.to_degrees(),
+        hi.to_degrees()
+    );
+    assert!(lo >= (-266f64).to_radians() - 1e-9 && hi <= 266f64.to_radians() + 1e-9);
 }
 
 #[test]

@@ -409,17 +409,13 @@ pub fn build_task(
             return Err(d);
         }
     };
-    let states = *task
-        .scene
-        .composite_states()
-        .get(path.state.0)
-        .ok_or_else(|| {
-            vec![Diagnostic::error(
-                bridge::codes::SETUP_ERROR.code,
-                anchor,
-                "the planner returned an unknown kinematic state",
-            )]
-        })?;
+    let states = task.kinematic_states(path.state).ok_or_else(|| {
+        vec![Diagnostic::error(
+            bridge::codes::SETUP_ERROR.code,
+            anchor,
+            "the planner returned an unknown kinematic state",
+        )]
+    })?;
     let cells: Vec<&coplan_world::CellRobot> = task
         .robots
         .iter()
@@ -465,20 +461,18 @@ pub fn build_task(
         };
         let mut q = [q[0][..dof[0]].to_vec(), q[1][..dof[1]].to_vec()];
         if let Some(last) = joints.last() {
-            // The inverse kinematics answers in (-π, π]; a joint whose range
-            // is wider continues where it was (no 2π jumps).
+            // The inverse kinematics answers angles modulo 2π: every revolute
+            // joint continues where it was (no 2π jumps); the whole motion is
+            // moved by whole turns into the limits below.
             for arm in 0..2 {
                 for (j, v) in q[arm].iter_mut().enumerate() {
-                    let Some(l) = cells[arm].limits.get(j) else {
-                        continue;
-                    };
-                    let prev = last[arm][j];
-                    let tau = std::f64::consts::TAU;
-                    while *v - prev > std::f64::consts::PI && *v - tau >= l.lower_rad {
-                        *v -= tau;
-                    }
-                    while prev - *v > std::f64::consts::PI && *v + tau <= l.upper_rad {
-                        *v += tau;
+                    let revolute = cells[arm]
+                        .robot
+                        .joints()
+                        .get(j)
+                        .is_some_and(|jt| jt.kind != coplan_world::JointKind::Prismatic);
+                    if revolute {
+                        *v = bridge::walk::continuous_angle(last[arm][j], *v);
                     }
                 }
             }
@@ -490,6 +484,36 @@ pub fn build_task(
         joints.push(q);
         poses.push(world_from_object);
         formal.push(c.t);
+    }
+    refine_onto_chain(task, &cells, states, &mut joints, &mut poses, &mut formal);
+    // A joint wider than a full turn may start at either of two angles: the
+    // turn that keeps its whole motion inside the limits (the planner's turn
+    // window guarantees one, the walk checked it).
+    for arm in 0..2 {
+        for (j, l) in cells[arm].limits.iter().enumerate().take(dof[arm]) {
+            let (min, max) = joints
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+                    (a.min(s[arm][j]), b.max(s[arm][j]))
+                });
+            let Some(turn) = bridge::walk::turn_into_limits(min, max, l.lower_rad, l.upper_rad)
+            else {
+                return Err(vec![Diagnostic::error(
+                    SCALING_FAILED.code,
+                    anchor,
+                    format!(
+                        "joint {} of `{}` turns through {:.1}° along the planned path, more than its limits allow",
+                        j + 1,
+                        cells[arm].name,
+                        (max - min).to_degrees()
+                    ),
+                )]);
+            };
+            let shift = turn as f64 * std::f64::consts::TAU;
+            if shift != 0.0 {
+                joints.iter_mut().for_each(|s| s[arm][j] += shift);
+            }
+        }
     }
 
     // Limits.
@@ -559,6 +583,7 @@ pub fn build_task(
         },
     };
     let mut scaling_ms = 0.0;
+    let mut sample_formal: Vec<f64> = Vec::new();
     let (timed, fastest, certification) = if joints.len() < 2 {
         // No motion: one sample at rest.
         let q = joints.first().cloned().unwrap_or_default();
@@ -593,10 +618,14 @@ pub fn build_task(
         let samples = t
             .samples
             .iter()
-            .map(|s| cg::Sample {
-                time_s: s.time_s,
-                positions_rad: s.q_rad.to_vec(),
-                velocities_rad_s: s.qd_rad_s.to_vec(),
+            .map(|s| {
+                // The formal time of each sample, for the grasp entries.
+                sample_formal.push(config_at(s.s * total, &cumulative, &poses, &formal).1);
+                cg::Sample {
+                    time_s: s.time_s,
+                    positions_rad: s.q_rad.to_vec(),
+                    velocities_rad_s: s.qd_rad_s.to_vec(),
+                }
             })
             .collect();
         (samples, t.fastest_duration_s, t.certification_stretch)
@@ -679,7 +708,15 @@ pub fn build_task(
                 shapes: o.solids.iter().map(shape).collect(),
             })
             .collect(),
-        objects: vec![object_geometry(task, &start_pose, &formal)],
+        objects: vec![object_geometry(
+            task,
+            &start_pose,
+            if sample_formal.is_empty() {
+                &formal
+            } else {
+                &sample_formal
+            },
+        )],
     };
     let files = emit(&program, stem, options).map_err(|e| {
         vec![Diagnostic::error(
@@ -769,6 +806,152 @@ fn smooth_path(
             }
         })
         .collect()
+}
+
+/// The object pose and formal time at arc length `at` of the joint path
+/// (`cumulative[k]` at sample `k`): poses interpolated linearly in position
+/// and by slerp in rotation, like the planner's steps.
+fn config_at(at: f64, cumulative: &[f64], poses: &[Pose], formal: &[f64]) -> (Pose, f64) {
+    let n = poses.len().min(cumulative.len()).min(formal.len());
+    if n == 0 {
+        return (Pose::identity(), 0.0);
+    }
+    let k = cumulative[..n]
+        .partition_point(|c| *c <= at)
+        .clamp(1, n.max(2) - 1);
+    if n == 1 {
+        return (poses[0], formal[0]);
+    }
+    let (c0, c1) = (cumulative[k - 1], cumulative[k]);
+    let f = if c1 > c0 {
+        ((at - c0) / (c1 - c0)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (a, b) = (&poses[k - 1], &poses[k]);
+    let pose = Pose::from_parts(
+        nalgebra::Translation3::from(a.translation.vector.lerp(&b.translation.vector, f)),
+        a.rotation.slerp(&b.rotation, f),
+    );
+    (pose, formal[k - 1] + (formal[k] - formal[k - 1]) * f)
+}
+
+/// Where joint-space interpolation between two neighbouring path samples
+/// would leave the closed chain by more than this (m, and the same in rad
+/// times 1 m), the interval is halved: the verifier allows 0.1 mm and
+/// 0.01°, the spline through the samples stays well inside a tenth of it.
+const CHAIN_REFINE_TOLERANCE: f64 = 1e-5;
+/// At most this many halvings of one interval.
+const CHAIN_REFINE_DEPTH: usize = 8;
+
+/// Inserts path samples where the arms, moved linearly in joint space from
+/// one sample to the next, would leave the closed chain (both arms' tool
+/// poses at the midpoint against the grasps at the interpolated object pose
+/// and formal time) by more than [`CHAIN_REFINE_TOLERANCE`]. A path that
+/// turns the object fast about an axis far from the wrists (PLATTE) bends
+/// sharply in joint space; the time scaling's spline through too few samples
+/// cut those bends by 0.1 mm. The inserted samples lie on the planned steps,
+/// which the guard layer keeps free (seed 6.6.1).
+fn refine_onto_chain(
+    task: &PlanningTask,
+    cells: &[&coplan_world::CellRobot],
+    states: [coplan_world::KinematicState; 2],
+    joints: &mut Vec<[Vec<f64>; 2]>,
+    poses: &mut Vec<Pose>,
+    formal: &mut Vec<f64>,
+) {
+    // The joint vectors at a pose and formal time, each revolute joint at the
+    // turn nearest to `near`.
+    let solve = |pose: &Pose, t: f64, near: &[Vec<f64>; 2]| -> Option<[Vec<f64>; 2]> {
+        let mut out = near.clone();
+        for arm in 0..2 {
+            let r = cells[arm];
+            let base_from_flange = r.world_from_base.inverse()
+                * pose
+                * task.grasps[arm].at(t)
+                * r.flange_from_tcp.inverse();
+            let sol = r.robot.solve_in_state(&base_from_flange, states[arm])?;
+            for (j, v) in out[arm].iter_mut().enumerate() {
+                let revolute = r
+                    .robot
+                    .joints()
+                    .get(j)
+                    .is_some_and(|jt| jt.kind != coplan_world::JointKind::Prismatic);
+                *v = if revolute {
+                    bridge::walk::continuous_angle(*v, sol.q[j])
+                } else {
+                    sol.q[j]
+                };
+            }
+        }
+        Some(out)
+    };
+    let chain_error = |pose: &Pose, t: f64, q: &[Vec<f64>; 2]| -> f64 {
+        (0..2)
+            .map(|arm| {
+                let r = cells[arm];
+                let mut padded = [0.0; 6];
+                for (p, v) in padded.iter_mut().zip(&q[arm]) {
+                    *p = *v;
+                }
+                let reached = r.world_from_base * r.robot.forward(&padded) * r.flange_from_tcp;
+                let wanted = pose * task.grasps[arm].at(t);
+                (reached.translation.vector - wanted.translation.vector)
+                    .norm()
+                    .max(reached.rotation.angle_to(&wanted.rotation))
+            })
+            .fold(0.0, f64::max)
+    };
+    let (mut j_out, mut p_out, mut t_out) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..joints.len() {
+        if k > 0 {
+            // Depth-first halving of the interval (k − 1, k).
+            let mut stack = vec![(
+                (joints[k - 1].clone(), poses[k - 1], formal[k - 1]),
+                (joints[k].clone(), poses[k], formal[k]),
+                0usize,
+            )];
+            while let Some(((ja, pa, ta), (jb, pb, tb), depth)) = stack.pop() {
+                let pm = Pose::from_parts(
+                    nalgebra::Translation3::from(
+                        pa.translation.vector.lerp(&pb.translation.vector, 0.5),
+                    ),
+                    pa.rotation.slerp(&pb.rotation, 0.5),
+                );
+                let tm = 0.5 * (ta + tb);
+                let linear: [Vec<f64>; 2] = [0, 1].map(|arm| {
+                    ja[arm]
+                        .iter()
+                        .zip(&jb[arm])
+                        .map(|(a, b)| 0.5 * (a + b))
+                        .collect()
+                });
+                let refine = depth < CHAIN_REFINE_DEPTH
+                    && chain_error(&pm, tm, &linear) > CHAIN_REFINE_TOLERANCE;
+                match refine.then(|| solve(&pm, tm, &linear)).flatten() {
+                    Some(jm) => {
+                        // Second half below the first: the first is done first.
+                        stack.push(((jm.clone(), pm, tm), (jb, pb, tb), depth + 1));
+                        stack.push(((ja, pa, ta), (jm, pm, tm), depth + 1));
+                    }
+                    // A leaf: its end is the next sample (the last leaf
+                    // ends at sample k).
+                    None => {
+                        j_out.push(jb);
+                        p_out.push(pb);
+                        t_out.push(tb);
+                    }
+                }
+            }
+        } else {
+            j_out.push(joints[0].clone());
+            p_out.push(poses[0]);
+            t_out.push(formal[0]);
+        }
+    }
+    *joints = j_out;
+    *poses = p_out;
+    *formal = t_out;
 }
 
 /// Each interval of the smoothed path is split into this many (the joint

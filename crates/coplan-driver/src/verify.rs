@@ -317,6 +317,77 @@ pub fn iso(p: &cg::Pose) -> Pose {
     )
 }
 
+/// The point of the grasp path `g` (entries joined by segments, linear in
+/// position and slerp in rotation) nearest to `measured` among the segments
+/// `segments` (segment `k` joins entries `k` and `k + 1`): its metric (the
+/// larger of position and angle error, each in units of its tolerance, ≤ 1
+/// within both), the errors (m, rad) and the segment.
+///
+/// Every segment that can beat the best so far is searched: the position
+/// alone bounds the metric from below (a segment's positions form a line
+/// segment), so a far segment is skipped without a search. A rim path
+/// (PLATTE) turns at its corners and passes the same tool poses at other
+/// times, so the nearest entry's neighbours alone are not enough.
+fn nearest_on_path(
+    g: &[Pose],
+    measured: &Pose,
+    segments: std::ops::Range<usize>,
+) -> (f64, (f64, f64), usize) {
+    let metric = |p: &Pose| {
+        let (d, r) = pose_error(p, measured);
+        (d / CHAIN_POSITION_TOLERANCE_M).max(r / CHAIN_ANGLE_TOLERANCE_RAD)
+    };
+    let mut best = (
+        f64::INFINITY,
+        (f64::INFINITY, f64::INFINITY),
+        segments.start,
+    );
+    let consider = |p: Pose, seg: usize, best: &mut (f64, (f64, f64), usize)| {
+        let m = metric(&p);
+        if m < best.0 {
+            *best = (m, pose_error(&p, measured), seg);
+        }
+    };
+    for k in segments.clone() {
+        consider(g[k], k, &mut best);
+        consider(g[k + 1], k, &mut best);
+    }
+    let p = measured.translation.vector;
+    for k in segments {
+        let (a, b) = (g[k], g[k + 1]);
+        let (pa, pb) = (a.translation.vector, b.translation.vector);
+        let ab = pb - pa;
+        let l = if ab.norm_squared() > 0.0 {
+            ((p - pa).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let bound = (pa + ab * l - p).norm() / CHAIN_POSITION_TOLERANCE_M;
+        if bound >= best.0 {
+            continue;
+        }
+        let at = |l: f64| {
+            Pose::from_parts(
+                Translation3::from(pa.lerp(&pb, l)),
+                a.rotation.slerp(&b.rotation, l),
+            )
+        };
+        // Golden-section search on [0, 1].
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        let r = 0.618_033_988_749_895;
+        for _ in 0..40 {
+            let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+            if metric(&at(x1)) < metric(&at(x2)) {
+                hi = x2;
+            } else {
+                lo = x1;
+            }
+        }
+        consider(at((lo + hi) / 2.0), k, &mut best);
+    }
+    best
+}
+
 fn pose_error(a: &Pose, b: &Pose) -> (f64, f64) {
     (
         (a.translation.vector - b.translation.vector).norm(),
@@ -559,59 +630,35 @@ impl Replay {
     /// Closed-chain error of the other robot (m, rad): distance of its
     /// effector from the nearest point of its grasp path.
     pub fn chain_error(&self, q: &[Vec<f64>]) -> (f64, f64) {
+        self.chain_error_near(q, &mut None)
+    }
+
+    /// [`Replay::chain_error`] for samples in time order: `hint` holds the
+    /// grasp-path segment nearest to the previous sample. The segments around
+    /// it are searched first; only when none holds the chain within the
+    /// tolerances is the whole path searched (so the answer is the same as
+    /// the full search's whenever the chain is broken).
+    pub fn chain_error_near(&self, q: &[Vec<f64>], hint: &mut Option<usize>) -> (f64, f64) {
+        const AROUND: usize = 4;
         let other = 1 - self.carrier;
         let object = self.world_from_object(q);
         let measured = self.world_from_tcp(other, &q[other]).inverse() * object; // tool_from_object
         let g = &self.grasps[other];
-        let metric = |p: &Pose| {
-            let (d, r) = pose_error(p, &measured);
-            (d / CHAIN_POSITION_TOLERANCE_M).max(r / CHAIN_ANGLE_TOLERANCE_RAD)
-        };
         if g.len() == 1 {
             return pose_error(&g[0], &measured);
         }
-        let mut best = (f64::INFINITY, (f64::INFINITY, f64::INFINITY));
-        let mut consider = |p: Pose| {
-            let m = metric(&p);
-            if m < best.0 {
-                best = (m, pose_error(&p, &measured));
-            }
-        };
-        let mut k_best = 0;
-        let mut m_best = f64::INFINITY;
-        for (k, p) in g.iter().enumerate() {
-            let m = metric(p);
-            if m < m_best {
-                m_best = m;
-                k_best = k;
+        if let Some(h) = *hint {
+            let lo = h.saturating_sub(AROUND);
+            let hi = (h + AROUND + 1).min(g.len() - 1);
+            let (m, err, seg) = nearest_on_path(g, &measured, lo..hi);
+            if m <= 1.0 {
+                *hint = Some(seg);
+                return err;
             }
         }
-        consider(g[k_best]);
-        for seg in [k_best.saturating_sub(1), k_best] {
-            if seg + 1 >= g.len() {
-                continue;
-            }
-            let (a, b) = (g[seg], g[seg + 1]);
-            let at = |l: f64| {
-                Pose::from_parts(
-                    Translation3::from(a.translation.vector.lerp(&b.translation.vector, l)),
-                    a.rotation.slerp(&b.rotation, l),
-                )
-            };
-            // Golden-section search on [0, 1].
-            let (mut lo, mut hi) = (0.0f64, 1.0f64);
-            let r = 0.618_033_988_749_895;
-            for _ in 0..40 {
-                let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-                if metric(&at(x1)) < metric(&at(x2)) {
-                    hi = x2;
-                } else {
-                    lo = x1;
-                }
-            }
-            consider(at((lo + hi) / 2.0));
-        }
-        best.1
+        let (_, err, seg) = nearest_on_path(g, &measured, 0..g.len() - 1);
+        *hint = Some(seg);
+        err
     }
 
     /// A bound of how far any point moves between two joint vectors (m).
@@ -726,6 +773,7 @@ fn check(
 ) -> Option<Violation> {
     let rel = 1e-4;
     let mut scratch = replay.scratch();
+    let mut chain_hint = None;
     for (k, s) in samples.iter().enumerate() {
         let t = s.time_s;
         // 1. Positions.
@@ -810,7 +858,7 @@ fn check(
             }
         }
         // 4. Closed chain.
-        let (d, r) = replay.chain_error(&s.positions_rad);
+        let (d, r) = replay.chain_error_near(&s.positions_rad, &mut chain_hint);
         report.max_chain_error_mm = report.max_chain_error_mm.max(d * 1000.0);
         if d > CHAIN_POSITION_TOLERANCE_M || r > CHAIN_ANGLE_TOLERANCE_RAD {
             return Some(Violation::ClosedChain {

@@ -70,3 +70,28 @@ fn built_program_verifies_and_corruptions_are_named() {
         "{v:?}"
     );
 }
+
+/// The nearest point of a grasp path lies on a long segment whose ends are
+/// both far, while another entry is nearer than either end (a rim path
+/// passing the same place at another time): the search over every segment
+/// finds it, and a sample held exactly on the path has no chain error.
+#[test]
+fn the_nearest_point_of_a_grasp_path_may_be_on_a_far_entrys_segment() {
+    let at = |x: f64, yaw_deg: f64| {
+        Pose::from_parts(
+            Translation3::new(x, 0.0, 0.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_deg.to_radians()),
+        )
+    };
+    // Entries 0 → 1 run along x; entry 2 is 10 mm from the measured pose and
+    // turned 0.5°, nearer than entries 0 (300 mm) and 1 (700 mm).
+    let g = [at(0.0, 0.0), at(1.0, 0.0), at(0.31, 0.5), at(0.31, 90.0)];
+    let measured = at(0.3, 0.0);
+    let (m, (d, r), seg) = nearest_on_path(&g, &measured, 0..g.len() - 1);
+    assert_eq!(seg, 0);
+    assert!(m <= 1.0 && d < 1e-7 && r < 1e-9, "{m} {d} {r}");
+    // Only the segments next to entry 2 (what the search around a hint
+    // looks at): 10 mm off, the full search is needed.
+    let (m, (d, _), _) = nearest_on_path(&g, &measured, 1..3);
+    assert!(m > 1.0 && (d - 0.01).abs() < 1e-9, "{m} {d}");
+}
