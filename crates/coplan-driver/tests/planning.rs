@@ -328,3 +328,100 @@ fn wide_joints_are_planned_in_a_turn_window_around_start() {
     }
     assert!(seen > 0);
 }
+
+/// The world's joint derivatives (Jacobians) agree with central differences
+/// of the normalised joints (two inverse kinematics per coordinate), on
+/// PLATTE (time-dependent grasp, turn windows) and TRANSPORT, at START and
+/// at object poses around it in every state where they are valid.
+#[test]
+fn joint_derivatives_agree_with_differences_of_the_inverse_kinematics() {
+    use coplan_driver::planner::{Config, JointLimits};
+    let mut compared = 0;
+    for name in ["platte", "transport"] {
+        let task = task_of(&text(name)).unwrap();
+        let mut world = task.world().unwrap();
+        let coords: Vec<usize> = task.problem.space.free_coords();
+        let start = task.problem.start;
+        for k in world.state_indices() {
+            for m in 0..6 {
+                let mut q: Config = start;
+                // Nearby poses: a few cm and degrees off START, t inside.
+                for (i, p) in q.pose.iter_mut().enumerate() {
+                    let f = (((m * 7 + i * 3) % 11) as f64 - 5.0) / 5.0;
+                    *p += if i < 3 { 0.03 * f } else { 0.05 * f };
+                }
+                // Away from the ends and from the rim's support times (k/7),
+                // where the grasp has kinks.
+                q.t = 0.05 + 0.1 * m as f64;
+                let (mut s, mut d) = (Vec::new(), Vec::new());
+                if !world.normalized_joints_with_derivatives(&q, k, &coords, &mut s, &mut d) {
+                    continue;
+                }
+                let n = s.len();
+                assert_eq!(d.len(), n * coords.len());
+                for (c, &coord) in coords.iter().enumerate() {
+                    let h = 1e-6;
+                    let (mut a, mut b) = (q, q);
+                    a.set_coord(coord, q.coord(coord) + h);
+                    b.set_coord(coord, q.coord(coord) - h);
+                    let (mut sa, mut sb) = (Vec::new(), Vec::new());
+                    if !(world.normalized_joints(&a, k, &mut sa)
+                        && world.normalized_joints(&b, k, &mut sb))
+                    {
+                        continue;
+                    }
+                    for j in 0..n {
+                        let numeric = (sa[j] - sb[j]) / (2.0 * h);
+                        let analytic = d[c * n + j];
+                        assert!(
+                            (numeric - analytic).abs() <= 1e-4 * (1.0 + numeric.abs()),
+                            "{name} state {} coord {coord} joint {j}: {numeric} vs {analytic}",
+                            k.0
+                        );
+                    }
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 100, "{compared}");
+}
+
+/// A check of a configuration whose joint vectors the world solved just
+/// before (served from its cache, `TwoArmScene::check_joints`) answers as
+/// the scene's full check does, valid or not, over poses around START.
+#[test]
+fn a_check_from_cached_joints_answers_as_the_full_check() {
+    use coplan_driver::planner::Config;
+    let mut compared = [0usize; 2];
+    for name in ["platte", "transport_aus_kiste"] {
+        let task = task_of(&text(name)).unwrap();
+        let mut world = task.world().unwrap();
+        let mut scratch = task.scene.scratch();
+        let start = task.problem.start;
+        for k in world.state_indices() {
+            for m in 0..40 {
+                let mut q: Config = start;
+                for (i, p) in q.pose.iter_mut().enumerate() {
+                    let f = (((m * 7 + i * 5) % 13) as f64 - 6.0) / 6.0;
+                    *p += if i < 3 { 0.15 * f } else { 0.3 * f };
+                }
+                q.t = (m as f64 / 40.0).min(1.0);
+                if world.joints(&q, k).is_none() {
+                    continue;
+                }
+                let cached = world.check(&q, k).is_valid();
+                let states = world.states(k).unwrap();
+                let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
+                let full = task
+                    .scene
+                    .check_with_grasps(&mut scratch, states, &q.isometry(), &grasps)
+                    .is_valid();
+                assert_eq!(cached, full, "{name} state {} sample {m}", k.0);
+                compared[usize::from(full)] += 1;
+            }
+        }
+    }
+    // Both answers occur.
+    assert!(compared[0] > 10 && compared[1] > 10, "{compared:?}");
+}

@@ -25,6 +25,7 @@ pub(crate) struct Ctx<'a, W: PlanningWorld> {
     started: Instant,
     cancel: &'a AtomicBool,
     joints: Vec<f64>,
+    joint_derivs: Vec<f64>,
     polls: u32,
     stopped: Option<Stop>,
     last_displacement: f64,
@@ -45,6 +46,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             started: Instant::now(),
             cancel,
             joints: Vec::new(),
+            joint_derivs: Vec::new(),
             polls: 0,
             stopped: None,
             last_displacement: f64::INFINITY,
@@ -141,6 +143,74 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             q = from.lerp(to, lambda);
         }
         None
+    }
+
+    /// [`Ctx::repulsion`] at `q` and its partial derivatives with respect to
+    /// the coordinates `coords` (into `grad`, in their order), from the
+    /// world's joint derivatives
+    /// ([`crate::JointLimits::normalized_joints_with_derivatives`]); `None` when the
+    /// world has none here (the caller differentiates numerically) or the
+    /// potential is infinite at `q` (`Some((INFINITY, _))`).
+    pub fn repulsion_with_gradient(
+        &mut self,
+        q: &Config,
+        state: KinematicStateIndex,
+        coords: &[usize],
+        grad: &mut Vec<f64>,
+    ) -> Option<f64> {
+        self.joints.clear();
+        self.joint_derivs.clear();
+        if !self.world.normalized_joints_with_derivatives(
+            q,
+            state,
+            coords,
+            &mut self.joints,
+            &mut self.joint_derivs,
+        ) {
+            return None;
+        }
+        self.stats.potential_evaluations += 1;
+        let n = self.joints.len();
+        if self.joint_derivs.len() != n * coords.len() {
+            return None;
+        }
+        grad.clear();
+        grad.resize(coords.len(), 0.0);
+        let w = self.opts.repulsion_weight;
+        let mut rep = 0.0;
+        for (j, &s) in self.joints.iter().enumerate() {
+            if !(s > 0.0 && s < 1.0) {
+                return Some(f64::INFINITY);
+            }
+            let p = s * (1.0 - s);
+            rep += 1.0 / p - 4.0;
+            // d/ds 1/(s(1 − s)) = −(1 − 2s)/(s(1 − s))²
+            let dg = -(1.0 - 2.0 * s) / (p * p);
+            for (k, g) in grad.iter_mut().enumerate() {
+                *g += w * dg * self.joint_derivs[k * n + j];
+            }
+        }
+        rep *= w;
+        if let Some(rp) = self.opts.range_potential {
+            for r in &self.space.ranges {
+                let c = r.coordinate.index();
+                let v = q.coord(c);
+                for (margin, sign) in [
+                    (r.lower.map(|l| v - l), 1.0),
+                    (r.upper.map(|u| u - v), -1.0),
+                ] {
+                    let Some(margin) = margin else { continue };
+                    if margin <= 0.0 {
+                        return Some(f64::INFINITY);
+                    }
+                    rep += rp.weight / margin.powf(rp.exponent);
+                    if let Some(k) = coords.iter().position(|&x| x == c) {
+                        grad[k] += -sign * rp.exponent * rp.weight / margin.powf(rp.exponent + 1.0);
+                    }
+                }
+            }
+        }
+        Some(rep)
     }
 
     /// `POT_abstoßend` (joint limits, seed 6.6.3) plus `POT_BerConstr` (seed

@@ -112,6 +112,8 @@ pub(crate) struct LocalPlanner<'c, 'a, W: PlanningWorld> {
     pub target: GoalSpace,
     pub dir: TimeDirection,
     free: Vec<usize>,
+    /// Scratch for the repulsion's gradient.
+    grad_buf: Vec<f64>,
     /// `d_max / |s|` of the last measured step (predicts the next step's
     /// length under the guard layer).
     ratio: f64,
@@ -141,6 +143,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             target,
             dir,
             free,
+            grad_buf: Vec::new(),
             ratio: 1.0,
         }
     }
@@ -297,22 +300,47 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
     /// joint-limit repulsion by one-sided differences over the free
     /// coordinates only (one inverse kinematics per probe).
     fn gradient(&mut self, c: &Config, d0: f64, tint: (f64, f64)) -> Option<Gradient> {
-        let rep0 = self.ctx.repulsion(c, self.state);
-        if !rep0.is_finite() {
-            return None;
-        }
         let mut attract = [0.0; COORDS];
         let mut repulse = [0.0; COORDS];
-        let h_m = 1e-4 * self.ctx.opts.d_schutz_m;
-        for k in 0..self.free.len() {
-            let i = self.free[k];
-            let w = self.space().weight(i);
+        for &i in &self.free {
             if let Some(v) = self.target.values[i] {
                 if d0 > 1e-300 {
                     // ∂d/∂q_i = w² (q_i − v) / d; the metric gradient divides by w².
                     attract[i] = (c.coord(i) - v) / d0;
                 }
             }
+        }
+        // The repulsion's derivatives from the world's joint derivatives
+        // where it has them (one joint solution instead of one per
+        // coordinate), else by forward differences.
+        let mut grad = std::mem::take(&mut self.grad_buf);
+        let analytic = self
+            .ctx
+            .repulsion_with_gradient(c, self.state, &self.free, &mut grad);
+        if let Some(rep0) = analytic {
+            self.grad_buf = grad;
+            if !rep0.is_finite() {
+                return None;
+            }
+            for (k, &i) in self.free.iter().enumerate() {
+                let w = self.space().weight(i);
+                repulse[i] = self.grad_buf[k] / (w * w);
+            }
+            return Some(Gradient {
+                attract,
+                repulse,
+                rep0,
+            });
+        }
+        self.grad_buf = grad;
+        let rep0 = self.ctx.repulsion(c, self.state);
+        if !rep0.is_finite() {
+            return None;
+        }
+        let h_m = 1e-4 * self.ctx.opts.d_schutz_m;
+        for k in 0..self.free.len() {
+            let i = self.free[k];
+            let w = self.space().weight(i);
             let h = h_m / w;
             let mut probe = *c;
             let (sign, v) = if i == TIME && c.t + h > tint.1 {

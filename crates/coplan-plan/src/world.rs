@@ -76,6 +76,25 @@ pub trait JointLimits {
         let _ = (q, state, out);
         true
     }
+
+    /// [`JointLimits::normalized_joints`] and their derivatives: for the
+    /// `k`-th coordinate of `coords` (indices as [`Config::coord`]),
+    /// `derivs[k * n + j] = ∂s_j/∂coord` where `n` is the number of values
+    /// pushed onto `out` (both cleared by the planner). Returns `false` when
+    /// the derivatives are not available (no joint solution, a singular
+    /// configuration, or a world without them: the default); the planner
+    /// then differentiates [`JointLimits::normalized_joints`] numerically.
+    fn normalized_joints_with_derivatives(
+        &mut self,
+        q: &Config,
+        state: KinematicStateIndex,
+        coords: &[usize],
+        out: &mut Vec<f64>,
+        derivs: &mut Vec<f64>,
+    ) -> bool {
+        let _ = (q, state, coords, out, derivs);
+        false
+    }
 }
 
 /// Everything the planner needs from a world; implemented for every type that

@@ -216,16 +216,14 @@ impl PumaSolver {
     /// q1 (with its cosine and sine) of one arm branch.
     fn shoulder(&self, t: &Target, xs: f64) -> (f64, f64, f64) {
         let rho2 = t.x * t.x + t.y * t.y;
-        let q1 = t.y.atan2(t.x) - self.b.atan2(xs);
         if rho2 < 1e-24 {
+            let q1 = t.y.atan2(t.x) - self.b.atan2(xs);
             return (q1, q1.cos(), q1.sin());
         }
-        // cos/sin of atan2(Y, X) − atan2(b, x') without further trigonometry
-        (
-            q1,
-            (t.x * xs + t.y * self.b) / rho2,
-            (t.y * xs - t.x * self.b) / rho2,
-        )
+        // q1 = atan2(Y, X) − atan2(b, x') as one atan2 of the difference's
+        // (unnormalised) cosine and sine; `Robot::fit` wraps it.
+        let (c, s) = (t.x * xs + t.y * self.b, t.y * xs - t.x * self.b);
+        (s.atan2(c), c / rho2, s / rho2)
     }
 
     /// q1, q2, φ (= σ3·q3) and the wrist matrix `M` of one arm/elbow branch.
@@ -261,10 +259,11 @@ impl PumaSolver {
         let sp = (self.big_b * k + self.big_a * sd) / r2;
         let vx = self.e2[0] + self.e3[0] * cp + self.e3[1] * sp;
         let vz = self.e2[1] - self.e3[0] * sp + self.e3[1] * cp;
-        let q2 = vz.atan2(vx) - tz.atan2(tx);
-        // cos/sin of q2 = angle(v) − angle(t), |v| = |t|
+        // q2 = angle(v) − angle(t), |v| = |t|: one atan2 of its cosine and
+        // sine.
         let c2 = (vx * tx + vz * tz) / tt;
         let s2 = (vz * tx - vx * tz) / tt;
+        let q2 = s2.atan2(c2);
         let (c23, s23) = (c2 * cp - s2 * sp, s2 * cp + c2 * sp);
         let m = self.g * ry_t_cs(c23, s23) * rz_t_cs(c1, s1) * t.h;
         Some((q1, q2, phi, m))

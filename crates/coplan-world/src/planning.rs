@@ -412,6 +412,23 @@ impl<'a> TwoArmWorld<'a> {
         };
         let grasps = self.grasps_at(q.t);
         self.counters.scene_checks += 1;
+        // Joint vectors solved for this configuration moments ago (the
+        // planner measures a step, then checks its end): the scene checks
+        // them without solving again.
+        let cached = (0..self.cache_len)
+            .map(|i| &self.cache[i])
+            .find(|(c, s, _)| *s == k.0 && c == q)
+            .and_then(|(_, _, j)| *j);
+        if let Some(j) = cached {
+            self.counters.ik_cache_hits += 1;
+            return match self
+                .scene
+                .check_joints(&mut self.scratch, &j, &q.isometry(), &grasps)
+            {
+                None => Validity::Valid { q: j },
+                Some(reason) => Validity::Invalid(reason),
+            };
+        }
         match self
             .scene
             .check_with_grasps(&mut self.scratch, states, &q.isometry(), &grasps)
@@ -585,6 +602,95 @@ impl JointLimits for TwoArmWorld<'_> {
                 if hi > lo && hi.is_finite() && lo.is_finite() {
                     out.push((v - lo) / (hi - lo));
                 }
+            }
+        }
+        true
+    }
+
+    /// The joint derivatives by the arms' Jacobians: a coordinate's change
+    /// moves each flange by a twist (the flange pose `base_from_world ·
+    /// world_from_object(q) · object_from_tcp(t) · tcp_from_flange`
+    /// differenced over `1e-7` of the coordinate: poses only, no inverse
+    /// kinematics), and `J(q) Δj = twist` gives the joints' change. `false`
+    /// near a singularity (a Jacobian that does not solve, or joint rates
+    /// above 10⁶ per unit), where the planner differentiates numerically.
+    fn normalized_joints_with_derivatives(
+        &mut self,
+        q: &Config,
+        state: KinematicStateIndex,
+        coords: &[usize],
+        out: &mut Vec<f64>,
+        derivs: &mut Vec<f64>,
+    ) -> bool {
+        const H: f64 = 1e-7;
+        const MAX_RATE: f64 = 1e6;
+        let Some(j) = self.joints(q, state) else {
+            return false;
+        };
+        let Some(states) = self.states(state) else {
+            return false;
+        };
+        if coords.len() > 7 {
+            return false;
+        }
+        let o0 = q.isometry();
+        let g0 = self.grasps_at(q.t);
+        let f0 = [0, 1].map(|arm| {
+            let a = &self.arms[arm];
+            a.base_from_world * o0 * g0[arm] * a.tcp_from_flange
+        });
+        // Per coordinate: both flanges' twists (only the object pose or,
+        // for the time, only the grasps change).
+        let mut twists = [[nalgebra::Vector6::zeros(); 7]; 2];
+        for (k, &c) in coords.iter().enumerate() {
+            let mut p = *q;
+            p.set_coord(c, p.coord(c) + H);
+            let (o1, g1) = if c == coplan_plan::TIME {
+                (o0, self.grasps_at(p.t))
+            } else {
+                (p.isometry(), g0)
+            };
+            for arm in 0..2 {
+                let a = &self.arms[arm];
+                let f1 = a.base_from_world * o1 * g1[arm] * a.tcp_from_flange;
+                let v = (f1.translation.vector - f0[arm].translation.vector) / H;
+                let w = (f1.rotation * f0[arm].rotation.inverse()).scaled_axis() / H;
+                twists[arm][k] = nalgebra::Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            }
+        }
+        // Per arm: the joint rates per coordinate.
+        let mut rates = [[[0.0; 6]; 7]; 2];
+        for arm in 0..2 {
+            let Some(inv) = self.arms[arm].robot.jacobian(&j[arm]).try_inverse() else {
+                return false;
+            };
+            for k in 0..coords.len() {
+                let dq = inv * twists[arm][k];
+                if !dq.iter().all(|r| r.is_finite() && r.abs() < MAX_RATE) {
+                    return false;
+                }
+                for (r, d) in rates[arm][k].iter_mut().zip(dq.iter()) {
+                    *r = *d;
+                }
+            }
+        }
+        let start = out.len();
+        let mut columns: Vec<(usize, usize, f64)> = Vec::new();
+        for (arm_index, ((arm, ji), s)) in self.arms.iter().zip(&j).zip(states).enumerate() {
+            let (lower, upper) = &arm.state_limits[s.index()];
+            for (i, v) in ji.iter().enumerate().take(arm.dof) {
+                let (lo, hi) = (lower[i], upper[i]);
+                if hi > lo && hi.is_finite() && lo.is_finite() {
+                    out.push((v - lo) / (hi - lo));
+                    columns.push((arm_index, i, hi - lo));
+                }
+            }
+        }
+        let n = out.len() - start;
+        derivs.resize(coords.len() * n, 0.0);
+        for k in 0..coords.len() {
+            for (m, &(arm, i, span)) in columns.iter().enumerate() {
+                derivs[k * n + m] = rates[arm][k][i] / span;
             }
         }
         true

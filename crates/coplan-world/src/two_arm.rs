@@ -297,6 +297,32 @@ impl TwoArmScene {
         }
     }
 
+    /// The validity check for joint vectors `q` already solved for
+    /// `world_from_object` and the grasps `object_from_tcp` (the closed
+    /// chain is the caller's promise): joint limits, then every collision
+    /// pair; `None` when valid. The same answer as
+    /// [`TwoArmScene::check_with_grasps`] for its own joint vectors.
+    pub fn check_joints(
+        &self,
+        scratch: &mut TwoArmScratch,
+        q: &[JointVector; 2],
+        world_from_object: &Pose,
+        object_from_tcp: &[Pose; 2],
+    ) -> Option<Reason> {
+        for (i, arm) in self.arms.iter().enumerate() {
+            if let Some(reason) = arm.limit_violation(&q[i]) {
+                return Some(reason);
+            }
+            if let Some(t) = arm.tool_body {
+                let world_from_flange =
+                    world_from_object * object_from_tcp[i] * arm.tcp_from_flange;
+                scratch.placement.set(t, world_from_flange);
+            }
+        }
+        scratch.placement.set(self.object_body, *world_from_object);
+        self.collide(scratch, q)
+    }
+
     /// Collision test alone for given joint vectors (the tools follow the
     /// arms' forward kinematics, the object is at `world_from_object`).
     pub fn collision_only(

@@ -50,8 +50,13 @@ fn built_program_verifies_and_corruptions_are_named() {
         "{v:?}"
     );
 
+    // Joint 1 of Puma_1 jumps by 0.5 rad towards the middle of its range
+    // between two samples 20 ms apart (25 rad/s, far beyond twice its limit).
     let mut jump = samples.clone();
-    jump[10].positions_rad = samples[samples.len() - 1].positions_rad.clone();
+    let j1 = &program.robots[0].joints[0];
+    let mid = 0.5 * (j1.lower_rad + j1.upper_rad);
+    let v = &mut jump[10].positions_rad[0][0];
+    *v += if *v < mid { 0.5 } else { -0.5 };
     let v = verify_samples(program, &jump, &replay, 1e-12, 1e-15).violation;
     assert!(matches!(v, Some(Violation::Jump { .. })), "{v:?}");
 
