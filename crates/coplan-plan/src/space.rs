@@ -150,7 +150,7 @@ impl Config {
     pub fn isometry(&self) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::from(self.translation_m()),
-            UnitQuaternion::from_rotation_matrix(&self.rotation()),
+            UnitQuaternion::from_euler_angles(self.pose[3], self.pose[4], self.pose[5]),
         )
     }
 

@@ -608,10 +608,10 @@ impl JointLimits for TwoArmWorld<'_> {
     }
 
     /// The joint derivatives by the arms' Jacobians: a coordinate's change
-    /// moves each flange by a twist (the flange pose `base_from_world ·
-    /// world_from_object(q) · object_from_tcp(t) · tcp_from_flange`
-    /// differenced over `1e-7` of the coordinate: poses only, no inverse
-    /// kinematics), and `J(q) Δj = twist` gives the joints' change. `false`
+    /// moves each flange by a twist — exactly for the object's translation
+    /// and roll, pitch and yaw (a rigid motion of the object), by
+    /// differencing the flange pose over `1e-7` of the formal time (the
+    /// grasps) — and `J(q) Δj = twist` gives the joints' change. `false`
     /// near a singularity (a Jacobian that does not solve, or joint rates
     /// above 10⁶ per unit), where the planner differentiates numerically.
     fn normalized_joints_with_derivatives(
@@ -642,19 +642,45 @@ impl JointLimits for TwoArmWorld<'_> {
         // Per coordinate: both flanges' twists (only the object pose or,
         // for the time, only the grasps change).
         let mut twists = [[nalgebra::Vector6::zeros(); 7]; 2];
+        // The object's angular velocity per unit of roll, pitch and yaw
+        // (`R = Rz(yaw) Ry(pitch) Rx(roll)`, world frame).
+        let (yaw, pitch) = (q.pose[5], q.pose[4]);
+        let rz = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw);
+        let omega = [
+            rz * nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), pitch)
+                * nalgebra::Vector3::x(),
+            rz * nalgebra::Vector3::y(),
+            nalgebra::Vector3::z(),
+        ];
         for (k, &c) in coords.iter().enumerate() {
-            let mut p = *q;
-            p.set_coord(c, p.coord(c) + H);
-            let (o1, g1) = if c == coplan_plan::TIME {
-                (o0, self.grasps_at(p.t))
-            } else {
-                (p.isometry(), g0)
-            };
+            if c == coplan_plan::TIME {
+                // Only the grasps change: differenced.
+                let g1 = self.grasps_at(q.t + H);
+                for arm in 0..2 {
+                    let a = &self.arms[arm];
+                    let f1 = a.base_from_world * o0 * g1[arm] * a.tcp_from_flange;
+                    let v = (f1.translation.vector - f0[arm].translation.vector) / H;
+                    let w = (f1.rotation * f0[arm].rotation.inverse()).scaled_axis() / H;
+                    twists[arm][k] = nalgebra::Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+                }
+                continue;
+            }
             for arm in 0..2 {
                 let a = &self.arms[arm];
-                let f1 = a.base_from_world * o1 * g1[arm] * a.tcp_from_flange;
-                let v = (f1.translation.vector - f0[arm].translation.vector) / H;
-                let w = (f1.rotation * f0[arm].rotation.inverse()).scaled_axis() / H;
+                let (v, w) = if c < 3 {
+                    // A translation of the object translates the flange.
+                    let mut e = nalgebra::Vector3::zeros();
+                    e[c] = 1.0;
+                    (a.base_from_world.rotation * e, nalgebra::Vector3::zeros())
+                } else {
+                    // A rotation about the object's origin.
+                    let w = a.base_from_world.rotation * omega[c - 3];
+                    let lever = f0[arm].translation.vector
+                        - a.base_from_world
+                            .transform_point(&o0.translation.vector.into())
+                            .coords;
+                    (w.cross(&lever), w)
+                };
                 twists[arm][k] = nalgebra::Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
             }
         }

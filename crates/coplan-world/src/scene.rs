@@ -246,6 +246,16 @@ impl SceneBuilder {
                 }
             }
         }
+        let moving_shapes = (0..self.shapes.len() as u32)
+            .filter(|&k| {
+                self.bodies[self.shapes[k as usize].body as usize]
+                    .fixed
+                    .is_none()
+            })
+            .collect();
+        let moving_bodies = (0..self.bodies.len() as u32)
+            .filter(|&k| self.bodies[k as usize].fixed.is_none())
+            .collect();
         CollisionScene {
             d_schutz_m: self.d_schutz_m,
             bodies: self.bodies,
@@ -253,6 +263,8 @@ impl SceneBuilder {
             pairs,
             body_pairs,
             spheres,
+            moving_shapes,
+            moving_bodies,
         }
     }
 }
@@ -267,6 +279,10 @@ pub struct CollisionScene {
     pairs: Vec<ShapePair>,
     body_pairs: Vec<BodyPairEntry>,
     spheres: Vec<BodySphere>,
+    /// The shapes and bodies that move: only they are updated per query
+    /// (the fixed ones are placed once, by [`CollisionScene::placement`]).
+    moving_shapes: Vec<u32>,
+    moving_bodies: Vec<u32>,
 }
 
 /// Poses of every body for one query, plus scratch space; reuse it across
@@ -274,19 +290,28 @@ pub struct CollisionScene {
 #[derive(Debug, Clone)]
 pub struct Placement {
     world_from_body: Vec<Pose>,
+    /// Per body: whether [`Placement::set`] may move it.
+    moving: Vec<bool>,
     centers: Vec<Point3<f64>>,
     body_centers: Vec<Point3<f64>>,
     /// `world_from_shape` of every shape (parry frame), updated with the
     /// centres before each query.
     shape_poses: Vec<Pose>,
+    /// Per shape: the query for which its centre and pose were computed
+    /// (`u32::MAX` for fixed shapes: always current); `query` counts the
+    /// queries. A first-collision query computes a moving shape only when
+    /// one of its pairs passes the bodies' sphere test.
+    shape_query: Vec<u32>,
+    query: u32,
 }
 
 impl Placement {
     /// Places a moving body (fixed bodies ignore this).
     #[inline]
     pub fn set(&mut self, body: BodyId, world_from_body: Pose) {
-        if let Some(p) = self.world_from_body.get_mut(body.0 as usize) {
-            *p = world_from_body;
+        let i = body.0 as usize;
+        if self.moving.get(i).copied().unwrap_or(false) {
+            self.world_from_body[i] = world_from_body;
         }
     }
     /// The pose last set (or the fixed pose).
@@ -340,36 +365,83 @@ impl CollisionScene {
 
     /// Scratch space with every fixed body in place and moving bodies at the identity.
     pub fn placement(&self) -> Placement {
-        Placement {
+        let mut p = Placement {
             world_from_body: self
                 .bodies
                 .iter()
                 .map(|b| b.fixed.unwrap_or_else(Pose::identity))
                 .collect(),
+            moving: self.bodies.iter().map(|b| b.fixed.is_none()).collect(),
             centers: vec![Point3::origin(); self.shapes.len()],
             body_centers: vec![Point3::origin(); self.bodies.len()],
             shape_poses: vec![Pose::identity(); self.shapes.len()],
+            shape_query: self
+                .shapes
+                .iter()
+                .map(|s| {
+                    if self.bodies[s.body as usize].fixed.is_some() {
+                        u32::MAX
+                    } else {
+                        0
+                    }
+                })
+                .collect(),
+            query: 0,
+        };
+        // The fixed shapes once and for all (and the moving ones at the
+        // identity).
+        for (k, s) in self.shapes.iter().enumerate() {
+            let body = &p.world_from_body[s.body as usize];
+            p.centers[k] = body * s.center_in_body;
+            p.shape_poses[k] = body * s.body_from_parry;
+        }
+        for (k, s) in self.spheres.iter().enumerate() {
+            p.body_centers[k] = p.world_from_body[k] * s.center;
+        }
+        p
+    }
+
+    /// The bodies' sphere centres for a new query; shapes on demand
+    /// ([`CollisionScene::ensure_shape`]).
+    fn update_body_centers(&self, placement: &mut Placement) {
+        placement.query = placement.query.wrapping_add(1);
+        if placement.query == u32::MAX {
+            // Never equal to the fixed shapes' mark; stale marks of moving
+            // shapes are harmless (they are recomputed whenever unequal).
+            placement.query = 1;
+            for (q, s) in placement.shape_query.iter_mut().zip(&self.shapes) {
+                if self.bodies[s.body as usize].fixed.is_none() {
+                    *q = 0;
+                }
+            }
+        }
+        for &k in &self.moving_bodies {
+            let k = k as usize;
+            placement.body_centers[k] = placement.world_from_body[k] * self.spheres[k].center;
+        }
+    }
+
+    #[inline]
+    fn ensure_shape(&self, placement: &mut Placement, k: usize) {
+        if placement.shape_query[k] != placement.query && placement.shape_query[k] != u32::MAX {
+            let s = &self.shapes[k];
+            let body = &placement.world_from_body[s.body as usize];
+            placement.centers[k] = body * s.center_in_body;
+            placement.shape_poses[k] = body * s.body_from_parry;
+            placement.shape_query[k] = placement.query;
         }
     }
 
     fn update_centers(&self, placement: &mut Placement) {
-        for ((c, w), s) in placement
-            .centers
-            .iter_mut()
-            .zip(placement.shape_poses.iter_mut())
-            .zip(&self.shapes)
-        {
+        for &k in &self.moving_shapes {
+            let (k, s) = (k as usize, &self.shapes[k as usize]);
             let body = &placement.world_from_body[s.body as usize];
-            *c = body * s.center_in_body;
-            *w = body * s.body_from_parry;
+            placement.centers[k] = body * s.center_in_body;
+            placement.shape_poses[k] = body * s.body_from_parry;
         }
-        for ((c, s), pose) in placement
-            .body_centers
-            .iter_mut()
-            .zip(&self.spheres)
-            .zip(&placement.world_from_body)
-        {
-            *c = pose * s.center;
+        for &k in &self.moving_bodies {
+            let k = k as usize;
+            placement.body_centers[k] = placement.world_from_body[k] * self.spheres[k].center;
         }
     }
 
@@ -426,11 +498,11 @@ impl CollisionScene {
 
     /// The first colliding pair of bodies (inflation included), if any.
     pub fn first_collision(&self, placement: &mut Placement) -> Option<(BodyId, BodyId)> {
-        self.update_centers(placement);
+        self.update_body_centers(placement);
         self.first_collision_prepared(placement)
     }
 
-    fn first_collision_prepared(&self, placement: &Placement) -> Option<(BodyId, BodyId)> {
+    fn first_collision_prepared(&self, placement: &mut Placement) -> Option<(BodyId, BodyId)> {
         for bp in &self.body_pairs {
             let (ca, cb) = (
                 &placement.body_centers[bp.a as usize],
@@ -440,6 +512,8 @@ impl CollisionScene {
                 continue;
             }
             for p in &self.pairs[bp.first as usize..bp.end as usize] {
+                self.ensure_shape(placement, p.a as usize);
+                self.ensure_shape(placement, p.b as usize);
                 if self.pair_apart(placement, p) {
                     continue;
                 }
@@ -595,6 +669,57 @@ mod tests {
         assert!((c.distance_m - 0.015).abs() < 1e-9, "{c:?}");
         assert!((c.margin_m + 0.005).abs() < 1e-9);
         let _ = table;
+    }
+
+    /// Queries in a row on one placement (shapes computed on demand, fixed
+    /// ones once): each first collision agrees with a fresh placement's and
+    /// with the full update of `all_collisions`, and setting a fixed body
+    /// changes nothing.
+    #[test]
+    fn successive_queries_see_every_move() {
+        let mut b = SceneBuilder::new(0.01).unwrap();
+        let wall = b
+            .add_body(
+                "Wand",
+                &cube(1.0),
+                false,
+                Mobility::Fixed {
+                    world_from_body: Pose::translation(2.0, 0.0, 0.0),
+                },
+            )
+            .unwrap();
+        let arm = b
+            .add_body("Puma_1/link3", &cube(0.2), true, Mobility::Moving)
+            .unwrap();
+        let obj = b
+            .add_body("Block", &cube(0.2), true, Mobility::Moving)
+            .unwrap();
+        let scene = b.build();
+        let mut reused = scene.placement();
+        let mut hits = 0;
+        for k in 0..200 {
+            let x = (k as f64 * 0.37).sin() * 2.5;
+            let y = (k as f64 * 0.11).cos() * 0.6;
+            let poses = [
+                (arm, Pose::translation(x, y, 0.0)),
+                (obj, Pose::translation(2.0 - x, 0.0, y)),
+            ];
+            let mut fresh = scene.placement();
+            for (body, pose) in poses {
+                reused.set(body, pose);
+                fresh.set(body, pose);
+            }
+            // A fixed body does not move.
+            reused.set(wall, Pose::translation(-9.0, 0.0, 0.0));
+            let a = scene.first_collision(&mut reused);
+            let f = scene.first_collision(&mut fresh);
+            assert_eq!(a, f, "query {k}");
+            let mut all = Vec::new();
+            scene.all_collisions(&mut reused, &mut all);
+            assert_eq!(a.is_some(), !all.is_empty(), "query {k}");
+            hits += usize::from(a.is_some());
+        }
+        assert!(hits > 20 && hits < 180, "{hits}");
     }
 
     #[test]
