@@ -150,6 +150,39 @@ fn plot_has_one_svg_per_robot_for_platte() {
     assert!(lo >= (-266f64).to_radians() - 1e-9 && hi <= 266f64.to_radians() + 1e-9);
 }
 
+/// PLATTE at other seeds: the joint splines of the time scaling must stay on
+/// the closed chain and inside the limits at the rim's corners (seeds 1–3
+/// broke the chain by up to 0.11 mm or a limit by 2 µrad before the build
+/// tested its splines).
+#[test]
+fn platte_verifies_at_other_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    std::thread::scope(|scope| {
+        for seed in ["1", "2", "3"] {
+            let out = dir.path().join(seed);
+            scope.spawn(move || {
+                let o = coplanc(&[
+                    "build",
+                    "tasks/platte.coplan",
+                    "--seed",
+                    seed,
+                    "--format",
+                    "json",
+                    "-o",
+                    out.to_str().unwrap(),
+                ]);
+                assert!(o.status.success(), "seed {seed}: {}", stdout(&o));
+                let v = coplanc(&["verify", out.join("platte.json").to_str().unwrap()]);
+                let text = stdout(&v);
+                assert!(
+                    v.status.success() && text.contains(": ok:"),
+                    "seed {seed}: {text}"
+                );
+            });
+        }
+    });
+}
+
 #[test]
 fn verify_takes_a_directory() {
     let dir = built("stange");

@@ -516,6 +516,8 @@ pub fn build_task(
         }
     }
 
+    refine_spline_onto_chain(task, &cells, states, &mut joints, &mut poses, &mut formal);
+
     // Limits.
     let mut limits: [ArmLimits; 2] = Default::default();
     for arm in 0..2 {
@@ -546,12 +548,7 @@ pub fn build_task(
     let (constraints, duration_span) = real_time_constraints(ir, anchor)?;
 
     // 4. Time scaling.
-    let mut cumulative = vec![0.0];
-    for w in joints.windows(2) {
-        let last = *cumulative.last().unwrap_or(&0.0);
-        cumulative.push(last + distance(&w[0], &w[1]));
-    }
-    let total = *cumulative.last().unwrap_or(&0.0);
+    let (cumulative, total) = arc_lengths(&joints);
     let needs_frame = constraints.needs_frame();
     let samples: Vec<PathSample> = joints
         .iter()
@@ -860,48 +857,11 @@ fn refine_onto_chain(
     poses: &mut Vec<Pose>,
     formal: &mut Vec<f64>,
 ) {
-    // The joint vectors at a pose and formal time, each revolute joint at the
-    // turn nearest to `near`.
-    let solve = |pose: &Pose, t: f64, near: &[Vec<f64>; 2]| -> Option<[Vec<f64>; 2]> {
-        let mut out = near.clone();
-        for arm in 0..2 {
-            let r = cells[arm];
-            let base_from_flange = r.world_from_base.inverse()
-                * pose
-                * task.grasps[arm].at(t)
-                * r.flange_from_tcp.inverse();
-            let sol = r.robot.solve_in_state(&base_from_flange, states[arm])?;
-            for (j, v) in out[arm].iter_mut().enumerate() {
-                let revolute = r
-                    .robot
-                    .joints()
-                    .get(j)
-                    .is_some_and(|jt| jt.kind != coplan_world::JointKind::Prismatic);
-                *v = if revolute {
-                    bridge::walk::continuous_angle(*v, sol.q[j])
-                } else {
-                    sol.q[j]
-                };
-            }
-        }
-        Some(out)
+    let solve = |pose: &Pose, t: f64, near: &[Vec<f64>; 2]| {
+        solve_on_chain(task, cells, states, pose, t, near)
     };
-    let chain_error = |pose: &Pose, t: f64, q: &[Vec<f64>; 2]| -> f64 {
-        (0..2)
-            .map(|arm| {
-                let r = cells[arm];
-                let mut padded = [0.0; 6];
-                for (p, v) in padded.iter_mut().zip(&q[arm]) {
-                    *p = *v;
-                }
-                let reached = r.world_from_base * r.robot.forward(&padded) * r.flange_from_tcp;
-                let wanted = pose * task.grasps[arm].at(t);
-                (reached.translation.vector - wanted.translation.vector)
-                    .norm()
-                    .max(reached.rotation.angle_to(&wanted.rotation))
-            })
-            .fold(0.0, f64::max)
-    };
+    let chain_error =
+        |pose: &Pose, t: f64, q: &[Vec<f64>; 2]| chain_error_m(task, cells, pose, t, q);
     let (mut j_out, mut p_out, mut t_out) = (Vec::new(), Vec::new(), Vec::new());
     for k in 0..joints.len() {
         if k > 0 {
@@ -952,6 +912,198 @@ fn refine_onto_chain(
     *joints = j_out;
     *poses = p_out;
     *formal = t_out;
+}
+
+/// Both arms' joint vectors that hold the object at `pose` with the grasps
+/// at formal time `t`, each revolute joint at the turn nearest to `near`.
+fn solve_on_chain(
+    task: &PlanningTask,
+    cells: &[&coplan_world::CellRobot],
+    states: [coplan_world::KinematicState; 2],
+    pose: &Pose,
+    t: f64,
+    near: &[Vec<f64>; 2],
+) -> Option<[Vec<f64>; 2]> {
+    let mut out = near.clone();
+    for arm in 0..2 {
+        let r = cells[arm];
+        let base_from_flange = r.world_from_base.inverse()
+            * pose
+            * task.grasps[arm].at(t)
+            * r.flange_from_tcp.inverse();
+        let sol = r.robot.solve_in_state(&base_from_flange, states[arm])?;
+        for (j, v) in out[arm].iter_mut().enumerate() {
+            let revolute = r
+                .robot
+                .joints()
+                .get(j)
+                .is_some_and(|jt| jt.kind != coplan_world::JointKind::Prismatic);
+            *v = if revolute {
+                bridge::walk::continuous_angle(*v, sol.q[j])
+            } else {
+                sol.q[j]
+            };
+        }
+    }
+    Some(out)
+}
+
+/// How far joint vectors `q` leave the closed chain at `pose` and formal
+/// time `t`: the larger over both arms of the tool's position error (m) and
+/// angle error (rad).
+fn chain_error_m(
+    task: &PlanningTask,
+    cells: &[&coplan_world::CellRobot],
+    pose: &Pose,
+    t: f64,
+    q: &[Vec<f64>; 2],
+) -> f64 {
+    (0..2)
+        .map(|arm| {
+            let r = cells[arm];
+            let mut padded = [0.0; 6];
+            for (p, v) in padded.iter_mut().zip(&q[arm]) {
+                *p = *v;
+            }
+            let reached = r.world_from_base * r.robot.forward(&padded) * r.flange_from_tcp;
+            let wanted = pose * task.grasps[arm].at(t);
+            (reached.translation.vector - wanted.translation.vector)
+                .norm()
+                .max(reached.rotation.angle_to(&wanted.rotation))
+        })
+        .fold(0.0, f64::max)
+}
+
+/// How far the second arm's tool is from its grasp of the object held by
+/// the first (the object pose from the first arm's forward kinematics, the
+/// grasps at formal time `t`): the closed chain itself, whatever object pose
+/// both arms reached (m, or rad at 1 m), as `coplanc verify` measures it.
+fn relative_chain_error_m(
+    task: &PlanningTask,
+    cells: &[&coplan_world::CellRobot],
+    t: f64,
+    q: &[Vec<f64>; 2],
+) -> f64 {
+    let tcp = |arm: usize| {
+        let r = cells[arm];
+        let mut padded = [0.0; 6];
+        for (p, v) in padded.iter_mut().zip(&q[arm]) {
+            *p = *v;
+        }
+        r.world_from_base * r.robot.forward(&padded) * r.flange_from_tcp
+    };
+    let object = tcp(0) * task.grasps[0].at(t).inverse();
+    let wanted = object * task.grasps[1].at(t);
+    let reached = tcp(1);
+    (reached.translation.vector - wanted.translation.vector)
+        .norm()
+        .max(reached.rotation.angle_to(&wanted.rotation))
+}
+
+/// Rounds of [`refine_spline_onto_chain`] at most.
+const SPLINE_REFINE_ROUNDS: usize = 8;
+
+/// Inserts path samples where the time scaling's joint spline
+/// ([`coplan_time::JointSplines`], the curve the timed samples lie on) would
+/// leave the closed chain ([`relative_chain_error_m`]) by more than
+/// [`CHAIN_REFINE_TOLERANCE`] or a joint limit, tested at the quarter points
+/// of every interval: such an interval
+/// gets its midpoint on the chain, and the splines are rebuilt. A spline
+/// through a kink of the joint path (PLATTE's rim corners, where the tool
+/// stops translating and starts turning) swings out on both sides of it;
+/// the swing shrinks with the spacing there.
+fn refine_spline_onto_chain(
+    task: &PlanningTask,
+    cells: &[&coplan_world::CellRobot],
+    states: [coplan_world::KinematicState; 2],
+    joints: &mut Vec<[Vec<f64>; 2]>,
+    poses: &mut Vec<Pose>,
+    formal: &mut Vec<f64>,
+) {
+    for _ in 0..SPLINE_REFINE_ROUNDS {
+        let (cumulative, total) = arc_lengths(joints);
+        if joints.len() < 2 || total <= 0.0 {
+            return;
+        }
+        let samples: Vec<PathSample> = joints
+            .iter()
+            .zip(&cumulative)
+            .map(|(q, c)| PathSample {
+                s: c / total,
+                q1_rad: q[0].clone(),
+                q2_rad: q[1].clone(),
+                frame: None,
+            })
+            .collect();
+        let Some(splines) = coplan_time::JointSplines::new(&samples) else {
+            return;
+        };
+        let beyond = |q: &[Vec<f64>; 2]| {
+            (0..2).any(|arm| {
+                q[arm]
+                    .iter()
+                    .zip(&cells[arm].limits)
+                    .any(|(v, l)| *v < l.lower_rad - 1e-12 || *v > l.upper_rad + 1e-12)
+            })
+        };
+        let bad: Vec<usize> = (0..joints.len() - 1)
+            .filter(|&k| {
+                [0.25, 0.5, 0.75].iter().any(|f| {
+                    let s = samples[k].s + f * (samples[k + 1].s - samples[k].s);
+                    let q = splines.at(s);
+                    let (_, t) = config_at(s * total, &cumulative, poses, formal);
+                    beyond(&q)
+                        || relative_chain_error_m(task, cells, t, &q) > CHAIN_REFINE_TOLERANCE
+                })
+            })
+            .collect();
+        if bad.is_empty() {
+            return;
+        }
+        // Midpoints of the bad intervals, from the last so indices hold.
+        let mut inserted = false;
+        for &k in bad.iter().rev() {
+            let (pa, pb) = (poses[k], poses[k + 1]);
+            let pm = Pose::from_parts(
+                nalgebra::Translation3::from(
+                    pa.translation.vector.lerp(&pb.translation.vector, 0.5),
+                ),
+                pa.rotation.slerp(&pb.rotation, 0.5),
+            );
+            let tm = 0.5 * (formal[k] + formal[k + 1]);
+            let near: [Vec<f64>; 2] = [0, 1].map(|arm| {
+                joints[k][arm]
+                    .iter()
+                    .zip(&joints[k + 1][arm])
+                    .map(|(a, b)| 0.5 * (a + b))
+                    .collect()
+            });
+            let Some(jm) = solve_on_chain(task, cells, states, &pm, tm, &near) else {
+                continue;
+            };
+            if distance(&jm, &joints[k]) < 1e-9 || distance(&jm, &joints[k + 1]) < 1e-9 {
+                continue;
+            }
+            joints.insert(k + 1, jm);
+            poses.insert(k + 1, pm);
+            formal.insert(k + 1, tm);
+            inserted = true;
+        }
+        if !inserted {
+            return;
+        }
+    }
+}
+
+/// Cumulative joint-space arc length at every sample, and the total.
+fn arc_lengths(joints: &[[Vec<f64>; 2]]) -> (Vec<f64>, f64) {
+    let mut cumulative = vec![0.0];
+    for w in joints.windows(2) {
+        let last = *cumulative.last().unwrap_or(&0.0);
+        cumulative.push(last + distance(&w[0], &w[1]));
+    }
+    let total = *cumulative.last().unwrap_or(&0.0);
+    (cumulative, total)
 }
 
 /// Each interval of the smoothed path is split into this many (the joint

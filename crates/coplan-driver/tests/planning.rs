@@ -207,12 +207,12 @@ fn every_returned_path_passes_the_independent_walk() {
 
 /// The target of the planner (issue: every seed task in every run): three
 /// seeds per task under a deterministic check budget, each path through the
-/// independent walk. Not met yet for PLATTE, and TRANSPORT and KISTE plan in
-/// 60–70 % of the runs (docs/benchmarks.md,
-/// Planner), hence ignored; `cargo test -p coplan-driver --test planning --
-/// --ignored` runs it.
+/// independent walk. STANGE, STANGE_TISCH, PLATTE and KISTE pass; TRANSPORT
+/// seed 2 exhausts the budget (TRANSPORT and KISTE plan in 50–70 % of runs
+/// within 2 s, docs/benchmarks.md, Planner), hence ignored; `cargo test -p
+/// coplan-driver --test planning -- --ignored` runs it (20 s).
 #[test]
-#[ignore = "PLATTE does not plan and TRANSPORT/KISTE not in every run yet (docs/benchmarks.md, Planner)"]
+#[ignore = "TRANSPORT and KISTE do not plan in every run yet (docs/benchmarks.md, Planner)"]
 fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {
     let mut failures = Vec::new();
     for name in TASKS {

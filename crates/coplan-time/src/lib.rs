@@ -57,6 +57,56 @@ use serde::{Deserialize, Serialize};
 
 pub use topp::scale;
 
+/// The joint path the time scaling follows: per arm and joint, the
+/// not-a-knot cubic spline through the samples over `s` (method step 1). A
+/// caller checks with it what the timed samples will be between its path
+/// samples (for example whether a closed chain still holds there) before
+/// scaling.
+#[derive(Clone, Debug)]
+pub struct JointSplines {
+    arms: [Vec<spline::Spline>; 2],
+}
+
+impl JointSplines {
+    /// The splines through `path` (at least two samples, `s` strictly
+    /// increasing, as [`ScalingProblem`] requires); `None` otherwise.
+    pub fn new(path: &[PathSample]) -> Option<JointSplines> {
+        if path.len() < 2
+            || path
+                .windows(2)
+                .any(|w| w[1].s.partial_cmp(&w[0].s) != Some(std::cmp::Ordering::Greater))
+        {
+            return None;
+        }
+        let knots: Vec<f64> = path.iter().map(|p| p.s).collect();
+        let arm = |a: usize| -> Option<Vec<spline::Spline>> {
+            fn q(p: &PathSample, a: usize) -> &Vec<f64> {
+                if a == 0 { &p.q1_rad } else { &p.q2_rad }
+            }
+            let dof = q(&path[0], a).len();
+            if path.iter().any(|p| q(p, a).len() != dof) {
+                return None;
+            }
+            Some(
+                (0..dof)
+                    .map(|j| {
+                        let v: Vec<f64> = path.iter().map(|p| q(p, a)[j]).collect();
+                        spline::Spline::new(&knots, &v)
+                    })
+                    .collect(),
+            )
+        };
+        Some(JointSplines {
+            arms: [arm(0)?, arm(1)?],
+        })
+    }
+
+    /// Both arms' joint positions at `s` (rad).
+    pub fn at(&self, s: f64) -> [Vec<f64>; 2] {
+        [0, 1].map(|a| self.arms[a].iter().map(|sp| sp.eval(s).0).collect())
+    }
+}
+
 /// The default controller rate (Hz): a 4 ms cycle, the usual period of
 /// position-streaming robot interfaces.
 pub const DEFAULT_RATE_HZ: f64 = 250.0;
@@ -512,5 +562,53 @@ impl ScalingProblem {
     /// [`scale`] on this problem.
     pub fn solve(&self) -> Result<TimedTrajectory, TimeScalingError> {
         scale(&self.path, &self.limits, &self.constraints, &self.options)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(s: f64, a: f64, b: f64) -> PathSample {
+        PathSample {
+            s,
+            q1_rad: vec![a, 2.0 * a],
+            q2_rad: vec![b],
+            frame: None,
+        }
+    }
+
+    /// The splines pass through the samples, reproduce a cubic in `s`
+    /// (not-a-knot), and refuse paths whose `s` does not increase or whose
+    /// arms change their joint count.
+    #[test]
+    fn joint_splines_interpolate_the_samples() {
+        let cubic = |s: f64| 0.3 + s - 2.0 * s * s + 0.7 * s * s * s;
+        let path: Vec<PathSample> = (0..=6)
+            .map(|k| {
+                let s = k as f64 / 6.0;
+                sample(s, cubic(s), -s)
+            })
+            .collect();
+        let sp = JointSplines::new(&path).unwrap();
+        for p in &path {
+            let q = sp.at(p.s);
+            assert!((q[0][0] - p.q1_rad[0]).abs() < 1e-12);
+            assert!((q[1][0] - p.q2_rad[0]).abs() < 1e-12);
+        }
+        for k in 0..50 {
+            let s = k as f64 / 49.0;
+            let q = sp.at(s);
+            assert!((q[0][0] - cubic(s)).abs() < 1e-9, "{s}");
+            assert!((q[0][1] - 2.0 * cubic(s)).abs() < 1e-9);
+            assert!((q[1][0] + s).abs() < 1e-9);
+        }
+        assert!(JointSplines::new(&path[..1]).is_none());
+        let mut back = path.clone();
+        back[3].s = back[2].s;
+        assert!(JointSplines::new(&back).is_none());
+        let mut ragged = path;
+        ragged[4].q2_rad.push(0.0);
+        assert!(JointSplines::new(&ragged).is_none());
     }
 }
