@@ -333,3 +333,65 @@ fn cspace_measures_the_free_fraction() {
     ]);
     assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
 }
+
+/// `coplanc bench --json`: one object per task with the fields,
+/// the search time not above the whole planning time, the seed's figures
+/// beside them; the table has a row per task; an ablation names itself; a
+/// run that fails (budget too small) makes the exit status 1.
+#[test]
+fn bench_reports_the_figures_per_task() {
+    let out = coplanc(&[
+        "bench",
+        "--runs",
+        "2",
+        "--budget-ms",
+        "60000",
+        "--json",
+        "tasks/platte.coplan",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}{}",
+        stdout(&out),
+        stderr(&out)
+    );
+    let v: serde_json::Value = serde_json::from_str(stdout(&out).lines().next().unwrap()).unwrap();
+    assert_eq!(v["task"], "Platte");
+    assert_eq!(v["runs"], 2);
+    assert_eq!(v["successes"], 2);
+    for key in [
+        "median_ms",
+        "median_search_ms",
+        "mean_ms",
+        "min_ms",
+        "max_ms",
+        "mean_subgoals",
+        "median_checks",
+        "check_efficiency",
+    ] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
+    }
+    let (all, search) = (
+        v["median_ms"].as_f64().unwrap(),
+        v["median_search_ms"].as_f64().unwrap(),
+    );
+    assert!(search > 0.0 && search <= all, "{search} {all}");
+    assert_eq!(v["seed_section"], "6.8.3");
+    assert!(v["median_checks"].as_f64().unwrap() > 100.0);
+
+    let out = coplanc(&[
+        "bench",
+        "--runs",
+        "1",
+        "--budget-ms",
+        "1",
+        "--no-post-process",
+        "tasks/stange.coplan",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
+    let text = stdout(&out);
+    assert!(text.contains("budget 1 ms, no post-processing"), "{text}");
+    assert!(text.contains("| Stange | 0/1 |"), "{text}");
+    assert!(text.contains("Stange: 1 failed run(s) (seeds 0)"), "{text}");
+}

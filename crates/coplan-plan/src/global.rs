@@ -804,6 +804,7 @@ fn solved<W: PlanningWorld>(
     let space = ctx.space;
     ctx.stats.raw_path_length_m = path.length_m(space);
     if ctx.opts.post_process {
+        let started = ctx.elapsed_s();
         let before = ctx.stats.validity_checks + ctx.stats.motion_checks;
         let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x5EED);
         path.configs = shortcut(
@@ -814,6 +815,7 @@ fn solved<W: PlanningWorld>(
         );
         ctx.stats.post_process_checks =
             ctx.stats.validity_checks + ctx.stats.motion_checks - before;
+        ctx.stats.post_process_time_s = ctx.elapsed_s() - started;
     }
     ctx.stats.path_length_m = path.length_m(space);
     ctx.stats.path_configs = path.configs.len() as u64;

@@ -182,6 +182,10 @@ pub struct PlanStats {
     pub path_configs: u64,
     /// Checks spent by post-processing (included in the totals).
     pub post_process_checks: u64,
+    /// Wall-clock time of post-processing, seconds (included in
+    /// `planning_time_s`; the search alone, the seed's planner, took the
+    /// difference).
+    pub post_process_time_s: f64,
 }
 
 /// The planner's answer.

@@ -117,6 +117,8 @@ struct TaskFigures {
     runs: u64,
     successes: u64,
     times_ms: Vec<f64>,
+    /// Planning time without the post-processing (the search alone).
+    search_ms: Vec<f64>,
     subgoals: Vec<u64>,
     checks: Vec<u64>,
     efficiency: Vec<f64>,
@@ -211,6 +213,8 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             let seed = args.first_seed + i;
             let r = task.plan(&options, seed, &cancel)?;
             let ms = r.stats.planning_time_s * 1000.0;
+            fig.search_ms
+                .push(ms - r.stats.post_process_time_s * 1000.0);
             if ms > worst {
                 worst = ms;
                 fig.worst_seed = Some(seed);
@@ -276,6 +280,7 @@ fn json(f: &TaskFigures, args: &Args) -> serde_json::Value {
         "runs": f.runs,
         "successes": f.successes,
         "median_ms": median(&f.times_ms),
+        "median_search_ms": median(&f.search_ms),
         "mean_ms": mean(&f.times_ms),
         "min_ms": min(&f.times_ms),
         "max_ms": max(&f.times_ms),
@@ -310,9 +315,9 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
     );
     let _ = writeln!(
         out,
-        "| task | ok | median ms | mean ms | min ms | max ms (seed) | subgoals mean (min–max) | median checks | check eff. | seed (6.8): mean s (min–max) | seed subgoals |"
+        "| task | ok | median ms | search median ms | mean ms | min ms | max ms (seed) | subgoals mean (min–max) | median checks | check eff. | seed (6.8): mean s (min–max) | seed subgoals |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for f in all {
         let sub: Vec<f64> = f.subgoals.iter().map(|&v| v as f64).collect();
         let checks: Vec<f64> = f.checks.iter().map(|&v| v as f64).collect();
@@ -331,11 +336,12 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
         };
         let _ = writeln!(
             out,
-            "| {} | {}/{} | {:.1} | {:.1} | {:.1} | {:.1} ({}) | {:.2} ({}–{}) | {:.0} | {:.2} | {} | {} |",
+            "| {} | {}/{} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} ({}) | {:.2} ({}–{}) | {:.0} | {:.2} | {} | {} |",
             f.task,
             f.successes,
             f.runs,
             median(&f.times_ms),
+            median(&f.search_ms),
             mean(&f.times_ms),
             min(&f.times_ms),
             max(&f.times_ms),
