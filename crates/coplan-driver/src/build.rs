@@ -566,7 +566,7 @@ pub fn build_task(
             frame: needs_frame.then(|| frame_pose(&poses[k])),
         })
         .collect();
-    let scaling = ScalingProblem {
+    let mut scaling = ScalingProblem {
         name: ir.name.clone().unwrap_or_else(|| stem.to_string()),
         path: samples,
         limits,
@@ -596,7 +596,33 @@ pub fn build_task(
         )
     } else {
         let started = std::time::Instant::now();
-        let solved = scaling.solve();
+        // A certification stretch above CERTIFICATION_TARGET is the
+        // collocation's error between grid points (PLATTE: 1.024 at the rim's
+        // corners with four segments per interval): the grid is doubled, up
+        // to GRID_PER_INTERVAL_MAX segments per interval.
+        let segments = |grid: usize| {
+            coplan_time::DEFAULT_MIN_GRID_SEGMENTS.max(grid * joints.len().saturating_sub(1))
+        };
+        let mut grid = GRID_PER_INTERVAL;
+        let mut solved = scaling.solve();
+        while let Ok(t) = &solved {
+            if t.certification_stretch <= CERTIFICATION_TARGET || grid >= GRID_PER_INTERVAL_MAX {
+                break;
+            }
+            scaling.options.min_grid_segments = segments(grid * 2);
+            let finer = scaling.solve();
+            if finer
+                .as_ref()
+                .is_ok_and(|f| f.fastest_duration_s < t.fastest_duration_s)
+            {
+                solved = finer;
+                grid *= 2;
+            } else {
+                // The problem as solved (for --export-scaling).
+                scaling.options.min_grid_segments = segments(grid);
+                break;
+            }
+        }
         scaling_ms = started.elapsed().as_secs_f64() * 1000.0;
         let t = solved.map_err(|e| {
             let span = match e {
@@ -738,6 +764,11 @@ pub fn build_task(
 
 /// Grid segments of the time scaling per interval between path samples.
 pub const GRID_PER_INTERVAL: usize = 4;
+/// The grid is refined (doubled) while the certification stretch exceeds
+/// this, up to [`GRID_PER_INTERVAL_MAX`] segments per interval.
+pub const CERTIFICATION_TARGET: f64 = 1.005;
+/// Finest grid of the time scaling, segments per path interval.
+pub const GRID_PER_INTERVAL_MAX: usize = 16;
 
 /// Iterations of the path smoothing before time scaling.
 pub const SMOOTHING_ITERATIONS: usize = 60;
