@@ -297,12 +297,6 @@ pub struct Placement {
     /// `world_from_shape` of every shape (parry frame), updated with the
     /// centres before each query.
     shape_poses: Vec<Pose>,
-    /// Per shape: the query for which its centre and pose were computed
-    /// (`u32::MAX` for fixed shapes: always current); `query` counts the
-    /// queries. A first-collision query computes a moving shape only when
-    /// one of its pairs passes the bodies' sphere test.
-    shape_query: Vec<u32>,
-    query: u32,
 }
 
 impl Placement {
@@ -375,18 +369,6 @@ impl CollisionScene {
             centers: vec![Point3::origin(); self.shapes.len()],
             body_centers: vec![Point3::origin(); self.bodies.len()],
             shape_poses: vec![Pose::identity(); self.shapes.len()],
-            shape_query: self
-                .shapes
-                .iter()
-                .map(|s| {
-                    if self.bodies[s.body as usize].fixed.is_some() {
-                        u32::MAX
-                    } else {
-                        0
-                    }
-                })
-                .collect(),
-            query: 0,
         };
         // The fixed shapes once and for all (and the moving ones at the
         // identity).
@@ -399,37 +381,6 @@ impl CollisionScene {
             p.body_centers[k] = p.world_from_body[k] * s.center;
         }
         p
-    }
-
-    /// The bodies' sphere centres for a new query; shapes on demand
-    /// ([`CollisionScene::ensure_shape`]).
-    fn update_body_centers(&self, placement: &mut Placement) {
-        placement.query = placement.query.wrapping_add(1);
-        if placement.query == u32::MAX {
-            // Never equal to the fixed shapes' mark; stale marks of moving
-            // shapes are harmless (they are recomputed whenever unequal).
-            placement.query = 1;
-            for (q, s) in placement.shape_query.iter_mut().zip(&self.shapes) {
-                if self.bodies[s.body as usize].fixed.is_none() {
-                    *q = 0;
-                }
-            }
-        }
-        for &k in &self.moving_bodies {
-            let k = k as usize;
-            placement.body_centers[k] = placement.world_from_body[k] * self.spheres[k].center;
-        }
-    }
-
-    #[inline]
-    fn ensure_shape(&self, placement: &mut Placement, k: usize) {
-        if placement.shape_query[k] != placement.query && placement.shape_query[k] != u32::MAX {
-            let s = &self.shapes[k];
-            let body = &placement.world_from_body[s.body as usize];
-            placement.centers[k] = body * s.center_in_body;
-            placement.shape_poses[k] = body * s.body_from_parry;
-            placement.shape_query[k] = placement.query;
-        }
     }
 
     fn update_centers(&self, placement: &mut Placement) {
@@ -498,11 +449,11 @@ impl CollisionScene {
 
     /// The first colliding pair of bodies (inflation included), if any.
     pub fn first_collision(&self, placement: &mut Placement) -> Option<(BodyId, BodyId)> {
-        self.update_body_centers(placement);
+        self.update_centers(placement);
         self.first_collision_prepared(placement)
     }
 
-    fn first_collision_prepared(&self, placement: &mut Placement) -> Option<(BodyId, BodyId)> {
+    fn first_collision_prepared(&self, placement: &Placement) -> Option<(BodyId, BodyId)> {
         for bp in &self.body_pairs {
             let (ca, cb) = (
                 &placement.body_centers[bp.a as usize],
@@ -512,8 +463,6 @@ impl CollisionScene {
                 continue;
             }
             for p in &self.pairs[bp.first as usize..bp.end as usize] {
-                self.ensure_shape(placement, p.a as usize);
-                self.ensure_shape(placement, p.b as usize);
                 if self.pair_apart(placement, p) {
                     continue;
                 }
@@ -671,9 +620,9 @@ mod tests {
         let _ = table;
     }
 
-    /// Queries in a row on one placement (shapes computed on demand, fixed
-    /// ones once): each first collision agrees with a fresh placement's and
-    /// with the full update of `all_collisions`, and setting a fixed body
+    /// Queries in a row on one placement (moving shapes updated per query,
+    /// fixed ones placed once): each first collision agrees with a fresh
+    /// placement's and with `all_collisions`, and setting a fixed body
     /// changes nothing.
     #[test]
     fn successive_queries_see_every_move() {
