@@ -348,6 +348,13 @@ fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
             expected: "< 1",
         });
     }
+    if !(o.shortcut_min_gain >= 0.0 && o.shortcut_min_gain < 1.0) {
+        return Err(ProblemError::InvalidOption {
+            name: "shortcut_min_gain",
+            value: o.shortcut_min_gain,
+            expected: "in [0, 1)",
+        });
+    }
     if !(o.boundary_scale > 0.0 && o.boundary_scale < 1.0) {
         return Err(ProblemError::InvalidOption {
             name: "boundary_scale",

@@ -112,6 +112,15 @@ pub struct PlannerOptions {
     pub post_process: bool,
     /// Number of random shortcut attempts.
     pub shortcut_attempts: usize,
+    /// A shortcut is walked only when it shortens the stretch it replaces
+    /// by at least this fraction (default 1 %; 0 takes every gain). On
+    /// STANGE most attempts gained less than 0.1 % and still walked their
+    /// line: with 1 % the median of all checks fell from 19 322 to 11 563
+    /// over seeds 0–11 (the post-processing's share by about 60 %) and the
+    /// paths grew by 0.6 %; the built programs' durations over seeds 0–5
+    /// changed by −0.7 % (STANGE), +5.7 % (STANGE_TISCH), +1.0 % (PLATTE)
+    /// and −3.4 % (KISTE, seeds 0–4).
+    pub shortcut_min_gain: f64,
     /// Boundary heuristic scale (seed 6.6.5, `n ≈ 0.8`).
     pub boundary_scale: f64,
     /// Incremental gradient steps per guard-layer radius (seed 6.6.5).
@@ -163,6 +172,7 @@ impl Default for PlannerOptions {
             nearest_n: 6,
             post_process: true,
             shortcut_attempts: 64,
+            shortcut_min_gain: 0.01,
             boundary_scale: 0.8,
             gradient_increments: 4,
             bisection_iterations: 6,

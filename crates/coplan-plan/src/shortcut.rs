@@ -4,7 +4,8 @@
 //! straight line between them, sampled so that every step keeps the guard
 //! layer (step scaling with `k`, seed 6.6.2) and every sample is admissible.
 //! Because `t(q_i) ≤ t(q_j)` and the line is straight, time stays monotone.
-//! The shortcut replaces the stretch only when it is shorter in the metric.
+//! The shortcut replaces the stretch only when it is shorter in the metric
+//! by at least [`crate::PlannerOptions::shortcut_min_gain`] of it.
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -87,7 +88,9 @@ pub(crate) fn shortcut<W: PlanningWorld>(
             .map(|w| ctx.space.distance(&w[0], &w[1]))
             .sum();
         let direct = ctx.space.distance(&a, &b);
-        if direct >= old - 1e-12 {
+        // Only a shortcut that gains its share: walking a line costs about
+        // three checks per guard-layer step, whatever it gains.
+        if direct >= old - 1e-12 || old - direct < ctx.opts.shortcut_min_gain * old {
             continue;
         }
         let Some(seg) = straight(ctx, state, &a, &b, 2 * (j - i)) else {

@@ -103,6 +103,42 @@ fn goal_space_at_time_one_and_ablations() {
     }
 }
 
+/// Post-processing shortens the path and keeps it valid; a shortcut must gain
+/// its share (`shortcut_min_gain`): with a demand nothing meets the path
+/// stays as found, and taking every gain spends at least the checks of the
+/// default.
+#[test]
+fn shortcuts_must_gain_their_share() {
+    let (problem, mut world) = wall_problem();
+    let run = |world: &mut _, gain: f64| {
+        let o = PlannerOptions {
+            shortcut_min_gain: gain,
+            ..opts()
+        };
+        plan(&problem, world, &o, 5, &no_cancel()).unwrap()
+    };
+    let every = run(&mut world, 0.0);
+    let default = run(&mut world, PlannerOptions::default().shortcut_min_gain);
+    let none = run(&mut world, 0.99);
+    for r in [&every, &default, &none] {
+        assert_eq!(r.status, PlanStatus::Solved);
+        let path = r.path.as_ref().unwrap();
+        assert_path_ok(
+            &mut world,
+            path,
+            &problem.start,
+            &problem.goal,
+            &problem.space,
+            D,
+        );
+        assert!(r.stats.path_length_m <= r.stats.raw_path_length_m + 1e-12);
+    }
+    assert!(every.stats.path_length_m < every.stats.raw_path_length_m);
+    assert_eq!(none.stats.path_length_m, none.stats.raw_path_length_m);
+    assert!(every.stats.post_process_checks >= default.stats.post_process_checks);
+    assert!(default.stats.post_process_checks >= none.stats.post_process_checks);
+}
+
 #[test]
 fn same_seed_same_path_different_seeds_differ() {
     let (problem, mut world) = wall_problem();
@@ -259,6 +295,19 @@ fn problem_errors() {
             ..
         })
     ));
+    for bad in [-0.1, 1.0, f64::NAN] {
+        let o = PlannerOptions {
+            shortcut_min_gain: bad,
+            ..opts()
+        };
+        assert!(matches!(
+            plan(&problem, &mut world, &o, 0, &no_cancel()),
+            Err(ProblemError::InvalidOption {
+                name: "shortcut_min_gain",
+                ..
+            })
+        ));
+    }
 }
 
 /// 6.7.3: one graph per admissible state, worked quasi-parallel; the state
