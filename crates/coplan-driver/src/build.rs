@@ -17,7 +17,7 @@
 //! 4. `coplan-time` scales it: one monotone law for both arms under both
 //!    robots' joint velocity and acceleration limits and the task's
 //!    `SPEED`/`ACCELERATION` (of the object in the world) and `DURATION`;
-//! 5. the [`ControllerProgram`] gets the samples, compliance settings from the
+//! 5. the [`coplan_codegen::ControllerProgram`] gets the samples, compliance settings from the
 //!    force/torque set-points and `TRACK` DOF (in the relation's source
 //!    frame), monitors from the single termination conditions, the overall
 //!    conditions, the result record (the object relation first), planning

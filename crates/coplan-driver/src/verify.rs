@@ -2,7 +2,7 @@
 //!
 //! The JSON replay file names the robots (with base poses and tool
 //! transforms), the obstacles, the object with its grasps and the timed
-//! samples. [`verify_program`] finds the cell on the search path whose robots
+//! samples. [`verify_input`] finds the cell on the search path whose robots
 //! and obstacles are the program's (for the robots' URDF models and tool
 //! shapes), and checks, sample by sample in time order:
 //!
@@ -186,7 +186,7 @@ pub enum VerifyError {
     Unsupported(String),
 }
 
-/// What [`verify_program`] checked.
+/// What [`verify_input`] checked.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VerifyReport {
     /// The task.

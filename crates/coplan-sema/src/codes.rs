@@ -5,7 +5,7 @@
 //!
 //! The checks that emit them live in one module per phase: [`crate::names`]
 //! (CP10xx), [`crate::graph`] (CP11xx), [`crate::types`] (CP20xx),
-//! [`crate::consistency`] (CP30xx) and [`crate::plannability`] (CP5001); each
+//! [`crate::constraints`] (CP30xx) and [`crate::plannability`] (CP5001); each
 //! diagnostic kind is this one constant, so its name, severity and text are
 //! defined in exactly one place.
 

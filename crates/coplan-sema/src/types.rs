@@ -4,7 +4,7 @@
 //! real carries a [`Dim`] (exponents of length, angle, time, force, torque),
 //! and a quantity written without unit (a bare number, a real variable) is
 //! *free*: it takes the dimension of its context. Top-down
-//! ([`Checker::settle`]), every free number gets its SI value from the
+//! (`Checker::settle`), every free number gets its SI value from the
 //! context: mm for lengths, degrees for angles (LANGUAGE.md §2.3), the unit
 //! written after a comparison's right side for that side. In a product of
 //! free factors the context's unit goes to the leftmost factor

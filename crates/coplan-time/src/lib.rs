@@ -7,7 +7,7 @@
 //! constraints, the pose of the moving frame in its reference frame). The
 //! output is a time law `t(s)` and the motion sampled at a controller rate:
 //! both arms move along their paths with the same `s(t)`, which is the
-//! synchronous-trajectory execution interface of the seed (3.2.1, [DKHM87]).
+//! synchronous-trajectory execution interface of the seed (3.2.1, \[DKHM87\]).
 //!
 //! # Method
 //!
