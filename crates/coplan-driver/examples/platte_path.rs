@@ -12,8 +12,12 @@
 //!   design over `t ∈ [0, 1]`, walked in every composite state valid at START
 //!   with steps of at most `d_schutz` in the planner's own step measure
 //!   (`max_displacement_m`, seed 6.6.1); every configuration is checked. It
-//!   prints the joint-6 range unwrapped (the world measures joint 6 modulo
-//!   2π) and the smallest clearance margin.
+//!   prints the joint-6 range unwrapped (the world reports joint 6 inside
+//!   the planner state's turn window, so the range is followed from the
+//!   start) and the smallest clearance margin. Written to show PLATTE
+//!   feasible in the earlier placement (bases at ±500 mm on 800 mm
+//!   pedestals, given with `--cell-path`); the planner plans PLATTE in the
+//!   shipped cell (docs/benchmarks.md, "PLATTE").
 //! - `--scan` (env `T0`, `DRIFT`): a grid of designs, best first.
 //! - `--design ...` with env `LOCAL=<state name part>` (`SEG`, `ROT`, `REP`,
 //!   `TSCALE`, `FROM_START`, `VERBOSE`): local-planner runs (`local_plan`)
@@ -51,7 +55,7 @@ fn wrap(d: f64) -> f64 {
 }
 
 /// Potential of a valid pose: joint-limit barrier in the state's limits
-/// (joint 6 of both arms left out: unlimited modulo 2π in the world) and a
+/// (joint 6 of both arms left out: its range is wider than a turn) and a
 /// clearance barrier.
 fn cost(
     world: &mut TwoArmWorld<'_>,
