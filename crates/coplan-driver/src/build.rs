@@ -857,11 +857,37 @@ fn config_at(at: f64, cumulative: &[f64], poses: &[Pose], formal: &[f64]) -> (Po
         0.0
     };
     let (a, b) = (&poses[k - 1], &poses[k]);
-    let pose = Pose::from_parts(
+    let pose = pose_between(a, b, f);
+    (pose, formal[k - 1] + (formal[k] - formal[k - 1]) * f)
+}
+
+/// The pose at fraction `f` of the way from `a` to `b`: the position
+/// linearly, the rotation by slerp (as the planner steps).
+fn pose_between(a: &Pose, b: &Pose, f: f64) -> Pose {
+    Pose::from_parts(
         nalgebra::Translation3::from(a.translation.vector.lerp(&b.translation.vector, f)),
         a.rotation.slerp(&b.rotation, f),
-    );
-    (pose, formal[k - 1] + (formal[k] - formal[k - 1]) * f)
+    )
+}
+
+/// Both arms' joint vectors halfway between `a` and `b`, joint by joint.
+fn joints_midpoint(a: &[Vec<f64>; 2], b: &[Vec<f64>; 2]) -> [Vec<f64>; 2] {
+    [0, 1].map(|arm| {
+        a[arm]
+            .iter()
+            .zip(&b[arm])
+            .map(|(x, y)| 0.5 * (x + y))
+            .collect()
+    })
+}
+
+/// The tool pose of `robot` at joint vector `q` (its first six joints).
+fn world_from_tcp(robot: &coplan_world::CellRobot, q: &[f64]) -> Pose {
+    let mut padded = [0.0; 6];
+    for (p, v) in padded.iter_mut().zip(q) {
+        *p = *v;
+    }
+    robot.world_from_base * robot.robot.forward(&padded) * robot.flange_from_tcp
 }
 
 /// Where joint-space interpolation between two neighbouring path samples
@@ -903,20 +929,9 @@ fn refine_onto_chain(
                 0usize,
             )];
             while let Some(((ja, pa, ta), (jb, pb, tb), depth)) = stack.pop() {
-                let pm = Pose::from_parts(
-                    nalgebra::Translation3::from(
-                        pa.translation.vector.lerp(&pb.translation.vector, 0.5),
-                    ),
-                    pa.rotation.slerp(&pb.rotation, 0.5),
-                );
+                let pm = pose_between(&pa, &pb, 0.5);
                 let tm = 0.5 * (ta + tb);
-                let linear: [Vec<f64>; 2] = [0, 1].map(|arm| {
-                    ja[arm]
-                        .iter()
-                        .zip(&jb[arm])
-                        .map(|(a, b)| 0.5 * (a + b))
-                        .collect()
-                });
+                let linear = joints_midpoint(&ja, &jb);
                 let refine = depth < CHAIN_REFINE_DEPTH
                     && chain_error(&pm, tm, &linear) > CHAIN_REFINE_TOLERANCE;
                 match refine.then(|| solve(&pm, tm, &linear)).flatten() {
@@ -991,12 +1006,7 @@ fn chain_error_m(
 ) -> f64 {
     (0..2)
         .map(|arm| {
-            let r = cells[arm];
-            let mut padded = [0.0; 6];
-            for (p, v) in padded.iter_mut().zip(&q[arm]) {
-                *p = *v;
-            }
-            let reached = r.world_from_base * r.robot.forward(&padded) * r.flange_from_tcp;
+            let reached = world_from_tcp(cells[arm], &q[arm]);
             let wanted = pose * task.grasps[arm].at(t);
             (reached.translation.vector - wanted.translation.vector)
                 .norm()
@@ -1015,14 +1025,7 @@ fn relative_chain_error_m(
     t: f64,
     q: &[Vec<f64>; 2],
 ) -> f64 {
-    let tcp = |arm: usize| {
-        let r = cells[arm];
-        let mut padded = [0.0; 6];
-        for (p, v) in padded.iter_mut().zip(&q[arm]) {
-            *p = *v;
-        }
-        r.world_from_base * r.robot.forward(&padded) * r.flange_from_tcp
-    };
+    let tcp = |arm: usize| world_from_tcp(cells[arm], &q[arm]);
     let object = tcp(0) * task.grasps[0].at(t).inverse();
     let wanted = object * task.grasps[1].at(t);
     let reached = tcp(1);
@@ -1095,20 +1098,9 @@ fn refine_spline_onto_chain(
         let mut inserted = false;
         for &k in bad.iter().rev() {
             let (pa, pb) = (poses[k], poses[k + 1]);
-            let pm = Pose::from_parts(
-                nalgebra::Translation3::from(
-                    pa.translation.vector.lerp(&pb.translation.vector, 0.5),
-                ),
-                pa.rotation.slerp(&pb.rotation, 0.5),
-            );
+            let pm = pose_between(&pa, &pb, 0.5);
             let tm = 0.5 * (formal[k] + formal[k + 1]);
-            let near: [Vec<f64>; 2] = [0, 1].map(|arm| {
-                joints[k][arm]
-                    .iter()
-                    .zip(&joints[k + 1][arm])
-                    .map(|(a, b)| 0.5 * (a + b))
-                    .collect()
-            });
+            let near = joints_midpoint(&joints[k], &joints[k + 1]);
             let Some(jm) = solve_on_chain(task, cells, states, &pm, tm, &near) else {
                 continue;
             };
@@ -1150,10 +1142,7 @@ fn densify(configs: &[coplan_plan::Config], parts: usize) -> Vec<coplan_plan::Co
         let (a, b) = (w[0].isometry(), w[1].isometry());
         for k in 1..parts {
             let l = k as f64 / parts as f64;
-            let p = Pose::from_parts(
-                nalgebra::Translation3::from(a.translation.vector.lerp(&b.translation.vector, l)),
-                a.rotation.slerp(&b.rotation, l),
-            );
+            let p = pose_between(&a, &b, l);
             out.push(coplan_plan::Config::from_isometry(
                 &p,
                 w[0].t + (w[1].t - w[0].t) * l,
@@ -1691,10 +1680,7 @@ fn simplify(poses: &[Pose]) -> Vec<usize> {
             }
         };
         let l = l.clamp(0.0, 1.0);
-        let q = Pose::from_parts(
-            nalgebra::Translation3::from(a.translation.vector.lerp(&b.translation.vector, l)),
-            a.rotation.slerp(&b.rotation, l),
-        );
+        let q = pose_between(a, b, l);
         same(&q, p)
     };
     let mut keep = vec![0];

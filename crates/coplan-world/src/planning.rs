@@ -204,17 +204,11 @@ impl<'a> TwoArmWorld<'a> {
     /// limits (with the window's edges as its limits STANGE's direct path was
     /// lost: 1 of 4 runs instead of 4 of 4).
     pub fn with_turn_windows(mut self, start: &Config, turns: TurnWindows) -> Self {
-        let composite = self.scene.composite_states().to_vec();
+        let scene = self.scene;
         let mut planning = Vec::new();
-        for (c, states) in composite.iter().enumerate() {
-            // Without windows while the joint vectors are solved.
-            self.planning = vec![PlanningState {
-                composite: c,
-                states: *states,
-                windows: [[None; 6]; 2],
-            }];
-            self.cache_len = 0;
-            let start_joints = self.solve(start, KinematicStateIndex(0));
+        for (c, states) in scene.composite_states().iter().enumerate() {
+            // START's joint vectors as the solver reports them.
+            let start_joints = self.solve_states(start, *states);
             let mut variants: Vec<ArmWindows> = vec![[[None; 6]; 2]];
             for arm in 0..2 {
                 let a = &self.arms[arm];
@@ -415,12 +409,7 @@ impl<'a> TwoArmWorld<'a> {
         // Joint vectors solved for this configuration moments ago (the
         // planner measures a step, then checks its end): the scene checks
         // them without solving again.
-        let cached = (0..self.cache_len)
-            .map(|i| &self.cache[i])
-            .find(|(c, s, _)| *s == k.0 && c == q)
-            .and_then(|(_, _, j)| *j);
-        if let Some(j) = cached {
-            self.counters.ik_cache_hits += 1;
+        if let Some(Some(j)) = self.cached(q, k) {
             return match self
                 .scene
                 .check_joints(&mut self.scratch, &j, &q.isometry(), &grasps)
@@ -444,22 +433,54 @@ impl<'a> TwoArmWorld<'a> {
     /// The joint vectors of both arms at `q` in `k` (inverse kinematics only,
     /// limits not checked); `None` when an arm cannot reach its grasp.
     pub fn joints(&mut self, q: &Config, k: KinematicStateIndex) -> Option<[JointVector; 2]> {
-        for i in 0..self.cache_len {
-            let (c, s, j) = &self.cache[i];
-            if *s == k.0 && c == q {
-                self.counters.ik_cache_hits += 1;
-                return *j;
-            }
+        if let Some(j) = self.cached(q, k) {
+            return j;
         }
         let j = self.solve(q, k);
-        self.cache[self.cache_next] = (*q, k.0, j);
-        self.cache_next = (self.cache_next + 1) % CACHE;
-        self.cache_len = (self.cache_len + 1).min(CACHE);
+        self.remember(q, k, j);
         j
     }
 
+    /// The cached answer of [`TwoArmWorld::joints`] for `q` in `k`, if any
+    /// (counted as a cache hit).
+    fn cached(&mut self, q: &Config, k: KinematicStateIndex) -> Option<Option<[JointVector; 2]>> {
+        let j = self.cache[..self.cache_len]
+            .iter()
+            .find(|(c, s, _)| *s == k.0 && c == q)
+            .map(|(_, _, j)| *j)?;
+        self.counters.ik_cache_hits += 1;
+        Some(j)
+    }
+
+    /// Caches the joint vectors of `q` in `k` (unless they are cached).
+    fn remember(&mut self, q: &Config, k: KinematicStateIndex, j: Option<[JointVector; 2]>) {
+        if self.cache[..self.cache_len]
+            .iter()
+            .any(|(c, s, _)| *s == k.0 && c == q)
+        {
+            return;
+        }
+        self.cache[self.cache_next] = (*q, k.0, j);
+        self.cache_next = (self.cache_next + 1) % CACHE;
+        self.cache_len = (self.cache_len + 1).min(CACHE);
+    }
+
+    /// Both inverse kinematics at `q` in planner state `k`, joints with a
+    /// turn window moved into it.
     fn solve(&mut self, q: &Config, k: KinematicStateIndex) -> Option<[JointVector; 2]> {
         let states = self.states(k)?;
+        let mut out = self.solve_states(q, states)?;
+        self.place_in_windows(k, &mut out);
+        Some(out)
+    }
+
+    /// Both inverse kinematics at `q` in the arms' kinematic states `states`
+    /// (angles as the solver reports them, no windows).
+    fn solve_states(
+        &mut self,
+        q: &Config,
+        states: [KinematicState; 2],
+    ) -> Option<[JointVector; 2]> {
         let world_from_object = q.isometry();
         let grasps = self.grasps_at(q.t);
         let mut out = [[0.0; 6]; 2];
@@ -470,7 +491,6 @@ impl<'a> TwoArmWorld<'a> {
             self.counters.ik_solutions += 1;
             out[i] = arm.robot.solve_in_state(&base_from_flange, states[i])?.q;
         }
-        self.place_in_windows(k, &mut out);
         Some(out)
     }
 
@@ -551,9 +571,7 @@ impl ValidityChecker for TwoArmWorld<'_> {
         match self.check(q, state) {
             Validity::Valid { q: j } => {
                 // The check solved the IK: keep it for the next step measure.
-                self.cache[self.cache_next] = (*q, state.0, Some(j));
-                self.cache_next = (self.cache_next + 1) % CACHE;
-                self.cache_len = (self.cache_len + 1).min(CACHE);
+                self.remember(q, state, Some(j));
                 PlanValidity::Valid
             }
             Validity::Invalid(r) => PlanValidity::Invalid(r),
