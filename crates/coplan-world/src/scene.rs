@@ -297,6 +297,11 @@ pub struct Placement {
     /// `world_from_shape` of every shape (parry frame), updated with the
     /// centres before each query.
     shape_poses: Vec<Pose>,
+    /// The body pair (index into the scene's body pairs) that collided in
+    /// the last query, tested first by the next one: successive queries of
+    /// a planner lie close together, so a pair that collided once is the
+    /// likeliest to collide again. `u32::MAX`: none.
+    last_hit: u32,
 }
 
 impl Placement {
@@ -369,6 +374,7 @@ impl CollisionScene {
             centers: vec![Point3::origin(); self.shapes.len()],
             body_centers: vec![Point3::origin(); self.bodies.len()],
             shape_poses: vec![Pose::identity(); self.shapes.len()],
+            last_hit: u32::MAX,
         };
         // The fixed shapes once and for all (and the moving ones at the
         // identity).
@@ -453,30 +459,46 @@ impl CollisionScene {
         self.first_collision_prepared(placement)
     }
 
-    fn first_collision_prepared(&self, placement: &Placement) -> Option<(BodyId, BodyId)> {
-        for bp in &self.body_pairs {
-            let (ca, cb) = (
-                &placement.body_centers[bp.a as usize],
-                &placement.body_centers[bp.b as usize],
-            );
-            if (ca - cb).norm_squared() > bp.reach2 {
-                continue;
+    fn first_collision_prepared(&self, placement: &mut Placement) -> Option<(BodyId, BodyId)> {
+        let hint = placement.last_hit as usize;
+        if let Some(bp) = self.body_pairs.get(hint) {
+            if self.body_pair_collides(placement, bp) {
+                return Some((BodyId(bp.a), BodyId(bp.b)));
             }
-            for p in &self.pairs[bp.first as usize..bp.end as usize] {
-                if self.pair_apart(placement, p) {
-                    continue;
-                }
-                let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-                let (wa, wb) = (
-                    &placement.shape_poses[p.a as usize],
-                    &placement.shape_poses[p.b as usize],
-                );
-                if closer_than(wa, &sa.shape, wb, &sb.shape, p.margin_m) {
-                    return Some((BodyId(bp.a), BodyId(bp.b)));
-                }
+        }
+        for (k, bp) in self.body_pairs.iter().enumerate() {
+            if k != hint && self.body_pair_collides(placement, bp) {
+                placement.last_hit = k as u32;
+                return Some((BodyId(bp.a), BodyId(bp.b)));
             }
         }
         None
+    }
+
+    /// Whether some shape pair of the body pair `bp` is closer than its margin.
+    #[inline(always)]
+    fn body_pair_collides(&self, placement: &Placement, bp: &BodyPairEntry) -> bool {
+        let (ca, cb) = (
+            &placement.body_centers[bp.a as usize],
+            &placement.body_centers[bp.b as usize],
+        );
+        if (ca - cb).norm_squared() > bp.reach2 {
+            return false;
+        }
+        for p in &self.pairs[bp.first as usize..bp.end as usize] {
+            if self.pair_apart(placement, p) {
+                continue;
+            }
+            let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
+            let (wa, wb) = (
+                &placement.shape_poses[p.a as usize],
+                &placement.shape_poses[p.b as usize],
+            );
+            if closer_than(wa, &sa.shape, wb, &sb.shape, p.margin_m) {
+                return true;
+            }
+        }
+        false
     }
 
     /// Like [`first_collision`](Self::first_collision), with names.
@@ -492,26 +514,8 @@ impl CollisionScene {
         out.clear();
         self.update_centers(placement);
         for bp in &self.body_pairs {
-            let (ca, cb) = (
-                &placement.body_centers[bp.a as usize],
-                &placement.body_centers[bp.b as usize],
-            );
-            if (ca - cb).norm_squared() > bp.reach2 {
-                continue;
-            }
-            for p in &self.pairs[bp.first as usize..bp.end as usize] {
-                if self.pair_apart(placement, p) {
-                    continue;
-                }
-                let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
-                let (wa, wb) = (
-                    self.world_from_shape(placement, sa),
-                    self.world_from_shape(placement, sb),
-                );
-                if closer_than(&wa, &sa.shape, &wb, &sb.shape, p.margin_m) {
-                    out.push((BodyId(bp.a), BodyId(bp.b)));
-                    break;
-                }
+            if self.body_pair_collides(placement, bp) {
+                out.push((BodyId(bp.a), BodyId(bp.b)));
             }
         }
     }
@@ -662,13 +666,60 @@ mod tests {
             reused.set(wall, Pose::translation(-9.0, 0.0, 0.0));
             let a = scene.first_collision(&mut reused);
             let f = scene.first_collision(&mut fresh);
-            assert_eq!(a, f, "query {k}");
+            // The reused placement tests the last colliding pair first, so
+            // with several colliding pairs it may name another one.
+            assert_eq!(a.is_some(), f.is_some(), "query {k}");
             let mut all = Vec::new();
             scene.all_collisions(&mut reused, &mut all);
             assert_eq!(a.is_some(), !all.is_empty(), "query {k}");
+            assert!(a.is_none_or(|pair| all.contains(&pair)), "query {k}");
+            assert!(f.is_none_or(|pair| all.first() == Some(&pair)), "query {k}");
             hits += usize::from(a.is_some());
         }
         assert!(hits > 20 && hits < 180, "{hits}");
+    }
+
+    /// The pair that collided last is tested first: with two colliding
+    /// pairs the query names the one that collided before, and it still
+    /// finds the other when the first is free.
+    #[test]
+    fn the_last_colliding_pair_is_tested_first() {
+        let mut b = SceneBuilder::new(0.01).unwrap();
+        let fixed = |x: f64| Mobility::Fixed {
+            world_from_body: Pose::translation(x, 0.0, 0.0),
+        };
+        let left = b.add_body("Links", &cube(1.0), false, fixed(-1.0)).unwrap();
+        let right = b.add_body("Rechts", &cube(1.0), false, fixed(1.0)).unwrap();
+        let block = b
+            .add_body("Block", &cube(0.2), true, Mobility::Moving)
+            .unwrap();
+        let rod = b
+            .add_body("Stange", &cube(0.2), true, Mobility::Moving)
+            .unwrap();
+        let scene = b.build();
+        let mut pl = scene.placement();
+        let far = Pose::translation(0.0, 5.0, 0.0);
+        // Only Rechts–Block collides.
+        pl.set(block, Pose::translation(0.55, 0.0, 0.0));
+        pl.set(rod, far);
+        assert_eq!(scene.first_collision(&mut pl), Some((right, block)));
+        // Both Links–Stange (first in scene order) and Rechts–Block collide:
+        // the last hit is named; a fresh placement names scene order.
+        pl.set(rod, Pose::translation(-0.55, 0.0, 0.0));
+        assert_eq!(scene.first_collision(&mut pl), Some((right, block)));
+        let mut fresh = scene.placement();
+        fresh.set(block, Pose::translation(0.55, 0.0, 0.0));
+        fresh.set(rod, Pose::translation(-0.55, 0.0, 0.0));
+        assert_eq!(scene.first_collision(&mut fresh), Some((left, rod)));
+        // The block moves away: the other pair is found and becomes the hint.
+        pl.set(block, far);
+        assert_eq!(scene.first_collision(&mut pl), Some((left, rod)));
+        pl.set(block, Pose::translation(0.55, 0.0, 0.0));
+        assert_eq!(scene.first_collision(&mut pl), Some((left, rod)));
+        // Nothing collides.
+        pl.set(block, far);
+        pl.set(rod, Pose::translation(0.0, -5.0, 0.0));
+        assert_eq!(scene.first_collision(&mut pl), None);
     }
 
     #[test]
