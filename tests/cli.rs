@@ -395,3 +395,62 @@ fn bench_reports_the_figures_per_task() {
     assert!(text.contains("| Stange | 0/1 |"), "{text}");
     assert!(text.contains("Stange: 1 failed run(s) (seeds 0)"), "{text}");
 }
+
+/// `--max-checks` stops a run after that many world queries, whatever the
+/// machine's speed: the same seed gives the same figures twice, a run cut
+/// short reports the checks it spent (not a wall-clock budget it did not
+/// reach), and the label names the budget.
+#[test]
+fn a_check_budget_makes_runs_reproducible() {
+    let run = |max: &str| {
+        let out = coplanc(&[
+            "plan",
+            "tasks/stange.coplan",
+            "--seed",
+            "3",
+            "--budget-ms",
+            "600000",
+            "--max-checks",
+            max,
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        (out.status.code(), v)
+    };
+    let (code, cut) = run("500");
+    assert_eq!(code, Some(1), "{cut}");
+    assert_eq!(cut["options"], "at most 500 checks");
+    let stats = cut.get("stats").unwrap_or(&cut);
+    let spent =
+        stats["validity_checks"].as_u64().unwrap() + stats["motion_checks"].as_u64().unwrap();
+    assert!((500..600).contains(&spent), "{spent}");
+    let d = &cut["diagnostics"]["files"][0]["diagnostics"][0];
+    let message = d["message"].as_str().unwrap();
+    assert!(
+        message.starts_with("no path found within the budget:"),
+        "{message}"
+    );
+    assert!(
+        d["help"][0].as_str().unwrap().contains("--max-checks"),
+        "{d}"
+    );
+    let (code, a) = run("5000000");
+    assert_eq!(code, Some(0), "{a}");
+    let (_, b) = run("5000000");
+    let figures = |v: &serde_json::Value| {
+        let s = v.get("stats").unwrap_or(v).clone();
+        (
+            s["validity_checks"].clone(),
+            s["motion_checks"].clone(),
+            s["path_length_m"].clone(),
+            s["intermediate_goal_spaces"].clone(),
+        )
+    };
+    assert_eq!(figures(&a), figures(&b));
+    assert!(
+        a.get("stats").unwrap_or(&a)["validity_checks"]
+            .as_u64()
+            .unwrap()
+            > 500
+    );
+}

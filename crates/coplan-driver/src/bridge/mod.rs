@@ -371,7 +371,11 @@ impl PlanningTask {
                 .with_note(format!(
                     "{intermediate_goal_spaces} intermediate goal space(s), {validity_checks} validity checks, {motion_checks} guard-layer checks"
                 ))
-                .with_help("raise the budget (`--budget-ms`) or try another `--seed`");
+                .with_help(if budget_ms.is_some() {
+                    "raise the budget (`--budget-ms`) or try another `--seed`"
+                } else {
+                    "raise the budget (`--budget-ms`, `--max-checks`) or try another `--seed`"
+                });
                 if self.sources.goal.is_some() {
                     d = d.with_label(self.sources.start, "from here");
                 }

@@ -231,7 +231,10 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                         .push(ideal / r.stats.validity_checks.max(1) as f64);
                 }
                 (other, _) => {
-                    let d = task.failure_diagnostics(other, Some(args.budget_ms as f64));
+                    let d = task.failure_diagnostics(
+                        other,
+                        args.ablation.exhausted_budget_ms(other, args.budget_ms),
+                    );
                     let why = d
                         .first()
                         .map_or("failed".to_string(), |d| d.message.clone());

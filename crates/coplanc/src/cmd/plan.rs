@@ -46,6 +46,11 @@ pub struct Ablation {
     /// No shortcut post-processing of the path.
     #[arg(long)]
     pub no_post_process: bool,
+    /// Also stop after this many world queries (validity checks plus
+    /// guard-layer checks): a budget that does not depend on the machine's
+    /// speed or load, so that success counts compare across machines.
+    #[arg(long, value_name = "N")]
+    pub max_checks: Option<u64>,
 }
 
 impl Ablation {
@@ -61,23 +66,44 @@ impl Ablation {
         }
         o.sliding = !self.no_sliding;
         o.post_process = !self.no_post_process;
+        o.termination.max_checks = self.max_checks;
         o
+    }
+
+    /// The budget a run stopped at, for its diagnostic: the wall clock in
+    /// milliseconds, or `None` when the check budget ran out first (the
+    /// diagnostic's note gives the checks).
+    pub fn exhausted_budget_ms(&self, status: &PlanStatus<Reason>, budget_ms: u64) -> Option<f64> {
+        match (status, self.max_checks) {
+            (
+                PlanStatus::BudgetExhausted {
+                    validity_checks,
+                    motion_checks,
+                    ..
+                },
+                Some(max),
+            ) if validity_checks + motion_checks >= max => None,
+            _ => Some(budget_ms as f64),
+        }
     }
 
     /// The switches that are on, for reports.
     pub fn label(&self) -> String {
-        let mut v = Vec::new();
+        let mut v: Vec<String> = Vec::new();
         if self.goal_configurations {
-            v.push("goal configurations");
+            v.push("goal configurations".into());
         }
         if self.fixed_weighting {
-            v.push("fixed weighting");
+            v.push("fixed weighting".into());
         }
         if self.no_sliding {
-            v.push("no sliding");
+            v.push("no sliding".into());
         }
         if self.no_post_process {
-            v.push("no post-processing");
+            v.push("no post-processing".into());
+        }
+        if let Some(n) = self.max_checks {
+            v.push(format!("at most {n} checks"));
         }
         if v.is_empty() {
             "defaults".into()
@@ -121,7 +147,11 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         Ok(r) => r,
         Err(e) => anyhow::bail!("the planner refuses the problem: {e}"),
     };
-    let diagnostics = task.failure_diagnostics(&result.status, Some(args.budget_ms as f64));
+    let diagnostics = task.failure_diagnostics(
+        &result.status,
+        args.ablation
+            .exhausted_budget_ms(&result.status, args.budget_ms),
+    );
     if args.json {
         let mut v = summary_json(&task, &result);
         v["file"] = shown.clone().into();
