@@ -7,6 +7,12 @@
 //!
 //! `cargo run --release -p coplan-driver --example transport_map -- [TASK]
 //! [CELL_DIR]`
+//!
+//! With `COPLAN_MAP_RZ=1` in the environment it prints instead, for the first
+//! state valid at START and rows y = −100…500 mm in 50 mm steps, one line per
+//! x = −450…0 mm (25 mm steps) with one character per RZ from −180° to 180°
+//! in 5° steps: `.` valid, `0` valid at RZ = 0, `#` not — the valid
+//! rotations along the passage beside the cube.
 use std::path::Path;
 
 use coplan_driver::planner::Config;
@@ -22,6 +28,37 @@ fn main() {
     let task = coplan_driver::bridge::prepare(&analysis, Some(path), &search).unwrap();
     let mut world = task.world().unwrap();
     let start = task.problem.start;
+    if std::env::var_os("COPLAN_MAP_RZ").is_some() {
+        let Some(k) = world
+            .state_indices()
+            .into_iter()
+            .find(|&k| world.check(&start, k).is_valid())
+        else {
+            return;
+        };
+        println!("state {}", task.state_name(k));
+        for y in (-2i32..=10).map(|i| i * 50) {
+            println!("y = {y}");
+            for x in (-18i32..=0).map(|i| i * 25) {
+                let line: String = (-36i32..=36)
+                    .map(|i| i * 5)
+                    .map(|rz| {
+                        let mut q = start;
+                        q.pose[0] = f64::from(x) / 1000.0;
+                        q.pose[1] = f64::from(y) / 1000.0;
+                        q.pose[5] = f64::from(rz).to_radians();
+                        match world.check(&Config::new(q.pose, 0.0), k) {
+                            Validity::Valid { .. } if rz == 0 => '0',
+                            Validity::Valid { .. } => '.',
+                            _ => '#',
+                        }
+                    })
+                    .collect();
+                println!("  x {x:5} {line}");
+            }
+        }
+        return;
+    }
     for k in world.state_indices() {
         if !world.check(&start, k).is_valid() {
             continue;

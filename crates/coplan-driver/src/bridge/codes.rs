@@ -38,7 +38,7 @@ pub const NO_PATH: CodeInfo = CodeInfo {
     summary: "The planner found no path from START to the goal within its budget.",
     why: "The planner is probabilistically complete, not complete: it cannot prove that no path exists. The message says how close it came (the smallest distance to the goal space of a configuration reached from START), how many intermediate goal spaces and validity checks it spent.",
     example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND GOAL : (94, 900, 1027, 0, 0, 0)   # with --budget-ms 1",
-    fix: "Raise the budget (`--budget-ms`), try another `--seed`, or relax the constraints of the object relation (value and range constraints narrow the free space).",
+    fix: "Raise the budget (`--budget-ms`, and `--max-checks` where one was given), try another `--seed`, or relax the constraints of the object relation (value and range constraints narrow the free space).",
 };
 
 /// A constraint the planning problem cannot express.
