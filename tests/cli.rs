@@ -420,9 +420,7 @@ fn a_check_budget_makes_runs_reproducible() {
     let (code, cut) = run("500");
     assert_eq!(code, Some(1), "{cut}");
     assert_eq!(cut["options"], "at most 500 checks");
-    let stats = cut.get("stats").unwrap_or(&cut);
-    let spent =
-        stats["validity_checks"].as_u64().unwrap() + stats["motion_checks"].as_u64().unwrap();
+    let spent = cut["validity_checks"].as_u64().unwrap() + cut["motion_checks"].as_u64().unwrap();
     assert!((500..600).contains(&spent), "{spent}");
     let d = &cut["diagnostics"]["files"][0]["diagnostics"][0];
     let message = d["message"].as_str().unwrap();
@@ -438,19 +436,14 @@ fn a_check_budget_makes_runs_reproducible() {
     assert_eq!(code, Some(0), "{a}");
     let (_, b) = run("5000000");
     let figures = |v: &serde_json::Value| {
-        let s = v.get("stats").unwrap_or(v).clone();
         (
-            s["validity_checks"].clone(),
-            s["motion_checks"].clone(),
-            s["path_length_m"].clone(),
-            s["intermediate_goal_spaces"].clone(),
+            v["validity_checks"].clone(),
+            v["motion_checks"].clone(),
+            v["path_length_m"].clone(),
+            v["intermediate_goal_spaces"].clone(),
         )
     };
     assert_eq!(figures(&a), figures(&b));
-    assert!(
-        a.get("stats").unwrap_or(&a)["validity_checks"]
-            .as_u64()
-            .unwrap()
-            > 500
-    );
+    assert!(a["validity_checks"].as_u64().unwrap() > 500);
+    assert!(a["path_length_m"].as_f64().unwrap() > 0.0);
 }
