@@ -95,6 +95,9 @@ struct Graph {
     intermediate: u64,
     /// Where local-planner runs ended in a dead end (last configuration).
     dead_ends: Vec<Config>,
+    /// Configurations of goal-space members whose connection with another
+    /// component of their goal space failed (a run of a `Connect` job).
+    meetings: Vec<Config>,
 }
 
 const START: usize = 0;
@@ -128,6 +131,7 @@ impl Graph {
             run_best: vec![],
             intermediate: 0,
             dead_ends: vec![],
+            meetings: vec![],
         };
         g.add_node(problem.start, START);
         if problem.goal.is_configuration(&problem.space) {
@@ -355,6 +359,13 @@ fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
             expected: "in [0, 1)",
         });
     }
+    if !(0.0..=1.0).contains(&o.near_meeting_share) {
+        return Err(ProblemError::InvalidOption {
+            name: "near_meeting_share",
+            value: o.near_meeting_share,
+            expected: "in [0, 1]",
+        });
+    }
     if !(o.boundary_scale > 0.0 && o.boundary_scale < 1.0) {
         return Err(ProblemError::InvalidOption {
             name: "boundary_scale",
@@ -532,7 +543,20 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                     }
                 }
                 members.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                let Some(&(_, target)) = members.get(attempt) else {
+                // Members within the guard layer of a nearer one are the same
+                // target again (arrivals from several sides converge on one
+                // configuration): each attempt goes to a distinct one.
+                let mut distinct: Vec<usize> = Vec::new();
+                for &(_, m) in &members {
+                    let qm = &g.nodes[m].q;
+                    if distinct
+                        .iter()
+                        .all(|&k| space.distance(&g.nodes[k].q, qm) > ctx.opts.d_schutz_m)
+                    {
+                        distinct.push(m);
+                    }
+                }
+                let Some(&target) = distinct.get(attempt) else {
                     continue;
                 };
                 let tq = g.nodes[target].q;
@@ -555,6 +579,8 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                         }
                     }
                     LocalOutcome::DeadEnd => {
+                        g.meetings.push(q);
+                        ctx.stats.meeting_points += 1;
                         g.jobs.push_front(Job::Connect {
                             node,
                             root,
@@ -669,6 +695,7 @@ fn new_intermediate<W: PlanningWorld>(
         problem.goal.time().unwrap_or(1.0)
     };
     let mut found = None;
+    let mut near_meeting = false;
     for _ in 0..ctx.opts.sample_attempts.max(1) {
         if let Some(stop) = ctx.interrupted() {
             return Some(stop);
@@ -693,10 +720,21 @@ fn new_intermediate<W: PlanningWorld>(
         // translation within `near_dead_end_m`, time within ±0.25 of it,
         // rotation uniform as above): the free space around the blocked
         // region, where an intermediate goal space helps (6.7.1, 6.7.2).
+        // Once components met without connecting, `near_meeting_share` of
+        // the samples lie near such a meeting point instead.
         let r = ctx.opts.near_dead_end_m;
-        if r > 0.0 && !g.dead_ends.is_empty() && g.rng.random_bool(0.5) {
+        let share = ctx.opts.near_meeting_share;
+        near_meeting = r > 0.0 && share > 0.0 && !g.meetings.is_empty() && g.rng.random_bool(share);
+        let centre = if near_meeting {
+            let k = g.rng.random_range(0..g.meetings.len());
+            Some(g.meetings[k])
+        } else if r > 0.0 && !g.dead_ends.is_empty() && g.rng.random_bool(0.5) {
             let k = g.rng.random_range(0..g.dead_ends.len());
-            let c = g.dead_ends[k];
+            Some(g.dead_ends[k])
+        } else {
+            None
+        };
+        if let Some(c) = centre {
             for i in 0..3 {
                 if space.is_free(i) {
                     let (lo, hi) = space.bounds[i];
@@ -732,6 +770,9 @@ fn new_intermediate<W: PlanningWorld>(
     });
     g.intermediate += 1;
     ctx.stats.intermediate_goal_spaces += 1;
+    if near_meeting {
+        ctx.stats.near_meeting_samples += 1;
+    }
     // The N nearest goal spaces: by their nearest configuration, or, for a
     // space without configurations yet, by the distance of the sample to it.
     let mut near: Vec<(f64, usize)> = (0..id)
@@ -860,5 +901,205 @@ pub(crate) fn retime(configs: &mut [Config], space: &StateSpace, end_t: f64) {
             0.0
         };
         c.t = t0 + (end_t - t0) * share;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{JointLimits, MotionValidator, ValidityChecker};
+
+    /// A world without obstacles or joints.
+    struct Open;
+
+    impl ValidityChecker for Open {
+        type Reason = ();
+        fn is_valid(&mut self, _: &Config, _: KinematicStateIndex) -> Validity<()> {
+            Validity::Valid
+        }
+    }
+
+    impl MotionValidator for Open {
+        fn max_displacement_m(&mut self, a: &Config, b: &Config, _: KinematicStateIndex) -> f64 {
+            (0..3)
+                .map(|i| (a.pose[i] - b.pose[i]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        }
+    }
+
+    impl JointLimits for Open {}
+
+    /// A bar of half-length 0.35 m that cannot turn through RZ 0.4…1.1 rad
+    /// right of x = −0.5 m (like TRANSPORT's block in front of the cube).
+    struct Band;
+
+    impl ValidityChecker for Band {
+        type Reason = ();
+        fn is_valid(&mut self, q: &Config, _: KinematicStateIndex) -> Validity<()> {
+            if q.pose[0] > -0.5 && q.pose[5] > 0.4 && q.pose[5] < 1.1 {
+                Validity::Invalid(())
+            } else {
+                Validity::Valid
+            }
+        }
+    }
+
+    impl MotionValidator for Band {
+        fn max_displacement_m(&mut self, a: &Config, b: &Config, k: KinematicStateIndex) -> f64 {
+            Open.max_displacement_m(a, b, k) + 0.35 * (a.pose[5] - b.pose[5]).abs()
+        }
+    }
+
+    impl JointLimits for Band {}
+
+    /// x, y and RZ free in a 2 m square, time-independent.
+    fn problem() -> Problem {
+        let pi = std::f64::consts::PI;
+        let space = StateSpace::new([
+            (-1.0, 1.0),
+            (-1.0, 1.0),
+            (0.0, 1.0),
+            (-pi, pi),
+            (-pi, pi),
+            (-pi, pi),
+        ])
+        .fix(Dof::Z, 0.5)
+        .fix(Dof::Rx, 0.0)
+        .fix(Dof::Ry, 0.0)
+        .with_time_independent(true);
+        Problem {
+            space,
+            start: Config::new([0.0, 0.0, 0.5, 0.0, 0.0, 0.0], 0.0),
+            goal: GoalSpace::configuration(&Config::new([0.9, 0.0, 0.5, 0.0, 0.0, 0.0], 0.0)),
+            states: vec![KinematicStateIndex(0)],
+        }
+    }
+
+    /// Samples `n` intermediate goal spaces with a meeting point at
+    /// (−0.8, 0.7); returns how many lie within `near_dead_end_m` of it
+    /// and the near-meeting count of the statistics.
+    fn sample_near_meeting(share: f64, n: usize) -> (usize, u64) {
+        let problem = problem();
+        let opts = PlannerOptions {
+            near_meeting_share: share,
+            ..PlannerOptions::default()
+        };
+        let r = opts.near_dead_end_m;
+        let cancel = AtomicBool::new(false);
+        let mut world = Open;
+        let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
+        let mut g = Graph::new(KinematicStateIndex(0), 7, &problem);
+        g.meetings
+            .push(Config::new([-0.8, 0.7, 0.5, 0.0, 0.0, 1.0], 0.0));
+        let first = g.spaces.len();
+        for _ in 0..n {
+            assert!(new_intermediate(&mut g, &problem, &mut ctx).is_none());
+            g.jobs.clear();
+        }
+        let near = g.spaces[first..]
+            .iter()
+            .filter(|s| {
+                // The rotation stays free: a goal space, not a configuration.
+                assert_eq!(s.goal.values[5], None);
+                let (x, y) = (s.goal.values[0].unwrap(), s.goal.values[1].unwrap());
+                (x + 0.8).abs() <= r && (y - 0.7).abs() <= r
+            })
+            .count();
+        (near, ctx.stats.near_meeting_samples)
+    }
+
+    #[test]
+    fn intermediate_goal_spaces_are_sampled_near_meeting_points() {
+        let n = 400;
+        let (near, counted) = sample_near_meeting(0.5, n);
+        // About half of them near the meeting point (binomial, 400 draws:
+        // 200 ± 10 standard deviations of 10 would still pass, a share of 0
+        // or 1 would not) …
+        assert!((150..=250).contains(&counted), "{counted} of {n} near");
+        // … and each of those within the radius; the uniform rest falls
+        // there with probability (0.5 · 0.55) / 4 < 7 %.
+        assert!(
+            near as u64 >= counted,
+            "{near} within the radius, {counted} sampled near"
+        );
+        assert!(
+            (near as u64) < counted + 40,
+            "{near} within, {counted} near"
+        );
+        // Switched off, the samples are uniform (and near dead ends only).
+        let (near_off, counted_off) = sample_near_meeting(0.0, n);
+        assert_eq!(counted_off, 0);
+        assert!(
+            near_off < 40,
+            "{near_off} of {n} near without meeting samples"
+        );
+    }
+
+    #[test]
+    fn a_failed_connection_inside_a_goal_space_is_a_meeting_point() {
+        let problem = problem();
+        let opts = PlannerOptions::default();
+        let cancel = AtomicBool::new(false);
+        let mut world = Band;
+        let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
+        let mut g = Graph::new(KinematicStateIndex(0), 3, &problem);
+        g.jobs.clear();
+        // One intermediate goal space at (0, 0.5), RZ free, reached by two
+        // components: turned by 0.2 rad (from the start) and by 1.3 rad.
+        let mut goal = GoalSpace::configuration(&Config::new([0.0, 0.5, 0.5, 0.0, 0.0, 0.0], 0.0));
+        goal = goal.without(Coordinate::Pose(Dof::Rz));
+        g.spaces.push(Space {
+            goal,
+            kind: Kind::Intermediate,
+            members: vec![],
+        });
+        let a = g.add_node(Config::new([0.0, 0.5, 0.5, 0.0, 0.0, 0.2], 0.0), 2);
+        let b = g.add_node(Config::new([0.0, 0.5, 0.5, 0.0, 0.0, 1.3], 0.0), 2);
+        g.add_edge(START, a, vec![problem.start, g.nodes[a].q], &problem.space);
+        assert_ne!(g.find(a), g.find(b));
+        g.jobs.push_back(Job::Connect {
+            node: a,
+            root: b,
+            attempt: 0,
+        });
+        assert!(matches!(work(&mut g, &problem, &mut ctx), Turn::Worked));
+        // The turn through the band inside the space fails: a meeting point
+        // at the member that tried, and the next attempt queued.
+        assert_ne!(g.find(a), g.find(b));
+        assert_eq!(g.meetings, vec![g.nodes[a].q]);
+        assert_eq!(ctx.stats.meeting_points, 1);
+        assert!(matches!(
+            g.jobs.front(),
+            Some(Job::Connect { attempt: 1, .. })
+        ));
+        // Members within the guard layer of a nearer one are not tried
+        // again: the next attempt has no distinct target left.
+        let c = g.add_node(Config::new([0.0, 0.5, 0.5, 0.0, 0.0, 1.3 + 1e-4], 0.0), 2);
+        g.add_edge(b, c, vec![g.nodes[b].q, g.nodes[c].q], &problem.space);
+        let _ = work(&mut g, &problem, &mut ctx);
+        assert_eq!(ctx.stats.meeting_points, 1, "the same target tried twice");
+    }
+
+    #[test]
+    fn the_meeting_share_is_validated() {
+        let problem = problem();
+        for bad in [-0.1, 1.5, f64::NAN] {
+            let opts = PlannerOptions {
+                near_meeting_share: bad,
+                ..PlannerOptions::default()
+            };
+            let e = plan(&problem, &mut Open, &opts, 0, &AtomicBool::new(false)).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    ProblemError::InvalidOption {
+                        name: "near_meeting_share",
+                        ..
+                    }
+                ),
+                "{e:?}"
+            );
+        }
     }
 }

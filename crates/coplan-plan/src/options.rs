@@ -144,6 +144,15 @@ pub struct PlannerOptions {
     /// translational distance (m, per coordinate) of an earlier run's dead
     /// end; 0 samples all of them uniformly (the seed's 6.7.2).
     pub near_dead_end_m: f64,
+    /// Once two components of one goal space failed to connect (a
+    /// *meeting point*: both reach the space, but no local run joins them
+    /// inside it), this share of the intermediate goal spaces is sampled
+    /// within `near_dead_end_m` (per translational coordinate) of such a
+    /// point instead; 0 switches it off (beyond the seed). On TRANSPORT the
+    /// start's and the goal's components meet in front of the cube with the
+    /// block turned by about 20° and 80°, and the turn between the two needs
+    /// a detour that no run inside the space finds (docs/benchmarks.md).
+    pub near_meeting_share: f64,
     /// Random configurations tried per intermediate goal space.
     pub sample_attempts: usize,
     /// The budget.
@@ -181,6 +190,7 @@ impl Default for PlannerOptions {
             max_stagnant_steps: 100,
             goal_tolerance_m: 1e-9,
             near_dead_end_m: 0.25,
+            near_meeting_share: 0.5,
             sample_attempts: 10_000,
             termination: Termination::time(Duration::from_secs(10)),
         }

@@ -168,6 +168,12 @@ pub struct PlanStats {
     pub sliding_steps: u64,
     /// Intermediate goal spaces generated (all kinematic states).
     pub intermediate_goal_spaces: u64,
+    /// Failed connections of two components inside one goal space (the
+    /// meeting points of [`crate::PlannerOptions::near_meeting_share`]).
+    pub meeting_points: u64,
+    /// Intermediate goal spaces sampled near a meeting point (included in
+    /// `intermediate_goal_spaces`).
+    pub near_meeting_samples: u64,
     /// Graph nodes (start, goal, arrival configurations; all states).
     pub nodes: u64,
     /// Graph edges (local paths; all states).

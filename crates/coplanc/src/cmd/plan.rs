@@ -46,6 +46,10 @@ pub struct Ablation {
     /// No shortcut post-processing of the path.
     #[arg(long)]
     pub no_post_process: bool,
+    /// No intermediate goal spaces sampled near meeting points (where two
+    /// components of one goal space failed to connect); beyond the seed.
+    #[arg(long)]
+    pub no_meeting_samples: bool,
     /// Also stop after this many world queries (validity checks plus
     /// guard-layer checks): a budget that does not depend on the machine's
     /// speed or load, so that success counts compare across machines.
@@ -66,6 +70,9 @@ impl Ablation {
         }
         o.sliding = !self.no_sliding;
         o.post_process = !self.no_post_process;
+        if self.no_meeting_samples {
+            o.near_meeting_share = 0.0;
+        }
         o.termination.max_checks = self.max_checks;
         o
     }
@@ -101,6 +108,9 @@ impl Ablation {
         }
         if self.no_post_process {
             v.push("no post-processing".into());
+        }
+        if self.no_meeting_samples {
+            v.push("no meeting samples".into());
         }
         if let Some(n) = self.max_checks {
             v.push(format!("at most {n} checks"));
@@ -212,11 +222,19 @@ fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: 
             s.raw_path_length_m
         );
     }
-    let _ = writeln!(
-        out,
-        "  intermediate goal spaces  {}",
-        s.intermediate_goal_spaces
-    );
+    if s.near_meeting_samples > 0 {
+        let _ = writeln!(
+            out,
+            "  intermediate goal spaces  {} ({} near meeting points)",
+            s.intermediate_goal_spaces, s.near_meeting_samples
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "  intermediate goal spaces  {}",
+            s.intermediate_goal_spaces
+        );
+    }
     let _ = writeln!(
         out,
         "  validity checks           {} (guard-layer checks {}, potential evaluations {})",
@@ -244,6 +262,8 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
         "status": status_name(&r.status),
         "planning_time_ms": s.planning_time_s * 1000.0,
         "intermediate_goal_spaces": s.intermediate_goal_spaces,
+        "meeting_points": s.meeting_points,
+        "near_meeting_samples": s.near_meeting_samples,
         "validity_checks": s.validity_checks,
         "motion_checks": s.motion_checks,
         "potential_evaluations": s.potential_evaluations,
