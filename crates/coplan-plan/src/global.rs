@@ -98,6 +98,8 @@ struct Graph {
     /// Configurations of goal-space members whose connection with another
     /// component of their goal space failed (a run of a `Connect` job).
     meetings: Vec<Config>,
+    /// Turns this graph was worked.
+    turns: u64,
 }
 
 const START: usize = 0;
@@ -132,6 +134,7 @@ impl Graph {
             intermediate: 0,
             dead_ends: vec![],
             meetings: vec![],
+            turns: 0,
         };
         g.add_node(problem.start, START);
         if problem.goal.is_configuration(&problem.space) {
@@ -331,6 +334,39 @@ fn admissible_states<W: PlanningWorld>(
     }
 }
 
+/// The smallest weight of a state's graph against the best one's: no
+/// admissible state is starved (at most 50 times fewer runs).
+const MIN_STATE_WEIGHT: f64 = 0.02;
+
+/// The share of the local-planner runs of each state's graph
+/// ([`PlannerOptions::state_share_exponent`]), summing to 1.
+fn state_shares<W: PlanningWorld>(
+    problem: &Problem,
+    states: &[KinematicStateIndex],
+    ctx: &mut Ctx<'_, W>,
+) -> Vec<f64> {
+    let x = ctx.opts.state_share_exponent;
+    let mut w = vec![1.0; states.len()];
+    if x > 0.0 && states.len() > 1 {
+        let excess: Vec<f64> = states
+            .iter()
+            .map(|&s| ctx.repulsion(&problem.start, s))
+            .collect();
+        let best = excess.iter().copied().fold(f64::INFINITY, f64::min);
+        if best.is_finite() {
+            for (wi, e) in w.iter_mut().zip(&excess) {
+                *wi = if e.is_finite() {
+                    ((1.0 + best) / (1.0 + e)).powf(x).max(MIN_STATE_WEIGHT)
+                } else {
+                    MIN_STATE_WEIGHT
+                };
+            }
+        }
+    }
+    let sum: f64 = w.iter().sum();
+    w.iter().map(|v| v / sum).collect()
+}
+
 fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
     let pos = |name, v: f64| {
         if v > 0.0 && v.is_finite() {
@@ -357,6 +393,13 @@ fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
             name: "shortcut_min_gain",
             value: o.shortcut_min_gain,
             expected: "in [0, 1)",
+        });
+    }
+    if !(o.state_share_exponent >= 0.0 && o.state_share_exponent.is_finite()) {
+        return Err(ProblemError::InvalidOption {
+            name: "state_share_exponent",
+            value: o.state_share_exponent,
+            expected: ">= 0 and finite",
         });
     }
     if !(0.0..=1.0).contains(&o.near_meeting_share) {
@@ -439,14 +482,25 @@ pub fn plan<W: PlanningWorld>(
         .iter()
         .map(|&s| Graph::new(s, seed, problem))
         .collect();
-    let mut turn = 0usize;
+    let shares = state_shares(problem, &states, &mut ctx);
+    ctx.stats.state_shares.clone_from(&shares);
     loop {
         if let Some(stop) = ctx.interrupted() {
             return Ok(stopped(ctx, problem, stop, &graphs, &states));
         }
-        let gi = turn % graphs.len();
-        turn += 1;
+        // The graph furthest behind its share (ties: the first); with equal
+        // shares the seed's round robin.
+        let mut gi = 0;
+        let mut behind = f64::INFINITY;
+        for (i, g) in graphs.iter().enumerate() {
+            let v = g.turns as f64 / shares[i];
+            if v < behind {
+                behind = v;
+                gi = i;
+            }
+        }
         let g = &mut graphs[gi];
+        g.turns += 1;
         match work(g, problem, &mut ctx) {
             Turn::Solved(seq) => {
                 let raw = g.path_from(&seq);
@@ -797,6 +851,7 @@ fn new_intermediate<W: PlanningWorld>(
 }
 
 fn totals(stats: &mut PlanStats, graphs: &[Graph]) {
+    stats.state_turns = graphs.iter().map(|g| g.turns).collect();
     stats.nodes = graphs.iter().map(|g| g.nodes.len() as u64).sum();
     stats.edges = graphs.iter().map(|g| g.edges.len() as u64).sum();
 }

@@ -153,6 +153,14 @@ pub struct PlannerOptions {
     /// block turned by about 20° and 80°, and the turn between the two needs
     /// a detour that no run inside the space finds (docs/benchmarks.md).
     pub near_meeting_share: f64,
+    /// The graphs of the admissible planner states get local-planner runs
+    /// in proportion to `((1 + e_min) / (1 + e))^x`, where `e` is the
+    /// joint-limit repulsion at START in that state (above its minimum, 4
+    /// per joint) and `e_min` the smallest over the states: a state that
+    /// starts with joints nearer their limits gets fewer runs (at least a
+    /// fiftieth of the best one's). 0 gives every state the same share,
+    /// the seed's round robin (6.7.3); default 4 (beyond the seed).
+    pub state_share_exponent: f64,
     /// Random configurations tried per intermediate goal space.
     pub sample_attempts: usize,
     /// The budget.
@@ -191,6 +199,7 @@ impl Default for PlannerOptions {
             goal_tolerance_m: 1e-9,
             near_dead_end_m: 0.25,
             near_meeting_share: 0.5,
+            state_share_exponent: 4.0,
             sample_attempts: 10_000,
             termination: Termination::time(Duration::from_secs(10)),
         }

@@ -180,6 +180,12 @@ pub struct PlanStats {
     pub edges: u64,
     /// Admissible composite kinematic states worked on.
     pub admissible_states: Vec<KinematicStateIndex>,
+    /// Per admissible state (same order): the share of the local-planner
+    /// runs its graph gets ([`crate::PlannerOptions::state_share_exponent`]).
+    pub state_shares: Vec<f64>,
+    /// Per admissible state (same order): the turns its graph was worked
+    /// (one local-planner run each, the last perhaps cut short).
+    pub state_turns: Vec<u64>,
     /// Path length before post-processing, metric metres.
     pub raw_path_length_m: f64,
     /// Path length returned, metric metres.

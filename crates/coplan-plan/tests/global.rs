@@ -355,6 +355,123 @@ fn kinematic_states_worked_quasi_parallel() {
     );
 }
 
+/// The point world with one joint per state, held at a fixed normalised
+/// position (no gradient): only the share of each state's graph changes.
+struct Jointed {
+    inner: PointWorld,
+    joint: Vec<f64>,
+}
+
+impl ValidityChecker for Jointed {
+    type Reason = Why;
+    fn is_valid(&mut self, q: &Config, k: KinematicStateIndex) -> Validity<Why> {
+        self.inner.is_valid(q, k)
+    }
+}
+
+impl MotionValidator for Jointed {
+    fn max_displacement_m(&mut self, a: &Config, b: &Config, k: KinematicStateIndex) -> f64 {
+        self.inner.max_displacement_m(a, b, k)
+    }
+}
+
+impl JointLimits for Jointed {
+    fn normalized_joints(
+        &mut self,
+        _: &Config,
+        k: KinematicStateIndex,
+        out: &mut Vec<f64>,
+    ) -> bool {
+        out.push(self.joint[k.0]);
+        true
+    }
+}
+
+/// States whose joints start nearer their limits get fewer local-planner
+/// runs (`state_share_exponent`); with exponent 0 all get the same.
+#[test]
+fn states_are_worked_by_their_start_repulsion() {
+    // Both states need intermediate goal spaces (the wall); in state 0 the
+    // goal is enclosed as well.
+    let wall = Capsule::new([1.0, -0.8], [1.0, 0.8], 0.05);
+    let enclosed = vec![
+        wall,
+        Capsule::new([1.6, -0.4], [2.4, -0.4], 0.03),
+        Capsule::new([1.6, 0.4], [2.4, 0.4], 0.03),
+        Capsule::new([1.6, -0.4], [1.6, 0.4], 0.03),
+        Capsule::new([2.4, -0.4], [2.4, 0.4], 0.03),
+    ];
+    let problem = Problem {
+        space: plane_space(0.1),
+        start: xy(0.0, 0.0, 0.0),
+        goal: GoalSpace::at_time(1.0)
+            .with(Coordinate::Pose(Dof::X), 2.0)
+            .with(Coordinate::Pose(Dof::Y), 0.0),
+        states: vec![KinematicStateIndex(0), KinematicStateIndex(1)],
+    };
+    let run = |joint: [f64; 2], exponent: f64| {
+        let mut world = Jointed {
+            inner: PointWorld::per_state(vec![enclosed.clone(), vec![wall]]),
+            joint: joint.to_vec(),
+        };
+        let o = PlannerOptions {
+            state_share_exponent: exponent,
+            ..opts()
+        };
+        let r = plan(&problem, &mut world, &o, 4, &no_cancel()).unwrap();
+        assert_eq!(r.status, PlanStatus::Solved);
+        assert_eq!(r.path.as_ref().unwrap().state, KinematicStateIndex(1));
+        r.stats
+    };
+    // Joint of state 0 at 5 % of its range: excess 1/(0.05 · 0.95) − 4 =
+    // 17.05 against 0 at the centre; weight (1/18.05)^4 is below the floor
+    // of 1/50.
+    let s = run([0.05, 0.5], 4.0);
+    let floor = 0.02 / 1.02;
+    assert!(
+        (s.state_shares[0] - floor).abs() < 1e-12,
+        "{:?}",
+        s.state_shares
+    );
+    assert!((s.state_shares[1] - 1.0 / 1.02).abs() < 1e-12);
+    assert!(
+        s.state_turns[0] * 10 < s.state_turns[1],
+        "turns {:?}",
+        s.state_turns
+    );
+    // Mirrored joints: the solvable state gets the small share and more
+    // turns go to the enclosed one.
+    let m = run([0.5, 0.05], 4.0);
+    assert!(m.state_shares[0] > m.state_shares[1]);
+    assert!(
+        m.state_turns[0] > m.state_turns[1],
+        "turns {:?}",
+        m.state_turns
+    );
+    // Exponent 0: the seed's round robin, turns differ by at most one.
+    let e = run([0.05, 0.5], 0.0);
+    assert_eq!(e.state_shares, vec![0.5, 0.5]);
+    assert!(
+        e.state_turns[0].abs_diff(e.state_turns[1]) <= 1,
+        "{:?}",
+        e.state_turns
+    );
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let o = PlannerOptions {
+            state_share_exponent: bad,
+            ..opts()
+        };
+        let mut world = PointWorld::new(vec![wall]);
+        assert!(matches!(
+            plan(&problem, &mut world, &o, 0, &no_cancel()),
+            Err(ProblemError::InvalidOption {
+                name: "state_share_exponent",
+                ..
+            })
+        ));
+    }
+}
+
 /// A range constraint (seed 6.6.6) that the straight way would leave.
 #[test]
 fn range_constraints_reject_and_repel() {

@@ -50,6 +50,11 @@ pub struct Ablation {
     /// components of one goal space failed to connect); beyond the seed.
     #[arg(long)]
     pub no_meeting_samples: bool,
+    /// Every admissible kinematic state's graph gets the same share of the
+    /// local-planner runs (the seed's round robin, 6.7.3) instead of one
+    /// that falls with the joint-limit repulsion at START.
+    #[arg(long)]
+    pub equal_state_shares: bool,
     /// Also stop after this many world queries (validity checks plus
     /// guard-layer checks): a budget that does not depend on the machine's
     /// speed or load, so that success counts compare across machines.
@@ -72,6 +77,9 @@ impl Ablation {
         o.post_process = !self.no_post_process;
         if self.no_meeting_samples {
             o.near_meeting_share = 0.0;
+        }
+        if self.equal_state_shares {
+            o.state_share_exponent = 0.0;
         }
         o.termination.max_checks = self.max_checks;
         o
@@ -111,6 +119,9 @@ impl Ablation {
         }
         if self.no_meeting_samples {
             v.push("no meeting samples".into());
+        }
+        if self.equal_state_shares {
+            v.push("equal state shares".into());
         }
         if let Some(n) = self.max_checks {
             v.push(format!("at most {n} checks"));
