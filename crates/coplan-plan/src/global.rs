@@ -841,6 +841,13 @@ fn new_intermediate<W: PlanningWorld>(
     if !near.iter().any(|&(_, s)| s == GOAL) {
         near.push((f64::INFINITY, GOAL));
     }
+    // So is the start while no run from it or to it has arrived (KISTE:
+    // the block in its box, which the other spaces' nearest members rarely
+    // count among theirs once the goal's component has spread).
+    let start = g.spaces[START].members[0];
+    if g.adj[start].is_empty() && !near.iter().any(|&(_, s)| s == START) {
+        near.push((f64::INFINITY, START));
+    }
     for &(_, s) in &near {
         g.jobs.push_back(Job::Reach { from: s, to: id });
     }
@@ -1134,6 +1141,70 @@ mod tests {
         g.add_edge(b, c, vec![g.nodes[b].q, g.nodes[c].q], &problem.space);
         let _ = work(&mut g, &problem, &mut ctx);
         assert_eq!(ctx.stats.meeting_points, 1, "the same target tried twice");
+    }
+
+    #[test]
+    fn an_isolated_start_is_among_the_nearest_spaces() {
+        let problem = problem();
+        let opts = PlannerOptions {
+            nearest_n: 1,
+            ..PlannerOptions::default()
+        };
+        let cancel = AtomicBool::new(false);
+        let mut world = Open;
+        let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
+        let mut g = Graph::new(KinematicStateIndex(0), 11, &problem);
+        g.jobs.clear();
+        // Intermediate goal spaces with one member each on a 0.25 m grid:
+        // a new space's nearest one is rarely the start's.
+        for i in 0..8 {
+            for j in 0..8 {
+                let q = Config::new(
+                    [
+                        -0.875 + 0.25 * f64::from(i),
+                        -0.875 + 0.25 * f64::from(j),
+                        0.5,
+                        0.0,
+                        0.0,
+                        0.0,
+                    ],
+                    0.0,
+                );
+                g.spaces.push(Space {
+                    goal: GoalSpace::configuration(&q),
+                    kind: Kind::Intermediate,
+                    members: vec![],
+                });
+                let id = g.spaces.len() - 1;
+                g.add_node(q, id);
+            }
+        }
+        let from_start = |g: &mut Graph, ctx: &mut Ctx<'_, Open>| {
+            let mut n = 0;
+            for _ in 0..40 {
+                g.jobs.clear();
+                assert!(new_intermediate(g, &problem, ctx).is_none());
+                let id = g.spaces.len() - 1;
+                let reach = |from, to| {
+                    g.jobs.iter().any(
+                        |j| matches!(*j, Job::Reach { from: f, to: t } if f == from && t == to),
+                    )
+                };
+                if reach(START, id) && reach(id, START) {
+                    n += 1;
+                }
+            }
+            n
+        };
+        // Isolated: every new space is tried from and to the start.
+        assert_eq!(from_start(&mut g, &mut ctx), 40);
+        // Once a run from the start arrived, only as one of the nearest.
+        let start = g.spaces[START].members[0];
+        let other = g.spaces[2].members[0];
+        let (a, b) = (g.nodes[start].q, g.nodes[other].q);
+        g.add_edge(start, other, vec![a, b], &problem.space);
+        let n = from_start(&mut g, &mut ctx);
+        assert!(n < 10, "{n} of 40 spaces still joined to the start");
     }
 
     #[test]
