@@ -447,3 +447,43 @@ fn a_check_budget_makes_runs_reproducible() {
     assert!(a["validity_checks"].as_u64().unwrap() > 500);
     assert!(a["path_length_m"].as_f64().unwrap() > 0.0);
 }
+
+/// The strategy switches beyond the seed reach the planner: their labels,
+/// the meeting-point figures in the JSON, and the state shares change the
+/// work (STANGE's second state starts with a joint at its limit and gets a
+/// fiftieth of the runs unless `--equal-state-shares`).
+#[test]
+fn the_strategy_switches_reach_the_planner() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "plan",
+            "tasks/stange.coplan",
+            "--seed",
+            "3",
+            "--budget-ms",
+            "600000",
+            "--max-checks",
+            "5000000",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = coplanc(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
+        serde_json::from_str::<serde_json::Value>(&stdout(&out)).unwrap()
+    };
+    let weighted = run(&[]);
+    let equal = run(&["--equal-state-shares"]);
+    let off = run(&["--no-meeting-samples"]);
+    assert_eq!(equal["options"], "equal state shares, at most 5000000 checks");
+    assert_eq!(off["options"], "no meeting samples, at most 5000000 checks");
+    for v in [&weighted, &equal, &off] {
+        assert!(v["meeting_points"].is_u64(), "{v}");
+        assert!(v["near_meeting_samples"].is_u64(), "{v}");
+    }
+    assert!(
+        weighted["local_plans"].as_u64() < equal["local_plans"].as_u64(),
+        "{} against {}",
+        weighted["local_plans"],
+        equal["local_plans"]
+    );
+}
