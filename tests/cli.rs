@@ -474,7 +474,10 @@ fn the_strategy_switches_reach_the_planner() {
     let weighted = run(&[]);
     let equal = run(&["--equal-state-shares"]);
     let off = run(&["--no-meeting-samples"]);
-    assert_eq!(equal["options"], "equal state shares, at most 5000000 checks");
+    assert_eq!(
+        equal["options"],
+        "equal state shares, at most 5000000 checks"
+    );
     assert_eq!(off["options"], "no meeting samples, at most 5000000 checks");
     for v in [&weighted, &equal, &off] {
         assert!(v["meeting_points"].is_u64(), "{v}");
