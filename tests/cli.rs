@@ -402,21 +402,7 @@ fn bench_reports_the_figures_per_task() {
 /// reach), and the label names the budget.
 #[test]
 fn a_check_budget_makes_runs_reproducible() {
-    let run = |max: &str| {
-        let out = coplanc(&[
-            "plan",
-            "tasks/stange.coplan",
-            "--seed",
-            "3",
-            "--budget-ms",
-            "600000",
-            "--max-checks",
-            max,
-            "--json",
-        ]);
-        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
-        (out.status.code(), v)
-    };
+    let run = |max: &str| plan_stange_json(max, &[]);
     let (code, cut) = run("500");
     assert_eq!(code, Some(1), "{cut}");
     assert_eq!(cut["options"], "at most 500 checks");
@@ -448,6 +434,27 @@ fn a_check_budget_makes_runs_reproducible() {
     assert!(a["path_length_m"].as_f64().unwrap() > 0.0);
 }
 
+/// `coplanc plan tasks/stange.coplan --seed 3 --json` within `max_checks`
+/// (and a wall clock it does not reach) with `extra` switches: the exit
+/// code and the JSON.
+fn plan_stange_json(max_checks: &str, extra: &[&str]) -> (Option<i32>, serde_json::Value) {
+    let mut args = vec![
+        "plan",
+        "tasks/stange.coplan",
+        "--seed",
+        "3",
+        "--budget-ms",
+        "600000",
+        "--max-checks",
+        max_checks,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    let out = coplanc(&args);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+    (out.status.code(), v)
+}
+
 /// The strategy switches beyond the seed reach the planner: their labels,
 /// the meeting-point figures in the JSON, and the state shares change the
 /// work (STANGE's second state starts with a joint at its limit and gets a
@@ -455,21 +462,9 @@ fn a_check_budget_makes_runs_reproducible() {
 #[test]
 fn the_strategy_switches_reach_the_planner() {
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "plan",
-            "tasks/stange.coplan",
-            "--seed",
-            "3",
-            "--budget-ms",
-            "600000",
-            "--max-checks",
-            "5000000",
-            "--json",
-        ];
-        args.extend_from_slice(extra);
-        let out = coplanc(&args);
-        assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
-        serde_json::from_str::<serde_json::Value>(&stdout(&out)).unwrap()
+        let (code, v) = plan_stange_json("5000000", extra);
+        assert_eq!(code, Some(0), "{v}");
+        v
     };
     let weighted = run(&[]);
     let equal = run(&["--equal-state-shares"]);

@@ -602,6 +602,9 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                 // configuration): each attempt goes to a distinct one.
                 let mut distinct: Vec<usize> = Vec::new();
                 for &(_, m) in &members {
+                    if distinct.len() > attempt {
+                        break;
+                    }
                     let qm = &g.nodes[m].q;
                     if distinct
                         .iter()
@@ -1076,8 +1079,8 @@ mod tests {
         let n = 400;
         let (near, counted) = sample_near_meeting(0.5, n);
         // About half of them near the meeting point (binomial, 400 draws:
-        // 200 ± 10 standard deviations of 10 would still pass, a share of 0
-        // or 1 would not) …
+        // 200 with a standard deviation of 10; the bounds are 5 of them, a
+        // share of 0 or 1 falls outside) …
         assert!((150..=250).contains(&counted), "{counted} of {n} near");
         // … and each of those within the radius; the uniform rest falls
         // there with probability (0.5 · 0.55) / 4 < 7 %.
@@ -1205,27 +1208,5 @@ mod tests {
         g.add_edge(start, other, vec![a, b], &problem.space);
         let n = from_start(&mut g, &mut ctx);
         assert!(n < 10, "{n} of 40 spaces still joined to the start");
-    }
-
-    #[test]
-    fn the_meeting_share_is_validated() {
-        let problem = problem();
-        for bad in [-0.1, 1.5, f64::NAN] {
-            let opts = PlannerOptions {
-                near_meeting_share: bad,
-                ..PlannerOptions::default()
-            };
-            let e = plan(&problem, &mut Open, &opts, 0, &AtomicBool::new(false)).unwrap_err();
-            assert!(
-                matches!(
-                    e,
-                    ProblemError::InvalidOption {
-                        name: "near_meeting_share",
-                        ..
-                    }
-                ),
-                "{e:?}"
-            );
-        }
     }
 }

@@ -295,25 +295,44 @@ fn problem_errors() {
             ..
         })
     ));
+    let invalid = |o: PlannerOptions, name: &str, world: &mut PointWorld| {
+        assert!(
+            matches!(
+                plan(&problem, world, &o, 0, &no_cancel()),
+                Err(ProblemError::InvalidOption { name: n, .. }) if n == name
+            ),
+            "{name}"
+        );
+    };
     for bad in [-0.1, 1.0, f64::NAN] {
         let o = PlannerOptions {
             shortcut_min_gain: bad,
             ..opts()
         };
-        assert!(matches!(
-            plan(&problem, &mut world, &o, 0, &no_cancel()),
-            Err(ProblemError::InvalidOption {
-                name: "shortcut_min_gain",
-                ..
-            })
-        ));
+        invalid(o, "shortcut_min_gain", &mut world);
+    }
+    for bad in [-0.1, 1.5, f64::NAN] {
+        let o = PlannerOptions {
+            near_meeting_share: bad,
+            ..opts()
+        };
+        invalid(o, "near_meeting_share", &mut world);
+    }
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let o = PlannerOptions {
+            state_share_exponent: bad,
+            ..opts()
+        };
+        invalid(o, "state_share_exponent", &mut world);
     }
 }
 
 /// 6.7.3: one graph per admissible state, worked quasi-parallel; the state
 /// in which the goal is enclosed does not block the other.
-#[test]
-fn kinematic_states_worked_quasi_parallel() {
+/// A wall across the way in every state, and in the first also a box
+/// around the goal (x = 2, y = 0 at t = 1): the obstacle lists of the first
+/// two states and the problem over `states` of them.
+fn enclosed_goal(states: usize) -> ([Vec<Capsule>; 2], Problem) {
     let wall = Capsule::new([1.0, -0.8], [1.0, 0.8], 0.05);
     let enclosed = vec![
         wall,
@@ -322,21 +341,23 @@ fn kinematic_states_worked_quasi_parallel() {
         Capsule::new([1.6, -0.4], [1.6, 0.4], 0.03),
         Capsule::new([2.4, -0.4], [2.4, 0.4], 0.03),
     ];
-    // State 2: start invalid (not admissible).
-    let blocked_start = vec![Capsule::new([-0.1, 0.0], [0.1, 0.0], 0.05)];
-    let mut world = PointWorld::per_state(vec![enclosed, vec![wall], blocked_start]);
     let problem = Problem {
         space: plane_space(0.1),
         start: xy(0.0, 0.0, 0.0),
         goal: GoalSpace::at_time(1.0)
             .with(Coordinate::Pose(Dof::X), 2.0)
             .with(Coordinate::Pose(Dof::Y), 0.0),
-        states: vec![
-            KinematicStateIndex(0),
-            KinematicStateIndex(1),
-            KinematicStateIndex(2),
-        ],
+        states: (0..states).map(KinematicStateIndex).collect(),
     };
+    ([enclosed, vec![wall]], problem)
+}
+
+#[test]
+fn kinematic_states_worked_quasi_parallel() {
+    let ([enclosed, open], problem) = enclosed_goal(3);
+    // State 2: start invalid (not admissible).
+    let blocked_start = vec![Capsule::new([-0.1, 0.0], [0.1, 0.0], 0.05)];
+    let mut world = PointWorld::per_state(vec![enclosed, open, blocked_start]);
     let r = plan(&problem, &mut world, &opts(), 9, &no_cancel()).unwrap();
     assert_eq!(r.status, PlanStatus::Solved);
     assert_eq!(
@@ -393,25 +414,10 @@ impl JointLimits for Jointed {
 fn states_are_worked_by_their_start_repulsion() {
     // Both states need intermediate goal spaces (the wall); in state 0 the
     // goal is enclosed as well.
-    let wall = Capsule::new([1.0, -0.8], [1.0, 0.8], 0.05);
-    let enclosed = vec![
-        wall,
-        Capsule::new([1.6, -0.4], [2.4, -0.4], 0.03),
-        Capsule::new([1.6, 0.4], [2.4, 0.4], 0.03),
-        Capsule::new([1.6, -0.4], [1.6, 0.4], 0.03),
-        Capsule::new([2.4, -0.4], [2.4, 0.4], 0.03),
-    ];
-    let problem = Problem {
-        space: plane_space(0.1),
-        start: xy(0.0, 0.0, 0.0),
-        goal: GoalSpace::at_time(1.0)
-            .with(Coordinate::Pose(Dof::X), 2.0)
-            .with(Coordinate::Pose(Dof::Y), 0.0),
-        states: vec![KinematicStateIndex(0), KinematicStateIndex(1)],
-    };
+    let (obstacles, problem) = enclosed_goal(2);
     let run = |joint: [f64; 2], exponent: f64| {
         let mut world = Jointed {
-            inner: PointWorld::per_state(vec![enclosed.clone(), vec![wall]]),
+            inner: PointWorld::per_state(obstacles.to_vec()),
             joint: joint.to_vec(),
         };
         let o = PlannerOptions {
@@ -456,20 +462,6 @@ fn states_are_worked_by_their_start_repulsion() {
         "{:?}",
         e.state_turns
     );
-    for bad in [-1.0, f64::NAN, f64::INFINITY] {
-        let o = PlannerOptions {
-            state_share_exponent: bad,
-            ..opts()
-        };
-        let mut world = PointWorld::new(vec![wall]);
-        assert!(matches!(
-            plan(&problem, &mut world, &o, 0, &no_cancel()),
-            Err(ProblemError::InvalidOption {
-                name: "state_share_exponent",
-                ..
-            })
-        ));
-    }
 }
 
 /// A range constraint (seed 6.6.6) that the straight way would leave.

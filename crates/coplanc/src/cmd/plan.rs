@@ -233,19 +233,16 @@ fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: 
             s.raw_path_length_m
         );
     }
-    if s.near_meeting_samples > 0 {
-        let _ = writeln!(
-            out,
-            "  intermediate goal spaces  {} ({} near meeting points)",
-            s.intermediate_goal_spaces, s.near_meeting_samples
-        );
+    let near_meetings = if s.near_meeting_samples > 0 {
+        format!(" ({} near meeting points)", s.near_meeting_samples)
     } else {
-        let _ = writeln!(
-            out,
-            "  intermediate goal spaces  {}",
-            s.intermediate_goal_spaces
-        );
-    }
+        String::new()
+    };
+    let _ = writeln!(
+        out,
+        "  intermediate goal spaces  {}{near_meetings}",
+        s.intermediate_goal_spaces
+    );
     let _ = writeln!(
         out,
         "  validity checks           {} (guard-layer checks {}, potential evaluations {})",
