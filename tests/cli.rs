@@ -485,3 +485,41 @@ fn the_strategy_switches_reach_the_planner() {
         equal["local_plans"]
     );
 }
+
+/// `--no-component-slides` reaches the local planner: KISTE's first runs
+/// from the box climb along its walls by component slides (counted among
+/// the sliding steps), which the switch leaves out.
+#[test]
+fn the_component_slides_switch_reaches_the_local_planner() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "plan",
+            "tasks/transport_aus_kiste.coplan",
+            "--seed",
+            "5",
+            "--budget-ms",
+            "600000",
+            "--max-checks",
+            "20000",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = coplanc(&args);
+        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        assert_eq!(v["status"], "budget-exhausted", "{v}");
+        v
+    };
+    let on = run(&[]);
+    let off = run(&["--no-component-slides"]);
+    assert_eq!(on["options"], "at most 20000 checks");
+    assert_eq!(off["options"], "no component slides, at most 20000 checks");
+    let slides = |v: &serde_json::Value| {
+        (
+            v["component_slides"].as_u64().unwrap(),
+            v["sliding_steps"].as_u64().unwrap(),
+        )
+    };
+    let (c_on, s_on) = slides(&on);
+    assert!(c_on > 0 && c_on <= s_on, "{on}");
+    assert_eq!(slides(&off).0, 0, "{off}");
+}

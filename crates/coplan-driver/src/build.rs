@@ -1604,6 +1604,7 @@ fn statistics(
             e("motion_checks", s.motion_checks as f64, "1"),
             e("local_plans", s.local_plans as f64, "1"),
             e("sliding_steps", s.sliding_steps as f64, "1"),
+            e("component_slides", s.component_slides as f64, "1"),
         ],
     }
 }

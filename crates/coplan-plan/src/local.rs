@@ -20,7 +20,10 @@
 //!    step that does not increase the distance to the goal space
 //!    (translational: `x = √(2dh − h²)` generalised to goal spaces;
 //!    rotational: the two bounds of appendix D on SO(3)), each scaled to the
-//!    guard layer with `k`; the first free one is taken.
+//!    guard layer with `k`; the first free one is taken. Beyond the seed,
+//!    when none is free, the colliding step with some of its coordinate
+//!    groups dropped (a component slide: straight up out of a box whose
+//!    side and end walls the step touches).
 //! 5. **Arrival**: within reach the final step projects onto the goal space,
 //!    so arrival configurations lie exactly in it.
 //!
@@ -70,6 +73,10 @@ pub struct LocalPath {
 }
 
 type V = [f64; COORDS];
+
+/// The smallest share of a colliding step's pose part (metric length) that
+/// a component slide keeps ([`LocalPlanner::component_step`]).
+const COMPONENT_SHARE: f64 = 0.25;
 
 /// `a < b`, false when either is NaN.
 fn lt(a: f64, b: f64) -> bool {
@@ -487,6 +494,67 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                 continue;
             }
             if self.ctx.admissible(&c, self.state) {
+                return Some(c);
+            }
+        }
+        if opts.component_slides {
+            return self.component_step(q, &step, d);
+        }
+        None
+    }
+
+    /// Beyond the seed: the colliding step with some of its coordinate
+    /// groups (x, y, z, the rotation) dropped, closest to the goal space
+    /// first; the first free one that comes closer to the goal space is
+    /// taken. In a channel (the block in its box, touching a side and an end
+    /// wall) every side step orthogonal to a step that points out of the
+    /// channel runs into a wall, while the step's own component along the
+    /// channel is free. The time component is always kept, and what is kept
+    /// of the pose must be at least [`COMPONENT_SHARE`] of the step's pose
+    /// part: at a wall across the way the step's component along the wall
+    /// is nearly nothing, and a run that only let the time pass or crept
+    /// along there would spend the formal time at a dead end.
+    fn component_step(&mut self, q: &Config, step: &V, d: f64) -> Option<Config> {
+        let space = self.ctx.space;
+        let metric = |i: usize| space.weight(i) * step[i];
+        let groups: Vec<&[usize]> = [&[0][..], &[1], &[2], &[3, 4, 5]]
+            .into_iter()
+            .filter(|g| g.iter().any(|&i| space.is_free(i) && step[i] != 0.0))
+            .collect();
+        let n = groups.len();
+        if n < 2 {
+            return None;
+        }
+        let norm2 = |g: &[usize]| g.iter().map(|&i| metric(i).powi(2)).sum::<f64>();
+        let full: f64 = groups.iter().map(|g| norm2(g)).sum();
+        let mut cands: Vec<(f64, Config)> = Vec::new();
+        for mask in 1..(1u32 << n) - 1 {
+            let mut c = *q;
+            c.t = q.t + step[TIME];
+            let mut kept = 0.0;
+            for (k, g) in groups.iter().enumerate() {
+                if mask & (1 << k) != 0 {
+                    kept += norm2(g);
+                    for &i in *g {
+                        c.set_coord(i, q.coord(i) + step[i]);
+                    }
+                }
+            }
+            if kept < COMPONENT_SHARE * COMPONENT_SHARE * full {
+                continue;
+            }
+            let dc = self.goal_distance(&c);
+            if dc < d - 1e-12 {
+                cands.push((dc, c));
+            }
+        }
+        cands.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, c) in cands {
+            let Some(c) = self.ctx.scale_to_guard(q, &c, self.state) else {
+                continue;
+            };
+            if self.goal_distance(&c) < d - 1e-12 && self.ctx.admissible(&c, self.state) {
+                self.ctx.stats.component_slides += 1;
                 return Some(c);
             }
         }

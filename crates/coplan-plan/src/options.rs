@@ -103,6 +103,11 @@ pub struct PlannerOptions {
     pub range_potential: Option<RangePotential>,
     /// Sliding along obstacles (seed 6.6.2, appendix D); `false` is an ablation.
     pub sliding: bool,
+    /// Beyond the seed: when no side step of the seed's sliding is free, the
+    /// colliding step with some of its coordinate groups (x, y, z, rotation,
+    /// time) dropped (a channel's free direction, such as straight up out of
+    /// a box); `false` keeps the seed's sliding alone.
+    pub component_slides: bool,
     /// Intermediate goal spaces or configurations.
     pub goal_mode: GoalMode,
     /// Number `N` of nearest goal spaces a new intermediate goal space is
@@ -185,6 +190,7 @@ impl Default for PlannerOptions {
             repulsion_weight: 1.0,
             range_potential: None,
             sliding: true,
+            component_slides: true,
             goal_mode: GoalMode::Spaces,
             nearest_n: 6,
             post_process: true,

@@ -166,6 +166,9 @@ pub struct PlanStats {
     pub local_plans_arrived: u64,
     /// Sliding steps taken.
     pub sliding_steps: u64,
+    /// Of the sliding steps, those that dropped coordinate groups of the
+    /// colliding step ([`crate::PlannerOptions::component_slides`]).
+    pub component_slides: u64,
     /// Intermediate goal spaces generated (all kinematic states).
     pub intermediate_goal_spaces: u64,
     /// Failed connections of two components inside one goal space (the

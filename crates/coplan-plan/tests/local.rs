@@ -156,6 +156,55 @@ fn abb32_goal_space_reached_by_sliding_where_goal_configuration_is_not() {
     );
 }
 
+/// Beyond the seed: a slot 1 mm wide between walls thicker than the guard
+/// layer, narrower than a step. The step
+/// towards the goal up and to the right runs into the slot's side, and both
+/// side steps orthogonal to it leave the slot; without the component slides
+/// the run stops at the bottom. The colliding step's y (and time) component
+/// alone is free: the run climbs out of the slot and arrives.
+#[test]
+fn component_slides_climb_out_of_a_slot_narrower_than_a_step() {
+    let space = plane_space(0.01);
+    let slot = vec![
+        Capsule::new([-0.0205, -0.1], [-0.0205, 0.3], 0.02),
+        Capsule::new([0.0205, -0.1], [0.0205, 0.3], 0.02),
+    ];
+    let mut world = PointWorld::new(slot);
+    let start = xy(0.0, 0.0, 0.0);
+    let goal = GoalSpace::configuration(&xy(1.0, 0.8, 1.0));
+
+    let seed_only = PlannerOptions {
+        component_slides: false,
+        ..opts(0.01)
+    };
+    let p = run(&mut world, &space, &seed_only, start, goal);
+    assert_eq!(p.outcome, LocalOutcome::DeadEnd);
+    assert!(
+        p.configs.last().unwrap().pose[1] < 0.3,
+        "left the slot without component slides"
+    );
+
+    let (p, stats) = local_plan(
+        &space,
+        &mut world,
+        &opts(0.01),
+        K0,
+        &start,
+        &goal,
+        TimeDirection::Forward,
+        &AtomicBool::new(false),
+    );
+    assert_eq!(p.outcome, LocalOutcome::Arrived);
+    assert_eq!(*p.configs.last().unwrap(), xy(1.0, 0.8, 1.0));
+    assert!(stats.component_slides > 0, "no component slide taken");
+    assert!(stats.component_slides <= stats.sliding_steps);
+    for w in p.configs.windows(2) {
+        assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
+        assert!(world.is_valid(&w[1], K0).is_valid());
+        assert!(w[1].t >= w[0].t);
+    }
+}
+
 /// Value constraints are never changed, range constraints are never left.
 #[test]
 fn value_and_range_constraints_hold_along_local_paths() {

@@ -43,6 +43,10 @@ pub struct Ablation {
     /// No sliding along obstacles (seed 6.6.2).
     #[arg(long)]
     pub no_sliding: bool,
+    /// Sliding without the steps that drop coordinates of a colliding step
+    /// (the seed's side steps alone); beyond the seed.
+    #[arg(long)]
+    pub no_component_slides: bool,
     /// No shortcut post-processing of the path.
     #[arg(long)]
     pub no_post_process: bool,
@@ -74,6 +78,7 @@ impl Ablation {
             o.weighting = Weighting::Fixed(1.0);
         }
         o.sliding = !self.no_sliding;
+        o.component_slides = !self.no_component_slides;
         o.post_process = !self.no_post_process;
         if self.no_meeting_samples {
             o.near_meeting_share = 0.0;
@@ -113,6 +118,9 @@ impl Ablation {
         }
         if self.no_sliding {
             v.push("no sliding".into());
+        }
+        if self.no_component_slides {
+            v.push("no component slides".into());
         }
         if self.no_post_process {
             v.push("no post-processing".into());
@@ -250,8 +258,8 @@ fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: 
     );
     let _ = writeln!(
         out,
-        "  local plans               {} ({} arrived), {} sliding steps",
-        s.local_plans, s.local_plans_arrived, s.sliding_steps
+        "  local plans               {} ({} arrived), {} sliding steps ({} dropping coordinates)",
+        s.local_plans, s.local_plans_arrived, s.sliding_steps, s.component_slides
     );
     let _ = writeln!(
         out,
@@ -276,6 +284,8 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
         "motion_checks": s.motion_checks,
         "potential_evaluations": s.potential_evaluations,
         "local_plans": s.local_plans,
+        "sliding_steps": s.sliding_steps,
+        "component_slides": s.component_slides,
         "nodes": s.nodes,
         "path_length_m": s.path_length_m,
         "raw_path_length_m": s.raw_path_length_m,
