@@ -25,6 +25,8 @@
 //! | 6.7.3 | one graph per admissible composite kinematic state, worked quasi-parallel | [`global`] |
 //! | 6.8 | the figures: time, intermediate goal spaces, checks | [`PlanStats`] |
 //! | — | shortcut post-processing keeping guard layer and time monotonicity | [`shortcut`](crate::PlannerOptions::post_process) |
+//! | — | component slides: the colliding step with coordinate groups dropped when no side step is free | [`local`] ([`PlannerOptions::component_slides`]) |
+//! | — | intermediate goal spaces near dead ends and meeting points, state shares by START's repulsion | [`global`] ([`PlannerOptions::near_dead_end_m`], [`PlannerOptions::near_meeting_share`], [`PlannerOptions::state_share_exponent`]) |
 //!
 //! Ablations ([`PlannerOptions`]): [`GoalMode::Configurations`] (intermediate
 //! goal configurations instead of spaces), [`Weighting::Fixed`], `sliding:

@@ -205,6 +205,47 @@ fn component_slides_climb_out_of_a_slot_narrower_than_a_step() {
     }
 }
 
+/// A component slide keeps at least a quarter of the step's pose part: at a
+/// wall across the way, towards a goal configuration just beside the
+/// straight line, the step's x part is a tenth of it, so the run ends at the
+/// wall as with the seed's sliding alone instead of creeping along it.
+#[test]
+fn component_slides_do_not_creep_along_a_wall_across_the_way() {
+    let space = plane_space(0.01);
+    let wall = Capsule::new([-0.5, 1.0], [0.5, 1.0], 0.05);
+    let mut world = PointWorld::new(vec![wall]);
+    let start = xy(0.0, 0.0, 0.0);
+    let goal = GoalSpace::configuration(&xy(0.2, 2.0, 1.0));
+    let seed_only = PlannerOptions {
+        component_slides: false,
+        ..opts(0.01)
+    };
+    let (a, _) = local_plan(
+        &space,
+        &mut world,
+        &seed_only,
+        K0,
+        &start,
+        &goal,
+        TimeDirection::Forward,
+        &AtomicBool::new(false),
+    );
+    let (b, stats) = local_plan(
+        &space,
+        &mut world,
+        &opts(0.01),
+        K0,
+        &start,
+        &goal,
+        TimeDirection::Forward,
+        &AtomicBool::new(false),
+    );
+    assert_eq!(a.outcome, LocalOutcome::DeadEnd);
+    assert_eq!(b.outcome, LocalOutcome::DeadEnd);
+    assert_eq!(stats.component_slides, 0);
+    assert_eq!(a.configs, b.configs);
+}
+
 /// Value constraints are never changed, range constraints are never left.
 #[test]
 fn value_and_range_constraints_hold_along_local_paths() {
