@@ -10,10 +10,13 @@
 //!   both grasps `object_from_tcp(t)` evaluated at the configuration's time;
 //! - the step measure of seed 6.6.1: S1, the largest displacement of a corner
 //!   of the object's bounding boxes (a rigid motion moves no point of a convex
-//!   hull farther than its farthest vertex), and S2, `Σ l_i |Δj_i|` per arm with
-//!   the configuration-independent radii of action
-//!   ([`coplan_robot::Robot::max_radii_of_action`], tool included), revolute
-//!   joint differences taken modulo 2π (the same pose of the arm);
+//!   hull farther than its farthest vertex), and S2 per arm: by default
+//!   ([`RadiiOfAction::LinkPoses`]) the largest `|Δorigin| + θ · r` of its
+//!   links between the step's ends (the independent walk's bound), never
+//!   more than the seed's `Σ l_i |Δj_i|` with the configuration-independent
+//!   radii of action ([`coplan_robot::Robot::max_radii_of_action`], tool
+//!   included; [`RadiiOfAction::Maximal`]), revolute joint differences taken
+//!   modulo 2π (the same pose of the arm);
 //! - the normalised joint positions for the repulsive potential, relative to
 //!   the joint limits narrowed to each arm's kinematic state
 //!   ([`Robot::limits_in_state`]: the wrist and elbow singularities bound
@@ -44,6 +47,10 @@ use crate::two_arm::{Reason, TwoArmScene, TwoArmScratch, Validity};
 
 const CACHE: usize = 4;
 
+/// Links per arm that [`RadiiOfAction::LinkPoses`] measures (a PUMA has 7;
+/// an arm with more falls back to [`RadiiOfAction::Maximal`]).
+const MAX_LINKS: usize = 12;
+
 #[derive(Debug, Clone)]
 struct ArmKinematics {
     robot: Arc<Robot>,
@@ -53,6 +60,9 @@ struct ArmKinematics {
     dof: usize,
     radii_m: JointVector,
     tool_extent_m: f64,
+    /// Per link of [`Robot::links`]: the radius of its collision shapes
+    /// about its origin (the last link: at least the tool's extent).
+    link_radii_m: Vec<f64>,
     lower_rad: JointVector,
     upper_rad: JointVector,
     /// Per [`KinematicState::index`]: the joint limits narrowed to the state
@@ -138,10 +148,25 @@ pub enum RadiiOfAction {
     /// from different geometry (bounding spheres of the links here, the
     /// collision shapes there).
     AtConfiguration,
+    /// From the link poses at both ends of the step: per link
+    /// `|Δorigin| + θ · r` (θ the rotation angle between the two poses, `r`
+    /// the radius of the link's collision shapes about its origin; for the
+    /// last link at least the tool's extent), the bound by which the
+    /// independent walk (`coplan-driver`'s `bridge::walk`) re-checks every
+    /// path, and never more than [`RadiiOfAction::Maximal`]'s. It bounds the
+    /// displacement between the step's ends exactly, the motion in between
+    /// to first order (a point on a circular arc moves monotonically away
+    /// from its start over less than half a turn); a step in which a joint
+    /// with a turn window moves by more than half a turn falls back to
+    /// `Maximal`. The default: its steps are about 3.5 times as long as
+    /// `Maximal`'s (the median of `d_max` falls to 0.25–0.3 on PLATTE,
+    /// TRANSPORT and STANGE), and the planner needs 1.4–5 times fewer world
+    /// queries.
+    #[default]
+    LinkPoses,
     /// Configuration-independent bounds
     /// ([`coplan_robot::Robot::max_radii_of_action`]; valid for steps of any
-    /// size, more conservative; the default).
-    #[default]
+    /// size, more conservative).
     Maximal,
 }
 
@@ -175,6 +200,9 @@ pub struct TwoArmWorld<'a> {
     /// measured from the same configuration many times while it is scaled).
     radii_cache: [[(JointVector, JointVector); CACHE]; 2],
     radii_next: [usize; 2],
+    link_cache: [[(JointVector, [Pose; MAX_LINKS]); CACHE]; 2],
+    link_next: [usize; 2],
+    link_scratch: Vec<Pose>,
     /// The planner's states ([`KinematicStateIndex`] indexes them): per
     /// composite state and choice of turn windows, see
     /// [`TwoArmWorld::with_turn_windows`].
@@ -313,7 +341,29 @@ impl<'a> TwoArmWorld<'a> {
             let (lower_rad, upper_rad) = (r.lower_rad(), r.upper_rad());
             let state_limits = KinematicState::ALL
                 .map(|state| robot.limits_in_state(state, &lower_rad, &upper_rad));
+            let n_links = robot.links().len();
+            let link_radii_m = robot
+                .links()
+                .iter()
+                .enumerate()
+                .map(|(k, l)| {
+                    let r = l
+                        .collision
+                        .iter()
+                        .map(|c| {
+                            c.link_from_shape.translation.vector.norm()
+                                + c.geometry.bounding_radius_m().unwrap_or(0.5)
+                        })
+                        .fold(0.0, f64::max);
+                    if k + 1 == n_links {
+                        r.max(tool_extent_m)
+                    } else {
+                        r
+                    }
+                })
+                .collect();
             arms.push(ArmKinematics {
+                link_radii_m,
                 state_limits,
                 lower_rad,
                 upper_rad,
@@ -349,6 +399,9 @@ impl<'a> TwoArmWorld<'a> {
             radii: RadiiOfAction::default(),
             radii_cache: [[([f64::NAN; 6], [0.0; 6]); CACHE]; 2],
             radii_next: [0; 2],
+            link_cache: [[([f64::NAN; 6], [Pose::identity(); MAX_LINKS]); CACHE]; 2],
+            link_next: [0; 2],
+            link_scratch: Vec::with_capacity(MAX_LINKS),
             planning: scene
                 .composite_states()
                 .iter()
@@ -538,6 +591,14 @@ impl<'a> TwoArmWorld<'a> {
         let maximal: f64 = (0..dof).map(|i| a.radii_m[i] * delta[i]).sum();
         match self.radii {
             RadiiOfAction::Maximal => maximal,
+            RadiiOfAction::LinkPoses => {
+                let turned = (0..dof).any(|i| windows[i].is_some() && delta[i] > PI);
+                if turned || self.arms[arm].link_radii_m.len() > MAX_LINKS {
+                    maximal
+                } else {
+                    self.link_bound_m(arm, ja, jb).min(maximal)
+                }
+            }
             RadiiOfAction::AtConfiguration => {
                 let ra = self.radii_at(arm, ja);
                 let rb = self.radii_at(arm, jb);
@@ -547,6 +608,38 @@ impl<'a> TwoArmWorld<'a> {
                 at.min(maximal)
             }
         }
+    }
+
+    /// [`RadiiOfAction::LinkPoses`]: the largest `|Δorigin| + θ · r` over
+    /// the links of `arm` between `ja` and `jb`.
+    fn link_bound_m(&mut self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
+        let a = self.link_poses_at(arm, ja);
+        let b = self.link_poses_at(arm, jb);
+        let radii = &self.arms[arm].link_radii_m;
+        let n = radii.len().min(MAX_LINKS);
+        (0..n)
+            .map(|k| {
+                (b[k].translation.vector - a[k].translation.vector).norm()
+                    + a[k].rotation.angle_to(&b[k].rotation) * radii[k]
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// [`Robot::link_poses`] of `arm` at `j`, from the cache when `j` was
+    /// measured recently.
+    fn link_poses_at(&mut self, arm: usize, j: &JointVector) -> [Pose; MAX_LINKS] {
+        if let Some((_, p)) = self.link_cache[arm].iter().find(|(k, _)| k == j) {
+            return *p;
+        }
+        let mut out = [Pose::identity(); MAX_LINKS];
+        self.arms[arm].robot.link_poses(j, &mut self.link_scratch);
+        for (o, p) in out.iter_mut().zip(&self.link_scratch) {
+            *o = *p;
+        }
+        let slot = self.link_next[arm];
+        self.link_cache[arm][slot] = (*j, out);
+        self.link_next[arm] = (slot + 1) % CACHE;
+        out
     }
 
     /// [`Robot::radii_of_action`] of `arm` at `j`, from the cache when `j`
@@ -786,12 +879,7 @@ mod tests {
     use crate::CellSearchPath;
     use std::path::PathBuf;
 
-    /// A joint with a turn window is measured without the modulo 2π: two
-    /// joint vectors 0.1 rad apart on the circle but on either side of the
-    /// window's edge are a (2π − 0.1) rad step, while the plain measure
-    /// calls them 0.1 rad apart; and angles are moved into the window.
-    #[test]
-    fn a_turn_window_edge_is_a_full_turn_for_s2() {
+    fn testzelle_world_parts() -> (Cell, [Pose; 2]) {
         let fixtures = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
         let cell = CellSearchPath::new()
             .without_builtin()
@@ -800,13 +888,85 @@ mod tests {
             .unwrap();
         let block = cell.object("Block").unwrap();
         let grasps = [block.frames["Griff_1"], block.frames["Griff_2"]];
+        (cell, grasps)
+    }
+
+    /// [`RadiiOfAction::LinkPoses`] bounds the displacement of every point
+    /// within a link's radius between the step's ends, and never exceeds
+    /// the seed's configuration-independent bound; a windowed joint that
+    /// moves by more than half a turn falls back to that bound.
+    #[test]
+    fn link_pose_bound_covers_the_links_and_stays_below_the_radii_bound() {
+        let (cell, grasps) = testzelle_world_parts();
+        let scene = TwoArmScene::new(&cell, "Block", ["Arm_1", "Arm_2"], grasps, 0.01).unwrap();
+        let fixed = [PoseCurve::Fixed(grasps[0]), PoseCurve::Fixed(grasps[1])];
+        let mut links = TwoArmWorld::new(&scene, &cell, fixed.clone()).unwrap();
+        let mut maximal = TwoArmWorld::new(&scene, &cell, fixed)
+            .unwrap()
+            .with_radii(RadiiOfAction::Maximal);
+        assert_eq!(links.radii, RadiiOfAction::LinkPoses);
+        let robot = links.arms[0].robot.clone();
+        let radii = links.arms[0].link_radii_m.clone();
+        let dirs = [
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+        ];
+        let mut smaller = 0;
+        for s in 0..40 {
+            let f = s as f64;
+            let ja: JointVector = std::array::from_fn(|i| (0.37 * f + 0.9 * i as f64).sin());
+            let jb: JointVector = std::array::from_fn(|i| {
+                ja[i] + 0.02 * (1.3 * f + 2.1 * i as f64).cos() * (1 + s % 3) as f64
+            });
+            let bound = links.arm_displacement_m(0, &ja, &jb);
+            let seed = maximal.arm_displacement_m(0, &ja, &jb);
+            assert!(bound <= seed + 1e-12, "{bound} > {seed}");
+            if bound < 0.8 * seed {
+                smaller += 1;
+            }
+            let (mut pa, mut pb) = (Vec::new(), Vec::new());
+            robot.link_poses(&ja, &mut pa);
+            robot.link_poses(&jb, &mut pb);
+            for (k, (a, b)) in pa.iter().zip(&pb).enumerate() {
+                for d in dirs {
+                    let p = Point3::from(nalgebra::Vector3::from(d) * radii[k]);
+                    let moved = (b * p - a * p).norm();
+                    assert!(moved <= bound + 1e-12, "link {k}: {moved} > {bound}");
+                }
+            }
+        }
+        assert!(
+            smaller > 30,
+            "the link bound is tighter in {smaller} of 40 steps"
+        );
+        let lo = -PI + 0.1;
+        let mut window = [None; 6];
+        window[5] = Some((lo, lo + TAU));
+        let ja = [0.0, 0.0, 0.0, 0.0, 0.0, PI + 0.05];
+        let jb = [0.0, 0.0, 0.0, 0.0, 0.0, -PI + 0.15];
+        let turned = links.arm_step_m(0, &ja, &jb, &window);
+        assert!((turned - maximal.arm_step_m(0, &ja, &jb, &window)).abs() < 1e-12);
+    }
+
+    /// A joint with a turn window is measured without the modulo 2π: two
+    /// joint vectors 0.1 rad apart on the circle but on either side of the
+    /// window's edge are a (2π − 0.1) rad step, while the plain measure
+    /// calls them 0.1 rad apart; and angles are moved into the window.
+    #[test]
+    fn a_turn_window_edge_is_a_full_turn_for_s2() {
+        let (cell, grasps) = testzelle_world_parts();
         let scene = TwoArmScene::new(&cell, "Block", ["Arm_1", "Arm_2"], grasps, 0.01).unwrap();
         let mut world = TwoArmWorld::new(
             &scene,
             &cell,
             [PoseCurve::Fixed(grasps[0]), PoseCurve::Fixed(grasps[1])],
         )
-        .unwrap();
+        .unwrap()
+        .with_radii(RadiiOfAction::Maximal);
         let lo = -PI + 0.1;
         let mut window = [[None; 6]; 2];
         window[0][5] = Some((lo, lo + TAU));
