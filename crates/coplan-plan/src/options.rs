@@ -104,9 +104,10 @@ pub struct PlannerOptions {
     /// Sliding along obstacles (seed 6.6.2, appendix D); `false` is an ablation.
     pub sliding: bool,
     /// Beyond the seed: when no side step of the seed's sliding is free, the
-    /// colliding step with some of its coordinate groups (x, y, z, rotation,
-    /// time) dropped (a channel's free direction, such as straight up out of
-    /// a box); `false` keeps the seed's sliding alone.
+    /// colliding step with some of its coordinate groups (x, y, z, rotation)
+    /// dropped, its time kept and at least a quarter of its pose part kept
+    /// (a channel's free direction, such as straight up out of a box);
+    /// `false` keeps the seed's sliding alone.
     pub component_slides: bool,
     /// Intermediate goal spaces or configurations.
     pub goal_mode: GoalMode,

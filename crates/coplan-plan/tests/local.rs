@@ -23,7 +23,18 @@ fn run<W: PlanningWorld>(
     from: Config,
     goal: GoalSpace,
 ) -> LocalPath {
-    let (p, _) = local_plan(
+    run_with_stats(world, space, o, from, goal).0
+}
+
+/// One forward local-planner run and its statistics.
+fn run_with_stats<W: PlanningWorld>(
+    world: &mut W,
+    space: &StateSpace,
+    o: &PlannerOptions,
+    from: Config,
+    goal: GoalSpace,
+) -> (LocalPath, PlanStats) {
+    local_plan(
         space,
         world,
         o,
@@ -32,8 +43,7 @@ fn run<W: PlanningWorld>(
         &goal,
         TimeDirection::Forward,
         &AtomicBool::new(false),
-    );
-    p
+    )
 }
 
 /// Abb. 33/34: between start and goal the joint-limit repulsion of the two line
@@ -102,16 +112,7 @@ fn sliding_gets_around_an_oblique_wall() {
     let p = run(&mut world, &space, &no_slide, start, goal);
     assert_eq!(p.outcome, LocalOutcome::DeadEnd);
 
-    let (p, stats) = local_plan(
-        &space,
-        &mut world,
-        &opts(0.01),
-        K0,
-        &start,
-        &goal,
-        TimeDirection::Forward,
-        &AtomicBool::new(false),
-    );
+    let (p, stats) = run_with_stats(&mut world, &space, &opts(0.01), start, goal);
     assert_eq!(p.outcome, LocalOutcome::Arrived);
     assert!(stats.sliding_steps > 0, "no sliding step taken");
     for w in p.configs.windows(2) {
@@ -184,16 +185,7 @@ fn component_slides_climb_out_of_a_slot_narrower_than_a_step() {
         "left the slot without component slides"
     );
 
-    let (p, stats) = local_plan(
-        &space,
-        &mut world,
-        &opts(0.01),
-        K0,
-        &start,
-        &goal,
-        TimeDirection::Forward,
-        &AtomicBool::new(false),
-    );
+    let (p, stats) = run_with_stats(&mut world, &space, &opts(0.01), start, goal);
     assert_eq!(p.outcome, LocalOutcome::Arrived);
     assert_eq!(*p.configs.last().unwrap(), xy(1.0, 0.8, 1.0));
     assert!(stats.component_slides > 0, "no component slide taken");
@@ -220,26 +212,8 @@ fn component_slides_do_not_creep_along_a_wall_across_the_way() {
         component_slides: false,
         ..opts(0.01)
     };
-    let (a, _) = local_plan(
-        &space,
-        &mut world,
-        &seed_only,
-        K0,
-        &start,
-        &goal,
-        TimeDirection::Forward,
-        &AtomicBool::new(false),
-    );
-    let (b, stats) = local_plan(
-        &space,
-        &mut world,
-        &opts(0.01),
-        K0,
-        &start,
-        &goal,
-        TimeDirection::Forward,
-        &AtomicBool::new(false),
-    );
+    let (a, _) = run_with_stats(&mut world, &space, &seed_only, start, goal);
+    let (b, stats) = run_with_stats(&mut world, &space, &opts(0.01), start, goal);
     assert_eq!(a.outcome, LocalOutcome::DeadEnd);
     assert_eq!(b.outcome, LocalOutcome::DeadEnd);
     assert_eq!(stats.component_slides, 0);

@@ -174,6 +174,21 @@ pub struct Link {
     pub collision: Vec<CollisionShape>,
 }
 
+impl Link {
+    /// The radius about the link's origin that holds its collision
+    /// primitives (their offsets plus their bounding radii; a mesh counts
+    /// with `mesh_radius_m`); 0 for a link without any.
+    pub fn radius_about_origin_m(&self, mesh_radius_m: f64) -> f64 {
+        self.collision
+            .iter()
+            .map(|c| {
+                c.link_from_shape.translation.vector.norm()
+                    + c.geometry.bounding_radius_m().unwrap_or(mesh_radius_m)
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
 /// One solution of [`Robot::inverse`].
 #[derive(Copy, Clone, PartialEq, Debug)]
 pub struct IkSolution {

@@ -347,14 +347,8 @@ impl<'a> TwoArmWorld<'a> {
                 .iter()
                 .enumerate()
                 .map(|(k, l)| {
-                    let r = l
-                        .collision
-                        .iter()
-                        .map(|c| {
-                            c.link_from_shape.translation.vector.norm()
-                                + c.geometry.bounding_radius_m().unwrap_or(0.5)
-                        })
-                        .fold(0.0, f64::max);
+                    // A mesh counts with 0.5 m, as in the independent walk.
+                    let r = l.radius_about_origin_m(0.5);
                     if k + 1 == n_links {
                         r.max(tool_extent_m)
                     } else {

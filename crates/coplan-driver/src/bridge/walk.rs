@@ -158,15 +158,7 @@ pub fn validate_path(
         .map(|r| {
             r.links()
                 .iter()
-                .map(|l| {
-                    l.collision
-                        .iter()
-                        .map(|c| {
-                            c.link_from_shape.translation.vector.norm()
-                                + c.geometry.bounding_radius_m().unwrap_or(0.5)
-                        })
-                        .fold(0.0, f64::max)
-                })
+                .map(|l| l.radius_about_origin_m(0.5))
                 .collect()
         })
         .collect();
