@@ -1,18 +1,17 @@
 //! The one module that talks to parry (parry3d-f64 0.25, nalgebra-native).
 //!
 //! Every solid becomes a convex support-mapped shape ([`Convex`]); a pair
-//! is tested with parry's GJK (`closest_points_support_map_support_map`) with
-//! the pair's inflation as the margin, which answers exactly "is the distance
-//! below `d`" and stops as soon as a separating direction proves the
-//! contrary. Distances (clearance) use parry's GJK distance.
+//! is tested with parry's GJK (`gjk::closest_points` without the exact
+//! distance) with the pair's inflation as the margin, which answers exactly
+//! "is the distance below `d`" and stops as soon as a separating direction
+//! proves the contrary or the distance is known to lie below `d`; a
+//! direction that separated the pair before is tried first. Distances (clearance) use parry's GJK distance.
 //! Why parry 0.25 and not the current glam-based parry: `docs/architecture.md`,
 //! "World and collision".
 
-use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
-use parry3d_f64::query::ClosestPoints;
-use parry3d_f64::query::details::{
-    closest_points_support_map_support_map, distance_support_map_support_map,
-};
+use nalgebra::{Point3, Rotation3, Unit, UnitQuaternion, Vector3};
+use parry3d_f64::query::details::distance_support_map_support_map;
+use parry3d_f64::query::gjk::{self, CSOPoint, GJKResult, VoronoiSimplex};
 use parry3d_f64::shape::{Ball, ConvexPolyhedron, Cuboid, Cylinder, SupportMap};
 
 use crate::geometry::Geometry;
@@ -86,6 +85,13 @@ pub(crate) fn robot_geometry(g: &coplan_robot::Geometry) -> Option<Geometry> {
 
 /// Whether two shapes come closer than `margin_m` (touching or overlapping
 /// counts). Exact up to GJK's tolerance.
+///
+/// `apart_along` is a unit direction in `a`'s frame that proved the pair
+/// apart in an earlier query (zero when none). Successive queries of a
+/// planner lie close together, so it usually proves them apart again with
+/// one pair of support points, before GJK runs; a direction GJK finds
+/// replaces it. GJK stops as soon as
+/// the pair is known to be within the margin (no exact distance needed).
 #[inline]
 pub(crate) fn closer_than(
     world_from_a: &Pose,
@@ -93,16 +99,36 @@ pub(crate) fn closer_than(
     world_from_b: &Pose,
     b: &Convex,
     margin_m: f64,
+    apart_along: &mut Vector3<f64>,
 ) -> bool {
     if let (Convex::Ball(x), Convex::Ball(y)) = (a, b) {
         let d = (world_from_a.translation.vector - world_from_b.translation.vector).norm();
         return d <= x.radius + y.radius + margin_m;
     }
     let a_from_b = world_from_a.inv_mul(world_from_b);
-    !matches!(
-        closest_points_support_map_support_map(&a_from_b, a, b, margin_m),
-        ClosestPoints::Disjoint
-    )
+    let remembered = *apart_along != Vector3::zeros();
+    if remembered {
+        // The support point of the CSO `a - b` along the direction: when the
+        // whole CSO lies farther than the margin beyond the origin against
+        // it, the shapes are apart by more than the margin.
+        let cso = CSOPoint::from_shapes(&a_from_b, a, b, apart_along);
+        if -apart_along.dot(&cso.point.coords) > margin_m {
+            return false;
+        }
+    }
+    // GJK from the centres' difference (parry's default start): started
+    // from the remembered direction it took longer on the measured tasks.
+    let start =
+        Unit::try_new(-a_from_b.translation.vector, f64::EPSILON).unwrap_or_else(Vector3::x_axis);
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(CSOPoint::from_shapes(&a_from_b, a, b, &start));
+    match gjk::closest_points(&a_from_b, a, b, margin_m, false, &mut simplex) {
+        GJKResult::NoIntersection(dir) => {
+            *apart_along = dir.into_inner();
+            false
+        }
+        GJKResult::Intersection | GJKResult::Proximity(_) | GJKResult::ClosestPoints(..) => true,
+    }
 }
 
 /// Distance between two shapes (0 when they overlap).
@@ -126,8 +152,22 @@ mod tests {
         // a ball 0.45 m up the z axis touches the cylinder, 0.45 m along y does not
         let on_z = Pose::translation(0.0, 0.0, 0.45);
         let on_y = Pose::translation(0.0, 0.45, 0.0);
-        assert!(closer_than(&shape_from_parry, &c, &on_z, &ball, 0.0));
-        assert!(!closer_than(&shape_from_parry, &c, &on_y, &ball, 0.0));
+        assert!(closer_than(
+            &shape_from_parry,
+            &c,
+            &on_z,
+            &ball,
+            0.0,
+            &mut Vector3::zeros()
+        ));
+        assert!(!closer_than(
+            &shape_from_parry,
+            &c,
+            &on_y,
+            &ball,
+            0.0,
+            &mut Vector3::zeros()
+        ));
     }
 
     #[test]
@@ -137,8 +177,22 @@ mod tests {
         })
         .unwrap();
         let other = Pose::translation(1.0 + 0.02, 0.0, 0.0);
-        assert!(!closer_than(&Pose::identity(), &b, &other, &b, 0.019));
-        assert!(closer_than(&Pose::identity(), &b, &other, &b, 0.021));
+        assert!(!closer_than(
+            &Pose::identity(),
+            &b,
+            &other,
+            &b,
+            0.019,
+            &mut Vector3::zeros()
+        ));
+        assert!(closer_than(
+            &Pose::identity(),
+            &b,
+            &other,
+            &b,
+            0.021,
+            &mut Vector3::zeros()
+        ));
         assert!((distance(&Pose::identity(), &b, &other, &b) - 0.02).abs() < 1e-9);
     }
 }

@@ -202,6 +202,9 @@ pub struct TwoArmWorld<'a> {
     radii_next: [usize; 2],
     link_cache: [[(JointVector, [Pose; MAX_LINKS]); CACHE]; 2],
     link_next: [usize; 2],
+    /// The number of links of each arm, set when its first link poses are
+    /// cached.
+    link_count: [usize; 2],
     link_scratch: Vec<Pose>,
     /// The planner's states ([`KinematicStateIndex`] indexes them): per
     /// composite state and choice of turn windows, see
@@ -395,6 +398,7 @@ impl<'a> TwoArmWorld<'a> {
             radii_next: [0; 2],
             link_cache: [[([f64::NAN; 6], [Pose::identity(); MAX_LINKS]); CACHE]; 2],
             link_next: [0; 2],
+            link_count: [0; 2],
             link_scratch: Vec::with_capacity(MAX_LINKS),
             planning: scene
                 .composite_states()
@@ -457,10 +461,22 @@ impl<'a> TwoArmWorld<'a> {
         // planner measures a step, then checks its end): the scene checks
         // them without solving again.
         if let Some(Some(j)) = self.cached(q, k) {
-            return match self
-                .scene
-                .check_joints(&mut self.scratch, &j, &q.isometry(), &grasps)
-            {
+            // And the link poses, when the step measure placed the links.
+            let links = [self.cached_links(0, &j[0]), self.cached_links(1, &j[1])];
+            let links = match links {
+                [Some(a), Some(b)] => Some([
+                    &self.link_cache[0][a].1[..self.link_count[0]],
+                    &self.link_cache[1][b].1[..self.link_count[1]],
+                ]),
+                _ => None,
+            };
+            return match self.scene.check_joints_at(
+                &mut self.scratch,
+                &j,
+                links,
+                &q.isometry(),
+                &grasps,
+            ) {
                 None => Validity::Valid { q: j },
                 Some(reason) => Validity::Invalid(reason),
             };
@@ -607,33 +623,58 @@ impl<'a> TwoArmWorld<'a> {
     /// [`RadiiOfAction::LinkPoses`]: the largest `|Δorigin| + θ · r` over
     /// the links of `arm` between `ja` and `jb`.
     fn link_bound_m(&mut self, arm: usize, ja: &JointVector, jb: &JointVector) -> f64 {
-        let a = self.link_poses_at(arm, ja);
-        let b = self.link_poses_at(arm, jb);
+        let a = self.link_poses_at(arm, ja, usize::MAX);
+        let b = self.link_poses_at(arm, jb, a);
+        let (a, b) = (&self.link_cache[arm][a].1, &self.link_cache[arm][b].1);
         let radii = &self.arms[arm].link_radii_m;
         let n = radii.len().min(MAX_LINKS);
-        (0..n)
-            .map(|k| {
-                (b[k].translation.vector - a[k].translation.vector).norm()
-                    + a[k].rotation.angle_to(&b[k].rotation) * radii[k]
-            })
-            .fold(0.0, f64::max)
+        let mut bound = 0.0f64;
+        for k in 0..n {
+            let moved = (b[k].translation.vector - a[k].translation.vector).norm();
+            // The turn `a⁻¹ b` is `(cos θ/2, sin θ/2 · axis)`, and
+            // `θ ≤ 2 tan(θ/2)`: a link whose bound with that cannot exceed
+            // the largest so far is not measured exactly (no `atan2`); the
+            // result is the exact maximum all the same.
+            let turn = a[k].rotation.inverse() * b[k].rotation;
+            let (s, c) = (turn.imag().norm(), turn.scalar().abs());
+            if c > 0.5 && moved + 2.0 * s / c * radii[k] <= bound {
+                continue;
+            }
+            bound = bound.max(moved + a[k].rotation.angle_to(&b[k].rotation) * radii[k]);
+        }
+        bound
     }
 
-    /// [`Robot::link_poses`] of `arm` at `j`, from the cache when `j` was
-    /// measured recently.
-    fn link_poses_at(&mut self, arm: usize, j: &JointVector) -> [Pose; MAX_LINKS] {
-        if let Some((_, p)) = self.link_cache[arm].iter().find(|(k, _)| k == j) {
-            return *p;
+    /// The slot of `arm`'s link cache that holds [`Robot::link_poses`] at
+    /// `j`: cached when `j` was measured recently, computed otherwise (into
+    /// the oldest slot other than `keep`).
+    fn link_poses_at(&mut self, arm: usize, j: &JointVector, keep: usize) -> usize {
+        if let Some(slot) = self.cached_links(arm, j) {
+            return slot;
         }
-        let mut out = [Pose::identity(); MAX_LINKS];
         self.arms[arm].robot.link_poses(j, &mut self.link_scratch);
-        for (o, p) in out.iter_mut().zip(&self.link_scratch) {
+        self.link_count[arm] = self.link_scratch.len();
+        let mut slot = self.link_next[arm];
+        if slot == keep {
+            slot = (slot + 1) % CACHE;
+        }
+        let entry = &mut self.link_cache[arm][slot];
+        entry.0 = *j;
+        for (o, p) in entry.1.iter_mut().zip(&self.link_scratch) {
             *o = *p;
         }
-        let slot = self.link_next[arm];
-        self.link_cache[arm][slot] = (*j, out);
         self.link_next[arm] = (slot + 1) % CACHE;
-        out
+        slot
+    }
+
+    /// The slot of `arm`'s link cache that holds its link poses at `j`, if
+    /// any (only arms with at most `MAX_LINKS` links are cached, and the NaN
+    /// keys of empty slots never match).
+    fn cached_links(&self, arm: usize, j: &JointVector) -> Option<usize> {
+        if self.link_count[arm] > MAX_LINKS {
+            return None;
+        }
+        self.link_cache[arm].iter().position(|(k, _)| k == j)
     }
 
     /// [`Robot::radii_of_action`] of `arm` at `j`, from the cache when `j`
@@ -806,21 +847,24 @@ impl JointLimits for TwoArmWorld<'_> {
             }
         }
         let start = out.len();
-        let mut columns: Vec<(usize, usize, f64)> = Vec::new();
+        // (arm, joint, span) of each limited joint, in the order of `out`.
+        let mut columns = [(0usize, 0usize, 0.0f64); 12];
+        let mut n = 0;
         for (arm_index, ((arm, ji), s)) in self.arms.iter().zip(&j).zip(states).enumerate() {
             let (lower, upper) = &arm.state_limits[s.index()];
             for (i, v) in ji.iter().enumerate().take(arm.dof) {
                 let (lo, hi) = (lower[i], upper[i]);
                 if hi > lo && hi.is_finite() && lo.is_finite() {
                     out.push((v - lo) / (hi - lo));
-                    columns.push((arm_index, i, hi - lo));
+                    columns[n] = (arm_index, i, hi - lo);
+                    n += 1;
                 }
             }
         }
-        let n = out.len() - start;
+        debug_assert_eq!(n, out.len() - start);
         derivs.resize(coords.len() * n, 0.0);
         for k in 0..coords.len() {
-            for (m, &(arm, i, span)) in columns.iter().enumerate() {
+            for (m, &(arm, i, span)) in columns[..n].iter().enumerate() {
                 derivs[k * n + m] = rates[arm][k][i] / span;
             }
         }
@@ -944,6 +988,81 @@ mod tests {
         let jb = [0.0, 0.0, 0.0, 0.0, 0.0, -PI + 0.15];
         let turned = links.arm_step_m(0, &ja, &jb, &window);
         assert!((turned - maximal.arm_step_m(0, &ja, &jb, &window)).abs() < 1e-12);
+    }
+
+    /// The caches (inverse kinematics and link poses of measured steps,
+    /// reused by the check of a step's end, and the scene's remembered
+    /// separating directions) never change an answer: a walk from the block
+    /// between the arms down into the table, each step, the steps from
+    /// three back and from the start (whose poses age in the cache) measured
+    /// and every end checked by one world, answers as a fresh
+    /// world does each time (bit for bit for the steps; valid or not, and
+    /// why unless both collide, for the checks).
+    #[test]
+    fn cached_measures_and_checks_answer_as_a_fresh_world() {
+        let (cell, grasps) = testzelle_world_parts();
+        let scene = TwoArmScene::new(&cell, "Block", ["Arm_1", "Arm_2"], grasps, 0.01).unwrap();
+        let fixed = [PoseCurve::Fixed(grasps[0]), PoseCurve::Fixed(grasps[1])];
+        let fresh = || TwoArmWorld::new(&scene, &cell, fixed.clone()).unwrap();
+        let mut reused = fresh();
+        let walk: Vec<Config> = (0..60)
+            .map(|s| {
+                let f = s as f64;
+                Config::new(
+                    [
+                        0.01 * (0.3 * f).sin(),
+                        0.01 * (0.2 * f).cos() - 0.01,
+                        0.8 - 0.011 * f,
+                        0.02 * (0.25 * f).sin(),
+                        0.0,
+                        0.02 * (0.15 * f).sin(),
+                    ],
+                    0.0,
+                )
+            })
+            .collect();
+        let k = reused
+            .state_indices()
+            .into_iter()
+            .find(|k| matches!(fresh().check(&walk[0], *k), Validity::Valid { .. }))
+            .expect("the block between the arms is valid in some state");
+        let (mut valid, mut invalid) = (0, 0);
+        for i in 1..walk.len() {
+            for from in [i - 1, i.saturating_sub(3), 0] {
+                let d = reused.max_displacement_m(&walk[from], &walk[i], k);
+                let expected = fresh().max_displacement_m(&walk[from], &walk[i], k);
+                assert_eq!(d.to_bits(), expected.to_bits(), "step {from} -> {i}");
+            }
+            let got = reused.is_valid(&walk[i], k);
+            match (got, fresh().check(&walk[i], k)) {
+                (PlanValidity::Valid, Validity::Valid { .. }) => valid += 1,
+                (PlanValidity::Invalid(a), Validity::Invalid(b)) => {
+                    // Which colliding pair is named first depends on the
+                    // pair that collided last (tested first).
+                    if !matches!(
+                        (&a, &b),
+                        (Reason::Collision { .. }, Reason::Collision { .. })
+                    ) {
+                        assert_eq!(a, b, "configuration {i}");
+                    }
+                    invalid += 1;
+                }
+                (a, b) => panic!("configuration {i}: {a:?} against {b:?}"),
+            }
+        }
+        assert!(
+            valid > 10 && invalid > 10,
+            "{valid} valid, {invalid} invalid"
+        );
+        // Steps from one joint vector to ever new ones: its cached poses
+        // become the oldest while it is still used.
+        let ja = [0.1, -0.4, 0.3, 0.2, 0.5, -0.1];
+        for s in 0..8 {
+            let jb = ja.map(|v| v + 0.01 * (s + 1) as f64);
+            let d = reused.arm_displacement_m(0, &ja, &jb);
+            let expected = fresh().arm_displacement_m(0, &ja, &jb);
+            assert_eq!(d.to_bits(), expected.to_bits(), "step {s}");
+        }
     }
 
     /// A joint with a turn window is measured without the modulo 2π: two

@@ -9,7 +9,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use crate::collide::{Convex, closer_than, distance, to_parry};
 use crate::geometry::Solid;
@@ -246,11 +246,13 @@ impl SceneBuilder {
                 }
             }
         }
-        let moving_shapes = (0..self.shapes.len() as u32)
-            .filter(|&k| {
-                self.bodies[self.shapes[k as usize].body as usize]
-                    .fixed
-                    .is_none()
+        // `add_body` pushes a body's shapes in one run.
+        let body_shapes = (0..self.bodies.len() as u32)
+            .map(|k| {
+                let first = self.shapes.iter().position(|s| s.body == k);
+                let n = self.shapes.iter().filter(|s| s.body == k).count();
+                let first = first.unwrap_or(0) as u32;
+                (first, first + n as u32)
             })
             .collect();
         let moving_bodies = (0..self.bodies.len() as u32)
@@ -263,7 +265,7 @@ impl SceneBuilder {
             pairs,
             body_pairs,
             spheres,
-            moving_shapes,
+            body_shapes,
             moving_bodies,
         }
     }
@@ -279,9 +281,10 @@ pub struct CollisionScene {
     pairs: Vec<ShapePair>,
     body_pairs: Vec<BodyPairEntry>,
     spheres: Vec<BodySphere>,
-    /// The shapes and bodies that move: only they are updated per query
-    /// (the fixed ones are placed once, by [`CollisionScene::placement`]).
-    moving_shapes: Vec<u32>,
+    /// Per body, the range of its shapes in `shapes`.
+    body_shapes: Vec<(u32, u32)>,
+    /// The bodies that move: only they are updated per query (the fixed ones
+    /// are placed once, by [`CollisionScene::placement`]).
     moving_bodies: Vec<u32>,
 }
 
@@ -294,9 +297,18 @@ pub struct Placement {
     moving: Vec<bool>,
     centers: Vec<Point3<f64>>,
     body_centers: Vec<Point3<f64>>,
-    /// `world_from_shape` of every shape (parry frame), updated with the
-    /// centres before each query.
+    /// `world_from_shape` of every shape (parry frame). A moving body's
+    /// shapes are placed when a query first needs them: when its bounding
+    /// sphere reaches another body's.
     shape_poses: Vec<Pose>,
+    /// The query a moving body's shape centres and poses were placed for
+    /// (compared with `query`).
+    placed_for: Vec<u64>,
+    /// The number of the present query.
+    query: u64,
+    /// Per shape pair, a direction (in the first shape's frame) that proved
+    /// the pair apart in an earlier query, zero when none: tried before GJK.
+    apart_along: Vec<Vector3<f64>>,
     /// The body pair (index into the scene's body pairs) that collided in
     /// the last query, tested first by the next one: successive queries of
     /// a planner lie close together, so a pair that collided once is the
@@ -374,6 +386,9 @@ impl CollisionScene {
             centers: vec![Point3::origin(); self.shapes.len()],
             body_centers: vec![Point3::origin(); self.bodies.len()],
             shape_poses: vec![Pose::identity(); self.shapes.len()],
+            placed_for: vec![0; self.bodies.len()],
+            query: 0,
+            apart_along: vec![Vector3::zeros(); self.pairs.len()],
             last_hit: u32::MAX,
         };
         // The fixed shapes once and for all (and the moving ones at the
@@ -389,16 +404,39 @@ impl CollisionScene {
         p
     }
 
+    /// Starts a query: the bounding-sphere centres of the moving bodies;
+    /// their shapes are placed on demand ([`CollisionScene::place_shapes`]).
     fn update_centers(&self, placement: &mut Placement) {
-        for &k in &self.moving_shapes {
-            let (k, s) = (k as usize, &self.shapes[k as usize]);
-            let body = &placement.world_from_body[s.body as usize];
-            placement.centers[k] = body * s.center_in_body;
-            placement.shape_poses[k] = body * s.body_from_parry;
-        }
+        placement.query += 1;
         for &k in &self.moving_bodies {
             let k = k as usize;
             placement.body_centers[k] = placement.world_from_body[k] * self.spheres[k].center;
+        }
+    }
+
+    /// Starts a query and places every shape (for queries that visit all pairs).
+    fn update_all(&self, placement: &mut Placement) {
+        self.update_centers(placement);
+        for &k in &self.moving_bodies {
+            self.place_shapes(placement, k);
+        }
+    }
+
+    /// Places the shapes of body `k` for the present query, unless it is fixed
+    /// or they are placed already.
+    #[inline]
+    fn place_shapes(&self, placement: &mut Placement, k: u32) {
+        let k = k as usize;
+        if !placement.moving[k] || placement.placed_for[k] == placement.query {
+            return;
+        }
+        placement.placed_for[k] = placement.query;
+        let body = placement.world_from_body[k];
+        let (first, end) = self.body_shapes[k];
+        for i in first as usize..end as usize {
+            let s = &self.shapes[i];
+            placement.centers[i] = body * s.center_in_body;
+            placement.shape_poses[i] = body * s.body_from_parry;
         }
     }
 
@@ -477,7 +515,7 @@ impl CollisionScene {
 
     /// Whether some shape pair of the body pair `bp` is closer than its margin.
     #[inline(always)]
-    fn body_pair_collides(&self, placement: &Placement, bp: &BodyPairEntry) -> bool {
+    fn body_pair_collides(&self, placement: &mut Placement, bp: &BodyPairEntry) -> bool {
         let (ca, cb) = (
             &placement.body_centers[bp.a as usize],
             &placement.body_centers[bp.b as usize],
@@ -485,7 +523,10 @@ impl CollisionScene {
         if (ca - cb).norm_squared() > bp.reach2 {
             return false;
         }
-        for p in &self.pairs[bp.first as usize..bp.end as usize] {
+        self.place_shapes(placement, bp.a);
+        self.place_shapes(placement, bp.b);
+        for k in bp.first as usize..bp.end as usize {
+            let p = &self.pairs[k];
             if self.pair_apart(placement, p) {
                 continue;
             }
@@ -494,7 +535,14 @@ impl CollisionScene {
                 &placement.shape_poses[p.a as usize],
                 &placement.shape_poses[p.b as usize],
             );
-            if closer_than(wa, &sa.shape, wb, &sb.shape, p.margin_m) {
+            if closer_than(
+                wa,
+                &sa.shape,
+                wb,
+                &sb.shape,
+                p.margin_m,
+                &mut placement.apart_along[k],
+            ) {
                 return true;
             }
         }
@@ -523,7 +571,7 @@ impl CollisionScene {
     /// The pair with the smallest margin (distance minus guard layers);
     /// `None` when the scene tests no pairs.
     pub fn clearance(&self, placement: &mut Placement) -> Option<Clearance> {
-        self.update_centers(placement);
+        self.update_all(placement);
         let mut best: Option<(f64, f64, usize)> = None;
         for (k, p) in self.pairs.iter().enumerate() {
             let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
@@ -790,8 +838,61 @@ mod tests {
                 &scene.world_from_shape(&pl, sb),
                 &sb.shape,
                 p.margin_m,
+                &mut Vector3::zeros(),
             );
             proptest::prop_assert_eq!(got, exact);
+        }
+
+        /// The directions remembered from one query never change the next
+        /// query's answer: a rod against a box or a cylinder placed twice, the
+        /// second time near the first (as a planner's steps are) or anywhere,
+        /// answers as parry's GJK distance does.
+        #[test]
+        fn remembered_directions_keep_the_answer(
+            other in 0usize..2,
+            a in proptest::array::uniform6(-1.0f64..1.0),
+            b in proptest::array::uniform6(-1.0f64..1.0),
+            step in proptest::array::uniform6(-0.05f64..0.05),
+            near in proptest::bool::ANY,
+        ) {
+            let mut builder = SceneBuilder::new(0.01).unwrap();
+            let rod = builder
+                .add_body(
+                    "Stange",
+                    &solid(Geometry::Cylinder { radius_m: 0.026, length_m: 2.0 }),
+                    true,
+                    Mobility::Moving,
+                )
+                .unwrap();
+            let geometry = match other {
+                0 => Geometry::Box { half_extents_m: Vector3::new(0.35, 0.075, 0.06) },
+                _ => Geometry::Cylinder { radius_m: 0.18, length_m: 0.8 },
+            };
+            let body = builder.add_body("other", &solid(geometry), false, Mobility::Moving).unwrap();
+            let scene = builder.build();
+            let mut pl = scene.placement();
+            let scale = |v: [f64; 6]| [v[0], v[1], v[2], 3.0 * v[3], 3.0 * v[4], 3.0 * v[5]];
+            let first = scale(a);
+            pl.set(rod, pose(first));
+            pl.set(body, pose(scale(b)));
+            scene.first_collision(&mut pl);
+            let second = if near {
+                std::array::from_fn(|i| first[i] + step[i])
+            } else {
+                scale(step.map(|v| 20.0 * v))
+            };
+            pl.set(rod, pose(second));
+            let got = scene.first_collision(&mut pl).is_some();
+            let p = &scene.pairs[0];
+            let (sa, sb) = (&scene.shapes[p.a as usize], &scene.shapes[p.b as usize]);
+            let d = crate::collide::distance(
+                &scene.world_from_shape(&pl, sa),
+                &sa.shape,
+                &scene.world_from_shape(&pl, sb),
+                &sb.shape,
+            );
+            proptest::prop_assume!((d - p.margin_m).abs() > 1e-7);
+            proptest::prop_assert_eq!(got, d < p.margin_m);
         }
     }
 }

@@ -309,6 +309,19 @@ impl TwoArmScene {
         world_from_object: &Pose,
         object_from_tcp: &[Pose; 2],
     ) -> Option<Reason> {
+        self.check_joints_at(scratch, q, None, world_from_object, object_from_tcp)
+    }
+
+    /// [`TwoArmScene::check_joints`] with both arms' link poses at `q`
+    /// (`Robot::link_poses`, base frame) when the caller has them.
+    pub fn check_joints_at(
+        &self,
+        scratch: &mut TwoArmScratch,
+        q: &[JointVector; 2],
+        base_from_links: Option<[&[Pose]; 2]>,
+        world_from_object: &Pose,
+        object_from_tcp: &[Pose; 2],
+    ) -> Option<Reason> {
         for (i, arm) in self.arms.iter().enumerate() {
             if let Some(reason) = arm.limit_violation(&q[i]) {
                 return Some(reason);
@@ -320,7 +333,15 @@ impl TwoArmScene {
             }
         }
         scratch.placement.set(self.object_body, *world_from_object);
-        self.collide(scratch, q)
+        match base_from_links {
+            Some(links) => {
+                for (arm, links) in self.arms.iter().zip(links) {
+                    Self::set_links(&mut scratch.placement, arm, links);
+                }
+                self.first_collision(scratch)
+            }
+            None => self.collide(scratch, q),
+        }
     }
 
     /// Collision test alone for given joint vectors (the tools follow the
@@ -366,18 +387,24 @@ impl TwoArmScene {
     fn place_links(&self, scratch: &mut TwoArmScratch, q: &[JointVector; 2]) {
         for (arm, qi) in self.arms.iter().zip(q) {
             arm.robot.link_poses(qi, &mut scratch.link_poses);
-            for (body, base_from_link) in arm.link_bodies.iter().zip(&scratch.link_poses) {
-                if let Some(body) = body {
-                    scratch
-                        .placement
-                        .set(*body, arm.world_from_base * base_from_link);
-                }
+            Self::set_links(&mut scratch.placement, arm, &scratch.link_poses);
+        }
+    }
+
+    fn set_links(placement: &mut Placement, arm: &Arm, base_from_links: &[Pose]) {
+        for (body, base_from_link) in arm.link_bodies.iter().zip(base_from_links) {
+            if let Some(body) = body {
+                placement.set(*body, arm.world_from_base * base_from_link);
             }
         }
     }
 
     fn collide(&self, scratch: &mut TwoArmScratch, q: &[JointVector; 2]) -> Option<Reason> {
         self.place_links(scratch, q);
+        self.first_collision(scratch)
+    }
+
+    fn first_collision(&self, scratch: &mut TwoArmScratch) -> Option<Reason> {
         self.scene
             .first_collision_after_update(&mut scratch.placement)
             .map(|(a, b)| Reason::Collision {
