@@ -527,17 +527,21 @@ impl Robot {
     pub(crate) fn frames(&self, q: &JointVector) -> [Pose; MAX_DOF + 1] {
         let mut frames = [Pose::identity(); MAX_DOF + 1];
         for (k, seg) in self.segments.iter().enumerate() {
-            let motion = match seg.kind {
+            let joint = frames[k] * seg.origin;
+            frames[k + 1] = match seg.kind {
+                // A pure turn leaves the joint frame's origin in place.
                 JointKind::Revolute | JointKind::Continuous => Pose::from_parts(
-                    Translation3::identity(),
-                    UnitQuaternion::from_axis_angle(&seg.axis, q[k]),
+                    joint.translation,
+                    joint.rotation * UnitQuaternion::from_axis_angle(&seg.axis, q[k]),
                 ),
-                JointKind::Prismatic => Pose::from_parts(
-                    Translation3::from(seg.axis.into_inner() * q[k]),
-                    UnitQuaternion::identity(),
-                ),
+                JointKind::Prismatic => {
+                    joint
+                        * Pose::from_parts(
+                            Translation3::from(seg.axis.into_inner() * q[k]),
+                            UnitQuaternion::identity(),
+                        )
+                }
             };
-            frames[k + 1] = frames[k] * seg.origin * motion;
         }
         frames
     }
