@@ -213,6 +213,27 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         Some(rep)
     }
 
+    /// How far each joint of both arms is from its nearer limit at `q`, as
+    /// a share of its range (`min(s, 1 − s)` of the normalised position),
+    /// into `out` (cleared first); `false` when no joint solution exists.
+    /// Not counted: the world answers it from the joint solution of the
+    /// validity check at `q`.
+    pub fn joint_margins(
+        &mut self,
+        q: &Config,
+        state: KinematicStateIndex,
+        out: &mut Vec<f64>,
+    ) -> bool {
+        out.clear();
+        if !self.world.normalized_joints(q, state, out) {
+            return false;
+        }
+        for s in out.iter_mut() {
+            *s = s.min(1.0 - *s);
+        }
+        true
+    }
+
     /// `POT_abstoßend` (joint limits, seed 6.6.3) plus `POT_BerConstr` (seed
     /// 6.9, when enabled); infinite outside limits or ranges.
     pub fn repulsion(&mut self, q: &Config, state: KinematicStateIndex) -> f64 {

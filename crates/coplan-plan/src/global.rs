@@ -367,6 +367,10 @@ fn state_shares<W: PlanningWorld>(
     w.iter().map(|v| v / sum).collect()
 }
 
+/// Largest [`PlannerOptions::shortcut_split_depth`] (the halving recurses
+/// that deep at most).
+const MAX_SPLIT_DEPTH: usize = 32;
+
 fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
     let pos = |name, v: f64| {
         if v > 0.0 && v.is_finite() {
@@ -393,6 +397,20 @@ fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
             name: "shortcut_min_gain",
             value: o.shortcut_min_gain,
             expected: "in [0, 1)",
+        });
+    }
+    if !(o.shortcut_joint_margin >= 0.0 && o.shortcut_joint_margin < 0.5) {
+        return Err(ProblemError::InvalidOption {
+            name: "shortcut_joint_margin",
+            value: o.shortcut_joint_margin,
+            expected: "in [0, 0.5)",
+        });
+    }
+    if o.shortcut_split_depth > MAX_SPLIT_DEPTH {
+        return Err(ProblemError::InvalidOption {
+            name: "shortcut_split_depth",
+            value: o.shortcut_split_depth as f64,
+            expected: "at most 32",
         });
     }
     if !(o.state_share_exponent >= 0.0 && o.state_share_exponent.is_finite()) {

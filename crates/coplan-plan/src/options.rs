@@ -114,9 +114,23 @@ pub struct PlannerOptions {
     /// Number `N` of nearest goal spaces a new intermediate goal space is
     /// connected to (seed 5–10).
     pub nearest_n: usize,
-    /// Shortcut post-processing (beyond the seed).
+    /// Shortcut post-processing (beyond the seed): shortcuts by halving,
+    /// then random shortcuts (see `shortcut_split_depth`,
+    /// `shortcut_attempts`); `false` returns the path as found.
     pub post_process: bool,
-    /// Number of random shortcut attempts.
+    /// Levels of the deterministic halving before the random shortcuts: the
+    /// whole path is tried as one straight line, where that fails its two
+    /// halves by arc length, and so on down to this many levels (at most
+    /// `2^depth − 1` lines; 0 skips the pass, at most 32). Default 6: over
+    /// seeds 0–5 together with the other defaults PLATTE's programs took
+    /// 23.1 s instead of 25.8 s and KISTE's 10.4 s instead of 12.6 s; 4
+    /// levels left PLATTE at 25.0 s, 8 spent more checks for no shorter
+    /// programs.
+    pub shortcut_split_depth: usize,
+    /// Number of random shortcut attempts after the halving. Only draws
+    /// whose line could gain its share (`shortcut_min_gain`) are counted;
+    /// the others are drawn again, up to 16 draws per attempt. The two ends
+    /// are drawn uniformly by arc length.
     pub shortcut_attempts: usize,
     /// A shortcut is walked only when it shortens the stretch it replaces
     /// by at least this fraction (default 1 %; 0 takes every gain). On
@@ -127,6 +141,13 @@ pub struct PlannerOptions {
     /// changed by −0.7 % (STANGE), +5.7 % (STANGE_TISCH), +1.0 % (PLATTE)
     /// and −3.4 % (KISTE, seeds 0–4).
     pub shortcut_min_gain: f64,
+    /// The samples a shortcut inserts keep at least this share of every
+    /// joint's range from its limits (or as much as the nearer end of the
+    /// line has), in `[0, 0.5)`; default 0.005 (1° of the PUMA's wrist
+    /// joint 5). The controller's joint path between two samples may bulge
+    /// beyond them: a shortcut along the limit left PLATTE's joint 5 0.3°
+    /// outside it between samples, and the build refused the program.
+    pub shortcut_joint_margin: f64,
     /// Boundary heuristic scale (seed 6.6.5, `n ≈ 0.8`).
     pub boundary_scale: f64,
     /// Incremental gradient steps per guard-layer radius (seed 6.6.5).
@@ -195,8 +216,10 @@ impl Default for PlannerOptions {
             goal_mode: GoalMode::Spaces,
             nearest_n: 6,
             post_process: true,
-            shortcut_attempts: 64,
+            shortcut_split_depth: 6,
+            shortcut_attempts: 128,
             shortcut_min_gain: 0.01,
+            shortcut_joint_margin: 0.005,
             boundary_scale: 0.8,
             gradient_increments: 4,
             bisection_iterations: 6,

@@ -139,6 +139,45 @@ fn shortcuts_must_gain_their_share() {
     assert!(default.stats.post_process_checks >= none.stats.post_process_checks);
 }
 
+/// Each pass of the post-processing alone (the halving, the random
+/// shortcuts) shortens the wall path and keeps it valid; both together
+/// shorten it at least as far as the halving alone, and switched off the
+/// path stays as found.
+#[test]
+fn halving_and_random_shortcuts_each_shorten_the_path() {
+    let (problem, mut world) = wall_problem();
+    let run = |world: &mut _, depth: usize, attempts: usize| {
+        let o = PlannerOptions {
+            shortcut_split_depth: depth,
+            shortcut_attempts: attempts,
+            ..opts()
+        };
+        plan(&problem, world, &o, 5, &no_cancel()).unwrap()
+    };
+    let halving = run(&mut world, 6, 0);
+    let random = run(&mut world, 0, 128);
+    let both = run(&mut world, 6, 128);
+    let neither = run(&mut world, 0, 0);
+    for r in [&halving, &random, &both, &neither] {
+        assert_eq!(r.status, PlanStatus::Solved);
+        let path = r.path.as_ref().unwrap();
+        assert_path_ok(
+            &mut world,
+            path,
+            &problem.start,
+            &problem.goal,
+            &problem.space,
+            D,
+        );
+    }
+    let raw = halving.stats.raw_path_length_m;
+    assert!(halving.stats.path_length_m < 0.9 * raw);
+    assert!(random.stats.path_length_m < raw);
+    assert!(both.stats.path_length_m <= halving.stats.path_length_m + 1e-12);
+    assert_eq!(neither.stats.path_length_m, neither.stats.raw_path_length_m);
+    assert_eq!(neither.stats.post_process_checks, 0);
+}
+
 #[test]
 fn same_seed_same_path_different_seeds_differ() {
     let (problem, mut world) = wall_problem();
@@ -311,6 +350,18 @@ fn problem_errors() {
         };
         invalid(o, "shortcut_min_gain", &mut world);
     }
+    for bad in [-0.01, 0.5, f64::NAN] {
+        let o = PlannerOptions {
+            shortcut_joint_margin: bad,
+            ..opts()
+        };
+        invalid(o, "shortcut_joint_margin", &mut world);
+    }
+    let o = PlannerOptions {
+        shortcut_split_depth: 33,
+        ..opts()
+    };
+    invalid(o, "shortcut_split_depth", &mut world);
     for bad in [-0.1, 1.5, f64::NAN] {
         let o = PlannerOptions {
             near_meeting_share: bad,
