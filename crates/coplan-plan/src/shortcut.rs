@@ -80,11 +80,25 @@ fn straight<W: PlanningWorld>(
     let mut out = vec![*a];
     let mut cur = *a;
     let mut lambda = 0.0f64;
+    // The metric length the next step is expected to keep the guard layer
+    // with: the last step's, scaled by `k · d_schutz / d_max` of it (along a
+    // line `d_max` changes slowly), so that the first trial of a step
+    // usually holds and the far end is not measured for every sample.
+    let mut expected: Option<f64> = None;
     while lambda < 1.0 {
         if out.len() > max_samples || ctx.interrupted().is_some() {
             return None;
         }
-        let next = ctx.scale_to_guard(&cur, b, state)?;
+        let remaining = ctx.space.distance(&cur, b);
+        let target = match expected {
+            Some(l) if l > 0.0 && l < remaining => cur.lerp(b, l / remaining),
+            _ => *b,
+        };
+        let next = ctx.scale_to_guard(&cur, &target, state)?;
+        let d = ctx.last_displacement();
+        let step = ctx.space.distance(&cur, &next);
+        expected = (d > 0.0 && d.is_finite())
+            .then(|| step * ctx.opts.step_scale_k * ctx.opts.d_schutz_m / d);
         // Progress along the whole line (b is the far end of every trial).
         let total = ctx.space.distance(a, b);
         let reached = ctx.space.distance(a, &next);
@@ -407,6 +421,38 @@ mod tests {
 
     fn zigzag() -> Vec<Config> {
         polyline(&[[0.0, 0.0], [0.5, 0.5], [1.0, -0.5], [1.5, 0.5], [2.0, 0.0]])
+    }
+
+    /// A free line is walked with one measured step per sample (the step
+    /// expected from the last one holds), in steps close to the guard
+    /// layer: a walk that tried the far end first measured two per sample.
+    #[test]
+    fn a_line_is_walked_with_one_measure_per_sample() {
+        let mut world = Plane { disc: None };
+        let space = space();
+        let o = PlannerOptions {
+            shortcut_joint_margin: 0.0,
+            ..opts()
+        };
+        let cancel = AtomicBool::new(false);
+        let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+        let (a, b) = (xy(0.0, 0.1, 0.0), xy(2.0, 0.1, 1.0));
+        let line = straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000).expect("free");
+        let measures = ctx.stats.motion_checks;
+        let steps = line.len() as u64 - 1;
+        assert!(
+            measures <= steps + 2,
+            "{measures} measures for {steps} steps"
+        );
+        for w in line.windows(2) {
+            let d = (w[1].translation_m() - w[0].translation_m()).norm();
+            assert!(d < D, "{d}");
+        }
+        // All but the last step near `k · d_schutz`.
+        for w in line[..line.len() - 1].windows(2) {
+            let d = (w[1].translation_m() - w[0].translation_m()).norm();
+            assert!(d > 0.8 * o.step_scale_k * D, "{d}");
+        }
     }
 
     #[test]
