@@ -85,6 +85,7 @@ fn straight<W: PlanningWorld>(
     // line `d_max` changes slowly), so that the first trial of a step
     // usually holds and the far end is not measured for every sample.
     let mut expected: Option<f64> = None;
+    let total = ctx.space.distance(a, b);
     while lambda < 1.0 {
         if out.len() > max_samples || ctx.interrupted().is_some() {
             return None;
@@ -99,8 +100,7 @@ fn straight<W: PlanningWorld>(
         let step = ctx.space.distance(&cur, &next);
         expected = (d > 0.0 && d.is_finite())
             .then(|| step * ctx.opts.step_scale_k * ctx.opts.d_schutz_m / d);
-        // Progress along the whole line (b is the far end of every trial).
-        let total = ctx.space.distance(a, b);
+        // Progress along the whole line (every step stays on it).
         let reached = ctx.space.distance(a, &next);
         lambda = if total > 0.0 { reached / total } else { 1.0 };
         if next == cur {
@@ -246,20 +246,27 @@ pub(crate) fn shortcut<W: PlanningWorld>(
     let attempts = ctx.opts.shortcut_attempts;
     let mut counted = 0;
     let mut draws = 0;
+    // The path's cumulative arc lengths, measured again when a shortcut
+    // changed it.
     let mut cumulative = Vec::new();
+    let mut changed = true;
     while counted < attempts && draws < DRAWS_PER_ATTEMPT * attempts {
         if path.len() < 3 || ctx.interrupted().is_some() {
             break;
         }
         draws += 1;
-        cumulative.clear();
-        cumulative.push(0.0);
-        let mut s = 0.0;
-        for w in path.windows(2) {
-            s += ctx.space.distance(&w[0], &w[1]);
-            cumulative.push(s);
+        if changed {
+            cumulative.clear();
+            cumulative.push(0.0);
+            let mut s = 0.0;
+            for w in path.windows(2) {
+                s += ctx.space.distance(&w[0], &w[1]);
+                cumulative.push(s);
+            }
+            changed = false;
         }
-        if !(s > 0.0 && s.is_finite()) {
+        let total = cumulative[cumulative.len() - 1];
+        if !(total > 0.0 && total.is_finite()) {
             break;
         }
         let Some((i, j)) = draw(&cumulative, rng) else {
@@ -277,6 +284,7 @@ pub(crate) fn shortcut<W: PlanningWorld>(
         next.extend(line);
         next.extend_from_slice(&path[j + 1..]);
         path = next;
+        changed = true;
     }
     path
 }

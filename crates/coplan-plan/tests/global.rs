@@ -37,6 +37,19 @@ fn no_cancel() -> AtomicBool {
     AtomicBool::new(false)
 }
 
+/// [`assert_path_ok`] for a path planned for `problem` in `world`, with the
+/// guard layer of [`opts`].
+fn assert_path_solves(world: &mut PointWorld, problem: &Problem, path: &Path) {
+    assert_path_ok(
+        world,
+        path,
+        &problem.start,
+        &problem.goal,
+        &problem.space,
+        D,
+    );
+}
+
 #[test]
 fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
     let (problem, mut world) = wall_problem();
@@ -48,14 +61,7 @@ fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
             "seed {seed}: solved without subgoals?"
         );
         let path = r.path.unwrap();
-        assert_path_ok(
-            &mut world,
-            &path,
-            &problem.start,
-            &problem.goal,
-            &problem.space,
-            D,
-        );
+        assert_path_solves(&mut world, &problem, &path);
         assert!(r.stats.path_length_m <= r.stats.raw_path_length_m + 1e-12);
         assert!(r.stats.validity_checks > 0 && r.stats.motion_checks > 0);
         assert_eq!(r.stats.path_configs as usize, path.configs.len());
@@ -89,14 +95,7 @@ fn goal_space_at_time_one_and_ablations() {
         let r = plan(&problem, &mut world, o, 3, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "variant {i}: {:?}", r.status);
         let path = r.path.unwrap();
-        assert_path_ok(
-            &mut world,
-            &path,
-            &problem.start,
-            &problem.goal,
-            &problem.space,
-            D,
-        );
+        assert_path_solves(&mut world, &problem, &path);
         if !o.post_process {
             assert_eq!(r.stats.path_length_m, r.stats.raw_path_length_m);
         }
@@ -123,14 +122,7 @@ fn shortcuts_must_gain_their_share() {
     for r in [&every, &default, &none] {
         assert_eq!(r.status, PlanStatus::Solved);
         let path = r.path.as_ref().unwrap();
-        assert_path_ok(
-            &mut world,
-            path,
-            &problem.start,
-            &problem.goal,
-            &problem.space,
-            D,
-        );
+        assert_path_solves(&mut world, &problem, path);
         assert!(r.stats.path_length_m <= r.stats.raw_path_length_m + 1e-12);
     }
     assert!(every.stats.path_length_m < every.stats.raw_path_length_m);
@@ -161,14 +153,7 @@ fn halving_and_random_shortcuts_each_shorten_the_path() {
     for r in [&halving, &random, &both, &neither] {
         assert_eq!(r.status, PlanStatus::Solved);
         let path = r.path.as_ref().unwrap();
-        assert_path_ok(
-            &mut world,
-            path,
-            &problem.start,
-            &problem.goal,
-            &problem.space,
-            D,
-        );
+        assert_path_solves(&mut world, &problem, path);
     }
     let raw = halving.stats.raw_path_length_m;
     assert!(halving.stats.path_length_m < 0.9 * raw);
@@ -417,14 +402,7 @@ fn kinematic_states_worked_quasi_parallel() {
     );
     let path = r.path.unwrap();
     assert_eq!(path.state, KinematicStateIndex(1));
-    assert_path_ok(
-        &mut world,
-        &path,
-        &problem.start,
-        &problem.goal,
-        &problem.space,
-        D,
-    );
+    assert_path_solves(&mut world, &problem, &path);
 }
 
 /// The point world with one joint per state, held at a fixed normalised
@@ -538,14 +516,7 @@ fn range_constraints_reject_and_repel() {
         let r = plan(&problem, &mut world, &o, 11, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved);
         let path = r.path.unwrap();
-        assert_path_ok(
-            &mut world,
-            &path,
-            &problem.start,
-            &problem.goal,
-            &problem.space,
-            D,
-        );
+        assert_path_solves(&mut world, &problem, &path);
     }
 }
 

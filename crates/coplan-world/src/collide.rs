@@ -177,22 +177,18 @@ mod tests {
         })
         .unwrap();
         let other = Pose::translation(1.0 + 0.02, 0.0, 0.0);
-        assert!(!closer_than(
-            &Pose::identity(),
-            &b,
-            &other,
-            &b,
-            0.019,
-            &mut Vector3::zeros()
-        ));
-        assert!(closer_than(
-            &Pose::identity(),
-            &b,
-            &other,
-            &b,
-            0.021,
-            &mut Vector3::zeros()
-        ));
+        let closer = |margin_m| {
+            closer_than(
+                &Pose::identity(),
+                &b,
+                &other,
+                &b,
+                margin_m,
+                &mut Vector3::zeros(),
+            )
+        };
+        assert!(!closer(0.019));
+        assert!(closer(0.021));
         assert!((distance(&Pose::identity(), &b, &other, &b) - 0.02).abs() < 1e-9);
     }
 }

@@ -202,9 +202,6 @@ pub struct TwoArmWorld<'a> {
     radii_next: [usize; 2],
     link_cache: [[(JointVector, [Pose; MAX_LINKS]); CACHE]; 2],
     link_next: [usize; 2],
-    /// The number of links of each arm, set when its first link poses are
-    /// cached.
-    link_count: [usize; 2],
     link_scratch: Vec<Pose>,
     /// The planner's states ([`KinematicStateIndex`] indexes them): per
     /// composite state and choice of turn windows, see
@@ -398,7 +395,6 @@ impl<'a> TwoArmWorld<'a> {
             radii_next: [0; 2],
             link_cache: [[([f64::NAN; 6], [Pose::identity(); MAX_LINKS]); CACHE]; 2],
             link_next: [0; 2],
-            link_count: [0; 2],
             link_scratch: Vec::with_capacity(MAX_LINKS),
             planning: scene
                 .composite_states()
@@ -465,8 +461,8 @@ impl<'a> TwoArmWorld<'a> {
             let links = [self.cached_links(0, &j[0]), self.cached_links(1, &j[1])];
             let links = match links {
                 [Some(a), Some(b)] => Some([
-                    &self.link_cache[0][a].1[..self.link_count[0]],
-                    &self.link_cache[1][b].1[..self.link_count[1]],
+                    &self.link_cache[0][a].1[..self.arms[0].link_radii_m.len()],
+                    &self.link_cache[1][b].1[..self.arms[1].link_radii_m.len()],
                 ]),
                 _ => None,
             };
@@ -627,20 +623,20 @@ impl<'a> TwoArmWorld<'a> {
         let b = self.link_poses_at(arm, jb, a);
         let (a, b) = (&self.link_cache[arm][a].1, &self.link_cache[arm][b].1);
         let radii = &self.arms[arm].link_radii_m;
-        let n = radii.len().min(MAX_LINKS);
         let mut bound = 0.0f64;
-        for k in 0..n {
+        for (k, r) in radii.iter().enumerate() {
             let moved = (b[k].translation.vector - a[k].translation.vector).norm();
-            // The turn `a⁻¹ b` is `(cos θ/2, sin θ/2 · axis)`, and
-            // `θ ≤ 2 tan(θ/2)`: a link whose bound with that cannot exceed
-            // the largest so far is not measured exactly (no `atan2`); the
-            // result is the exact maximum all the same.
-            let turn = a[k].rotation.inverse() * b[k].rotation;
+            // The turn between the poses (`angle_to`'s `b a⁻¹`) is
+            // `(cos θ/2, sin θ/2 · axis)`, and `θ ≤ 2 tan(θ/2)`: a link whose
+            // bound with that cannot exceed the largest so far is not
+            // measured exactly (no `atan2`); the result is the exact
+            // maximum all the same.
+            let turn = b[k].rotation / a[k].rotation;
             let (s, c) = (turn.imag().norm(), turn.scalar().abs());
-            if c > 0.5 && moved + 2.0 * s / c * radii[k] <= bound {
+            if c > 0.5 && moved + 2.0 * s / c * r <= bound {
                 continue;
             }
-            bound = bound.max(moved + a[k].rotation.angle_to(&b[k].rotation) * radii[k]);
+            bound = bound.max(moved + turn.angle() * r);
         }
         bound
     }
@@ -653,7 +649,6 @@ impl<'a> TwoArmWorld<'a> {
             return slot;
         }
         self.arms[arm].robot.link_poses(j, &mut self.link_scratch);
-        self.link_count[arm] = self.link_scratch.len();
         let mut slot = self.link_next[arm];
         if slot == keep {
             slot = (slot + 1) % CACHE;
@@ -671,7 +666,7 @@ impl<'a> TwoArmWorld<'a> {
     /// any (only arms with at most `MAX_LINKS` links are cached, and the NaN
     /// keys of empty slots never match).
     fn cached_links(&self, arm: usize, j: &JointVector) -> Option<usize> {
-        if self.link_count[arm] > MAX_LINKS {
+        if self.arms[arm].link_radii_m.len() > MAX_LINKS {
             return None;
         }
         self.link_cache[arm].iter().position(|(k, _)| k == j)
@@ -847,8 +842,9 @@ impl JointLimits for TwoArmWorld<'_> {
             }
         }
         let start = out.len();
-        // (arm, joint, span) of each limited joint, in the order of `out`.
-        let mut columns = [(0usize, 0usize, 0.0f64); 12];
+        // (arm, joint, span) of each limited joint, in the order of `out`:
+        // at most six per arm (a `JointVector`).
+        let mut columns = [(0usize, 0usize, 0.0f64); 2 * 6];
         let mut n = 0;
         for (arm_index, ((arm, ji), s)) in self.arms.iter().zip(&j).zip(states).enumerate() {
             let (lower, upper) = &arm.state_limits[s.index()];

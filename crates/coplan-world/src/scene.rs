@@ -795,6 +795,43 @@ mod tests {
         )
     }
 
+    /// A scene of a long inflated rod and one other moving body: a box
+    /// (`other` 0), a cylinder (1) or a ball (otherwise).
+    fn rod_and(other: usize) -> (CollisionScene, BodyId, BodyId) {
+        let mut builder = SceneBuilder::new(0.01).unwrap();
+        let rod = builder
+            .add_body(
+                "Stange",
+                &solid(Geometry::Cylinder {
+                    radius_m: 0.026,
+                    length_m: 2.0,
+                }),
+                true,
+                Mobility::Moving,
+            )
+            .unwrap();
+        let geometry = match other {
+            0 => Geometry::Box {
+                half_extents_m: Vector3::new(0.35, 0.075, 0.06),
+            },
+            1 => Geometry::Cylinder {
+                radius_m: 0.18,
+                length_m: 0.8,
+            },
+            _ => Geometry::Sphere { radius_m: 0.05 },
+        };
+        let body = builder
+            .add_body("other", &solid(geometry), false, Mobility::Moving)
+            .unwrap();
+        (builder.build(), rod, body)
+    }
+
+    /// Proptest's coordinates in [-1, 1] as a pose: metres, and angles
+    /// over ±3 rad.
+    fn scale(v: [f64; 6]) -> [f64; 6] {
+        [v[0], v[1], v[2], 3.0 * v[3], 3.0 * v[4], 3.0 * v[5]]
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
 
@@ -809,24 +846,8 @@ mod tests {
             a in proptest::array::uniform6(-1.0f64..1.0),
             b in proptest::array::uniform6(-1.0f64..1.0),
         ) {
-            let mut builder = SceneBuilder::new(0.01).unwrap();
-            let rod = builder
-                .add_body(
-                    "Stange",
-                    &solid(Geometry::Cylinder { radius_m: 0.026, length_m: 2.0 }),
-                    true,
-                    Mobility::Moving,
-                )
-                .unwrap();
-            let geometry = match other {
-                0 => Geometry::Box { half_extents_m: Vector3::new(0.35, 0.075, 0.06) },
-                1 => Geometry::Cylinder { radius_m: 0.18, length_m: 0.8 },
-                _ => Geometry::Sphere { radius_m: 0.05 },
-            };
-            let body = builder.add_body("other", &solid(geometry), false, Mobility::Moving).unwrap();
-            let scene = builder.build();
+            let (scene, rod, body) = rod_and(other);
             let mut pl = scene.placement();
-            let scale = |v: [f64; 6]| [v[0], v[1], v[2], 3.0 * v[3], 3.0 * v[4], 3.0 * v[5]];
             pl.set(rod, pose(scale(a)));
             pl.set(body, pose(scale(b)));
             let got = scene.first_collision(&mut pl).is_some();
@@ -855,23 +876,8 @@ mod tests {
             step in proptest::array::uniform6(-0.05f64..0.05),
             near in proptest::bool::ANY,
         ) {
-            let mut builder = SceneBuilder::new(0.01).unwrap();
-            let rod = builder
-                .add_body(
-                    "Stange",
-                    &solid(Geometry::Cylinder { radius_m: 0.026, length_m: 2.0 }),
-                    true,
-                    Mobility::Moving,
-                )
-                .unwrap();
-            let geometry = match other {
-                0 => Geometry::Box { half_extents_m: Vector3::new(0.35, 0.075, 0.06) },
-                _ => Geometry::Cylinder { radius_m: 0.18, length_m: 0.8 },
-            };
-            let body = builder.add_body("other", &solid(geometry), false, Mobility::Moving).unwrap();
-            let scene = builder.build();
+            let (scene, rod, body) = rod_and(other);
             let mut pl = scene.placement();
-            let scale = |v: [f64; 6]| [v[0], v[1], v[2], 3.0 * v[3], 3.0 * v[4], 3.0 * v[5]];
             let first = scale(a);
             pl.set(rod, pose(first));
             pl.set(body, pose(scale(b)));
