@@ -458,11 +458,15 @@ fn plan_stange_json(max_checks: &str, extra: &[&str]) -> (Option<i32>, serde_jso
 /// The strategy switches beyond the seed reach the planner: their labels,
 /// the meeting-point figures in the JSON, and the state shares change the
 /// work (STANGE's second state starts with a joint at its limit and gets a
-/// fiftieth of the runs unless `--equal-state-shares`).
+/// fiftieth of the runs unless `--equal-state-shares`). Without the
+/// continued slides, with which its first run arrives, so that it needs
+/// more runs.
 #[test]
 fn the_strategy_switches_reach_the_planner() {
     let run = |extra: &[&str]| {
-        let (code, v) = plan_stange_json("5000000", extra);
+        let mut args = vec!["--no-slide-continuation"];
+        args.extend_from_slice(extra);
+        let (code, v) = plan_stange_json("5000000", &args);
         assert_eq!(code, Some(0), "{v}");
         v
     };
@@ -471,9 +475,12 @@ fn the_strategy_switches_reach_the_planner() {
     let off = run(&["--no-meeting-samples"]);
     assert_eq!(
         equal["options"],
-        "equal state shares, at most 5000000 checks"
+        "no slide continuation, equal state shares, at most 5000000 checks"
     );
-    assert_eq!(off["options"], "no meeting samples, at most 5000000 checks");
+    assert_eq!(
+        off["options"],
+        "no slide continuation, no meeting samples, at most 5000000 checks"
+    );
     for v in [&weighted, &equal, &off] {
         assert!(v["meeting_points"].is_u64(), "{v}");
         assert!(v["near_meeting_samples"].is_u64(), "{v}");
@@ -490,6 +497,39 @@ fn the_strategy_switches_reach_the_planner() {
 /// from the box climb along its walls by component slides (counted among
 /// the sliding steps), which the switch leaves out.
 #[test]
+fn the_slide_continuation_switch_reaches_the_local_planner() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "plan",
+            "tasks/stange.coplan",
+            "--no-post-process",
+            "--max-checks",
+            "1000000",
+            "--budget-ms",
+            "600000",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = coplanc(&args);
+        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        assert_eq!(v["status"], "solved", "{v}");
+        v
+    };
+    let on = run(&[]);
+    let off = run(&["--no-slide-continuation"]);
+    assert_eq!(
+        off["options"],
+        "no slide continuation, no post-processing, at most 1000000 checks"
+    );
+    let continued = |v: &serde_json::Value| v["continued_slides"].as_u64().unwrap();
+    assert!(
+        continued(&on) > 0 && continued(&on) <= on["sliding_steps"].as_u64().unwrap(),
+        "{on}"
+    );
+    assert_eq!(continued(&off), 0, "{off}");
+}
+
+#[test]
 fn the_component_slides_switch_reaches_the_local_planner() {
     let run = |extra: &[&str]| {
         let mut args = vec![
@@ -500,7 +540,7 @@ fn the_component_slides_switch_reaches_the_local_planner() {
             "--budget-ms",
             "600000",
             "--max-checks",
-            "20000",
+            "10000",
             "--json",
         ];
         args.extend_from_slice(extra);
@@ -511,8 +551,8 @@ fn the_component_slides_switch_reaches_the_local_planner() {
     };
     let on = run(&[]);
     let off = run(&["--no-component-slides"]);
-    assert_eq!(on["options"], "at most 20000 checks");
-    assert_eq!(off["options"], "no component slides, at most 20000 checks");
+    assert_eq!(on["options"], "at most 10000 checks");
+    assert_eq!(off["options"], "no component slides, at most 10000 checks");
     let slides = |v: &serde_json::Value| {
         (
             v["component_slides"].as_u64().unwrap(),

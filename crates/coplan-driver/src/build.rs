@@ -1605,6 +1605,7 @@ fn statistics(
             e("local_plans", s.local_plans as f64, "1"),
             e("sliding_steps", s.sliding_steps as f64, "1"),
             e("component_slides", s.component_slides as f64, "1"),
+            e("continued_slides", s.continued_slides as f64, "1"),
         ],
     }
 }

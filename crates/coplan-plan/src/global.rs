@@ -413,6 +413,13 @@ fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
             expected: "at most 32",
         });
     }
+    if o.bisection_iterations > crate::local::MAX_BISECTION_ITERATIONS {
+        return Err(ProblemError::InvalidOption {
+            name: "bisection_iterations",
+            value: o.bisection_iterations as f64,
+            expected: "at most 30",
+        });
+    }
     if !(o.state_share_exponent >= 0.0 && o.state_share_exponent.is_finite()) {
         return Err(ProblemError::InvalidOption {
             name: "state_share_exponent",

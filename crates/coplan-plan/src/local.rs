@@ -23,7 +23,11 @@
 //!    guard layer with `k`; the first free one is taken. Beyond the seed,
 //!    when none is free, the colliding step with some of its coordinate
 //!    groups dropped (a component slide: straight up out of a box whose
-//!    side and end walls the step touches).
+//!    side and end walls the step touches). Also beyond the seed: after a
+//!    sliding step, a colliding step is first answered by the same sliding
+//!    step again (a *continued slide*, one check instead of the bisection
+//!    and the side steps), and the bisection starts next to where the last
+//!    two slides met the obstacle.
 //! 5. **Arrival**: within reach the final step projects onto the goal space,
 //!    so arrival configurations lie exactly in it.
 //!
@@ -124,6 +128,20 @@ pub(crate) struct LocalPlanner<'c, 'a, W: PlanningWorld> {
     /// `d_max / |s|` of the last measured step (predicts the next step's
     /// length under the guard layer).
     ratio: f64,
+    /// Where the last two sliding steps of this run found `q_m` (grid
+    /// indices of [`last_free_index`]): consecutive slides along one
+    /// obstacle meet it at similar fractions of their steps.
+    contacts: [Option<u64>; 2],
+}
+
+/// A local-planner run's state before its present chain of continued
+/// slides: the number of configurations then, the best goal distance, the
+/// stagnant steps and the weight `AG`.
+struct Chain {
+    len: usize,
+    best: f64,
+    stagnant: usize,
+    weight: f64,
 }
 
 /// The potential's gradients at one configuration (metric coordinates).
@@ -152,6 +170,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             free,
             grad_buf: Vec::new(),
             ratio: 1.0,
+            contacts: [None; 2],
         }
     }
 
@@ -176,6 +195,12 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         };
         let reach = 2.0 * opts.d_schutz_m;
         let mut stagnant = 0usize;
+        // The last sliding step (continued by the next colliding step), where
+        // the present chain of continued slides began, and whether they may
+        // be taken (not after backing out of a chain, until a free step).
+        let mut last_slide: Option<V> = None;
+        let mut chain: Option<Chain> = None;
+        let mut may_continue = true;
         let outcome = 'run: {
             if time_interval(q.t, self.dir, &self.target).is_none() {
                 break 'run LocalOutcome::DeadEnd;
@@ -206,15 +231,54 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                     break 'run LocalOutcome::DeadEnd;
                 };
                 let next = if self.ctx.admissible(&s, self.state) {
+                    last_slide = None;
+                    chain = None;
+                    may_continue = true;
                     s
                 } else if opts.sliding {
-                    match self.slide(&q, &s) {
+                    let cont = match last_slide {
+                        Some(v) if opts.slide_continuation && may_continue => {
+                            self.continue_slide(&q, &v, d)
+                        }
+                        _ => None,
+                    };
+                    let n = match cont {
                         Some(n) => {
-                            self.ctx.stats.sliding_steps += 1;
+                            self.ctx.stats.continued_slides += 1;
+                            chain.get_or_insert(Chain {
+                                len: configs.len(),
+                                best,
+                                stagnant,
+                                weight,
+                            });
                             n
                         }
-                        None => break 'run LocalOutcome::DeadEnd,
-                    }
+                        None => match self.slide(&q, &s) {
+                            Some(n) => {
+                                chain = None;
+                                n
+                            }
+                            None => {
+                                // Continued slides can end where the seed's
+                                // sliding has no side step (at the obstacle,
+                                // q_m = q): back to where they began, and the
+                                // seed's sliding from there until a free step.
+                                if let Some(c) = chain.take() {
+                                    configs.truncate(c.len);
+                                    q = configs[c.len - 1];
+                                    (best, stagnant, weight) = (c.best, c.stagnant, c.weight);
+                                    last_slide = None;
+                                    may_continue = false;
+                                    self.ctx.stats.slide_backtracks += 1;
+                                    continue;
+                                }
+                                break 'run LocalOutcome::DeadEnd;
+                            }
+                        },
+                    };
+                    self.ctx.stats.sliding_steps += 1;
+                    last_slide = Some(sub(&n, &q));
+                    n
                 } else {
                     break 'run LocalOutcome::DeadEnd;
                 };
@@ -449,21 +513,41 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         None
     }
 
+    /// Beyond the seed: the last sliding step's displacement `v` again from
+    /// `q` (its time kept inside the run's time interval), scaled to the
+    /// guard layer, when it keeps the time direction, comes closer to the
+    /// goal space than `d` and is admissible.
+    fn continue_slide(&mut self, q: &Config, v: &V, d: f64) -> Option<Config> {
+        let tint = time_interval(q.t, self.dir, &self.target)?;
+        let mut c = add_scaled(q, v, 1.0);
+        c.t = c.t.clamp(tint.0, tint.1);
+        if !self.time_ok(q, &c) || c == *q {
+            return None;
+        }
+        let c = self.ctx.scale_to_guard(q, &c, self.state)?;
+        if self.goal_distance(&c) < d - 1e-12 && self.ctx.admissible(&c, self.state) {
+            Some(c)
+        } else {
+            None
+        }
+    }
+
     /// Seed 6.6.2 and appendix D: a sliding step after the step `q → bad`
     /// was found not free.
     fn slide(&mut self, q: &Config, bad: &Config) -> Option<Config> {
         let opts = self.ctx.opts;
-        // Bisection on the colliding step: q_m is the last free configuration.
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..opts.bisection_iterations {
-            let mid = 0.5 * (lo + hi);
-            let probe = q.lerp(bad, mid);
-            if self.ctx.admissible(&probe, self.state) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        // Bisection on the colliding step: q_m is the last free configuration
+        // on its grid of 2^iterations cells, found by bisection started at
+        // the cell after the later of the last two slides' contacts.
+        let bits = opts.bisection_iterations.min(MAX_BISECTION_ITERATIONS);
+        let cells = 1u64 << bits;
+        let hint = self.contacts.iter().flatten().max().map(|&c| c + 1);
+        let lo = last_free_index(cells, hint, |i| {
+            let probe = q.lerp(bad, i as f64 / cells as f64);
+            self.ctx.admissible(&probe, self.state)
+        });
+        self.contacts = [self.contacts[1], Some(lo)];
+        let lo = lo as f64 / cells as f64;
         let qm = q.lerp(bad, lo);
         let d = self.goal_distance(q);
         let step = sub(bad, q);
@@ -723,6 +807,39 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             }
         }
     }
+}
+
+/// Bisection steps beyond which the grid of [`last_free_index`] is not
+/// refined (`2^30` cells: far below any guard layer).
+pub const MAX_BISECTION_ITERATIONS: usize = 30;
+
+/// The last free cell of a step divided into `cells` (a power of two) whose
+/// start (index 0) is free and whose end (index `cells`) is not:
+/// bisection on `[0, cells]` for an index `i` free with `i + 1` not, each
+/// probe one call of `free`. When `hint` lies strictly inside, it is probed
+/// first and the bisection continues on the side it leaves: on a step that
+/// is free up to one contact and not after (the usual case over one guard
+/// step) the answer is the plain bisection's, in fewer probes when the
+/// contact lies near the hint (1 + log2 of the side's cells), one more
+/// when it does not.
+pub fn last_free_index(cells: u64, hint: Option<u64>, mut free: impl FnMut(u64) -> bool) -> u64 {
+    let (mut lo, mut hi) = (0u64, cells);
+    if let Some(h) = hint.filter(|&h| h > 0 && h < cells) {
+        if free(h) {
+            lo = h;
+        } else {
+            hi = h;
+        }
+    }
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if free(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 /// Appendix D, condition 1: largest side angle `γ` with `σ'' ≤ σ'` after the

@@ -152,6 +152,10 @@ pub struct PlannerOptions {
     pub boundary_scale: f64,
     /// Incremental gradient steps per guard-layer radius (seed 6.6.5).
     pub gradient_increments: usize,
+    /// Beyond the seed: after a sliding step, a step that collides is first
+    /// answered by the same sliding step again (one check), the seed's
+    /// sliding only when that is not free or does not come closer.
+    pub slide_continuation: bool,
     /// Bisection iterations that locate `q_m` before a sliding step.
     pub bisection_iterations: usize,
     /// Largest number of re-weightings of `AG` for one step (seed 6.6.4)
@@ -222,6 +226,7 @@ impl Default for PlannerOptions {
             shortcut_joint_margin: 0.005,
             boundary_scale: 0.8,
             gradient_increments: 4,
+            slide_continuation: true,
             bisection_iterations: 6,
             max_weighting_retries: 12,
             max_local_steps: 4000,

@@ -169,6 +169,13 @@ pub struct PlanStats {
     /// Of the sliding steps, those that dropped coordinate groups of the
     /// colliding step ([`crate::PlannerOptions::component_slides`]).
     pub component_slides: u64,
+    /// Of the sliding steps, those that repeated the last sliding step
+    /// ([`crate::PlannerOptions::slide_continuation`]).
+    pub continued_slides: u64,
+    /// Chains of continued slides given up because the seed's sliding had
+    /// no free side step where they ended (the run went back to where the
+    /// chain began).
+    pub slide_backtracks: u64,
     /// Intermediate goal spaces generated (all kinematic states).
     pub intermediate_goal_spaces: u64,
     /// Failed connections of two components inside one goal space (the

@@ -347,6 +347,11 @@ fn problem_errors() {
         ..opts()
     };
     invalid(o, "shortcut_split_depth", &mut world);
+    let o = PlannerOptions {
+        bisection_iterations: 31,
+        ..opts()
+    };
+    invalid(o, "bisection_iterations", &mut world);
     for bad in [-0.1, 1.5, f64::NAN] {
         let o = PlannerOptions {
             near_meeting_share: bad,

@@ -115,10 +115,66 @@ fn sliding_gets_around_an_oblique_wall() {
     let (p, stats) = run_with_stats(&mut world, &space, &opts(0.01), start, goal);
     assert_eq!(p.outcome, LocalOutcome::Arrived);
     assert!(stats.sliding_steps > 0, "no sliding step taken");
+    // Continued slides run into the wall here until the seed's sliding has
+    // no side step; the run backs out of them and arrives as the seed's.
+    assert!(
+        stats.slide_backtracks > 0,
+        "no chain of continued slides undone"
+    );
     for w in p.configs.windows(2) {
         assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
         assert!(world.is_valid(&w[1], K0).is_valid());
     }
+}
+
+/// Beyond the seed: along a long wall oblique to the way to the goal space
+/// `y = 2` a colliding step is answered by the last sliding step again.
+/// Both ways arrive on a valid path; the continued slides spend fewer
+/// validity checks, and switched off none is taken.
+#[test]
+fn continued_slides_follow_a_wall_with_fewer_checks() {
+    let space = plane_space(0.01);
+    let wall = Capsule::new([-0.3, 0.8], [1.2, 1.3], 0.05);
+    let mut world = PointWorld::new(vec![wall]);
+    let start = xy(0.1, 0.0, 0.0);
+    let goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Y), 2.0);
+    let seed_only = PlannerOptions {
+        slide_continuation: false,
+        ..opts(0.01)
+    };
+    let mut checks = Vec::new();
+    for o in [seed_only, opts(0.01)] {
+        let (p, stats) = run_with_stats(&mut world, &space, &o, start, goal);
+        assert_eq!(p.outcome, LocalOutcome::Arrived);
+        for w in p.configs.windows(2) {
+            assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
+            assert!(world.is_valid(&w[1], K0).is_valid());
+            assert!(w[1].t >= w[0].t);
+        }
+        assert!(
+            stats.sliding_steps > 20,
+            "{} sliding steps",
+            stats.sliding_steps
+        );
+        assert!(stats.continued_slides <= stats.sliding_steps);
+        if o.slide_continuation {
+            assert!(
+                stats.continued_slides > stats.sliding_steps / 2,
+                "{} of {} slides continued",
+                stats.continued_slides,
+                stats.sliding_steps
+            );
+        } else {
+            assert_eq!(stats.continued_slides, 0);
+        }
+        checks.push(stats.validity_checks);
+    }
+    assert!(
+        2 * checks[1] < checks[0],
+        "continued slides {} checks, the seed's sliding {}",
+        checks[1],
+        checks[0]
+    );
 }
 
 /// Abb. 32: a wall across the way. Towards a goal *configuration* sliding
@@ -275,4 +331,49 @@ fn appendix_d_angle_bounds() {
     // Condition 2: no approach, no side rotation; full approach, γ = δ.
     assert!(gamma_goal(0.4, 0.0).abs() < 1e-6);
     assert!((gamma_goal(0.4, 0.4) - 0.4).abs() < 1e-9);
+}
+
+/// The bisection for `q_m`: on a step free up to one contact, every hint
+/// gives the plain bisection's cell; a hint next to the contact saves probes,
+/// and no hint costs at most one probe more than the plain bisection.
+#[test]
+fn hinted_bisection_finds_the_plain_bisections_contact() {
+    use coplan_plan::local::last_free_index;
+    let cells = 64u64;
+    let plain_probes = 6;
+    for contact in 0..cells {
+        // Cells 0..=contact are free, the rest collide.
+        let mut probes = 0;
+        let plain = last_free_index(cells, None, |i| {
+            probes += 1;
+            i <= contact
+        });
+        assert_eq!(plain, contact);
+        assert_eq!(probes, plain_probes);
+        for hint in 0..=cells + 1 {
+            let mut probes = 0;
+            let lo = last_free_index(cells, Some(hint), |i| {
+                probes += 1;
+                assert!(i > 0 && i < cells, "probed an end: {i}");
+                i <= contact
+            });
+            assert_eq!(lo, contact, "hint {hint}");
+            assert!(probes <= plain_probes + 1, "hint {hint}: {probes} probes");
+            if hint == contact + 1 && (1..=8).contains(&hint) {
+                // The contact in the first eighth, hinted: 1 + log2(hint).
+                assert!(probes <= 4, "hint {hint}: {probes} probes");
+            }
+        }
+    }
+    // A step colliding in the middle but free again before its end (not a
+    // single contact): the answer is still a free cell followed by a
+    // colliding one.
+    let free = |i: u64| !(20..40).contains(&i);
+    for hint in [None, Some(10), Some(30), Some(50)] {
+        let lo = last_free_index(cells, hint, free);
+        assert!(
+            free(lo) && (lo + 1 == cells || !free(lo + 1)),
+            "{hint:?}: {lo}"
+        );
+    }
 }

@@ -47,6 +47,11 @@ pub struct Ablation {
     /// (the seed's side steps alone); beyond the seed.
     #[arg(long)]
     pub no_component_slides: bool,
+    /// Sliding without repeating the last sliding step first (every
+    /// colliding step slides by the seed's bisection and side steps);
+    /// beyond the seed.
+    #[arg(long)]
+    pub no_slide_continuation: bool,
     /// No shortcut post-processing of the path.
     #[arg(long)]
     pub no_post_process: bool,
@@ -79,6 +84,7 @@ impl Ablation {
         }
         o.sliding = !self.no_sliding;
         o.component_slides = !self.no_component_slides;
+        o.slide_continuation = !self.no_slide_continuation;
         o.post_process = !self.no_post_process;
         if self.no_meeting_samples {
             o.near_meeting_share = 0.0;
@@ -121,6 +127,9 @@ impl Ablation {
         }
         if self.no_component_slides {
             v.push("no component slides".into());
+        }
+        if self.no_slide_continuation {
+            v.push("no slide continuation".into());
         }
         if self.no_post_process {
             v.push("no post-processing".into());
@@ -258,8 +267,12 @@ fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: 
     );
     let _ = writeln!(
         out,
-        "  local plans               {} ({} arrived), {} sliding steps ({} dropping coordinates)",
-        s.local_plans, s.local_plans_arrived, s.sliding_steps, s.component_slides
+        "  local plans               {} ({} arrived), {} sliding steps ({} continued, {} dropping coordinates)",
+        s.local_plans,
+        s.local_plans_arrived,
+        s.sliding_steps,
+        s.continued_slides,
+        s.component_slides
     );
     let _ = writeln!(
         out,
@@ -286,6 +299,8 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
         "local_plans": s.local_plans,
         "sliding_steps": s.sliding_steps,
         "component_slides": s.component_slides,
+        "continued_slides": s.continued_slides,
+        "slide_backtracks": s.slide_backtracks,
         "nodes": s.nodes,
         "path_length_m": s.path_length_m,
         "raw_path_length_m": s.raw_path_length_m,
