@@ -56,14 +56,6 @@ fn straight<W: PlanningWorld>(
     b: &Config,
     max_samples: usize,
 ) -> Option<Vec<Config>> {
-    // Fail fast: most shortcuts that fail cross an obstacle somewhere inside;
-    // a few admissibility probes in bisection order find it before the
-    // guard-layer walk measures every step up to it.
-    for k in PROBES.iter().take(max_samples / 2) {
-        if !ctx.admissible(&a.lerp(b, *k), state) {
-            return None;
-        }
-    }
     // Each joint's least margin on the line: the option's, or less where an
     // end of the line is nearer its limit.
     let margin = ctx.opts.shortcut_joint_margin;
@@ -75,6 +67,15 @@ fn straight<W: PlanningWorld>(
         }
         for (f, m) in floor.iter_mut().zip(&here) {
             *f = f.min(*m).min(margin);
+        }
+    }
+    // Fail fast: most shortcuts that fail cross an obstacle or come near a
+    // joint limit somewhere inside; a few probes in bisection order find it
+    // before the guard-layer walk measures every step up to it.
+    for k in PROBES.iter().take(max_samples / 2) {
+        let p = a.lerp(b, *k);
+        if !ctx.admissible(&p, state) || !keeps_margin(ctx, state, &p, &floor, &mut here) {
+            return None;
         }
     }
     let mut out = vec![*a];
@@ -106,16 +107,11 @@ fn straight<W: PlanningWorld>(
         if next == cur {
             return None;
         }
-        if next != *b {
-            if !ctx.admissible(&next, state) {
-                return None;
-            }
-            if margin > 0.0
-                && (!ctx.joint_margins(&next, state, &mut here)
-                    || here.iter().zip(&floor).any(|(m, f)| m < f))
-            {
-                return None;
-            }
+        if next != *b
+            && (!ctx.admissible(&next, state)
+                || !keeps_margin(ctx, state, &next, &floor, &mut here))
+        {
+            return None;
         }
         out.push(next);
         cur = next;
@@ -127,6 +123,19 @@ fn straight<W: PlanningWorld>(
         return None;
     }
     Some(out)
+}
+
+/// Whether every joint at `q` keeps its least margin `floor` (none when
+/// `floor` is empty: no margin asked); `here` is scratch.
+fn keeps_margin<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    q: &Config,
+    floor: &[f64],
+    here: &mut Vec<f64>,
+) -> bool {
+    floor.is_empty()
+        || (ctx.joint_margins(q, state, here) && here.iter().zip(floor).all(|(m, f)| m >= f))
 }
 
 /// Metric length of `configs`.
@@ -561,6 +570,24 @@ mod tests {
         assert_valid(&mut world, &path, &kept);
         assert!(least(&mut world, &kept) >= 0.05);
         assert!(len(&kept) < 0.9 * len(&path), "{}", len(&kept));
+    }
+
+    /// A line that comes too near a joint limit halfway is refused by its
+    /// probes, before the walk measures a step.
+    #[test]
+    fn a_line_near_a_joint_limit_fails_on_its_probes() {
+        let mut world = Plane { disc: None };
+        let space = space();
+        let o = PlannerOptions {
+            shortcut_joint_margin: 0.05,
+            ..opts()
+        };
+        let cancel = AtomicBool::new(false);
+        let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+        let (a, b) = (xy(0.0, 0.0, 0.0), xy(2.0, 0.0, 1.0));
+        assert!(straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000).is_none());
+        assert_eq!(ctx.stats.motion_checks, 0, "walked before refusing");
+        assert_eq!(ctx.stats.validity_checks, 1, "the middle probe refuses it");
     }
 
     #[test]
