@@ -5,7 +5,7 @@
 //! by the straight line between them, sampled so that every step keeps the
 //! guard layer (step scaling with `k`, seed 6.6.2) and every sample is
 //! admissible. Because `t(q_i) ≤ t(q_j)` and the line is straight, time
-//! stays monotone. A shortcut is walked only when it is shorter than the
+//! stays monotone. A shortcut is taken only when it is shorter than the
 //! stretch it replaces by at least
 //! [`crate::PlannerOptions::shortcut_min_gain`] of it, and its inserted
 //! samples keep [`crate::PlannerOptions::shortcut_joint_margin`] of every
@@ -18,9 +18,9 @@
 //!    where that fails, it is split at half its arc length and both halves
 //!    are tried the same way, down to
 //!    [`crate::PlannerOptions::shortcut_split_depth`] levels. A path that
-//!    has a free straight line from end to end gets it at the cost of one
-//!    walk; a winding one gets the longest free lines between the split
-//!    points.
+//!    has a free straight line from end to end gets it at the cost of its
+//!    probes and one walk; a winding one gets the longest free lines
+//!    between the split points.
 //! 2. **Random shortcuts**: [`crate::PlannerOptions::shortcut_attempts`]
 //!    lines between two points drawn uniformly by arc length (long, sparse
 //!    steps weigh as much as they are long) and rounded outwards to the
@@ -28,8 +28,21 @@
 //!    on one straight stretch, which after the halving is most of them) is
 //!    drawn again without being counted, up to 16 draws per attempt.
 //!
+//! A line is *taken on its probes* and walked later: a line that gains its
+//! share and is admissible, within the joint margin, at dyadic points about
+//! [`PROBE_SPACING`] guard layers apart (probed in bisection order) replaces
+//! its stretch in the working path, with its probe points as the
+//! configurations inside it, and the stretch it replaced is kept. It is
+//! walked when a later shortcut starts or ends inside it (through that
+//! point, what is left of it staying in the path), or once both passes are
+//! done; where a walk fails, the stretch the line replaced is back and its
+//! own lines are walked in turn. A line that a later, longer one bypasses
+//! is never walked: the random shortcuts overlap, and walking each when it
+//! was taken walked STANGE's 1.2 m path about fifteen times over.
+//!
 //! Both passes stop when the run is cancelled or out of budget
-//! ([`Ctx::interrupted`]); the random draws come from the run's seeded
+//! ([`Ctx::interrupted`]; a walk cut short gives back its stretch, so the
+//! path stays valid); the random draws come from the run's seeded
 //! generator, so a seed gives one path.
 
 use rand::Rng;
@@ -39,8 +52,9 @@ use crate::ctx::Ctx;
 use crate::space::{Config, KinematicStateIndex};
 use crate::world::PlanningWorld;
 
-/// Interior points of a line probed before it is walked, in bisection order.
-const PROBES: [f64; 7] = [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
+/// Spacing of a line's probes before it is taken ([`probe_line`]), in
+/// guard layers of metric length.
+const PROBE_SPACING: f64 = 3.0;
 
 /// Draws per counted random attempt at most (the draws that cannot gain
 /// their share are not counted).
@@ -55,52 +69,31 @@ fn straight<W: PlanningWorld>(
     a: &Config,
     b: &Config,
     max_samples: usize,
+    expected: &mut Option<f64>,
 ) -> Option<Vec<Config>> {
-    // Each joint's least margin on the line: the option's, or less where an
-    // end of the line is nearer its limit.
-    let margin = ctx.opts.shortcut_joint_margin;
-    let mut floor = Vec::new();
+    let floor = margin_floor(ctx, state, a, b)?;
     let mut here = Vec::new();
-    if margin > 0.0 {
-        if !ctx.joint_margins(a, state, &mut floor) || !ctx.joint_margins(b, state, &mut here) {
-            return None;
-        }
-        for (f, m) in floor.iter_mut().zip(&here) {
-            *f = f.min(*m).min(margin);
-        }
-    }
-    // Fail fast: most shortcuts that fail cross an obstacle or come near a
-    // joint limit somewhere inside; a few probes in bisection order find it
-    // before the guard-layer walk measures every step up to it.
-    for k in PROBES.iter().take(max_samples / 2) {
-        let p = a.lerp(b, *k);
-        if !ctx.admissible(&p, state) || !keeps_margin(ctx, state, &p, &floor, &mut here) {
-            return None;
-        }
-    }
     let mut out = vec![*a];
     let mut cur = *a;
     let mut lambda = 0.0f64;
-    // The metric length the next step is expected to keep the guard layer
-    // with: the last step's, scaled by `k · d_schutz / d_max` of it (along a
-    // line `d_max` changes slowly), so that the first trial of a step
-    // usually holds and the far end is not measured for every sample.
-    let mut expected: Option<f64> = None;
     let total = ctx.space.distance(a, b);
     while lambda < 1.0 {
         if out.len() > max_samples || ctx.interrupted().is_some() {
             return None;
         }
         let remaining = ctx.space.distance(&cur, b);
-        let target = match expected {
+        let target = match *expected {
             Some(l) if l > 0.0 && l < remaining => cur.lerp(b, l / remaining),
             _ => *b,
         };
         let next = ctx.scale_to_guard(&cur, &target, state)?;
         let d = ctx.last_displacement();
         let step = ctx.space.distance(&cur, &next);
-        expected = (d > 0.0 && d.is_finite())
-            .then(|| step * ctx.opts.step_scale_k * ctx.opts.d_schutz_m / d);
+        // A step that reached the far end says little about the next line.
+        if next != *b || expected.is_none() {
+            *expected = (d > 0.0 && d.is_finite())
+                .then(|| step * ctx.opts.step_scale_k * ctx.opts.d_schutz_m / d);
+        }
         // Progress along the whole line (every step stays on it).
         let reached = ctx.space.distance(a, &next);
         lambda = if total > 0.0 { reached / total } else { 1.0 };
@@ -123,6 +116,29 @@ fn straight<W: PlanningWorld>(
         return None;
     }
     Some(out)
+}
+
+/// Each joint's least margin on the line `a → b`: the option's, or less
+/// where an end of the line is nearer its limit (empty when no margin is
+/// asked); `None` when an end has no joint solution.
+fn margin_floor<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    a: &Config,
+    b: &Config,
+) -> Option<Vec<f64>> {
+    let margin = ctx.opts.shortcut_joint_margin;
+    let mut floor = Vec::new();
+    if margin > 0.0 {
+        let mut here = Vec::new();
+        if !ctx.joint_margins(a, state, &mut floor) || !ctx.joint_margins(b, state, &mut here) {
+            return None;
+        }
+        for (f, m) in floor.iter_mut().zip(&here) {
+            *f = f.min(*m).min(margin);
+        }
+    }
+    Some(floor)
 }
 
 /// Whether every joint at `q` keeps its least margin `floor` (none when
@@ -162,21 +178,184 @@ fn gains<W: PlanningWorld>(ctx: &Ctx<'_, W>, path: &[Config]) -> bool {
     direct < old - 1e-12 && old - direct >= ctx.opts.shortcut_min_gain * old
 }
 
-/// The line replacing the stretch `path` (its ends included), if it gains
-/// its share and is free.
-fn shortcut_of<W: PlanningWorld>(
+/// A step of the working path: walked under the guard layer (or a step of
+/// the planner's path), or part of a line taken on its probes and not yet
+/// walked (its index in [`Lines`]; the line's probe points are the
+/// working path's configurations between its parts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Seg {
+    Walked,
+    Line(usize),
+}
+
+/// A stretch of the working path: configurations (both ends) and the steps
+/// between them.
+#[derive(Debug, Clone, Default)]
+struct Stretch {
+    configs: Vec<Config>,
+    segs: Vec<Seg>,
+}
+
+impl Stretch {
+    fn walked(configs: Vec<Config>) -> Self {
+        let segs = vec![Seg::Walked; configs.len().saturating_sub(1)];
+        Self { configs, segs }
+    }
+
+    fn sub(&self, i: usize, j: usize) -> Stretch {
+        Stretch {
+            configs: self.configs[i..=j].to_vec(),
+            segs: self.segs[i..j].to_vec(),
+        }
+    }
+
+    /// Replaces configurations `i..=j` (and the steps between) by `with`,
+    /// whose ends are configurations `i` and `j`.
+    fn splice(&mut self, i: usize, j: usize, with: Stretch) {
+        self.configs.splice(i..=j, with.configs);
+        self.segs.splice(i..j, with.segs);
+    }
+
+    /// The steps `s..e` of the line whose part is step `k`.
+    fn line_run(&self, k: usize) -> (usize, usize) {
+        let g = self.segs[k];
+        let mut s = k;
+        while s > 0 && self.segs[s - 1] == g {
+            s -= 1;
+        }
+        let mut e = k + 1;
+        while e < self.segs.len() && self.segs[e] == g {
+            e += 1;
+        }
+        (s, e)
+    }
+}
+
+/// The lines taken on their probes: the stretch each replaced and the
+/// guard-layer steps that stretch stands for once walked.
+#[derive(Default)]
+struct Lines {
+    replaced: Vec<Stretch>,
+    steps: Vec<usize>,
+}
+
+impl Lines {
+    fn steps_of(&self, st: &Stretch) -> usize {
+        let mut n = 0;
+        let mut k = 0;
+        while k < st.segs.len() {
+            match st.segs[k] {
+                Seg::Walked => {
+                    n += 1;
+                    k += 1;
+                }
+                Seg::Line(g) => {
+                    n += self.steps[g];
+                    k = st.line_run(k).1;
+                }
+            }
+        }
+        n
+    }
+
+    /// The stretch `configs[i..=j]` of `path` replaced by the line through
+    /// `points` (its ends included).
+    fn take(&mut self, path: &mut Stretch, i: usize, j: usize, points: Vec<Config>) {
+        let replaced = path.sub(i, j);
+        let g = self.replaced.len();
+        self.steps.push(self.steps_of(&replaced));
+        self.replaced.push(replaced);
+        let segs = vec![Seg::Line(g); points.len() - 1];
+        path.splice(
+            i,
+            j,
+            Stretch {
+                configs: points,
+                segs,
+            },
+        );
+    }
+}
+
+/// The line `a → b` through its probe points (ends included, in order)
+/// when it is admissible and keeps the joint margin of [`straight`] at
+/// points about [`PROBE_SPACING`] guard layers apart (at least 7, at most
+/// 255), probed in bisection order: most lines that fail cross an obstacle
+/// or come near a joint limit somewhere inside.
+fn probe_line<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
-    path: &[Config],
+    a: &Config,
+    b: &Config,
 ) -> Option<Vec<Config>> {
-    if !gains(ctx, path) {
-        return None;
+    let cells = ctx.space.distance(a, b) / (PROBE_SPACING * ctx.opts.d_schutz_m);
+    let levels = if cells > 8.0 {
+        (cells.log2().ceil() as u32).min(8)
+    } else {
+        3
+    };
+    let floor = margin_floor(ctx, state, a, b)?;
+    let mut here = Vec::new();
+    let n = 1usize << levels;
+    let mut points = vec![*a; n + 1];
+    points[n] = *b;
+    for level in 1..=levels {
+        let step = n >> level;
+        for k in (step..n).step_by(2 * step) {
+            if ctx.interrupted().is_some() {
+                return None;
+            }
+            let p = a.lerp(b, k as f64 / n as f64);
+            if !ctx.admissible(&p, state) || !keeps_margin(ctx, state, &p, &floor, &mut here) {
+                return None;
+            }
+            points[k] = p;
+        }
     }
-    let (a, b) = (path[0], path[path.len() - 1]);
-    // As many samples as twice the stretch's steps: the line is shorter and
-    // its steps are as long as the guard layer allows (on the seed tasks it
-    // never needed more).
-    straight(ctx, state, &a, &b, 2 * (path.len() - 1))
+    Some(points)
+}
+
+/// Walks the line whose part is step `k` of `path` under the guard layer
+/// ([`straight`]): its parts lie on one straight line, so from the first
+/// to the last configuration of theirs in one walk, or in two through
+/// configuration `keep` when it lies inside them (a later shortcut starts
+/// or ends there). Where a walk fails, the stretch the line replaced takes
+/// its place. Whether the line was walked.
+fn walk_line<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    path: &mut Stretch,
+    lines: &Lines,
+    k: usize,
+    keep: Option<usize>,
+) -> bool {
+    let Seg::Line(g) = path.segs[k] else {
+        return true;
+    };
+    let (s, e) = path.line_run(k);
+    let ends: Vec<usize> = match keep {
+        Some(m) if m > s && m < e => vec![s, m, e],
+        _ => vec![s, e],
+    };
+    // As many samples per walk as twice the replaced stretch's steps: the
+    // line is shorter and its steps are as long as the guard layer allows.
+    let max = 2 * lines.steps[g].max(1);
+    let mut samples = vec![path.configs[s]];
+    // The metric length the next step is expected to keep the guard layer
+    // with (see `straight`), carried from one walk to the next.
+    let mut expected = None;
+    for w in ends.windows(2) {
+        let (a, b) = (path.configs[w[0]], path.configs[w[1]]);
+        match straight(ctx, state, &a, &b, max, &mut expected) {
+            Some(part) => samples.extend_from_slice(&part[1..]),
+            None => {
+                path.splice(s, e, lines.replaced[g].clone());
+                return false;
+            }
+        }
+    }
+    path.splice(s, e, Stretch::walked(samples));
+    true
 }
 
 /// Pass 1: `path` as one line, else its two halves by arc length, down to
@@ -185,36 +364,45 @@ fn shortcut_of<W: PlanningWorld>(
 fn halve<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
-    path: &[Config],
+    path: &Stretch,
     depth: usize,
-    out: &mut Vec<Config>,
+    lines: &mut Lines,
+    out: &mut Stretch,
 ) {
-    let n = path.len();
+    let n = path.configs.len();
+    let append = |out: &mut Stretch, from: &Stretch| {
+        out.configs.extend_from_slice(&from.configs[1..]);
+        out.segs.extend_from_slice(&from.segs);
+    };
     if n < 3 || ctx.interrupted().is_some() {
-        out.extend_from_slice(&path[1..]);
+        append(out, path);
         return;
     }
-    if let Some(line) = shortcut_of(ctx, state, path) {
-        out.extend_from_slice(&line[1..]);
-        return;
+    if gains(ctx, &path.configs) {
+        if let Some(points) = probe_line(ctx, state, &path.configs[0], &path.configs[n - 1]) {
+            let mut whole = path.clone();
+            lines.take(&mut whole, 0, n - 1, points);
+            append(out, &whole);
+            return;
+        }
     }
     if depth == 0 {
-        out.extend_from_slice(&path[1..]);
+        append(out, path);
         return;
     }
-    let half = length(ctx, path) / 2.0;
+    let half = length(ctx, &path.configs) / 2.0;
     let mut s = 0.0;
     let mut mid = n / 2;
     for k in 1..n {
-        s += ctx.space.distance(&path[k - 1], &path[k]);
+        s += ctx.space.distance(&path.configs[k - 1], &path.configs[k]);
         if s >= half {
             mid = k;
             break;
         }
     }
     let mid = mid.clamp(1, n - 2);
-    halve(ctx, state, &path[..=mid], depth - 1, out);
-    halve(ctx, state, &path[mid..], depth - 1, out);
+    halve(ctx, state, &path.sub(0, mid), depth - 1, lines, out);
+    halve(ctx, state, &path.sub(mid, n - 1), depth - 1, lines, out);
 }
 
 /// Two configuration indices `i + 2 ≤ j` of a path with cumulative arc
@@ -232,35 +420,37 @@ fn draw(cumulative: &[f64], rng: &mut ChaCha8Rng) -> Option<(usize, usize)> {
     (j >= i + 2).then_some((i, j))
 }
 
-/// Shortens `path`: shortcuts by halving, then seeded random shortcuts (see
-/// the module documentation).
+/// Shortens `path`: shortcuts by halving, then seeded random shortcuts,
+/// each line taken on its probes and walked when a later shortcut starts
+/// or ends inside it, or at the end (see the module documentation).
 pub(crate) fn shortcut<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
-    mut path: Vec<Config>,
+    path: Vec<Config>,
     rng: &mut ChaCha8Rng,
 ) -> Vec<Config> {
-    if path.len() >= 3 && ctx.opts.shortcut_split_depth > 0 {
-        let mut out = Vec::with_capacity(path.len());
-        out.push(path[0]);
-        halve(
-            ctx,
-            state,
-            &path,
-            ctx.opts.shortcut_split_depth - 1,
-            &mut out,
-        );
+    if path.len() < 3 {
+        return path;
+    }
+    let mut lines = Lines::default();
+    let mut path = Stretch::walked(path);
+    if ctx.opts.shortcut_split_depth > 0 {
+        let mut out = Stretch {
+            configs: vec![path.configs[0]],
+            segs: Vec::new(),
+        };
+        let depth = ctx.opts.shortcut_split_depth - 1;
+        halve(ctx, state, &path, depth, &mut lines, &mut out);
         path = out;
     }
     let attempts = ctx.opts.shortcut_attempts;
     let mut counted = 0;
     let mut draws = 0;
-    // The path's cumulative arc lengths, measured again when a shortcut
-    // changed it.
+    // The path's cumulative arc lengths, measured again when it changed.
     let mut cumulative = Vec::new();
     let mut changed = true;
-    while counted < attempts && draws < DRAWS_PER_ATTEMPT * attempts {
-        if path.len() < 3 || ctx.interrupted().is_some() {
+    'attempts: while counted < attempts && draws < DRAWS_PER_ATTEMPT * attempts {
+        if path.configs.len() < 3 || ctx.interrupted().is_some() {
             break;
         }
         draws += 1;
@@ -268,7 +458,7 @@ pub(crate) fn shortcut<W: PlanningWorld>(
             cumulative.clear();
             cumulative.push(0.0);
             let mut s = 0.0;
-            for w in path.windows(2) {
+            for w in path.configs.windows(2) {
                 s += ctx.space.distance(&w[0], &w[1]);
                 cumulative.push(s);
             }
@@ -281,21 +471,68 @@ pub(crate) fn shortcut<W: PlanningWorld>(
         let Some((i, j)) = draw(&cumulative, rng) else {
             continue;
         };
-        if !gains(ctx, &path[i..=j]) {
+        if !gains(ctx, &path.configs[i..=j]) {
             continue;
         }
         counted += 1;
-        let Some(line) = shortcut_of(ctx, state, &path[i..=j]) else {
+        let (a, b) = (path.configs[i], path.configs[j]);
+        let Some(points) = probe_line(ctx, state, &a, &b) else {
             continue;
         };
-        let mut next = Vec::with_capacity(path.len());
-        next.extend_from_slice(&path[..i]);
-        next.extend(line);
-        next.extend_from_slice(&path[j + 1..]);
-        path = next;
+        // A line the new one starts or ends inside is walked first (what
+        // is left of it stays in the path); if its walk fails, the stretch
+        // it replaced is back and this attempt is over.
+        for end in [a, b] {
+            let at = if end == a {
+                path.configs.iter().position(|c| *c == end)
+            } else {
+                path.configs.iter().rposition(|c| *c == end)
+            };
+            let Some(k) = at else {
+                changed = true;
+                continue 'attempts;
+            };
+            if k > 0 && k < path.segs.len() && path.segs[k - 1] == path.segs[k] {
+                if let Seg::Line(_) = path.segs[k] {
+                    changed = true;
+                    if !walk_line(ctx, state, &mut path, &lines, k, Some(k)) {
+                        continue 'attempts;
+                    }
+                }
+            }
+        }
+        let (Some(i), Some(j)) = (
+            path.configs.iter().position(|c| *c == a),
+            path.configs.iter().rposition(|c| *c == b),
+        ) else {
+            changed = true;
+            continue;
+        };
+        lines.take(&mut path, i, j, points);
         changed = true;
     }
-    path
+    walk_all(ctx, state, &mut path, &lines);
+    path.configs
+}
+
+/// Walks every line still in `path`; where one fails, the stretch it
+/// replaced is back, and its own lines are walked in turn.
+fn walk_all<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    path: &mut Stretch,
+    lines: &Lines,
+) {
+    let mut k = 0;
+    while k < path.segs.len() {
+        if let Seg::Line(_) = path.segs[k] {
+            let s = path.line_run(k).0;
+            walk_line(ctx, state, path, lines, k, None);
+            k = s;
+        } else {
+            k += 1;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -454,7 +691,8 @@ mod tests {
         let cancel = AtomicBool::new(false);
         let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
         let (a, b) = (xy(0.0, 0.1, 0.0), xy(2.0, 0.1, 1.0));
-        let line = straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000).expect("free");
+        let line =
+            straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000, &mut None).expect("free");
         let measures = ctx.stats.motion_checks;
         let steps = line.len() as u64 - 1;
         assert!(
@@ -585,9 +823,72 @@ mod tests {
         let cancel = AtomicBool::new(false);
         let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
         let (a, b) = (xy(0.0, 0.0, 0.0), xy(2.0, 0.0, 1.0));
-        assert!(straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000).is_none());
+        assert!(probe_line(&mut ctx, KinematicStateIndex(0), &a, &b).is_none());
         assert_eq!(ctx.stats.motion_checks, 0, "walked before refusing");
         assert_eq!(ctx.stats.validity_checks, 1, "the middle probe refuses it");
+    }
+
+    /// A line taken on its probes whose walk then fails (a disc between two
+    /// probes) gives back the stretch it replaced.
+    #[test]
+    fn a_line_that_fails_its_walk_gives_back_its_stretch() {
+        let mut world = Plane { disc: None };
+        let space = space();
+        let o = opts();
+        let cancel = AtomicBool::new(false);
+        let path = polyline(&[[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]]);
+        let n = path.len();
+        let mut work = Stretch::walked(path.clone());
+        let mut lines = Lines::default();
+        let points = {
+            let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+            probe_line(&mut ctx, KinematicStateIndex(0), &path[0], &path[n - 1]).expect("free")
+        };
+        assert!(points.len() >= 9);
+        lines.take(&mut work, 0, n - 1, points.clone());
+        assert_eq!(work.configs, points);
+        // Between the third and fourth probe point, off every probe.
+        let (p, q) = (points[3].translation_m(), points[4].translation_m());
+        let gap = (q - p).norm();
+        world.disc = Some(([(p.x + q.x) / 2.0, (p.y + q.y) / 2.0], 0.2 * gap));
+        let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+        walk_all(&mut ctx, KinematicStateIndex(0), &mut work, &lines);
+        assert!(ctx.stats.motion_checks > 0, "not walked");
+        assert_eq!(work.configs, path);
+        assert!(work.segs.iter().all(|s| *s == Seg::Walked));
+    }
+
+    /// A line that a later, longer one bypassed is never walked: walking the
+    /// path measures the steps of the last line only.
+    #[test]
+    fn a_bypassed_line_is_never_walked() {
+        let mut world = Plane { disc: None };
+        let space = space();
+        let o = opts();
+        let cancel = AtomicBool::new(false);
+        let path = polyline(&[[0.0, 0.0], [0.5, 0.4], [1.0, 0.0], [2.0, 0.3]]);
+        let n = path.len();
+        let mid = path
+            .iter()
+            .position(|c| (c.pose[0] - 1.0).abs() < 1e-9)
+            .expect("a corner at x = 1");
+        let state = KinematicStateIndex(0);
+        let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+        let mut work = Stretch::walked(path.clone());
+        let mut lines = Lines::default();
+        let first = probe_line(&mut ctx, state, &path[0], &path[mid]).expect("free");
+        lines.take(&mut work, 0, mid, first);
+        let last = work.configs.len() - 1;
+        let whole = probe_line(&mut ctx, state, &path[0], &path[n - 1]).expect("free");
+        lines.take(&mut work, 0, last, whole);
+        let before = ctx.stats.motion_checks;
+        walk_all(&mut ctx, state, &mut work, &lines);
+        let walked = ctx.stats.motion_checks - before;
+        let mut alone = Ctx::new(&mut world, &space, &o, &cancel);
+        let line =
+            straight(&mut alone, state, &path[0], &path[n - 1], 1000, &mut None).expect("free");
+        assert_eq!(walked, alone.stats.motion_checks);
+        assert_eq!(work.configs, line);
     }
 
     #[test]
