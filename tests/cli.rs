@@ -493,25 +493,15 @@ fn the_strategy_switches_reach_the_planner() {
     );
 }
 
-/// `--no-component-slides` reaches the local planner: KISTE's first runs
-/// from the box climb along its walls by component slides (counted among
-/// the sliding steps), which the switch leaves out.
+/// `--no-slide-continuation` reaches the local planner: STANGE's run
+/// continues slides, and none with the switch.
 #[test]
 fn the_slide_continuation_switch_reaches_the_local_planner() {
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "plan",
-            "tasks/stange.coplan",
-            "--no-post-process",
-            "--max-checks",
-            "1000000",
-            "--budget-ms",
-            "600000",
-            "--json",
-        ];
+        let mut args = vec!["--no-post-process"];
         args.extend_from_slice(extra);
-        let out = coplanc(&args);
-        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        let (code, v) = plan_stange_json("1000000", &args);
+        assert_eq!(code, Some(0), "{v}");
         assert_eq!(v["status"], "solved", "{v}");
         v
     };
@@ -529,6 +519,9 @@ fn the_slide_continuation_switch_reaches_the_local_planner() {
     assert_eq!(continued(&off), 0, "{off}");
 }
 
+/// `--no-component-slides` reaches the local planner: KISTE's first runs
+/// from the box climb along its walls by component slides (counted among
+/// the sliding steps), which the switch leaves out.
 #[test]
 fn the_component_slides_switch_reaches_the_local_planner() {
     let run = |extra: &[&str]| {

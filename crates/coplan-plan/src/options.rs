@@ -132,7 +132,7 @@ pub struct PlannerOptions {
     /// the others are drawn again, up to 16 draws per attempt. The two ends
     /// are drawn uniformly by arc length.
     pub shortcut_attempts: usize,
-    /// A shortcut is walked only when it shortens the stretch it replaces
+    /// A shortcut is taken only when it shortens the stretch it replaces
     /// by at least this fraction (default 1 %; 0 takes every gain). On
     /// STANGE most attempts gained less than 0.1 % and still walked their
     /// line: with 1 % the median of all checks fell from 19 322 to 11 563

@@ -174,7 +174,7 @@ fn gains<W: PlanningWorld>(ctx: &Ctx<'_, W>, path: &[Config]) -> bool {
     let old = length(ctx, path);
     let direct = ctx.space.distance(a, b);
     // Only a shortcut that gains its share: walking a line costs about
-    // three checks per guard-layer step, whatever it gains.
+    // two checks per guard-layer step, whatever it gains.
     direct < old - 1e-12 && old - direct >= ctx.opts.shortcut_min_gain * old
 }
 
@@ -214,6 +214,15 @@ impl Stretch {
     fn splice(&mut self, i: usize, j: usize, with: Stretch) {
         self.configs.splice(i..=j, with.configs);
         self.segs.splice(i..j, with.segs);
+    }
+
+    /// Whether configuration `k` lies inside a line not yet walked (between
+    /// two of its parts).
+    fn inside_line(&self, k: usize) -> bool {
+        k > 0
+            && k < self.segs.len()
+            && self.segs[k - 1] == self.segs[k]
+            && matches!(self.segs[k], Seg::Line(_))
     }
 
     /// The steps `s..e` of the line whose part is step `k`.
@@ -258,22 +267,24 @@ impl Lines {
         n
     }
 
-    /// The stretch `configs[i..=j]` of `path` replaced by the line through
-    /// `points` (its ends included).
-    fn take(&mut self, path: &mut Stretch, i: usize, j: usize, points: Vec<Config>) {
-        let replaced = path.sub(i, j);
+    /// A line through `points` (its ends included) that replaces the
+    /// stretch `replaced`.
+    fn add(&mut self, replaced: Stretch, points: Vec<Config>) -> Stretch {
         let g = self.replaced.len();
         self.steps.push(self.steps_of(&replaced));
         self.replaced.push(replaced);
         let segs = vec![Seg::Line(g); points.len() - 1];
-        path.splice(
-            i,
-            j,
-            Stretch {
-                configs: points,
-                segs,
-            },
-        );
+        Stretch {
+            configs: points,
+            segs,
+        }
+    }
+
+    /// The stretch `configs[i..=j]` of `path` replaced by the line through
+    /// `points` (its ends included).
+    fn take(&mut self, path: &mut Stretch, i: usize, j: usize, points: Vec<Config>) {
+        let line = self.add(path.sub(i, j), points);
+        path.splice(i, j, line);
     }
 }
 
@@ -320,7 +331,8 @@ fn probe_line<W: PlanningWorld>(
 /// to the last configuration of theirs in one walk, or in two through
 /// configuration `keep` when it lies inside them (a later shortcut starts
 /// or ends there). Where a walk fails, the stretch the line replaced takes
-/// its place. Whether the line was walked.
+/// its place and the answer is `None`; else the index `keep` has now (the
+/// line's first configuration's without `keep`).
 fn walk_line<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
@@ -328,9 +340,9 @@ fn walk_line<W: PlanningWorld>(
     lines: &Lines,
     k: usize,
     keep: Option<usize>,
-) -> bool {
+) -> Option<usize> {
     let Seg::Line(g) = path.segs[k] else {
-        return true;
+        return Some(k);
     };
     let (s, e) = path.line_run(k);
     let ends: Vec<usize> = match keep {
@@ -344,18 +356,22 @@ fn walk_line<W: PlanningWorld>(
     // The metric length the next step is expected to keep the guard layer
     // with (see `straight`), carried from one walk to the next.
     let mut expected = None;
+    let mut kept = s;
     for w in ends.windows(2) {
         let (a, b) = (path.configs[w[0]], path.configs[w[1]]);
         match straight(ctx, state, &a, &b, max, &mut expected) {
             Some(part) => samples.extend_from_slice(&part[1..]),
             None => {
                 path.splice(s, e, lines.replaced[g].clone());
-                return false;
+                return None;
             }
+        }
+        if Some(w[1]) == keep {
+            kept = s + samples.len() - 1;
         }
     }
     path.splice(s, e, Stretch::walked(samples));
-    true
+    Some(kept)
 }
 
 /// Pass 1: `path` as one line, else its two halves by arc length, down to
@@ -380,9 +396,8 @@ fn halve<W: PlanningWorld>(
     }
     if gains(ctx, &path.configs) {
         if let Some(points) = probe_line(ctx, state, &path.configs[0], &path.configs[n - 1]) {
-            let mut whole = path.clone();
-            lines.take(&mut whole, 0, n - 1, points);
-            append(out, &whole);
+            let line = lines.add(path.clone(), points);
+            append(out, &line);
             return;
         }
     }
@@ -449,7 +464,7 @@ pub(crate) fn shortcut<W: PlanningWorld>(
     // The path's cumulative arc lengths, measured again when it changed.
     let mut cumulative = Vec::new();
     let mut changed = true;
-    'attempts: while counted < attempts && draws < DRAWS_PER_ATTEMPT * attempts {
+    while counted < attempts && draws < DRAWS_PER_ATTEMPT * attempts {
         if path.configs.len() < 3 || ctx.interrupted().is_some() {
             break;
         }
@@ -479,35 +494,27 @@ pub(crate) fn shortcut<W: PlanningWorld>(
         let Some(points) = probe_line(ctx, state, &a, &b) else {
             continue;
         };
-        // A line the new one starts or ends inside is walked first (what
-        // is left of it stays in the path); if its walk fails, the stretch
-        // it replaced is back and this attempt is over.
-        for end in [a, b] {
-            let at = if end == a {
-                path.configs.iter().position(|c| *c == end)
-            } else {
-                path.configs.iter().rposition(|c| *c == end)
-            };
-            let Some(k) = at else {
-                changed = true;
-                continue 'attempts;
-            };
-            if k > 0 && k < path.segs.len() && path.segs[k - 1] == path.segs[k] {
-                if let Seg::Line(_) = path.segs[k] {
-                    changed = true;
-                    if !walk_line(ctx, state, &mut path, &lines, k, Some(k)) {
-                        continue 'attempts;
-                    }
-                }
-            }
-        }
-        let (Some(i), Some(j)) = (
-            path.configs.iter().position(|c| *c == a),
-            path.configs.iter().rposition(|c| *c == b),
-        ) else {
+        // A line the new one starts or ends inside is walked first, through
+        // that end (what is left of it stays in the path); if its walk
+        // fails, the stretch it replaced is back and this attempt is over.
+        // The end `j` first: walking there leaves `i` where it is.
+        let (mut i, mut j) = (i, j);
+        if path.inside_line(j) {
             changed = true;
-            continue;
-        };
+            let Some(at) = walk_line(ctx, state, &mut path, &lines, j, Some(j)) else {
+                continue;
+            };
+            j = at;
+        }
+        if path.inside_line(i) {
+            changed = true;
+            let before = path.configs.len();
+            let Some(at) = walk_line(ctx, state, &mut path, &lines, i, Some(i)) else {
+                continue;
+            };
+            i = at;
+            j = j + path.configs.len() - before;
+        }
         lines.take(&mut path, i, j, points);
         changed = true;
     }

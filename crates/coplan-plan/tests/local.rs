@@ -121,10 +121,7 @@ fn sliding_gets_around_an_oblique_wall() {
         stats.slide_backtracks > 0,
         "no chain of continued slides undone"
     );
-    for w in p.configs.windows(2) {
-        assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
-        assert!(world.is_valid(&w[1], K0).is_valid());
-    }
+    assert_configs_ok(&mut world, &p.configs, K0, &start, &goal, &space, 0.01);
 }
 
 /// Beyond the seed: along a long wall oblique to the way to the goal space
@@ -146,13 +143,10 @@ fn continued_slides_follow_a_wall_with_fewer_checks() {
     for o in [seed_only, opts(0.01)] {
         let (p, stats) = run_with_stats(&mut world, &space, &o, start, goal);
         assert_eq!(p.outcome, LocalOutcome::Arrived);
-        for w in p.configs.windows(2) {
-            assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
-            assert!(world.is_valid(&w[1], K0).is_valid());
-            assert!(w[1].t >= w[0].t);
-        }
+        assert_configs_ok(&mut world, &p.configs, K0, &start, &goal, &space, 0.01);
+        assert_eq!(p.configs.last().unwrap().pose[1], 2.0);
         assert!(
-            stats.sliding_steps > 20,
+            stats.sliding_steps > 100,
             "{} sliding steps",
             stats.sliding_steps
         );
@@ -246,11 +240,7 @@ fn component_slides_climb_out_of_a_slot_narrower_than_a_step() {
     assert_eq!(*p.configs.last().unwrap(), xy(1.0, 0.8, 1.0));
     assert!(stats.component_slides > 0, "no component slide taken");
     assert!(stats.component_slides <= stats.sliding_steps);
-    for w in p.configs.windows(2) {
-        assert!(world.max_displacement_m(&w[0], &w[1], K0) < 0.01);
-        assert!(world.is_valid(&w[1], K0).is_valid());
-        assert!(w[1].t >= w[0].t);
-    }
+    assert_configs_ok(&mut world, &p.configs, K0, &start, &goal, &space, 0.01);
 }
 
 /// A component slide keeps at least a quarter of the step's pose part: at a

@@ -214,7 +214,28 @@ pub fn assert_path_ok<W: PlanningWorld>(
     space: &StateSpace,
     d_schutz_m: f64,
 ) {
-    let cs = &path.configs;
+    assert_configs_ok(
+        world,
+        &path.configs,
+        path.state,
+        start,
+        goal,
+        space,
+        d_schutz_m,
+    );
+}
+
+/// [`assert_path_ok`] for the configurations of a path in kinematic state
+/// `state` (a local-planner run's, say).
+pub fn assert_configs_ok<W: PlanningWorld>(
+    world: &mut W,
+    cs: &[Config],
+    state: KinematicStateIndex,
+    start: &Config,
+    goal: &GoalSpace,
+    space: &StateSpace,
+    d_schutz_m: f64,
+) {
     assert!(cs.len() >= 2, "path too short");
     assert_eq!(cs[0], *start, "path does not begin at the start");
     assert!(
@@ -228,12 +249,12 @@ pub fn assert_path_ok<W: PlanningWorld>(
             w[0].t,
             w[1].t
         );
-        let d = world.max_displacement_m(&w[0], &w[1], path.state);
+        let d = world.max_displacement_m(&w[0], &w[1], state);
         assert!(d < d_schutz_m, "guard layer violated: {d} >= {d_schutz_m}");
     }
     for q in cs {
         assert!(
-            world.is_valid(q, path.state).is_valid(),
+            world.is_valid(q, state).is_valid(),
             "invalid configuration on path: {q:?}"
         );
         assert!(space.in_ranges(q), "range constraint violated: {q:?}");
