@@ -438,11 +438,22 @@ fn a_check_budget_makes_runs_reproducible() {
 /// (and a wall clock it does not reach) with `extra` switches: the exit
 /// code and the JSON.
 fn plan_stange_json(max_checks: &str, extra: &[&str]) -> (Option<i32>, serde_json::Value) {
+    plan_json("tasks/stange.coplan", "3", max_checks, extra)
+}
+
+/// `coplanc plan TASK --seed SEED --max-checks MAX --json` with a long
+/// wall-clock budget and `extra` switches: the exit code and the JSON.
+fn plan_json(
+    task: &str,
+    seed: &str,
+    max_checks: &str,
+    extra: &[&str],
+) -> (Option<i32>, serde_json::Value) {
     let mut args = vec![
         "plan",
-        "tasks/stange.coplan",
+        task,
         "--seed",
-        "3",
+        seed,
         "--budget-ms",
         "600000",
         "--max-checks",
@@ -519,26 +530,51 @@ fn the_slide_continuation_switch_reaches_the_local_planner() {
     assert_eq!(continued(&off), 0, "{off}");
 }
 
+/// `--no-turning-connections` and `--all-reaches` reach the global
+/// strategy: on TRANSPORT seed 1 the components meet in front of the cube
+/// with the block turned differently, a turning connection joins them, and
+/// without it the search needs several times the runs; running also from
+/// members already joined to the target costs more runs again.
+#[test]
+fn the_connection_switches_reach_the_global_strategy() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["--no-post-process"];
+        args.extend_from_slice(extra);
+        let (_, v) = plan_json("tasks/transport.coplan", "1", "1000000", &args);
+        assert_eq!(v["status"], "solved", "{v}");
+        v
+    };
+    let count = |v: &serde_json::Value, key: &str| v[key].as_u64().unwrap();
+    let on = run(&[]);
+    let no_turns = run(&["--no-turning-connections"]);
+    let all = run(&["--no-turning-connections", "--all-reaches"]);
+    assert_eq!(
+        all["options"],
+        "no post-processing, all reaches, no turning connections, at most 1000000 checks"
+    );
+    assert!(count(&on, "turning_connections_joined") >= 1, "{on}");
+    assert!(
+        count(&on, "turning_connections_joined") <= count(&on, "turning_connections"),
+        "{on}"
+    );
+    assert_eq!(count(&no_turns, "turning_connections"), 0, "{no_turns}");
+    assert!(
+        2 * count(&on, "local_plans") < count(&no_turns, "local_plans"),
+        "{on} against {no_turns}"
+    );
+    assert!(
+        count(&no_turns, "local_plans") < count(&all, "local_plans"),
+        "{no_turns} against {all}"
+    );
+}
+
 /// `--no-component-slides` reaches the local planner: KISTE's first runs
 /// from the box climb along its walls by component slides (counted among
 /// the sliding steps), which the switch leaves out.
 #[test]
 fn the_component_slides_switch_reaches_the_local_planner() {
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "plan",
-            "tasks/transport_aus_kiste.coplan",
-            "--seed",
-            "5",
-            "--budget-ms",
-            "600000",
-            "--max-checks",
-            "10000",
-            "--json",
-        ];
-        args.extend_from_slice(extra);
-        let out = coplanc(&args);
-        let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        let (_, v) = plan_json("tasks/transport_aus_kiste.coplan", "5", "10000", extra);
         assert_eq!(v["status"], "budget-exhausted", "{v}");
         v
     };

@@ -191,6 +191,36 @@ impl Graph {
         }
     }
 
+    /// Per node: whether a time-monotone path of the graph leads from it to
+    /// a member of goal space `to`, running forward (time never falls along
+    /// it) or backward (time never rises).
+    fn reaching(&self, to: usize, direction: TimeDirection) -> Vec<bool> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack = self.spaces[to].members.clone();
+        for &m in &stack {
+            seen[m] = true;
+        }
+        // Backwards from the members: `u` precedes `v` on such a path when
+        // the step from `u` to `v` goes the run's way in time.
+        while let Some(v) = stack.pop() {
+            let tv = self.nodes[v].q.t;
+            for &e in &self.adj[v] {
+                let edge = &self.edges[e];
+                let u = if edge.a == v { edge.b } else { edge.a };
+                let tu = self.nodes[u].q.t;
+                let along = match direction {
+                    TimeDirection::Forward => tu <= tv,
+                    TimeDirection::Backward => tu >= tv,
+                };
+                if along && !seen[u] {
+                    seen[u] = true;
+                    stack.push(u);
+                }
+            }
+        }
+        seen
+    }
+
     /// Distance of goal space `to` from the nearest member of `from`.
     fn space_distance(&self, from: usize, to: usize, space: &StateSpace) -> Option<(f64, usize)> {
         let goal = &self.spaces[to].goal;
@@ -590,10 +620,20 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
         match job {
             Job::Reach { from, to } => {
                 let goal = g.spaces[to].goal;
+                let kind = g.spaces[to].kind;
+                let joined = if ctx.opts.skip_connected_reaches {
+                    [TimeDirection::Forward, TimeDirection::Backward].map(|d| g.reaching(to, d))
+                } else {
+                    Default::default()
+                };
                 let cand = g.spaces[from]
                     .members
                     .iter()
                     .filter(|&&m| !g.tried.contains(&(m, to)))
+                    .filter(|&&m| {
+                        let d = direction(&g.nodes[m].q, &goal, kind) as usize;
+                        !joined[d].get(m).copied().unwrap_or(false)
+                    })
                     .map(|&m| (goal.distance(space, &g.nodes[m].q), m))
                     .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 let Some((_, m)) = cand else { continue };
@@ -661,6 +701,23 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                         }
                     }
                     LocalOutcome::DeadEnd => {
+                        if ctx.opts.turning_connections {
+                            if let Some(turn) = turning_space(&g.spaces[s].goal, &tq, space) {
+                                ctx.stats.turning_connections += 1;
+                                match turn_and_connect(ctx, g.state, &q, &tq, &turn, dir) {
+                                    Ok(Some(cs)) => {
+                                        ctx.stats.turning_connections_joined += 1;
+                                        g.add_edge(node, target, cs, space);
+                                        if let Some(seq) = g.solution() {
+                                            return Turn::Solved(seq);
+                                        }
+                                        return Turn::Worked;
+                                    }
+                                    Ok(None) => {}
+                                    Err(stop) => return Turn::Stopped(stop),
+                                }
+                            }
+                        }
                         g.meetings.push(q);
                         ctx.stats.meeting_points += 1;
                         g.jobs.push_front(Job::Connect {
@@ -677,6 +734,65 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
         }
     }
     Turn::Worked
+}
+
+/// The space a turning connection first runs into (beyond the seed): the
+/// target's values in the coordinates its goal space leaves open (for an
+/// intermediate goal space its rotations) and its time, every other
+/// coordinate free. `None` when the goal space leaves no coordinate of the
+/// space open or selects none (nothing to turn, or nothing to free).
+fn turning_space(goal: &GoalSpace, target: &Config, space: &StateSpace) -> Option<GoalSpace> {
+    let open = |i: usize| i != TIME && space.is_free(i) && goal.values[i].is_none();
+    let selected = |i: usize| i != TIME && space.is_free(i) && goal.values[i].is_some();
+    if !(0..COORDS).any(open) || !(0..COORDS).any(selected) {
+        return None;
+    }
+    let mut turn = GoalSpace::anything();
+    for i in 0..COORDS {
+        if i == TIME || goal.values[i].is_none() {
+            turn.values[i] = Some(target.coord(i));
+        }
+    }
+    Some(turn)
+}
+
+/// A turning connection: from `from` into `turn` (where the other
+/// coordinates may move out of the way), then from where that run arrived
+/// to `target`; the joined configurations, ending exactly at `target`, or
+/// `None` when either run does not arrive.
+fn turn_and_connect<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    from: &Config,
+    target: &Config,
+    turn: &GoalSpace,
+    dir: TimeDirection,
+) -> Result<Option<Vec<Config>>, Stop> {
+    let first = LocalPlanner::new(ctx, state, *turn, dir).run(from);
+    let stop = |o: LocalOutcome| match o {
+        LocalOutcome::BudgetExhausted => Some(Stop::Budget),
+        LocalOutcome::Cancelled => Some(Stop::Cancelled),
+        _ => None,
+    };
+    if let Some(s) = stop(first.outcome) {
+        return Err(s);
+    }
+    let (LocalOutcome::Arrived, Some(&p)) = (first.outcome, first.configs.last()) else {
+        return Ok(None);
+    };
+    let second = LocalPlanner::new(ctx, state, GoalSpace::configuration(target), dir).run(&p);
+    if let Some(s) = stop(second.outcome) {
+        return Err(s);
+    }
+    if second.outcome != LocalOutcome::Arrived {
+        return Ok(None);
+    }
+    let mut configs = first.configs;
+    configs.extend(second.configs.into_iter().skip(1));
+    if let Some(last) = configs.last_mut() {
+        *last = *target;
+    }
+    Ok(Some(configs))
 }
 
 fn after_run<W: PlanningWorld>(
@@ -1043,6 +1159,32 @@ mod tests {
 
     impl JointLimits for Band {}
 
+    /// `Band` with a slanted lower face: at x = 0 the bar cannot turn through
+    /// RZ 0.4…1.1 rad, further left through less of it, left of x = −0.5 m
+    /// through none (TRANSPORT's block can turn further the further aside
+    /// it is).
+    struct SlantedBand;
+
+    impl ValidityChecker for SlantedBand {
+        type Reason = ();
+        fn is_valid(&mut self, q: &Config, _: KinematicStateIndex) -> Validity<()> {
+            let (x, rz) = (q.pose[0], q.pose[5]);
+            if x > -0.5 && rz < 1.1 && rz > 0.4 - 1.4 * x {
+                Validity::Invalid(())
+            } else {
+                Validity::Valid
+            }
+        }
+    }
+
+    impl MotionValidator for SlantedBand {
+        fn max_displacement_m(&mut self, a: &Config, b: &Config, k: KinematicStateIndex) -> f64 {
+            Band.max_displacement_m(a, b, k)
+        }
+    }
+
+    impl JointLimits for SlantedBand {}
+
     /// x, y and RZ free in a 2 m square, time-independent.
     fn problem() -> Problem {
         let pi = std::f64::consts::PI;
@@ -1126,17 +1268,14 @@ mod tests {
         );
     }
 
-    #[test]
-    fn a_failed_connection_inside_a_goal_space_is_a_meeting_point() {
-        let problem = problem();
-        let opts = PlannerOptions::default();
-        let cancel = AtomicBool::new(false);
-        let mut world = Band;
-        let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
-        let mut g = Graph::new(KinematicStateIndex(0), 3, &problem);
+    /// A graph for `problem()` with one intermediate goal space at
+    /// (0, 0.5), RZ free, reached by two components: turned by 0.2 rad
+    /// (from the start, node `a`) and by 1.3 rad (node `b`), and a job that
+    /// connects `a` with `b`'s component. `Band` keeps the turn between them
+    /// from happening at (0, 0.5).
+    fn meeting_in_front_of_the_band(problem: &Problem) -> (Graph, usize, usize) {
+        let mut g = Graph::new(KinematicStateIndex(0), 3, problem);
         g.jobs.clear();
-        // One intermediate goal space at (0, 0.5), RZ free, reached by two
-        // components: turned by 0.2 rad (from the start) and by 1.3 rad.
         let mut goal = GoalSpace::configuration(&Config::new([0.0, 0.5, 0.5, 0.0, 0.0, 0.0], 0.0));
         goal = goal.without(Coordinate::Pose(Dof::Rz));
         g.spaces.push(Space {
@@ -1153,6 +1292,20 @@ mod tests {
             root: b,
             attempt: 0,
         });
+        (g, a, b)
+    }
+
+    #[test]
+    fn a_failed_connection_inside_a_goal_space_is_a_meeting_point() {
+        let problem = problem();
+        let opts = PlannerOptions {
+            turning_connections: false,
+            ..PlannerOptions::default()
+        };
+        let cancel = AtomicBool::new(false);
+        let mut world = Band;
+        let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
+        let (mut g, a, b) = meeting_in_front_of_the_band(&problem);
         assert!(matches!(work(&mut g, &problem, &mut ctx), Turn::Worked));
         // The turn through the band inside the space fails: a meeting point
         // at the member that tried, and the next attempt queued.
@@ -1169,6 +1322,130 @@ mod tests {
         g.add_edge(b, c, vec![g.nodes[b].q, g.nodes[c].q], &problem.space);
         let _ = work(&mut g, &problem, &mut ctx);
         assert_eq!(ctx.stats.meeting_points, 1, "the same target tried twice");
+    }
+
+    #[test]
+    fn a_turning_connection_moves_aside_to_turn() {
+        let problem = problem();
+        let opts = PlannerOptions::default();
+        let cancel = AtomicBool::new(false);
+        let mut world = SlantedBand;
+        let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
+        let (mut g, a, b) = meeting_in_front_of_the_band(&problem);
+        assert!(matches!(work(&mut g, &problem, &mut ctx), Turn::Worked));
+        // The direct run fails, the turning connection joins the two.
+        assert_eq!(g.find(a), g.find(b));
+        assert_eq!(ctx.stats.turning_connections, 1);
+        assert_eq!(ctx.stats.turning_connections_joined, 1);
+        assert!(g.meetings.is_empty());
+        assert_eq!(ctx.stats.meeting_points, 0);
+        let edge = g.edges.last().unwrap();
+        assert_eq!((edge.a, edge.b), (a, b));
+        assert_eq!(edge.configs.first(), Some(&g.nodes[a].q));
+        assert_eq!(edge.configs.last(), Some(&g.nodes[b].q));
+        // It moved aside to turn, and every configuration is free.
+        assert!(
+            edge.configs.iter().any(|c| c.pose[0] < -0.1),
+            "the turn did not move aside"
+        );
+        for c in &edge.configs {
+            assert!(
+                SlantedBand.is_valid(c, KinematicStateIndex(0)).is_valid(),
+                "{c:?}"
+            );
+        }
+        for w in edge.configs.windows(2) {
+            let d = SlantedBand.max_displacement_m(&w[0], &w[1], KinematicStateIndex(0));
+            assert!(d < opts.d_schutz_m, "a step of {d} m");
+        }
+    }
+
+    #[test]
+    fn a_turning_space_fixes_what_the_goal_space_leaves_open() {
+        let space = problem().space;
+        let target = Config::new([0.1, 0.2, 0.5, 0.0, 0.0, 1.3], 0.0);
+        let mut goal = GoalSpace::configuration(&target);
+        goal = goal.without(Coordinate::Pose(Dof::Rz));
+        let turn = turning_space(&goal, &target, &space).unwrap();
+        // RZ and time of the target; the translation free.
+        assert_eq!(turn.values[5], Some(1.3));
+        assert_eq!(turn.values[TIME], Some(0.0));
+        assert_eq!((turn.values[0], turn.values[1]), (None, None));
+        // Nothing left open (a configuration) or nothing selected: no turn.
+        assert_eq!(
+            turning_space(&GoalSpace::configuration(&target), &target, &space),
+            None
+        );
+        assert_eq!(
+            turning_space(&GoalSpace::at_time(0.0), &target, &space),
+            None
+        );
+    }
+
+    #[test]
+    fn time_monotone_reachability_follows_the_edges_in_time() {
+        let problem = problem();
+        let mut g = Graph::new(KinematicStateIndex(0), 1, &problem);
+        g.spaces.push(Space {
+            goal: GoalSpace::at_time(0.3),
+            kind: Kind::Intermediate,
+            members: vec![],
+        });
+        let at = |t| Config::new([0.0, 0.0, 0.5, 0.0, 0.0, 0.0], t);
+        // a (0.2) - b (0.5) - c (0.3, the space's member); d (0.1) alone.
+        let a = g.add_node(at(0.2), 0);
+        let b = g.add_node(at(0.5), 0);
+        let c = g.add_node(at(0.3), 2);
+        let d = g.add_node(at(0.1), 0);
+        g.add_edge(a, b, vec![at(0.2), at(0.5)], &problem.space);
+        g.add_edge(b, c, vec![at(0.5), at(0.3)], &problem.space);
+        let forward = g.reaching(2, TimeDirection::Forward);
+        let backward = g.reaching(2, TimeDirection::Backward);
+        // Forward, time never falls: only c itself (a -> b -> c falls).
+        assert_eq!(
+            (forward[a], forward[b], forward[c], forward[d]),
+            (false, false, true, false)
+        );
+        // Backward, time never rises: b -> c, but not a (a -> b rises).
+        assert_eq!(
+            (backward[a], backward[b], backward[c], backward[d]),
+            (false, true, true, false)
+        );
+    }
+
+    #[test]
+    fn a_reach_starts_from_a_member_not_yet_joined_to_its_target() {
+        let problem = problem();
+        let run = |skip: bool| {
+            let opts = PlannerOptions {
+                skip_connected_reaches: skip,
+                ..PlannerOptions::default()
+            };
+            let cancel = AtomicBool::new(false);
+            let mut world = Open;
+            let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
+            let mut g = Graph::new(KinematicStateIndex(0), 5, &problem);
+            g.jobs.clear();
+            let at = |x| Config::new([x, 0.5, 0.5, 0.0, 0.0, 0.0], 0.0);
+            for x in [0.0, 0.6] {
+                g.spaces.push(Space {
+                    goal: GoalSpace::configuration(&at(x)).without(Coordinate::Pose(Dof::Rz)),
+                    kind: Kind::Intermediate,
+                    members: vec![],
+                });
+            }
+            // Space 2 has members `near` (joined to space 3's member) and
+            // `far`; space 3 is nearer to `near`.
+            let near = g.add_node(at(0.1), 2);
+            let far = g.add_node(at(-0.2), 2);
+            let member = g.add_node(at(0.6), 3);
+            g.add_edge(near, member, vec![at(0.1), at(0.6)], &problem.space);
+            g.jobs.push_back(Job::Reach { from: 2, to: 3 });
+            let _ = work(&mut g, &problem, &mut ctx);
+            (g.tried.contains(&(near, 3)), g.tried.contains(&(far, 3)))
+        };
+        assert_eq!(run(true), (false, true));
+        assert_eq!(run(false), (true, false));
     }
 
     #[test]

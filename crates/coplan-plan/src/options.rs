@@ -114,6 +114,21 @@ pub struct PlannerOptions {
     /// Number `N` of nearest goal spaces a new intermediate goal space is
     /// connected to (seed 5–10).
     pub nearest_n: usize,
+    /// Beyond the seed: a run towards a goal space starts only from a
+    /// member of the other space that no time-monotone path of the graph
+    /// already joins to a member of the target space (the run would add a
+    /// node to a component the space already has); a job with no such
+    /// member is dropped. `false` runs from the nearest untried member, as
+    /// the seed's connection to the `N` nearest spaces does.
+    pub skip_connected_reaches: bool,
+    /// Beyond the seed: when the run that connects two components inside a
+    /// goal space ends in a dead end, a *turning connection* is tried: a
+    /// run into the target's values of the coordinates the space leaves
+    /// open (an intermediate goal space's rotations) with the others free,
+    /// so that the object may move aside to turn, then a run from there to
+    /// the target. On TRANSPORT the block can turn from about 80° back to
+    /// 0° only about 0.3 m aside from where the two components meet.
+    pub turning_connections: bool,
     /// Shortcut post-processing (beyond the seed): shortcuts by halving,
     /// then random shortcuts (see `shortcut_split_depth`,
     /// `shortcut_attempts`); `false` returns the path as found.
@@ -219,6 +234,8 @@ impl Default for PlannerOptions {
             component_slides: true,
             goal_mode: GoalMode::Spaces,
             nearest_n: 6,
+            skip_connected_reaches: true,
+            turning_connections: true,
             post_process: true,
             shortcut_split_depth: 6,
             shortcut_attempts: 128,

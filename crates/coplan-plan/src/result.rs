@@ -181,6 +181,11 @@ pub struct PlanStats {
     /// Failed connections of two components inside one goal space (the
     /// meeting points of [`crate::PlannerOptions::near_meeting_share`]).
     pub meeting_points: u64,
+    /// Turning connections tried after a failed connection inside a goal
+    /// space ([`crate::PlannerOptions::turning_connections`]).
+    pub turning_connections: u64,
+    /// Of those, the ones that joined the two components.
+    pub turning_connections_joined: u64,
     /// Intermediate goal spaces sampled near a meeting point (included in
     /// `intermediate_goal_spaces`).
     pub near_meeting_samples: u64,

@@ -55,6 +55,16 @@ pub struct Ablation {
     /// No shortcut post-processing of the path.
     #[arg(long)]
     pub no_post_process: bool,
+    /// A run towards a goal space also from members that a path of the
+    /// graph already joins to it (the seed's connection to the N nearest
+    /// spaces); beyond the seed, such runs are skipped.
+    #[arg(long)]
+    pub all_reaches: bool,
+    /// No turning connection after a failed connection inside a goal space
+    /// (a run that first turns into the target's open coordinates with the
+    /// others free); beyond the seed.
+    #[arg(long)]
+    pub no_turning_connections: bool,
     /// No intermediate goal spaces sampled near meeting points (where two
     /// components of one goal space failed to connect); beyond the seed.
     #[arg(long)]
@@ -86,6 +96,8 @@ impl Ablation {
         o.component_slides = !self.no_component_slides;
         o.slide_continuation = !self.no_slide_continuation;
         o.post_process = !self.no_post_process;
+        o.skip_connected_reaches = !self.all_reaches;
+        o.turning_connections = !self.no_turning_connections;
         if self.no_meeting_samples {
             o.near_meeting_share = 0.0;
         }
@@ -133,6 +145,12 @@ impl Ablation {
         }
         if self.no_post_process {
             v.push("no post-processing".into());
+        }
+        if self.all_reaches {
+            v.push("all reaches".into());
+        }
+        if self.no_turning_connections {
+            v.push("no turning connections".into());
         }
         if self.no_meeting_samples {
             v.push("no meeting samples".into());
@@ -293,6 +311,8 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
         "intermediate_goal_spaces": s.intermediate_goal_spaces,
         "meeting_points": s.meeting_points,
         "near_meeting_samples": s.near_meeting_samples,
+        "turning_connections": s.turning_connections,
+        "turning_connections_joined": s.turning_connections_joined,
         "validity_checks": s.validity_checks,
         "motion_checks": s.motion_checks,
         "potential_evaluations": s.potential_evaluations,
