@@ -530,11 +530,13 @@ fn the_slide_continuation_switch_reaches_the_local_planner() {
     assert_eq!(continued(&off), 0, "{off}");
 }
 
-/// `--no-turning-connections` and `--all-reaches` reach the global
-/// strategy: on TRANSPORT seed 1 the components meet in front of the cube
-/// with the block turned differently, a turning connection joins them, and
-/// without it the search needs several times the runs; running also from
-/// members already joined to the target costs more runs again.
+/// `--no-turning-connections`, `--no-turning-reaches` and `--all-reaches`
+/// reach the global strategy: on TRANSPORT seed 1 the components meet in
+/// front of the cube with the block turned differently, a turning
+/// connection joins them, and without it (and the turning reaches) the
+/// search needs several times the runs; running also from members already joined to the target costs
+/// more runs again. On seed 3 a run from the goal side ends beside the
+/// cube turned by about 80°, and a turning reach takes it to the start.
 #[test]
 fn the_connection_switches_reach_the_global_strategy() {
     let run = |extra: &[&str]| {
@@ -546,11 +548,16 @@ fn the_connection_switches_reach_the_global_strategy() {
     };
     let count = |v: &serde_json::Value, key: &str| v[key].as_u64().unwrap();
     let on = run(&[]);
-    let no_turns = run(&["--no-turning-connections"]);
-    let all = run(&["--no-turning-connections", "--all-reaches"]);
+    let no_turns = run(&["--no-turning-connections", "--no-turning-reaches"]);
+    let all = run(&[
+        "--no-turning-connections",
+        "--no-turning-reaches",
+        "--all-reaches",
+    ]);
     assert_eq!(
         all["options"],
-        "no post-processing, all reaches, no turning connections, at most 1000000 checks"
+        "no post-processing, all reaches, no turning connections, no turning reaches, at most \
+         1000000 checks"
     );
     assert!(count(&on, "turning_connections_joined") >= 1, "{on}");
     assert!(
@@ -565,6 +572,29 @@ fn the_connection_switches_reach_the_global_strategy() {
     assert!(
         count(&no_turns, "local_plans") < count(&all, "local_plans"),
         "{no_turns} against {all}"
+    );
+    let seed_3 = |extra: &[&str]| {
+        let mut args = vec!["--no-post-process"];
+        args.extend_from_slice(extra);
+        let (_, v) = plan_json("tasks/transport.coplan", "3", "1000000", &args);
+        assert_eq!(v["status"], "solved", "{v}");
+        v
+    };
+    let on = seed_3(&[]);
+    let off = seed_3(&["--no-turning-reaches"]);
+    assert_eq!(
+        off["options"],
+        "no post-processing, no turning reaches, at most 1000000 checks"
+    );
+    assert!(count(&on, "turning_reaches_arrived") >= 1, "{on}");
+    assert!(
+        count(&on, "turning_reaches_arrived") <= count(&on, "turning_reaches"),
+        "{on}"
+    );
+    assert_eq!(count(&off, "turning_reaches"), 0, "{off}");
+    assert!(
+        2 * count(&on, "local_plans") < count(&off, "local_plans"),
+        "{on} against {off}"
     );
 }
 

@@ -641,6 +641,15 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                 let q = g.nodes[m].q;
                 let dir = direction(&q, &goal, g.spaces[to].kind);
                 let run = LocalPlanner::new(ctx, g.state, goal, dir).run(&q);
+                let run = match run.outcome {
+                    LocalOutcome::DeadEnd if ctx.opts.turning_reaches => {
+                        match turning_reach(ctx, g.state, run, &goal, dir) {
+                            Ok(run) => run,
+                            Err(stop) => return Turn::Stopped(stop),
+                        }
+                    }
+                    _ => run,
+                };
                 return after_run(g, problem, ctx, m, to, run);
             }
             Job::Connect {
@@ -756,10 +765,33 @@ fn turning_space(goal: &GoalSpace, target: &Config, space: &StateSpace) -> Optio
     Some(turn)
 }
 
-/// A turning connection: from `from` into `turn` (where the other
-/// coordinates may move out of the way), then from where that run arrived
-/// to `target`; the joined configurations, ending exactly at `target`, or
-/// `None` when either run does not arrive.
+/// A run from `from` into `turn` (where the other coordinates may move out
+/// of the way), then from where that run arrived into `goal`: the joined
+/// configurations, or `None` when either run does not arrive.
+fn turn_then_reach<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    from: &Config,
+    turn: &GoalSpace,
+    goal: &GoalSpace,
+    dir: TimeDirection,
+) -> Result<Option<Vec<Config>>, Stop> {
+    let mut configs = vec![*from];
+    for target in [turn, goal] {
+        let q = *configs.last().unwrap_or(from);
+        let run = LocalPlanner::new(ctx, state, *target, dir).run(&q);
+        match run.outcome {
+            LocalOutcome::Arrived => configs.extend(run.configs.into_iter().skip(1)),
+            LocalOutcome::DeadEnd => return Ok(None),
+            LocalOutcome::BudgetExhausted => return Err(Stop::Budget),
+            LocalOutcome::Cancelled => return Err(Stop::Cancelled),
+        }
+    }
+    Ok(Some(configs))
+}
+
+/// A turning connection: [`turn_then_reach`] into `target` itself, the
+/// configurations ending exactly at `target`.
 fn turn_and_connect<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
@@ -768,31 +800,58 @@ fn turn_and_connect<W: PlanningWorld>(
     turn: &GoalSpace,
     dir: TimeDirection,
 ) -> Result<Option<Vec<Config>>, Stop> {
-    let first = LocalPlanner::new(ctx, state, *turn, dir).run(from);
-    let stop = |o: LocalOutcome| match o {
-        LocalOutcome::BudgetExhausted => Some(Stop::Budget),
-        LocalOutcome::Cancelled => Some(Stop::Cancelled),
-        _ => None,
-    };
-    if let Some(s) = stop(first.outcome) {
-        return Err(s);
-    }
-    let (LocalOutcome::Arrived, Some(&p)) = (first.outcome, first.configs.last()) else {
-        return Ok(None);
-    };
-    let second = LocalPlanner::new(ctx, state, GoalSpace::configuration(target), dir).run(&p);
-    if let Some(s) = stop(second.outcome) {
-        return Err(s);
-    }
-    if second.outcome != LocalOutcome::Arrived {
-        return Ok(None);
-    }
-    let mut configs = first.configs;
-    configs.extend(second.configs.into_iter().skip(1));
-    if let Some(last) = configs.last_mut() {
+    let goal = GoalSpace::configuration(target);
+    let mut configs = turn_then_reach(ctx, state, from, turn, &goal, dir)?;
+    if let Some(last) = configs.as_mut().and_then(|c| c.last_mut()) {
         *last = *target;
     }
-    Ok(Some(configs))
+    Ok(configs)
+}
+
+/// Share of a dead end's distance from its goal space that its rotation
+/// must make up for a turning reach ([`crate::PlannerOptions::turning_reaches`]).
+const TURNING_REACH_SHARE: f64 = 0.6;
+
+/// A turning reach after `run` towards `goal` ended in a dead end mostly a
+/// rotation away from it: from the dead end into the goal space's values of
+/// the rotational DOF (translation and time free), then into the goal
+/// space. Returns the run extended to its arrival, or `run` unchanged.
+fn turning_reach<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    run: LocalPath,
+    goal: &GoalSpace,
+    dir: TimeDirection,
+) -> Result<LocalPath, Stop> {
+    let space = ctx.space;
+    let Some(&end) = run.configs.last() else {
+        return Ok(run);
+    };
+    let mut turn = GoalSpace::anything();
+    for dof in [Dof::Rx, Dof::Ry, Dof::Rz] {
+        let c = Coordinate::Pose(dof);
+        if let (Some(v), true) = (goal.values[c.index()], space.is_free(c.index())) {
+            turn = turn.with(c, v);
+        }
+    }
+    let rotation = turn.distance(space, &end);
+    if rotation <= ctx.opts.d_schutz_m
+        || rotation < TURNING_REACH_SHARE * goal.distance(space, &end)
+    {
+        return Ok(run);
+    }
+    ctx.stats.turning_reaches += 1;
+    let Some(more) = turn_then_reach(ctx, state, &end, &turn, goal, dir)? else {
+        return Ok(run);
+    };
+    ctx.stats.turning_reaches_arrived += 1;
+    let mut configs = run.configs;
+    configs.extend(more.into_iter().skip(1));
+    Ok(LocalPath {
+        outcome: LocalOutcome::Arrived,
+        configs,
+        best_distance_m: 0.0,
+    })
 }
 
 fn after_run<W: PlanningWorld>(
@@ -1358,6 +1417,52 @@ mod tests {
             let d = SlantedBand.max_displacement_m(&w[0], &w[1], KinematicStateIndex(0));
             assert!(d < opts.d_schutz_m, "a step of {d} m");
         }
+    }
+
+    #[test]
+    fn a_turning_reach_turns_a_dead_end_into_the_goal_space() {
+        let problem = problem();
+        let space = &problem.space;
+        let opts = PlannerOptions::default();
+        let cancel = AtomicBool::new(false);
+        let mut world = SlantedBand;
+        let mut ctx = Ctx::new(&mut world, space, &opts, &cancel);
+        let state = KinematicStateIndex(0);
+        // A dead end below the band, a rotation away from its goal above it.
+        let goal = GoalSpace::configuration(&Config::new([0.0, 0.9, 0.5, 0.0, 0.0, 1.3], 0.0));
+        let dead = |q: Config| LocalPath {
+            outcome: LocalOutcome::DeadEnd,
+            configs: vec![problem.start, q],
+            best_distance_m: goal.distance(space, &q),
+        };
+        let end = Config::new([0.0, 0.9, 0.5, 0.0, 0.0, 0.2], 0.0);
+        let dir = TimeDirection::Forward;
+        let run = turning_reach(&mut ctx, state, dead(end), &goal, dir).unwrap();
+        assert_eq!(run.outcome, LocalOutcome::Arrived);
+        assert_eq!(
+            (ctx.stats.turning_reaches, ctx.stats.turning_reaches_arrived),
+            (1, 1)
+        );
+        // The run is continued from its dead end into the goal space.
+        assert_eq!(&run.configs[..2], &[problem.start, end]);
+        assert!(goal.distance(space, run.configs.last().unwrap()) <= opts.goal_tolerance_m);
+        assert!(
+            run.configs.iter().any(|c| c.pose[0] < -0.1),
+            "it did not move aside"
+        );
+        for c in &run.configs {
+            assert!(SlantedBand.is_valid(c, state).is_valid(), "{c:?}");
+        }
+        for w in run.configs[1..].windows(2) {
+            let d = SlantedBand.max_displacement_m(&w[0], &w[1], state);
+            assert!(d < opts.d_schutz_m, "a step of {d} m");
+        }
+        // A dead end mostly a translation away is left as it is.
+        let far = Config::new([0.8, 0.0, 0.5, 0.0, 0.0, 1.2], 0.0);
+        let run = turning_reach(&mut ctx, state, dead(far), &goal, dir).unwrap();
+        assert_eq!(run.outcome, LocalOutcome::DeadEnd);
+        assert_eq!(run.configs, vec![problem.start, far]);
+        assert_eq!(ctx.stats.turning_reaches, 1);
     }
 
     #[test]

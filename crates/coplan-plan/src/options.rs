@@ -129,6 +129,14 @@ pub struct PlannerOptions {
     /// the target. On TRANSPORT the block can turn from about 80° back to
     /// 0° only about 0.3 m aside from where the two components meet.
     pub turning_connections: bool,
+    /// Beyond the seed: when a run towards a goal space that selects
+    /// rotational DOF (the start, the task's goal) ends in a dead end whose
+    /// rotation makes up at least 60 % of its distance from the space, a
+    /// *turning reach* continues it: a run into the space's rotation with
+    /// translation and time free, then a run into the space. On TRANSPORT
+    /// the joined ones had shares of 0.69–0.89 and the others 0.03–0.47;
+    /// on KISTE all stayed below 0.56 and none of those tried joined.
+    pub turning_reaches: bool,
     /// Shortcut post-processing (beyond the seed): shortcuts by halving,
     /// then random shortcuts (see `shortcut_split_depth`,
     /// `shortcut_attempts`); `false` returns the path as found.
@@ -236,6 +244,7 @@ impl Default for PlannerOptions {
             nearest_n: 6,
             skip_connected_reaches: true,
             turning_connections: true,
+            turning_reaches: true,
             post_process: true,
             shortcut_split_depth: 6,
             shortcut_attempts: 128,

@@ -186,6 +186,11 @@ pub struct PlanStats {
     pub turning_connections: u64,
     /// Of those, the ones that joined the two components.
     pub turning_connections_joined: u64,
+    /// Turning reaches tried after a dead end mostly a rotation away from
+    /// its goal space ([`crate::PlannerOptions::turning_reaches`]).
+    pub turning_reaches: u64,
+    /// Of those, the ones that arrived in the goal space.
+    pub turning_reaches_arrived: u64,
     /// Intermediate goal spaces sampled near a meeting point (included in
     /// `intermediate_goal_spaces`).
     pub near_meeting_samples: u64,

@@ -65,6 +65,11 @@ pub struct Ablation {
     /// others free); beyond the seed.
     #[arg(long)]
     pub no_turning_connections: bool,
+    /// No turning reach after a dead end mostly a rotation away from the
+    /// start or goal (a run that first turns into its rotation with the
+    /// translation free); beyond the seed.
+    #[arg(long)]
+    pub no_turning_reaches: bool,
     /// No intermediate goal spaces sampled near meeting points (where two
     /// components of one goal space failed to connect); beyond the seed.
     #[arg(long)]
@@ -98,6 +103,7 @@ impl Ablation {
         o.post_process = !self.no_post_process;
         o.skip_connected_reaches = !self.all_reaches;
         o.turning_connections = !self.no_turning_connections;
+        o.turning_reaches = !self.no_turning_reaches;
         if self.no_meeting_samples {
             o.near_meeting_share = 0.0;
         }
@@ -151,6 +157,9 @@ impl Ablation {
         }
         if self.no_turning_connections {
             v.push("no turning connections".into());
+        }
+        if self.no_turning_reaches {
+            v.push("no turning reaches".into());
         }
         if self.no_meeting_samples {
             v.push("no meeting samples".into());
@@ -313,6 +322,8 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
         "near_meeting_samples": s.near_meeting_samples,
         "turning_connections": s.turning_connections,
         "turning_connections_joined": s.turning_connections_joined,
+        "turning_reaches": s.turning_reaches,
+        "turning_reaches_arrived": s.turning_reaches_arrived,
         "validity_checks": s.validity_checks,
         "motion_checks": s.motion_checks,
         "potential_evaluations": s.potential_evaluations,
