@@ -466,6 +466,41 @@ fn plan_json(
     (out.status.code(), v)
 }
 
+/// `plan --json` reports the share of post-processing: its checks within
+/// the totals, its time within the planning time; without it both are 0
+/// and the path is the one found.
+#[test]
+fn plan_reports_the_post_processing() {
+    let (code, v) = plan_json("tasks/stange.coplan", "0", "1000000", &[]);
+    assert_eq!(code, Some(0), "{v}");
+    let total = v["validity_checks"].as_u64().unwrap() + v["motion_checks"].as_u64().unwrap();
+    let post = v["post_process_checks"].as_u64().unwrap();
+    assert!(post > 0 && post < total, "{post} of {total}");
+    let ms = v["post_process_ms"].as_f64().unwrap();
+    assert!(
+        ms > 0.0 && ms < v["planning_time_ms"].as_f64().unwrap(),
+        "{v}"
+    );
+    assert!(
+        v["path_length_m"].as_f64() < v["raw_path_length_m"].as_f64(),
+        "{v}"
+    );
+    let (_, raw) = plan_json(
+        "tasks/stange.coplan",
+        "0",
+        "1000000",
+        &["--no-post-process"],
+    );
+    assert_eq!(raw["post_process_checks"], 0, "{raw}");
+    assert_eq!(raw["post_process_ms"], 0.0, "{raw}");
+    assert_eq!(raw["path_length_m"], raw["raw_path_length_m"], "{raw}");
+    // The search is the same with or without it.
+    assert_eq!(
+        raw["validity_checks"].as_u64().unwrap() + raw["motion_checks"].as_u64().unwrap(),
+        total - post
+    );
+}
+
 /// The strategy switches beyond the seed reach the planner: their labels,
 /// the meeting-point figures in the JSON, and the state shares change the
 /// work (STANGE's second state starts with a joint at its limit and gets a
@@ -604,14 +639,14 @@ fn the_connection_switches_reach_the_global_strategy() {
 #[test]
 fn the_component_slides_switch_reaches_the_local_planner() {
     let run = |extra: &[&str]| {
-        let (_, v) = plan_json("tasks/transport_aus_kiste.coplan", "5", "10000", extra);
+        let (_, v) = plan_json("tasks/transport_aus_kiste.coplan", "5", "3000", extra);
         assert_eq!(v["status"], "budget-exhausted", "{v}");
         v
     };
     let on = run(&[]);
     let off = run(&["--no-component-slides"]);
-    assert_eq!(on["options"], "at most 10000 checks");
-    assert_eq!(off["options"], "no component slides, at most 10000 checks");
+    assert_eq!(on["options"], "at most 3000 checks");
+    assert_eq!(off["options"], "no component slides, at most 3000 checks");
     let slides = |v: &serde_json::Value| {
         (
             v["component_slides"].as_u64().unwrap(),

@@ -205,21 +205,19 @@ fn every_returned_path_passes_the_independent_walk() {
     assert!(walked > 0, "no task was solved within the test budget");
 }
 
-/// The target of the planner (issue: every seed task in every run): three
-/// seeds per task under a deterministic check budget, each path through the
-/// independent walk. STANGE, STANGE_TISCH, PLATTE and KISTE pass; TRANSPORT
-/// seed 2 exhausts the budget (TRANSPORT and KISTE plan in 50–70 % of runs
-/// within 2 s, docs/benchmarks.md, Planner), hence ignored; `cargo test -p
-/// coplan-driver --test planning -- --ignored` runs it (20 s).
+/// The target of the planner (issue: every seed task in 40 of 40 runs):
+/// the 40 seeds of `coplanc bench` per task under a deterministic check
+/// budget (the machine's speed and load do not matter), each path through
+/// the independent walk. The largest run needs about 72 000 checks
+/// (docs/benchmarks.md, Planner).
 #[test]
-#[ignore = "TRANSPORT and KISTE do not plan in every run yet (docs/benchmarks.md, Planner)"]
 fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {
     let mut failures = Vec::new();
     for name in TASKS {
         let task = task_of(&text(name)).unwrap();
         let mut o = task.default_options();
-        o.termination = Termination::checks(400_000);
-        for seed in 0..3 {
+        o.termination = Termination::checks(1_000_000);
+        for seed in 0..40 {
             let r = task.plan(&o, seed, &AtomicBool::new(false)).unwrap();
             match &r.path {
                 Some(path) => {

@@ -543,12 +543,15 @@ pub fn plan<W: PlanningWorld>(
         if let Some(stop) = ctx.interrupted() {
             return Ok(stopped(ctx, problem, stop, &graphs, &states));
         }
-        // The graph furthest behind its share (ties: the first); with equal
-        // shares the seed's round robin.
+        // The graph whose next turn is due first, `(turns + 1) / share`
+        // (ties: the first); with equal shares the seed's round robin. (With
+        // `turns / share` every graph had its first turn before the best
+        // one its second: TRANSPORT_AUS_KISTE's four states each ran
+        // start→goal first, 2 844 checks in every seed.)
         let mut gi = 0;
         let mut behind = f64::INFINITY;
         for (i, g) in graphs.iter().enumerate() {
-            let v = g.turns as f64 / shares[i];
+            let v = (g.turns + 1) as f64 / shares[i];
             if v < behind {
                 behind = v;
                 gi = i;

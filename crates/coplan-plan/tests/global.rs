@@ -442,6 +442,45 @@ impl JointLimits for Jointed {
     }
 }
 
+/// Plans `problem` (seed 4) among `obstacles` (per state) with the state
+/// joints at `joint` and the given `state_share_exponent`; it must solve.
+fn plan_jointed(
+    problem: &Problem,
+    obstacles: Vec<Vec<Capsule>>,
+    joint: [f64; 2],
+    exponent: f64,
+) -> PlanResult<Why> {
+    let mut world = Jointed {
+        inner: PointWorld::per_state(obstacles),
+        joint: joint.to_vec(),
+    };
+    let o = PlannerOptions {
+        state_share_exponent: exponent,
+        ..opts()
+    };
+    let r = plan(problem, &mut world, &o, 4, &no_cancel()).unwrap();
+    assert_eq!(r.status, PlanStatus::Solved);
+    r
+}
+
+/// The first turn goes to the graph with the largest share: a turn goes
+/// to the graph whose next turn is due first (turns + 1 over its share), so
+/// a state with a small share does not get a run before the others had
+/// theirs (TRANSPORT_AUS_KISTE's four states all ran start→goal first).
+#[test]
+fn the_first_turn_goes_to_the_largest_share() {
+    // No obstacles: the start→goal run of either state arrives.
+    let (_, problem) = enclosed_goal(2);
+    let run = |joint: [f64; 2], exponent: f64| {
+        let r = plan_jointed(&problem, vec![Vec::new()], joint, exponent);
+        (r.path.unwrap().state, r.stats.state_turns)
+    };
+    assert_eq!(run([0.05, 0.5], 4.0), (KinematicStateIndex(1), vec![0, 1]));
+    assert_eq!(run([0.5, 0.05], 4.0), (KinematicStateIndex(0), vec![1, 0]));
+    // Equal shares: the seed's round robin starts with the first state.
+    assert_eq!(run([0.05, 0.5], 0.0), (KinematicStateIndex(0), vec![1, 0]));
+}
+
 /// States whose joints start nearer their limits get fewer local-planner
 /// runs (`state_share_exponent`); with exponent 0 all get the same.
 #[test]
@@ -450,16 +489,7 @@ fn states_are_worked_by_their_start_repulsion() {
     // goal is enclosed as well.
     let (obstacles, problem) = enclosed_goal(2);
     let run = |joint: [f64; 2], exponent: f64| {
-        let mut world = Jointed {
-            inner: PointWorld::per_state(obstacles.to_vec()),
-            joint: joint.to_vec(),
-        };
-        let o = PlannerOptions {
-            state_share_exponent: exponent,
-            ..opts()
-        };
-        let r = plan(&problem, &mut world, &o, 4, &no_cancel()).unwrap();
-        assert_eq!(r.status, PlanStatus::Solved);
+        let r = plan_jointed(&problem, obstacles.to_vec(), joint, exponent);
         assert_eq!(r.path.as_ref().unwrap().state, KinematicStateIndex(1));
         r.stats
     };

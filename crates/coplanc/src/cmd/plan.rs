@@ -276,6 +276,12 @@ fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: 
             s.path_length_m,
             s.raw_path_length_m
         );
+        let _ = writeln!(
+            out,
+            "  post-processing           {:.1} ms, {} checks",
+            s.post_process_time_s * 1000.0,
+            s.post_process_checks
+        );
     }
     let near_meetings = if s.near_meeting_samples > 0 {
         format!(" ({} near meeting points)", s.near_meeting_samples)
@@ -335,6 +341,8 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
         "nodes": s.nodes,
         "path_length_m": s.path_length_m,
         "raw_path_length_m": s.raw_path_length_m,
+        "post_process_ms": s.post_process_time_s * 1000.0,
+        "post_process_checks": s.post_process_checks,
         "path_configs": r.path.as_ref().map_or(0, |p| p.configs.len()),
         "kinematic_states": r.path.as_ref().map(|p| task.state_name(p.state)),
         "admissible_states": s.admissible_states.len(),
