@@ -32,13 +32,24 @@
 //! share and is admissible, within the joint margin, at dyadic points about
 //! [`PROBE_SPACING`] guard layers apart (probed in bisection order) replaces
 //! its stretch in the working path, with its probe points as the
-//! configurations inside it, and the stretch it replaced is kept. It is
-//! walked when a later shortcut starts or ends inside it (through that
-//! point, what is left of it staying in the path), or once both passes are
-//! done; where a walk fails, the stretch the line replaced is back and its
-//! own lines are walked in turn. A line that a later, longer one bypasses
-//! is never walked: the random shortcuts overlap, and walking each when it
-//! was taken walked STANGE's 1.2 m path about fifteen times over.
+//! configurations inside it, and the stretch it replaced is kept. A later
+//! shortcut that starts or ends inside a line *joins* it: the new line
+//! takes the part of the old one before its start (after its end) along,
+//! runs straight between its *corners* (the old line's and its own ends)
+//! and replaces the stretch from the old line's start to its end, the old
+//! line whole inside it; each leg keeps the joint margin of the line it
+//! was probed as (a part of a line measured by its own ends asked more
+//! where the line passed a joint's dip below its ends' margins). Lines
+//! are walked once both passes are done, leg by leg between their
+//! corners; where a walk fails, the stretch the line replaced is back and
+//! its own lines are walked in turn (those with a leg through the sample
+//! it failed at fail without a walk), and the random shortcuts get
+//! another round on what came back. A line that a
+//! later, longer one bypasses is never walked: the random shortcuts
+//! overlap, and walking each when it was taken walked STANGE's 1.2 m path
+//! about fifteen times over; walking a line when a later one started or
+//! ended inside it (through that point) still spent more than ten times the
+//! final path's checks there, most on parts that the later line bypassed.
 //!
 //! Both passes stop when the run is cancelled or out of budget
 //! ([`Ctx::interrupted`]; a walk cut short gives back its stretch, so the
@@ -49,7 +60,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::ctx::Ctx;
-use crate::space::{Config, KinematicStateIndex};
+use crate::space::{COORDS, Config, KinematicStateIndex};
 use crate::world::PlanningWorld;
 
 /// Spacing of a line's probes before it is taken ([`probe_line`]), in
@@ -62,7 +73,9 @@ const DRAWS_PER_ATTEMPT: usize = 16;
 
 /// Samples the straight line `a → b` under the guard layer; `None` if a
 /// sample is not admissible, comes nearer a joint limit than the margin
-/// allows, or the line needs more than `max_samples`.
+/// allows (see [`margin_floor`]), or the line needs more than
+/// `max_samples`.
+#[cfg(test)]
 fn straight<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
@@ -72,6 +85,22 @@ fn straight<W: PlanningWorld>(
     expected: &mut Option<f64>,
 ) -> Option<Vec<Config>> {
     let floor = margin_floor(ctx, state, a, b)?;
+    straight_with(ctx, state, a, b, &floor, max_samples, expected).ok()
+}
+
+/// [`straight`] with the joint margin `floor` given (a line's own, which a
+/// part of it keeps); `Err(Some(q))` when sample `q` is not admissible or
+/// comes nearer a joint limit than `floor`, `Err(None)` when the walk stops
+/// otherwise.
+fn straight_with<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    a: &Config,
+    b: &Config,
+    floor: &[f64],
+    max_samples: usize,
+    expected: &mut Option<f64>,
+) -> Result<Vec<Config>, Option<Config>> {
     let mut here = Vec::new();
     let mut out = vec![*a];
     let mut cur = *a;
@@ -79,14 +108,14 @@ fn straight<W: PlanningWorld>(
     let total = ctx.space.distance(a, b);
     while lambda < 1.0 {
         if out.len() > max_samples || ctx.interrupted().is_some() {
-            return None;
+            return Err(None);
         }
         let remaining = ctx.space.distance(&cur, b);
         let target = match *expected {
             Some(l) if l > 0.0 && l < remaining => cur.lerp(b, l / remaining),
             _ => *b,
         };
-        let next = ctx.scale_to_guard(&cur, &target, state)?;
+        let next = ctx.scale_to_guard(&cur, &target, state).ok_or(None)?;
         let d = ctx.last_displacement();
         let step = ctx.space.distance(&cur, &next);
         // A step that reached the far end says little about the next line.
@@ -98,13 +127,12 @@ fn straight<W: PlanningWorld>(
         let reached = ctx.space.distance(a, &next);
         lambda = if total > 0.0 { reached / total } else { 1.0 };
         if next == cur {
-            return None;
+            return Err(None);
         }
         if next != *b
-            && (!ctx.admissible(&next, state)
-                || !keeps_margin(ctx, state, &next, &floor, &mut here))
+            && (!ctx.admissible(&next, state) || !keeps_margin(ctx, state, &next, floor, &mut here))
         {
-            return None;
+            return Err(Some(next));
         }
         out.push(next);
         cur = next;
@@ -113,9 +141,9 @@ fn straight<W: PlanningWorld>(
         }
     }
     if out.last() != Some(b) {
-        return None;
+        return Err(None);
     }
-    Some(out)
+    Ok(out)
 }
 
 /// Each joint's least margin on the line `a → b`: the option's, or less
@@ -216,13 +244,13 @@ impl Stretch {
         self.segs.splice(i..j, with.segs);
     }
 
-    /// Whether configuration `k` lies inside a line not yet walked (between
-    /// two of its parts).
-    fn inside_line(&self, k: usize) -> bool {
-        k > 0
-            && k < self.segs.len()
-            && self.segs[k - 1] == self.segs[k]
-            && matches!(self.segs[k], Seg::Line(_))
+    /// The line not yet walked that configuration `k` lies inside (between
+    /// two of its parts), if any.
+    fn line_inside(&self, k: usize) -> Option<usize> {
+        match self.segs.get(k) {
+            Some(&Seg::Line(g)) if k > 0 && self.segs[k - 1] == Seg::Line(g) => Some(g),
+            _ => None,
+        }
     }
 
     /// The steps `s..e` of the line whose part is step `k`.
@@ -240,12 +268,26 @@ impl Stretch {
     }
 }
 
-/// The lines taken on their probes: the stretch each replaced and the
-/// guard-layer steps that stretch stands for once walked.
+/// A straight line taken on its probes: the probe points (both ends
+/// included, in order) and the joint margin they keep ([`margin_floor`]
+/// of its ends).
+#[derive(Debug, Clone)]
+struct Probed {
+    points: Vec<Config>,
+    floor: Vec<f64>,
+}
+
+/// The lines taken on their probes: the stretch each replaced, the
+/// guard-layer steps that stretch stands for once walked, the corners
+/// between which the line runs straight (indices into its configurations,
+/// the first and the last included) and per leg between two corners the
+/// joint margin of the probed line it is part of.
 #[derive(Default)]
 struct Lines {
     replaced: Vec<Stretch>,
     steps: Vec<usize>,
+    corners: Vec<Vec<usize>>,
+    floors: Vec<Vec<Vec<f64>>>,
 }
 
 impl Lines {
@@ -267,12 +309,27 @@ impl Lines {
         n
     }
 
-    /// A line through `points` (its ends included) that replaces the
-    /// stretch `replaced`.
-    fn add(&mut self, replaced: Stretch, points: Vec<Config>) -> Stretch {
+    /// The straight line `line` that replaces the stretch `replaced`.
+    fn add(&mut self, replaced: Stretch, line: Probed) -> Stretch {
+        let corners = vec![0, line.points.len() - 1];
+        self.add_legs(replaced, line.points, corners, vec![line.floor])
+    }
+
+    fn add_legs(
+        &mut self,
+        replaced: Stretch,
+        points: Vec<Config>,
+        corners: Vec<usize>,
+        floors: Vec<Vec<f64>>,
+    ) -> Stretch {
+        debug_assert_eq!(corners.first(), Some(&0));
+        debug_assert_eq!(corners.last(), Some(&(points.len() - 1)));
+        debug_assert_eq!(floors.len() + 1, corners.len());
         let g = self.replaced.len();
         self.steps.push(self.steps_of(&replaced));
         self.replaced.push(replaced);
+        self.corners.push(corners);
+        self.floors.push(floors);
         let segs = vec![Seg::Line(g); points.len() - 1];
         Stretch {
             configs: points,
@@ -280,11 +337,40 @@ impl Lines {
         }
     }
 
-    /// The stretch `configs[i..=j]` of `path` replaced by the line through
-    /// `points` (its ends included).
-    fn take(&mut self, path: &mut Stretch, i: usize, j: usize, points: Vec<Config>) {
-        let line = self.add(path.sub(i, j), points);
-        path.splice(i, j, line);
+    /// The stretch `configs[i..=j]` of `path` replaced by the straight line
+    /// `line` from configuration `i` to `j`, joining a line that `i` or `j`
+    /// lies inside: the stretch replaced then reaches from that line's
+    /// start (to its end), and the new line runs along the part of it
+    /// before `i` (after `j`) through its corners, each leg keeping the
+    /// joint margin it was probed with.
+    fn take(&mut self, path: &mut Stretch, i: usize, j: usize, line: Probed) {
+        let (mut s, mut e) = (i, j);
+        let mut configs = Vec::with_capacity(line.points.len());
+        let mut corners = Vec::new();
+        let mut floors = Vec::new();
+        if let Some(g) = path.line_inside(i) {
+            s = path.line_run(i).0;
+            let legs = self.corners[g].iter().take_while(|&&c| c < i - s).count();
+            corners.extend_from_slice(&self.corners[g][..legs]);
+            floors.extend_from_slice(&self.floors[g][..legs]);
+            configs.extend_from_slice(&path.configs[s..i]);
+        }
+        corners.push(configs.len());
+        configs.extend_from_slice(&line.points);
+        corners.push(configs.len() - 1);
+        floors.push(line.floor);
+        if let Some(g) = path.line_inside(j) {
+            let (ls, le) = path.line_run(j);
+            let (off, base) = (j - ls, configs.len() - 1);
+            // The first corner after `j` ends the leg `j` lies on.
+            let m = self.corners[g].iter().take_while(|&&c| c <= off).count();
+            configs.extend_from_slice(&path.configs[j + 1..=le]);
+            corners.extend(self.corners[g][m..].iter().map(|&c| base + c - off));
+            floors.extend_from_slice(&self.floors[g][m - 1..]);
+            e = le;
+        }
+        let joined = self.add_legs(path.sub(s, e), configs, corners, floors);
+        path.splice(s, e, joined);
     }
 }
 
@@ -298,7 +384,7 @@ fn probe_line<W: PlanningWorld>(
     state: KinematicStateIndex,
     a: &Config,
     b: &Config,
-) -> Option<Vec<Config>> {
+) -> Option<Probed> {
     let cells = ctx.space.distance(a, b) / (PROBE_SPACING * ctx.opts.d_schutz_m);
     let levels = if cells > 8.0 {
         (cells.log2().ceil() as u32).min(8)
@@ -323,32 +409,55 @@ fn probe_line<W: PlanningWorld>(
             points[k] = p;
         }
     }
-    Some(points)
+    Some(Probed { points, floor })
+}
+
+/// Whether `q` lies on the segment `a → b` (coordinate-wise, as
+/// [`Config::lerp`] puts it there).
+fn on_segment(a: &Config, b: &Config, q: &Config) -> bool {
+    let (mut dd, mut dq) = (0.0, 0.0);
+    for i in 0..COORDS {
+        let d = b.coord(i) - a.coord(i);
+        dd += d * d;
+        dq += d * (q.coord(i) - a.coord(i));
+    }
+    let lambda = if dd > 0.0 { dq / dd } else { 0.0 };
+    (0.0..=1.0).contains(&lambda)
+        && (0..COORDS).all(|i| {
+            let on = a.coord(i) + lambda * (b.coord(i) - a.coord(i));
+            (on - q.coord(i)).abs() <= 1e-9 * (1.0 + on.abs())
+        })
 }
 
 /// Walks the line whose part is step `k` of `path` under the guard layer
-/// ([`straight`]): its parts lie on one straight line, so from the first
-/// to the last configuration of theirs in one walk, or in two through
-/// configuration `keep` when it lies inside them (a later shortcut starts
-/// or ends there). Where a walk fails, the stretch the line replaced takes
-/// its place and the answer is `None`; else the index `keep` has now (the
-/// line's first configuration's without `keep`).
+/// ([`straight_with`]), leg by leg between its corners, each with its
+/// joint margin. Where a walk fails, the stretch the line replaced takes
+/// its place and the answer is `false`; the sample it failed at joins
+/// `bad`, and a line with a leg through a sample of `bad` fails without
+/// being walked (the lines a joined line replaced share its legs: without
+/// this, PLATTE walked one failing leg in up to ten nested lines).
 fn walk_line<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
     path: &mut Stretch,
     lines: &Lines,
     k: usize,
-    keep: Option<usize>,
-) -> Option<usize> {
+    bad: &mut Vec<Config>,
+) -> bool {
     let Seg::Line(g) = path.segs[k] else {
-        return Some(k);
+        return true;
     };
     let (s, e) = path.line_run(k);
-    let ends: Vec<usize> = match keep {
-        Some(m) if m > s && m < e => vec![s, m, e],
-        _ => vec![s, e],
-    };
+    debug_assert_eq!(lines.corners[g].last(), Some(&(e - s)));
+    let corners = &lines.corners[g];
+    let through_bad = corners.windows(2).any(|w| {
+        let (a, b) = (&path.configs[s + w[0]], &path.configs[s + w[1]]);
+        bad.iter().any(|q| on_segment(a, b, q))
+    });
+    if through_bad {
+        path.splice(s, e, lines.replaced[g].clone());
+        return false;
+    }
     // As many samples per walk as twice the replaced stretch's steps: the
     // line is shorter and its steps are as long as the guard layer allows.
     let max = 2 * lines.steps[g].max(1);
@@ -356,22 +465,19 @@ fn walk_line<W: PlanningWorld>(
     // The metric length the next step is expected to keep the guard layer
     // with (see `straight`), carried from one walk to the next.
     let mut expected = None;
-    let mut kept = s;
-    for w in ends.windows(2) {
-        let (a, b) = (path.configs[w[0]], path.configs[w[1]]);
-        match straight(ctx, state, &a, &b, max, &mut expected) {
-            Some(part) => samples.extend_from_slice(&part[1..]),
-            None => {
+    for (w, floor) in corners.windows(2).zip(&lines.floors[g]) {
+        let (a, b) = (path.configs[s + w[0]], path.configs[s + w[1]]);
+        match straight_with(ctx, state, &a, &b, floor, max, &mut expected) {
+            Ok(part) => samples.extend_from_slice(&part[1..]),
+            Err(at) => {
+                bad.extend(at);
                 path.splice(s, e, lines.replaced[g].clone());
-                return None;
+                return false;
             }
-        }
-        if Some(w[1]) == keep {
-            kept = s + samples.len() - 1;
         }
     }
     path.splice(s, e, Stretch::walked(samples));
-    Some(kept)
+    true
 }
 
 /// Pass 1: `path` as one line, else its two halves by arc length, down to
@@ -458,7 +564,48 @@ pub(crate) fn shortcut<W: PlanningWorld>(
         halve(ctx, state, &path, depth, &mut lines, &mut out);
         path = out;
     }
+    // A walk that fails gives back a stretch that the random shortcuts had
+    // bypassed, perhaps a long one (a joined line replaces all the lines it
+    // joined): random shortcuts are tried again, up to `RANDOM_ROUNDS`
+    // rounds in all, the later ones with a quarter of the attempts.
+    let mut bad = Vec::new();
     let attempts = ctx.opts.shortcut_attempts;
+    for round in 0..RANDOM_ROUNDS {
+        let n = if round == 0 {
+            attempts
+        } else {
+            attempts / LATER_ROUND_DIVISOR
+        };
+        random_shortcuts(ctx, state, &mut path, &mut lines, rng, n);
+        if walk_all(ctx, state, &mut path, &lines, &mut bad) == 0 || ctx.interrupted().is_some() {
+            break;
+        }
+    }
+    path.configs
+}
+
+/// Rounds of random shortcuts at most, each followed by walking every line
+/// (another round only after a walk failed).
+const RANDOM_ROUNDS: usize = 3;
+
+/// The rounds after the first try `shortcut_attempts / LATER_ROUND_DIVISOR`
+/// shortcuts. Over the bench's 40 seeds (mean path length, median checks):
+/// one round only 1.344 m / 5 035 on PLATTE and 1.669 m / 6 124 on KISTE,
+/// full rounds 1.310 / 6 179 and 1.584 / 6 314, a quarter 1.333 / 5 331 and
+/// 1.607 / 6 215 (walking a line when a later one started inside it:
+/// 1.333 / 5 636 and 1.626 / 6 874).
+const LATER_ROUND_DIVISOR: usize = 4;
+
+/// Pass 2: [`crate::PlannerOptions::shortcut_attempts`] random shortcuts,
+/// each taken on its probes.
+fn random_shortcuts<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    path: &mut Stretch,
+    lines: &mut Lines,
+    rng: &mut ChaCha8Rng,
+    attempts: usize,
+) {
     let mut counted = 0;
     let mut draws = 0;
     // The path's cumulative arc lengths, measured again when it changed.
@@ -494,52 +641,37 @@ pub(crate) fn shortcut<W: PlanningWorld>(
         let Some(points) = probe_line(ctx, state, &a, &b) else {
             continue;
         };
-        // A line the new one starts or ends inside is walked first, through
-        // that end (what is left of it stays in the path); if its walk
-        // fails, the stretch it replaced is back and this attempt is over.
-        // The end `j` first: walking there leaves `i` where it is.
-        let (mut i, mut j) = (i, j);
-        if path.inside_line(j) {
-            changed = true;
-            let Some(at) = walk_line(ctx, state, &mut path, &lines, j, Some(j)) else {
-                continue;
-            };
-            j = at;
-        }
-        if path.inside_line(i) {
-            changed = true;
-            let before = path.configs.len();
-            let Some(at) = walk_line(ctx, state, &mut path, &lines, i, Some(i)) else {
-                continue;
-            };
-            i = at;
-            j = j + path.configs.len() - before;
-        }
-        lines.take(&mut path, i, j, points);
+        // A line the new one starts or ends inside is joined (see
+        // `Lines::take`), not walked.
+        lines.take(path, i, j, points);
         changed = true;
     }
-    walk_all(ctx, state, &mut path, &lines);
-    path.configs
 }
 
 /// Walks every line still in `path`; where one fails, the stretch it
-/// replaced is back, and its own lines are walked in turn.
+/// replaced is back, and its own lines are walked in turn. Returns the
+/// number of walks that failed.
 fn walk_all<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
     path: &mut Stretch,
     lines: &Lines,
-) {
+    bad: &mut Vec<Config>,
+) -> usize {
+    let mut failed = 0;
     let mut k = 0;
     while k < path.segs.len() {
         if let Seg::Line(_) = path.segs[k] {
             let s = path.line_run(k).0;
-            walk_line(ctx, state, path, lines, k, None);
+            if !walk_line(ctx, state, path, lines, k, bad) {
+                failed += 1;
+            }
             k = s;
         } else {
             k += 1;
         }
     }
+    failed
 }
 
 #[cfg(test)]
@@ -558,9 +690,12 @@ mod tests {
     /// A point in the plane, free outside a disc (if any); one "joint" at
     /// 0.5 of its range except within 0.15 of (1, 0), where it rises to 0.97
     /// (a limit grazed in the middle of the straight line from (0, 0) to
-    /// (2, 0)).
+    /// (2, 0)). With `dip` the joint's margin instead runs along x through
+    /// 0.02 at x = 0, 0.3 at 0.5, 0.05 at 1.0 and 0.3 from 1.5 on.
+    #[derive(Default)]
     struct Plane {
         disc: Option<([f64; 2], f64)>,
+        dip: bool,
     }
 
     impl ValidityChecker for Plane {
@@ -588,6 +723,19 @@ mod tests {
             _: KinematicStateIndex,
             out: &mut Vec<f64>,
         ) -> bool {
+            if self.dip {
+                let knots = [(0.0, 0.02), (0.5, 0.3), (1.0, 0.05), (1.5, 0.3)];
+                let x = q.pose[0];
+                let mut m = 0.3;
+                for w in knots.windows(2) {
+                    let ((x0, m0), (x1, m1)) = (w[0], w[1]);
+                    if (x0..=x1).contains(&x) {
+                        m = m0 + (m1 - m0) * (x - x0) / (x1 - x0);
+                    }
+                }
+                out.push(1.0 - m);
+                return true;
+            }
             let r2 = (q.pose[0] - 1.0).powi(2) + q.pose[1].powi(2);
             out.push(0.5 + 0.47 * (1.0 - r2 / 0.0225).max(0.0));
             true
@@ -689,7 +837,7 @@ mod tests {
     /// layer: a walk that tried the far end first measured two per sample.
     #[test]
     fn a_line_is_walked_with_one_measure_per_sample() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let space = space();
         let o = PlannerOptions {
             shortcut_joint_margin: 0.0,
@@ -719,7 +867,7 @@ mod tests {
 
     #[test]
     fn halving_straightens_a_zigzag_in_free_space() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let path = zigzag();
         // The halving alone: its first line is the straight one.
         let o = PlannerOptions {
@@ -752,6 +900,7 @@ mod tests {
         // A disc across the straight line; the path zig-zags around it.
         let mut world = Plane {
             disc: Some(([1.0, 0.0], 0.3)),
+            ..Plane::default()
         };
         let path = polyline(&[
             [0.0, 0.0],
@@ -783,7 +932,7 @@ mod tests {
 
     #[test]
     fn shortcuts_keep_their_joint_margin() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let path = zigzag();
         let joint = |world: &mut Plane, q: &Config| {
             let mut s = Vec::new();
@@ -821,7 +970,7 @@ mod tests {
     /// probes, before the walk measures a step.
     #[test]
     fn a_line_near_a_joint_limit_fails_on_its_probes() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let space = space();
         let o = PlannerOptions {
             shortcut_joint_margin: 0.05,
@@ -839,7 +988,7 @@ mod tests {
     /// probes) gives back the stretch it replaced.
     #[test]
     fn a_line_that_fails_its_walk_gives_back_its_stretch() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let space = space();
         let o = opts();
         let cancel = AtomicBool::new(false);
@@ -847,19 +996,29 @@ mod tests {
         let n = path.len();
         let mut work = Stretch::walked(path.clone());
         let mut lines = Lines::default();
-        let points = {
+        let probed = {
             let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
             probe_line(&mut ctx, KinematicStateIndex(0), &path[0], &path[n - 1]).expect("free")
         };
+        let points = probed.points.clone();
         assert!(points.len() >= 9);
-        lines.take(&mut work, 0, n - 1, points.clone());
+        lines.take(&mut work, 0, n - 1, probed);
         assert_eq!(work.configs, points);
+        let mut bad = Vec::new();
         // Between the third and fourth probe point, off every probe.
         let (p, q) = (points[3].translation_m(), points[4].translation_m());
         let gap = (q - p).norm();
         world.disc = Some(([(p.x + q.x) / 2.0, (p.y + q.y) / 2.0], 0.2 * gap));
         let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
-        walk_all(&mut ctx, KinematicStateIndex(0), &mut work, &lines);
+        let failed = walk_all(
+            &mut ctx,
+            KinematicStateIndex(0),
+            &mut work,
+            &lines,
+            &mut bad,
+        );
+        assert_eq!(failed, 1);
+        assert_eq!(bad.len(), 1, "the sample in the disc");
         assert!(ctx.stats.motion_checks > 0, "not walked");
         assert_eq!(work.configs, path);
         assert!(work.segs.iter().all(|s| *s == Seg::Walked));
@@ -869,7 +1028,7 @@ mod tests {
     /// path measures the steps of the last line only.
     #[test]
     fn a_bypassed_line_is_never_walked() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let space = space();
         let o = opts();
         let cancel = AtomicBool::new(false);
@@ -889,7 +1048,10 @@ mod tests {
         let whole = probe_line(&mut ctx, state, &path[0], &path[n - 1]).expect("free");
         lines.take(&mut work, 0, last, whole);
         let before = ctx.stats.motion_checks;
-        walk_all(&mut ctx, state, &mut work, &lines);
+        assert_eq!(
+            walk_all(&mut ctx, state, &mut work, &lines, &mut Vec::new()),
+            0
+        );
         let walked = ctx.stats.motion_checks - before;
         let mut alone = Ctx::new(&mut world, &space, &o, &cancel);
         let line =
@@ -898,9 +1060,180 @@ mod tests {
         assert_eq!(work.configs, line);
     }
 
+    /// The probe point of `line` nearest `x`, as an index.
+    fn probe_at(line: &Probed, x: f64) -> usize {
+        (0..line.points.len())
+            .min_by(|&a, &b| {
+                let d = |k: usize| (line.points[k].pose[0] - x).abs();
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap()
+    }
+
+    /// A later line that starts and ends inside an earlier one joins it
+    /// without a walk: the joined line runs through its corners (the old
+    /// line's ends and the new one's) and replaces the old line whole; its
+    /// one walk follows the legs, each with the joint margin of the line it
+    /// came from. The leg from x = 0.5 to 2 passes the dip at x = 1 (0.05)
+    /// below what its own ends and the option ask (0.1), but the line it is
+    /// part of was probed with the margin of its end at x = 0 (0.02).
+    #[test]
+    fn a_joined_line_is_walked_once_through_its_corners_with_their_margins() {
+        let mut world = Plane {
+            dip: true,
+            ..Plane::default()
+        };
+        let space = space();
+        let o = PlannerOptions {
+            shortcut_joint_margin: 0.1,
+            ..opts()
+        };
+        let cancel = AtomicBool::new(false);
+        let state = KinematicStateIndex(0);
+        let path = polyline(&[[0.0, 0.0], [1.0, 0.4], [2.0, 0.0]]);
+        let n = path.len();
+        let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+        let mut work = Stretch::walked(path.clone());
+        let mut lines = Lines::default();
+        let whole = probe_line(&mut ctx, state, &path[0], &path[n - 1]).expect("floor 0.02");
+        assert!((whole.floor[0] - 0.02).abs() < 1e-12, "{:?}", whole.floor);
+        let (i, j) = (probe_at(&whole, 0.25), probe_at(&whole, 0.5));
+        let (a, b) = (whole.points[i], whole.points[j]);
+        lines.take(&mut work, 0, n - 1, whole);
+        // Its own ends alone ask 0.1: the part from x = 0.5 on fails so.
+        assert!(straight(&mut ctx, state, &b, &path[n - 1], 1000, &mut None).is_none());
+        let inner = probe_line(&mut ctx, state, &a, &b).expect("free");
+        let checks = ctx.stats.motion_checks;
+        let at_b = i + inner.points.len() - 1;
+        lines.take(&mut work, i, j, inner);
+        assert_eq!(ctx.stats.motion_checks, checks, "joined without a walk");
+        assert_eq!(lines.corners[1], vec![0, i, at_b, work.configs.len() - 1]);
+        assert_eq!(work.configs[at_b], b);
+        assert_eq!(
+            lines.replaced[1].segs,
+            vec![Seg::Line(0); n_segs(&lines, 0)]
+        );
+        assert_eq!(
+            walk_all(&mut ctx, state, &mut work, &lines, &mut Vec::new()),
+            0
+        );
+        assert!(work.segs.iter().all(|s| *s == Seg::Walked));
+        assert_eq!(
+            (work.configs[0], work.configs[work.configs.len() - 1]),
+            (path[0], path[n - 1])
+        );
+        assert!(work.configs.contains(&a) && work.configs.contains(&b));
+        assert!(work.configs.iter().all(|q| q.pose[1] == 0.0));
+    }
+
+    /// The steps of line `g` (the configurations it was taken with).
+    fn n_segs(lines: &Lines, g: usize) -> usize {
+        *lines.corners[g].last().unwrap()
+    }
+
+    /// A walk that fails at a sample fails the lines with a leg through
+    /// that sample without walking them: the joined line fails on the leg
+    /// it took from the older line, and the older line, back in its place,
+    /// fails unwalked; the path is the one before both.
+    #[test]
+    fn a_failed_sample_fails_the_lines_through_it_unwalked() {
+        let mut world = Plane::default();
+        let space = space();
+        let o = opts();
+        let cancel = AtomicBool::new(false);
+        let state = KinematicStateIndex(0);
+        let path = polyline(&[[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]]);
+        let n = path.len();
+        let mut work = Stretch::walked(path.clone());
+        let mut lines = Lines::default();
+        let whole = {
+            let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+            probe_line(&mut ctx, state, &path[0], &path[n - 1]).expect("free")
+        };
+        let (i, j) = (probe_at(&whole, 0.25), probe_at(&whole, 0.5));
+        let (a, b) = (whole.points[i], whole.points[j]);
+        // A small disc on the line at x = 1.6, between two probe points.
+        let (p, q) = (
+            whole.points[12].translation_m(),
+            whole.points[13].translation_m(),
+        );
+        assert!(p.x < 1.6 && q.x > 1.6, "{p} {q}");
+        lines.take(&mut work, 0, n - 1, whole);
+        let inner = {
+            let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+            probe_line(&mut ctx, state, &a, &b).expect("free")
+        };
+        lines.take(&mut work, i, j, inner);
+        world.disc = Some(([1.6, 0.0], 0.2 * (q.x - p.x)));
+        // A walk of the joined line alone, to the sample in the disc.
+        let alone = {
+            let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+            let mut one = Lines::default();
+            let mut w = work.clone();
+            let g = lines.corners.len() - 1;
+            one.replaced.push(lines.replaced[g].clone());
+            one.steps.push(lines.steps[g]);
+            one.corners.push(lines.corners[g].clone());
+            one.floors.push(lines.floors[g].clone());
+            for s in &mut w.segs {
+                *s = Seg::Line(0);
+            }
+            assert!(!walk_line(
+                &mut ctx,
+                state,
+                &mut w,
+                &one,
+                0,
+                &mut Vec::new()
+            ));
+            ctx.stats.motion_checks
+        };
+        let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+        let mut bad = Vec::new();
+        assert_eq!(walk_all(&mut ctx, state, &mut work, &lines, &mut bad), 2);
+        assert_eq!(bad.len(), 1);
+        assert_eq!(ctx.stats.motion_checks, alone, "the older line was walked");
+        assert_eq!(work.configs, path);
+        assert!(work.segs.iter().all(|s| *s == Seg::Walked));
+    }
+
+    /// A walk that fails gives the random shortcuts another round: the
+    /// halving's one line from end to end crosses a disc between its
+    /// probes, so its walk gives back the whole zigzag (no random shortcut
+    /// gains on one straight line), and only a second round shortens it.
+    #[test]
+    fn a_failed_walk_gets_another_round_of_shortcuts() {
+        let path = zigzag();
+        let n = path.len();
+        let space = space();
+        let o = opts();
+        let cancel = AtomicBool::new(false);
+        let mut world = Plane::default();
+        let whole = {
+            let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
+            probe_line(&mut ctx, KinematicStateIndex(0), &path[0], &path[n - 1]).expect("free")
+        };
+        let (p, q) = (
+            whole.points[3].translation_m(),
+            whole.points[4].translation_m(),
+        );
+        let mut world = Plane {
+            disc: Some(([(p.x + q.x) / 2.0, 0.0], 0.2 * (q.x - p.x))),
+            ..Plane::default()
+        };
+        let out = run(&mut world, &o, &path, 0);
+        assert_valid(&mut world, &path, &out);
+        assert!(
+            len(&out) < 0.8 * len(&path),
+            "{} of {}",
+            len(&out),
+            len(&path)
+        );
+    }
+
     #[test]
     fn cancelled_or_switched_off_keeps_the_path() {
-        let mut world = Plane { disc: None };
+        let mut world = Plane::default();
         let path = zigzag();
         let o = PlannerOptions {
             shortcut_split_depth: 0,

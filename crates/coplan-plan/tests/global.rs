@@ -104,8 +104,9 @@ fn goal_space_at_time_one_and_ablations() {
 
 /// Post-processing shortens the path and keeps it valid; a shortcut must gain
 /// its share (`shortcut_min_gain`): with a demand nothing meets the path
-/// stays as found, and taking every gain spends at least the checks of the
-/// default.
+/// stays as found and no line is probed. (Taking every gain no longer
+/// spends more checks than the default: the small shortcuts it takes join
+/// the lines around them instead of walking them, 1 539 against 1 615.)
 #[test]
 fn shortcuts_must_gain_their_share() {
     let (problem, mut world) = wall_problem();
@@ -127,8 +128,11 @@ fn shortcuts_must_gain_their_share() {
     }
     assert!(every.stats.path_length_m < every.stats.raw_path_length_m);
     assert_eq!(none.stats.path_length_m, none.stats.raw_path_length_m);
-    assert!(every.stats.post_process_checks >= default.stats.post_process_checks);
-    assert!(default.stats.post_process_checks >= none.stats.post_process_checks);
+    // A demand that no line meets probes none (it costs no check); taking
+    // every gain probes the lines the default leaves alone as well.
+    assert_eq!(none.stats.post_process_checks, 0);
+    assert!(default.stats.post_process_checks > 0);
+    assert!(every.stats.post_process_checks > 0);
 }
 
 /// Each pass of the post-processing alone (the halving, the random
