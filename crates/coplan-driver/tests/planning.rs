@@ -208,7 +208,7 @@ fn every_returned_path_passes_the_independent_walk() {
 /// The target of the planner (issue: every seed task in 40 of 40 runs):
 /// the 40 seeds of `coplanc bench` per task under a deterministic check
 /// budget (the machine's speed and load do not matter), each path through
-/// the independent walk. The largest run needs about 72 000 checks
+/// the independent walk. The largest run needs about 57 000 checks
 /// (docs/benchmarks.md, Planner).
 #[test]
 fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {

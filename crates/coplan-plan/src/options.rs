@@ -213,7 +213,11 @@ pub struct PlannerOptions {
     /// per joint) and `e_min` the smallest over the states: a state that
     /// starts with joints nearer their limits gets fewer runs (at least a
     /// fiftieth of the best one's). 0 gives every state the same share,
-    /// the seed's round robin (6.7.3); default 4 (beyond the seed).
+    /// the seed's round robin (6.7.3); default 8 (beyond the seed): with
+    /// the turning connections and reaches the transports solve in their
+    /// best state in every seed, and 8 against 4 saved TRANSPORT 14 % and
+    /// KISTE 17 % of their mean queries over the bench's 40 seeds, with
+    /// fewer in the worst runs as well (docs/benchmarks.md, 2026-12-20).
     pub state_share_exponent: f64,
     /// Random configurations tried per intermediate goal space.
     pub sample_attempts: usize,
@@ -260,7 +264,7 @@ impl Default for PlannerOptions {
             goal_tolerance_m: 1e-9,
             near_dead_end_m: 0.25,
             near_meeting_share: 0.5,
-            state_share_exponent: 4.0,
+            state_share_exponent: 8.0,
             sample_attempts: 10_000,
             termination: Termination::time(Duration::from_secs(10)),
         }
