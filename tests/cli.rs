@@ -569,9 +569,10 @@ fn the_slide_continuation_switch_reaches_the_local_planner() {
 /// reach the global strategy: on TRANSPORT seed 1 the components meet in
 /// front of the cube with the block turned differently, a turning
 /// connection joins them, and without it (and the turning reaches) the
-/// search needs several times the runs; running also from members already joined to the target costs
-/// more runs again. On seed 3 a run from the goal side ends beside the
-/// cube turned by about 80°, and a turning reach takes it to the start.
+/// search needs several times the runs; running also from members already
+/// joined to the target costs more runs again. On seed 3 a run from the
+/// goal side ends beside the cube turned by about 80°, and a turning reach
+/// takes it to the start.
 #[test]
 fn the_connection_switches_reach_the_global_strategy() {
     let run = |extra: &[&str]| {

@@ -71,10 +71,8 @@ const PROBE_SPACING: f64 = 3.0;
 /// their share are not counted).
 const DRAWS_PER_ATTEMPT: usize = 16;
 
-/// Samples the straight line `a → b` under the guard layer; `None` if a
-/// sample is not admissible, comes nearer a joint limit than the margin
-/// allows (see [`margin_floor`]), or the line needs more than
-/// `max_samples`.
+/// [`straight_with`] with the margin of the line's own ends
+/// ([`margin_floor`]); `None` where that fails (tests).
 #[cfg(test)]
 fn straight<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
@@ -88,10 +86,11 @@ fn straight<W: PlanningWorld>(
     straight_with(ctx, state, a, b, &floor, max_samples, expected).ok()
 }
 
-/// [`straight`] with the joint margin `floor` given (a line's own, which a
-/// part of it keeps); `Err(Some(q))` when sample `q` is not admissible or
-/// comes nearer a joint limit than `floor`, `Err(None)` when the walk stops
-/// otherwise.
+/// Samples the straight line `a → b` under the guard layer, every sample
+/// keeping the joint margin `floor` (the line's that `a → b` is a leg of);
+/// `Err(Some(q))` when sample `q` is not admissible or comes nearer a joint
+/// limit than `floor`, `Err(None)` when the line needs more than
+/// `max_samples` or the walk stops otherwise (no progress, interrupted).
 fn straight_with<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
@@ -463,7 +462,7 @@ fn walk_line<W: PlanningWorld>(
     let max = 2 * lines.steps[g].max(1);
     let mut samples = vec![path.configs[s]];
     // The metric length the next step is expected to keep the guard layer
-    // with (see `straight`), carried from one walk to the next.
+    // with (see `straight_with`), carried from one walk to the next.
     let mut expected = None;
     for (w, floor) in corners.windows(2).zip(&lines.floors[g]) {
         let (a, b) = (path.configs[s + w[0]], path.configs[s + w[1]]);
@@ -593,11 +592,11 @@ const RANDOM_ROUNDS: usize = 3;
 /// one round only 1.344 m / 5 035 on PLATTE and 1.669 m / 6 124 on KISTE,
 /// full rounds 1.310 / 6 179 and 1.584 / 6 314, a quarter 1.333 / 5 331 and
 /// 1.607 / 6 215 (walking a line when a later one started inside it:
-/// 1.333 / 5 636 and 1.626 / 6 874).
+/// 1.333 / 5 636 and 1.626 / 6 874; all with the state-share exponent 4).
 const LATER_ROUND_DIVISOR: usize = 4;
 
-/// Pass 2: [`crate::PlannerOptions::shortcut_attempts`] random shortcuts,
-/// each taken on its probes.
+/// Pass 2: `attempts` random shortcuts (the first round
+/// [`crate::PlannerOptions::shortcut_attempts`]), each taken on its probes.
 fn random_shortcuts<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
@@ -1109,10 +1108,8 @@ mod tests {
         assert_eq!(ctx.stats.motion_checks, checks, "joined without a walk");
         assert_eq!(lines.corners[1], vec![0, i, at_b, work.configs.len() - 1]);
         assert_eq!(work.configs[at_b], b);
-        assert_eq!(
-            lines.replaced[1].segs,
-            vec![Seg::Line(0); n_segs(&lines, 0)]
-        );
+        let steps_of_first = *lines.corners[0].last().unwrap();
+        assert_eq!(lines.replaced[1].segs, vec![Seg::Line(0); steps_of_first]);
         assert_eq!(
             walk_all(&mut ctx, state, &mut work, &lines, &mut Vec::new()),
             0
@@ -1124,11 +1121,6 @@ mod tests {
         );
         assert!(work.configs.contains(&a) && work.configs.contains(&b));
         assert!(work.configs.iter().all(|q| q.pose[1] == 0.0));
-    }
-
-    /// The steps of line `g` (the configurations it was taken with).
-    fn n_segs(lines: &Lines, g: usize) -> usize {
-        *lines.corners[g].last().unwrap()
     }
 
     /// A walk that fails at a sample fails the lines with a leg through
@@ -1165,27 +1157,20 @@ mod tests {
         };
         lines.take(&mut work, i, j, inner);
         world.disc = Some(([1.6, 0.0], 0.2 * (q.x - p.x)));
-        // A walk of the joined line alone, to the sample in the disc.
+        // A walk of the joined line alone (it spans the working path), to
+        // the sample in the disc.
         let alone = {
             let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
-            let mut one = Lines::default();
             let mut w = work.clone();
-            let g = lines.corners.len() - 1;
-            one.replaced.push(lines.replaced[g].clone());
-            one.steps.push(lines.steps[g]);
-            one.corners.push(lines.corners[g].clone());
-            one.floors.push(lines.floors[g].clone());
-            for s in &mut w.segs {
-                *s = Seg::Line(0);
-            }
             assert!(!walk_line(
                 &mut ctx,
                 state,
                 &mut w,
-                &one,
+                &lines,
                 0,
                 &mut Vec::new()
             ));
+            assert_eq!(w.segs, vec![Seg::Line(0); w.segs.len()], "line 0 is back");
             ctx.stats.motion_checks
         };
         let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
