@@ -1,7 +1,7 @@
 //! Conversions between the driver's byte offsets and LSP positions, and
 //! between the driver's values and `lsp_types`.
 
-use coplan_driver::diagnostics::{Diagnostic, Severity, Span};
+use coplan_driver::diagnostics::{Diagnostic, LineIndex, Severity, Span};
 use coplan_driver::ide::{self, Document};
 use tower_lsp::lsp_types as lsp;
 
@@ -16,8 +16,12 @@ pub enum Encoding {
 
 /// A byte offset from an LSP position (clamped into the text).
 pub fn offset(doc: &Document, enc: Encoding, pos: lsp::Position) -> usize {
-    let text = doc.text();
-    let index = doc.line_index();
+    offset_in(doc.text(), doc.line_index(), enc, pos)
+}
+
+/// A byte offset of `text` (indexed by `index`) from an LSP position,
+/// clamped into the text and onto a character boundary.
+pub fn offset_in(text: &str, index: &LineIndex, enc: Encoding, pos: lsp::Position) -> usize {
     let line = pos.line as usize;
     if line >= index.line_count() {
         return text.len();
@@ -26,7 +30,11 @@ pub fn offset(doc: &Document, enc: Encoding, pos: lsp::Position) -> usize {
         Encoding::Utf16 => index.offset_utf16(text, line, pos.character as usize),
         Encoding::Utf8 => {
             let span = index.line_span(text, line);
-            doc.clamp((span.start + pos.character as usize).min(span.end))
+            let mut offset = (span.start + pos.character as usize).min(span.end);
+            while !text.is_char_boundary(offset) {
+                offset -= 1;
+            }
+            offset
         }
     }
 }

@@ -10,6 +10,17 @@
 //! JSON-RPC prescribes when the id cannot be known). The server keeps serving.
 //! After `exit` the guard ends the server's input, so the server stops even
 //! when the client keeps its end of the pipe open.
+//!
+//! It also smooths over what real clients send and tower-lsp refuses:
+//! `"params": null` (Eglot and LSP4IJ send it with `shutdown`; tower-lsp 0.20
+//! answers -32602) is dropped, and a body that is not valid UTF-8 is decoded
+//! with replacement characters and forwarded, followed by the internal
+//! notification [`INVALID_UTF8`] so that the server can say so. It records
+//! whether `shutdown` came before the input ended ([`Session`]), which
+//! decides the exit code.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde_json::Value;
 use tokio::io::{AsyncBufReadExt, AsyncRead, AsyncReadExt, AsyncWrite, AsyncWriteExt, BufReader};
@@ -18,6 +29,17 @@ use tokio::io::{AsyncBufReadExt, AsyncRead, AsyncReadExt, AsyncWrite, AsyncWrite
 pub const PARSE_ERROR: &str = "coplan/internal/parseError";
 /// The internal method that answers "invalid request" (-32600).
 pub const INVALID_REQUEST: &str = "coplan/internal/invalidRequest";
+
+/// The internal notification sent after a message that was not valid UTF-8
+/// (params: `{"method": …}`).
+pub const INVALID_UTF8: &str = "coplan/internal/invalidUtf8";
+
+/// What the guard saw of the session.
+#[derive(Debug, Default)]
+pub struct Session {
+    /// A `shutdown` request was received.
+    pub shutdown: AtomicBool,
+}
 
 /// The largest message accepted (bigger ones are discarded and answered with an error).
 const MAX_BODY: usize = 256 * 1024 * 1024;
@@ -49,8 +71,48 @@ fn is_message(v: &Value) -> bool {
     }
 }
 
+/// Removes `"params": null`, which JSON-RPC does not allow but clients send.
+fn drop_null_params(v: &mut Value) -> bool {
+    let Some(o) = v.as_object_mut() else {
+        return false;
+    };
+    if o.get("params").is_some_and(Value::is_null) {
+        o.remove("params");
+        return true;
+    }
+    false
+}
+
+/// A well-formed message's body, as it is to be forwarded.
+fn forward_message(body: &[u8], mut v: Value) -> Vec<u8> {
+    if drop_null_params(&mut v) {
+        frame(v.to_string().as_bytes())
+    } else {
+        frame(body)
+    }
+}
+
+/// The message decoded with replacement characters for invalid UTF-8, when
+/// that makes it a JSON-RPC message.
+fn lossy_message(body: &[u8]) -> Option<Value> {
+    if std::str::from_utf8(body).is_ok() {
+        return None;
+    }
+    let text = String::from_utf8_lossy(body);
+    serde_json::from_str::<Value>(&text).ok().filter(is_message)
+}
+
+fn invalid_utf8_notice(method: &str) -> Vec<u8> {
+    let notice = serde_json::json!({
+        "jsonrpc": "2.0",
+        "method": INVALID_UTF8,
+        "params": {"method": method},
+    });
+    frame(notice.to_string().as_bytes())
+}
+
 /// Copies framed messages from `input` to `output`, replacing malformed ones.
-pub async fn guard<I, O>(input: I, mut output: O)
+pub async fn guard<I, O>(input: I, mut output: O, session: Arc<Session>)
 where
     I: AsyncRead + Unpin,
     O: AsyncWrite + Unpin,
@@ -101,11 +163,29 @@ where
                     return;
                 }
                 match serde_json::from_slice::<Value>(&body) {
-                    Err(_) => replacement(PARSE_ERROR),
+                    Err(_) => match lossy_message(&body) {
+                        Some(v) => {
+                            let method = v
+                                .get("method")
+                                .and_then(Value::as_str)
+                                .unwrap_or("")
+                                .to_string();
+                            let mut v = v;
+                            drop_null_params(&mut v);
+                            let mut out = frame(v.to_string().as_bytes());
+                            out.extend(invalid_utf8_notice(&method));
+                            out
+                        }
+                        None => replacement(PARSE_ERROR),
+                    },
                     Ok(v) if !is_message(&v) => replacement(INVALID_REQUEST),
                     Ok(v) => {
-                        exit = v.get("method").and_then(Value::as_str) == Some("exit");
-                        frame(&body)
+                        let method = v.get("method").and_then(Value::as_str);
+                        exit = method == Some("exit");
+                        if method == Some("shutdown") {
+                            session.shutdown.store(true, Ordering::SeqCst);
+                        }
+                        forward_message(&body, v)
                     }
                 }
             }
@@ -143,5 +223,28 @@ mod tests {
         assert!(!is_message(
             &serde_json::json!({"jsonrpc": "2.0", "method": 3})
         ));
+    }
+
+    #[test]
+    fn null_params_are_dropped_and_other_params_kept() {
+        let mut v =
+            serde_json::json!({"jsonrpc": "2.0", "id": 1, "method": "shutdown", "params": null});
+        assert!(drop_null_params(&mut v));
+        assert!(v.get("params").is_none());
+        let mut v = serde_json::json!({"jsonrpc": "2.0", "method": "x", "params": {}});
+        assert!(!drop_null_params(&mut v));
+        assert!(v.get("params").is_some());
+    }
+
+    #[test]
+    fn invalid_utf8_is_replaced_only_where_it_is() {
+        let mut body =
+            br#"{"jsonrpc":"2.0","method":"textDocument/didOpen","params":{"text":"a"#.to_vec();
+        body.extend_from_slice(&[0xff, 0xfe]);
+        body.extend_from_slice(br#"b"}}"#);
+        let v = lossy_message(&body).unwrap();
+        assert_eq!(v["params"]["text"], "a\u{fffd}\u{fffd}b");
+        assert!(lossy_message(br#"{"jsonrpc":"2.0","method":"x"}"#).is_none());
+        assert!(lossy_message(&[0xff]).is_none());
     }
 }

@@ -10,29 +10,35 @@
 //!   after a debounce, in a blocking task, and its result is published only
 //!   while its version is still the newest one, under a per-document gate so
 //!   that two publications never overtake each other.
-//! - **Planning on save** runs in a blocking task with `$/progress`
-//!   begin/end; a change of the document cancels it, and a cancelled or
-//!   stale outcome is never published.
+//! - **One analysis per version**, shared by the check and every request
+//!   of that version ([`documents`]).
+//! - **Planning** on save and on `coplan.planNow` ([`planning`]); the
+//!   commands of code lenses and editors ([`commands`]).
+//! - **Cells change under open tasks**: the server watches `*.toml` and
+//!   `*.urdf` files and re-checks every open task when one changes.
 //!
 //! `docs/lsp.md` lists every capability and setting.
 
+mod commands;
 mod config;
 mod convert;
+mod documents;
 mod framing;
+mod planning;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use coplan_driver::diagnostics::Diagnostic;
 use coplan_driver::ide::{self, Document};
-use coplan_driver::plan::{self, PlanOptions};
 use coplan_driver::world::CellSearchPath;
 use serde::{Deserialize, Serialize};
 use tower_lsp::jsonrpc::{Error, ErrorCode, Result};
-use tower_lsp::lsp_types::{self as lsp, notification, request};
+use tower_lsp::lsp_types as lsp;
 use tower_lsp::{Client, LanguageServer, LspService, Server};
+
+use documents::DocState;
 
 pub use config::Config;
 use convert::Encoding;
@@ -66,28 +72,22 @@ pub struct GraphResult {
     pub version: i32,
 }
 
-/// One open document.
-#[derive(Debug)]
-struct DocState {
-    version: i32,
-    text: Arc<String>,
-    path: Option<PathBuf>,
-    /// The newest analysis and its version.
-    analysis: Option<(i32, Arc<Document>)>,
-    /// The diagnostics of the last plan outcome and the version planned.
-    plan: Option<(i32, Vec<Diagnostic>, String)>,
-    /// Set to cancel the running plan.
-    plan_cancel: Option<Arc<AtomicBool>>,
-    /// Serialises publications; holds the last version published.
-    gate: Arc<tokio::sync::Mutex<Option<i32>>>,
-}
-
 #[derive(Debug, Default)]
 struct State {
     docs: Mutex<HashMap<lsp::Url, DocState>>,
     config: Mutex<Config>,
     encoding: Mutex<Option<Encoding>>,
     progress_supported: AtomicBool,
+    /// The client refreshes code lenses on `workspace/codeLens/refresh`.
+    code_lens_refresh: AtomicBool,
+    /// The client shows documents on `window/showDocument`.
+    show_document: AtomicBool,
+    /// The client takes a dynamic registration of watched files.
+    watch_registration: AtomicBool,
+    /// The client asked for `$/logTrace` (`trace` other than `off`).
+    trace: AtomicBool,
+    /// A ranged change was logged already (once per session).
+    ranged_change_logged: AtomicBool,
     next_token: AtomicU64,
 }
 
@@ -123,26 +123,55 @@ impl Backend {
         lock(&self.state.encoding).unwrap_or(Encoding::Utf16)
     }
 
-    /// The analysed newest version of `uri` (`None`: not open).
+    /// The analysed newest version of `uri` (`None`: not open). The first
+    /// caller of a version analyses it; the others wait for that analysis.
     async fn document(&self, uri: &lsp::Url) -> Option<Arc<Document>> {
-        let (version, text, path) = {
+        let (analysis, text, path, version) = {
             let docs = lock(&self.state.docs);
             let d = docs.get(uri)?;
-            if let Some((v, doc)) = &d.analysis {
-                if *v == d.version {
-                    return Some(doc.clone());
-                }
-            }
-            (d.version, d.text.clone(), d.path.clone())
+            (
+                d.analysis.clone(),
+                d.text.clone(),
+                d.path.clone(),
+                d.version,
+            )
         };
-        let doc = analyse(text, path).await?;
-        let mut docs = lock(&self.state.docs);
-        if let Some(d) = docs.get_mut(uri) {
-            if d.version == version {
-                d.analysis = Some((version, doc.clone()));
-            }
+        analysis
+            .get_or_try_init(|| async {
+                let started = std::time::Instant::now();
+                let doc = analyse(text, path).await.ok_or(())?;
+                self.trace(format!(
+                    "analysed {uri} v{version} in {} ms",
+                    started.elapsed().as_millis()
+                ))
+                .await;
+                Ok::<_, ()>(doc)
+            })
+            .await
+            .ok()
+            .cloned()
+    }
+
+    /// Sends `$/logTrace` when the client asked for a trace.
+    async fn trace(&self, message: String) {
+        if self.state.trace.load(Ordering::SeqCst) {
+            self.client
+                .send_notification::<lsp::notification::LogTrace>(lsp::LogTraceParams {
+                    message,
+                    verbose: None,
+                })
+                .await;
         }
-        Some(doc)
+    }
+
+    /// `$/setTrace`.
+    async fn set_trace(&self, params: lsp::SetTraceParams) {
+        let on = params.value != lsp::TraceValue::Off;
+        self.state.trace.store(on, Ordering::SeqCst);
+    }
+
+    fn is_open(&self, uri: &lsp::Url) -> bool {
+        lock(&self.state.docs).contains_key(uri)
     }
 
     /// Analyses `version` of `uri` after `delay` and publishes its
@@ -178,8 +207,8 @@ impl Backend {
         let diagnostics = {
             let docs = lock(&self.state.docs);
             let Some(d) = docs.get(uri) else { return };
-            let Some((v, doc)) = &d.analysis else { return };
-            if *v != version || d.version != version || last.is_some_and(|l| l > version) {
+            let Some(doc) = d.analysis.get() else { return };
+            if d.version != version || last.is_some_and(|l| l > version) {
                 return;
             }
             let enc = self.encoding();
@@ -188,10 +217,12 @@ impl Backend {
                 .iter()
                 .map(|x| convert::diagnostic(doc, enc, uri, x))
                 .collect();
-            if let Some((pv, plan, _)) = &d.plan {
-                if *pv == version {
-                    out.extend(plan.iter().map(|x| convert::diagnostic(doc, enc, uri, x)));
-                }
+            if let Some(plan) = d.plan.as_ref().filter(|p| p.version == version) {
+                out.extend(
+                    plan.diagnostics
+                        .iter()
+                        .map(|x| convert::diagnostic(doc, enc, uri, x)),
+                );
             }
             out
         };
@@ -201,108 +232,59 @@ impl Backend {
         *last = Some(version);
     }
 
-    /// Plans the newest version of `uri` in the background.
-    async fn plan_on_save(&self, uri: lsp::Url) {
-        let config = lock(&self.state.config).clone();
-        if !config.plan_on_save {
-            return;
-        }
-        let cancel = Arc::new(AtomicBool::new(false));
-        let (version, text, path) = {
+    /// Re-checks every open document: a cell, URDF or `coplan.toml` that
+    /// their analyses may have read changed.
+    fn recheck_all(&self) {
+        let open: Vec<(lsp::Url, i32)> = {
             let mut docs = lock(&self.state.docs);
-            let Some(d) = docs.get_mut(&uri) else { return };
-            if let Some(old) = d.plan_cancel.replace(cancel.clone()) {
-                old.store(true, Ordering::SeqCst);
-            }
-            (d.version, d.text.clone(), d.path.clone())
+            docs.iter_mut()
+                .map(|(uri, d)| {
+                    d.invalidate();
+                    (uri.clone(), d.version)
+                })
+                .collect()
         };
-        let this = self.clone();
-        tokio::spawn(async move {
-            let token = this.begin_progress(&uri).await;
-            let options = PlanOptions {
-                time_budget: config.plan_time_budget,
-                seed: config.plan_seed,
-            };
-            let flag = cancel.clone();
-            let outcome = tokio::task::spawn_blocking(move || {
-                plan::plan_source(
-                    &text,
-                    path.as_deref(),
-                    &search_path(path.as_deref()),
-                    &options,
-                    &flag,
+        for (uri, version) in open {
+            self.schedule_check(uri, version, std::time::Duration::ZERO);
+        }
+    }
+
+    /// Registers the watcher of cells, URDFs and `coplan.toml` files.
+    async fn register_watchers(&self) {
+        let watchers = ["**/*.toml", "**/*.urdf"]
+            .into_iter()
+            .map(|glob| lsp::FileSystemWatcher {
+                glob_pattern: lsp::GlobPattern::String(glob.into()),
+                kind: None,
+            })
+            .collect();
+        let options = lsp::DidChangeWatchedFilesRegistrationOptions { watchers };
+        let registration = lsp::Registration {
+            id: "coplan/watchCells".into(),
+            method: "workspace/didChangeWatchedFiles".into(),
+            register_options: serde_json::to_value(options).ok(),
+        };
+        if let Err(e) = self.client.register_capability(vec![registration]).await {
+            self.client
+                .log_message(
+                    lsp::MessageType::WARNING,
+                    format!("could not watch cell files ({e}); open tasks are re-checked on their next change only"),
                 )
-            })
-            .await
-            .unwrap_or(plan::PlanOutcome::Cancelled);
-            let cancelled =
-                cancel.load(Ordering::SeqCst) || matches!(outcome, plan::PlanOutcome::Cancelled);
-            let summary = if cancelled {
-                "planning cancelled: the document changed".to_string()
-            } else {
-                outcome.summary()
-            };
-            this.end_progress(token, summary.clone()).await;
-            if cancelled || !this.is_current(&uri, version) {
-                return;
-            }
-            {
-                let mut docs = lock(&this.state.docs);
-                let Some(d) = docs.get_mut(&uri) else { return };
-                d.plan = Some((version, outcome.diagnostics(), summary));
-            }
-            if this.document(&uri).await.is_some() {
-                this.publish(&uri, version).await;
-            }
-        });
+                .await;
+        }
     }
 
-    async fn begin_progress(&self, uri: &lsp::Url) -> Option<lsp::NumberOrString> {
-        if !self.state.progress_supported.load(Ordering::SeqCst) {
-            return None;
-        }
-        let n = self.state.next_token.fetch_add(1, Ordering::SeqCst);
-        let token = lsp::NumberOrString::String(format!("coplan/plan/{n}"));
-        let created = self
-            .client
-            .send_request::<request::WorkDoneProgressCreate>(lsp::WorkDoneProgressCreateParams {
-                token: token.clone(),
-            })
-            .await;
-        if created.is_err() {
-            return None;
-        }
-        let name = uri
-            .path_segments()
-            .and_then(|mut s| s.next_back())
-            .unwrap_or("task");
+    /// Says that a message was not valid UTF-8 (see the framing guard).
+    async fn invalid_utf8(&self, params: serde_json::Value) {
+        let method = params
+            .get("method")
+            .and_then(serde_json::Value::as_str)
+            .unwrap_or("a message");
         self.client
-            .send_notification::<notification::Progress>(lsp::ProgressParams {
-                token: token.clone(),
-                value: lsp::ProgressParamsValue::WorkDone(lsp::WorkDoneProgress::Begin(
-                    lsp::WorkDoneProgressBegin {
-                        title: format!("Planning {name}"),
-                        cancellable: Some(false),
-                        message: None,
-                        percentage: None,
-                    },
-                )),
-            })
-            .await;
-        Some(token)
-    }
-
-    async fn end_progress(&self, token: Option<lsp::NumberOrString>, message: String) {
-        let Some(token) = token else { return };
-        self.client
-            .send_notification::<notification::Progress>(lsp::ProgressParams {
-                token,
-                value: lsp::ProgressParamsValue::WorkDone(lsp::WorkDoneProgress::End(
-                    lsp::WorkDoneProgressEnd {
-                        message: Some(message),
-                    },
-                )),
-            })
+            .show_message(
+                lsp::MessageType::WARNING,
+                format!("coplan: {method} was not valid UTF-8; each invalid byte sequence was replaced by U+FFFD"),
+            )
             .await;
     }
 
@@ -412,6 +394,10 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         code_lens_provider: Some(lsp::CodeLensOptions {
             resolve_provider: Some(false),
         }),
+        execute_command_provider: Some(lsp::ExecuteCommandOptions {
+            commands: commands::COMMANDS.iter().map(|c| c.to_string()).collect(),
+            work_done_progress_options: Default::default(),
+        }),
         experimental: Some(serde_json::json!({ "coplanGraph": GRAPH_METHOD })),
         ..Default::default()
     }
@@ -441,6 +427,28 @@ impl LanguageServer for Backend {
         self.state
             .progress_supported
             .store(progress, Ordering::SeqCst);
+        let trace = params.trace.is_some_and(|t| t != lsp::TraceValue::Off);
+        self.state.trace.store(trace, Ordering::SeqCst);
+        let caps = &params.capabilities;
+        let workspace = caps.workspace.as_ref();
+        let refresh = workspace
+            .and_then(|w| w.code_lens.as_ref())
+            .and_then(|c| c.refresh_support)
+            .unwrap_or(false);
+        self.state
+            .code_lens_refresh
+            .store(refresh, Ordering::SeqCst);
+        let show = caps
+            .window
+            .as_ref()
+            .and_then(|w| w.show_document.as_ref())
+            .is_some_and(|s| s.support);
+        self.state.show_document.store(show, Ordering::SeqCst);
+        let watch = workspace
+            .and_then(|w| w.did_change_watched_files.as_ref())
+            .and_then(|c| c.dynamic_registration)
+            .unwrap_or(false);
+        self.state.watch_registration.store(watch, Ordering::SeqCst);
         if let Some(options) = &params.initialization_options {
             lock(&self.state.config).update(options);
         }
@@ -451,6 +459,12 @@ impl LanguageServer for Backend {
                 version: Some(env!("CARGO_PKG_VERSION").into()),
             }),
         })
+    }
+
+    async fn initialized(&self, _: lsp::InitializedParams) {
+        if self.state.watch_registration.load(Ordering::SeqCst) {
+            self.register_watchers().await;
+        }
     }
 
     async fn shutdown(&self) -> Result<()> {
@@ -465,20 +479,12 @@ impl LanguageServer for Backend {
     async fn did_open(&self, params: lsp::DidOpenTextDocumentParams) {
         let item = params.text_document;
         let path = item.uri.to_file_path().ok();
-        {
-            let mut docs = lock(&self.state.docs);
-            docs.insert(
-                item.uri.clone(),
-                DocState {
-                    version: item.version,
-                    text: Arc::new(item.text),
-                    path,
-                    analysis: None,
-                    plan: None,
-                    plan_cancel: None,
-                    gate: Arc::default(),
-                },
-            );
+        let old = lock(&self.state.docs).insert(
+            item.uri.clone(),
+            DocState::new(item.version, item.text, path),
+        );
+        if let Some(c) = old.and_then(|d| d.plan_cancel) {
+            c.store(true, Ordering::SeqCst);
         }
         self.schedule_check(item.uri, item.version, std::time::Duration::ZERO);
     }
@@ -486,29 +492,37 @@ impl LanguageServer for Backend {
     async fn did_change(&self, params: lsp::DidChangeTextDocumentParams) {
         let uri = params.text_document.uri;
         let version = params.text_document.version;
-        // Full sync: the last change holds the whole text.
-        let Some(change) = params.content_changes.into_iter().next_back() else {
-            return;
-        };
-        {
+        let enc = self.encoding();
+        let ranged = {
             let mut docs = lock(&self.state.docs);
             let Some(d) = docs.get_mut(&uri) else { return };
             if version <= d.version {
                 return; // reordered or repeated: an older version than we have
             }
+            let (text, ranged) = documents::apply_changes(&d.text, params.content_changes, enc);
             d.version = version;
-            d.text = Arc::new(change.text);
-            d.plan = None;
+            d.text = Arc::new(text);
+            d.invalidate();
             if let Some(c) = d.plan_cancel.take() {
                 c.store(true, Ordering::SeqCst);
             }
+            ranged
+        };
+        if ranged && !self.state.ranged_change_logged.swap(true, Ordering::SeqCst) {
+            self.client
+                .log_message(
+                    lsp::MessageType::WARNING,
+                    "coplan: the client sent ranged changes although the server asked for full-text sync; they are applied as edits",
+                )
+                .await;
         }
         let delay = lock(&self.state.config).debounce;
         self.schedule_check(uri, version, delay);
     }
 
     async fn did_save(&self, params: lsp::DidSaveTextDocumentParams) {
-        self.plan_on_save(params.text_document.uri).await;
+        // The run reports through diagnostics, progress and `coplan/planStatus`.
+        let _ = self.start_plan(params.text_document.uri, true).await;
     }
 
     async fn did_close(&self, params: lsp::DidCloseTextDocumentParams) {
@@ -525,6 +539,23 @@ impl LanguageServer for Backend {
 
     async fn did_change_configuration(&self, params: lsp::DidChangeConfigurationParams) {
         lock(&self.state.config).update(&params.settings);
+    }
+
+    async fn did_change_watched_files(&self, params: lsp::DidChangeWatchedFilesParams) {
+        let relevant = params.changes.iter().any(|c| {
+            let path = c.uri.path();
+            path.ends_with(".toml") || path.ends_with(".urdf")
+        });
+        if relevant {
+            self.recheck_all();
+        }
+    }
+
+    async fn execute_command(
+        &self,
+        params: lsp::ExecuteCommandParams,
+    ) -> Result<Option<serde_json::Value>> {
+        self.run_command(params).await
     }
 
     async fn hover(&self, params: lsp::HoverParams) -> Result<Option<lsp::Hover>> {
@@ -749,7 +780,7 @@ impl LanguageServer for Backend {
                 command: Some(lsp::Command {
                     title: l.title,
                     command: match l.command {
-                        ide::LensCommand::ShowGraph => "coplan.showGraph".into(),
+                        ide::LensCommand::ShowGraph => commands::SHOW_GRAPH.into(),
                     },
                     arguments: Some(vec![serde_json::json!(uri.as_str())]),
                 }),
@@ -758,11 +789,11 @@ impl LanguageServer for Backend {
             .collect();
         let plan = {
             let docs = lock(&self.state.docs);
-            docs.get(&uri).and_then(|d| match &d.plan {
-                Some((v, diags, summary)) if *v == d.version => {
-                    Some((diags.first().map(|x| x.span), summary.clone()))
-                }
-                _ => None,
+            docs.get(&uri).and_then(|d| {
+                d.plan
+                    .as_ref()
+                    .filter(|p| p.version == d.version)
+                    .map(|p| (p.diagnostics.first().map(|x| x.span), p.summary.clone()))
             })
         };
         if let Some((Some(span), summary)) = plan {
@@ -770,7 +801,7 @@ impl LanguageServer for Backend {
                 range: convert::range(&doc, enc, span),
                 command: Some(lsp::Command {
                     title: summary,
-                    command: "coplan.showPlan".into(),
+                    command: commands::SHOW_PLAN.into(),
                     arguments: Some(vec![serde_json::json!(uri.as_str())]),
                 }),
                 data: None,
@@ -780,8 +811,27 @@ impl LanguageServer for Backend {
     }
 }
 
+/// How a session ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ending {
+    /// `shutdown` came before `exit` (or the end of the input): exit code 0.
+    AfterShutdown,
+    /// `exit` or the end of the input without `shutdown`: exit code 1.
+    WithoutShutdown,
+}
+
+impl Ending {
+    /// The process exit code the protocol prescribes.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Ending::AfterShutdown => 0,
+            Ending::WithoutShutdown => 1,
+        }
+    }
+}
+
 /// Serves LSP on `input`/`output` until the client exits.
-pub async fn serve<I, O>(input: I, output: O)
+pub async fn serve<I, O>(input: I, output: O) -> Ending
 where
     I: tokio::io::AsyncRead + Unpin + Send + 'static,
     O: tokio::io::AsyncWrite,
@@ -790,25 +840,33 @@ where
         .custom_method(GRAPH_METHOD, Backend::graph)
         .custom_method(framing::PARSE_ERROR, Backend::parse_error)
         .custom_method(framing::INVALID_REQUEST, Backend::invalid_request)
+        .custom_method(framing::INVALID_UTF8, Backend::invalid_utf8)
+        .custom_method("$/setTrace", Backend::set_trace)
         .finish();
     let (guarded, server_input) = tokio::io::duplex(1 << 16);
-    let guard = tokio::spawn(framing::guard(input, guarded));
+    let session = Arc::new(framing::Session::default());
+    let guard = tokio::spawn(framing::guard(input, guarded, session.clone()));
     Server::new(server_input, output, socket)
         .serve(service)
         .await;
     guard.abort();
+    if session.shutdown.load(Ordering::SeqCst) {
+        Ending::AfterShutdown
+    } else {
+        Ending::WithoutShutdown
+    }
 }
 
 /// Serves LSP over standard input and output (the `coplan-lsp` binary and
 /// `coplanc lsp`).
-pub fn run_stdio() -> std::io::Result<()> {
+pub fn run_stdio() -> std::io::Result<Ending> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
         .build()?;
-    runtime.block_on(serve(tokio::io::stdin(), tokio::io::stdout()));
+    let ending = runtime.block_on(serve(tokio::io::stdin(), tokio::io::stdout()));
     // Reading stdin blocks a thread that would keep a normal shutdown waiting
     // for input that never comes; running plans notice their cancel flag.
     runtime.shutdown_background();
-    Ok(())
+    Ok(ending)
 }

@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     match coplan_lsp::run_stdio() {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(ending) => ExitCode::from(ending.exit_code()),
         Err(e) => {
             eprintln!("coplan-lsp: error: {e}");
             ExitCode::from(2)

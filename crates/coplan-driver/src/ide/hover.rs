@@ -89,12 +89,25 @@ fn frame(doc: &Document, name: &str) -> String {
         return format!("**{name}** — frame (not declared)");
     };
     let f = &ir.frames[id];
+    let env = doc.analysis.environment.as_ref();
     let role = match &f.role {
         FrameRole::World => "the world frame".to_string(),
-        FrameRole::Effector { manipulator } => {
-            format!("tool centre point of manipulator `{manipulator}`")
-        }
-        FrameRole::Object { cell_object } => format!("origin frame of cell object `{cell_object}`"),
+        FrameRole::Effector { manipulator } => match env {
+            Some(e) if !e.has_manipulator(manipulator) => format!(
+                "meant as a manipulator, but `{manipulator}` is not a manipulator of the environment `{}`",
+                e.name
+            ),
+            None => format!("meant as manipulator `{manipulator}` (the environment was not found)"),
+            Some(_) => format!("tool centre point of manipulator `{manipulator}`"),
+        },
+        FrameRole::Object { cell_object } => match env {
+            Some(e) if e.object(cell_object).is_none() => format!(
+                "meant as a cell object, but `{cell_object}` is not an object of the environment `{}`",
+                e.name
+            ),
+            None => format!("meant as cell object `{cell_object}` (the environment was not found)"),
+            Some(_) => format!("origin frame of cell object `{cell_object}`"),
+        },
         FrameRole::NamedFrame { object, .. } => match object {
             Some(o) => format!("named frame of cell object `{o}` (fixed to it)"),
             None => "named frame of a cell object".to_string(),

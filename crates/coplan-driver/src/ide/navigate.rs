@@ -68,6 +68,51 @@ pub enum RenameError {
     /// The new name is already used by another name of the same kind.
     #[error("`{0}` is already used in this task")]
     Taken(String),
+    /// The frame's name binds it to the cell (a manipulator, an object, a
+    /// named frame, the world), and the new name binds nothing there.
+    #[error(
+        "`{name}` is {what} of the cell `{cell}`, and `{new_name}` is not: renaming it in the task would break the task; choose one of {choices}, or rename it in the cell file"
+    )]
+    BoundToCell {
+        /// The frame.
+        name: String,
+        /// What the name is in the cell (`the manipulator`, …).
+        what: &'static str,
+        /// The cell.
+        cell: String,
+        /// The refused new name.
+        new_name: String,
+        /// The names of that kind the cell has, listed.
+        choices: String,
+    },
+}
+
+/// The cell names a cell-bound frame can be renamed to, and what the frame
+/// is in the cell; `None` for frames the task alone positions (and when no
+/// cell was found: then nothing binds the name).
+fn cell_binding(doc: &Document, frame: &str) -> Option<(&'static str, String, Vec<String>)> {
+    use coplan_sema::ir::FrameRole;
+    let ir = doc.analysis.ir.as_ref()?;
+    let env = doc.analysis.environment.as_ref()?;
+    let role = &ir.frames[ir.frame_id(frame)?].role;
+    let (what, names): (&'static str, Vec<String>) = match role {
+        FrameRole::World => ("the world", vec!["Welt".into(), "World".into()]),
+        FrameRole::Effector { .. } => ("a manipulator", env.manipulators.clone()),
+        FrameRole::Object { .. } => (
+            "an object",
+            env.objects.iter().map(|o| o.name.clone()).collect(),
+        ),
+        FrameRole::NamedFrame { .. } => (
+            "a named frame",
+            env.objects
+                .iter()
+                .chain(&env.obstacles)
+                .flat_map(|o| o.frames.iter().map(|f| f.name.clone()))
+                .collect(),
+        ),
+        FrameRole::Auxiliary => return None,
+    };
+    Some((what, env.name.clone(), names))
 }
 
 /// The edits that rename the name at `offset` to `new_name` everywhere.
@@ -86,6 +131,28 @@ pub fn rename(doc: &Document, offset: usize, new_name: &str) -> Result<Vec<TextE
         || new_name == "t"
     {
         return Err(RenameError::Reserved(new_name.to_string()));
+    }
+    if occ.kind == super::NameKind::Frame && new_name != occ.name {
+        if let Some((what, cell, names)) = cell_binding(doc, &occ.name) {
+            if !names.iter().any(|n| n == new_name) {
+                let choices = names
+                    .iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                return Err(RenameError::BoundToCell {
+                    name: occ.name.clone(),
+                    what,
+                    cell,
+                    new_name: new_name.to_string(),
+                    choices: if choices.is_empty() {
+                        "none".into()
+                    } else {
+                        choices
+                    },
+                });
+            }
+        }
     }
     if new_name != occ.name
         && doc

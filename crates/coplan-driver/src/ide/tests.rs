@@ -159,3 +159,75 @@ fn formatting_is_the_fmt_engine() {
     let edits = format(&d).unwrap();
     assert_eq!(edits[0].new_text, crate::format_source(text).unwrap());
 }
+
+#[test]
+fn hover_on_an_object_missing_from_the_cell_says_so() {
+    let text = task("transport").replace("OBJECT   Block", "OBJECT   Klotz");
+    let text = text
+        .replace("-> Block", "-> Klotz")
+        .replace("Transport    : Block", "Transport    : Klotz");
+    let d = doc(&text);
+    assert!(
+        d.diagnostics().iter().any(|x| x.code.code == "CP1012"),
+        "the task must name an object the cell lacks"
+    );
+    let h = hover(&d, at(&text, "Klotz", 0)).unwrap();
+    assert!(
+        h.markdown
+            .contains("not an object of the environment `Zwei_Pumas_mit_Tisch`")
+            && !h.markdown.contains("origin frame of cell object"),
+        "{}",
+        h.markdown
+    );
+    let text = task("transport");
+    let h = hover(&doc(&text), at(&text, "Block", 0)).unwrap();
+    assert!(
+        h.markdown.contains("origin frame of cell object `Block`"),
+        "{}",
+        h.markdown
+    );
+}
+
+#[test]
+fn rename_keeps_cell_bound_frames_bound_to_the_cell() {
+    let text = task("transport");
+    let d = doc(&text);
+    let block = at(&text, "Block", 0);
+    let err = rename(&d, block, "Klotz").unwrap_err();
+    assert!(
+        matches!(
+            &err,
+            RenameError::BoundToCell {
+                what: "an object",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("`Block`"), "{err}");
+    let puma = at(&text, "Puma_1", 0);
+    assert!(matches!(
+        rename(&d, puma, "Arm_1"),
+        Err(RenameError::BoundToCell {
+            what: "a manipulator",
+            ..
+        })
+    ));
+    let welt = at(&text, "Welt", 0);
+    assert!(matches!(
+        rename(&d, welt, "Boden"),
+        Err(RenameError::BoundToCell {
+            what: "the world",
+            ..
+        })
+    ));
+    // To another name the cell binds the same way, the rename goes through.
+    assert_eq!(rename(&d, welt, "World").unwrap().len(), 2);
+    // A name the cell does not know may be renamed to one it knows: the fix.
+    let typo = text
+        .replace("OBJECT   Block", "OBJECT   Blok")
+        .replace("-> Block", "-> Blok")
+        .replace("Transport    : Block", "Transport    : Blok");
+    let d = doc(&typo);
+    assert!(rename(&d, at(&typo, "Blok", 0), "Block").is_ok());
+}

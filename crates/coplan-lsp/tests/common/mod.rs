@@ -213,6 +213,11 @@ impl Client {
     /// `shutdown` + `exit`, then waits for the process.
     pub fn shutdown(mut self) -> std::process::ExitStatus {
         let _ = self.call("shutdown", Value::Null);
+        self.exit()
+    }
+
+    /// `exit` (with or without a `shutdown` before it), then waits for the process.
+    pub fn exit(mut self) -> std::process::ExitStatus {
         self.notify("exit", Value::Null);
         let deadline = Instant::now() + TIMEOUT;
         loop {

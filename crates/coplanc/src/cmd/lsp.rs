@@ -11,6 +11,8 @@ pub struct Args {
 }
 
 pub fn run(_ctx: &Context, _args: Args) -> anyhow::Result<Status> {
-    coplan_lsp::run_stdio()?;
-    Ok(Status::Clean)
+    Ok(match coplan_lsp::run_stdio()? {
+        coplan_lsp::Ending::AfterShutdown => Status::Clean,
+        coplan_lsp::Ending::WithoutShutdown => Status::Errors,
+    })
 }

@@ -1,0 +1,344 @@
+//! What real clients send and expect, over stdio: watched cell files,
+//! commands, code-lens refresh, `null` params, exit codes, one analysis per
+//! version, ranged changes, invalid UTF-8, hover and rename of cell-bound
+//! names.
+
+mod common;
+
+use std::path::Path;
+
+use common::{Client, pos, task, task_uri};
+use serde_json::{Value, json};
+
+fn caps() -> Value {
+    json!({
+        "window": {"workDoneProgress": true},
+        "workspace": {
+            "codeLens": {"refreshSupport": true},
+            "didChangeWatchedFiles": {"dynamicRegistration": true}
+        },
+        "textDocument": {"hover": {"contentFormat": ["markdown"]}}
+    })
+}
+
+fn started() -> Client {
+    let mut c = Client::server();
+    c.initialize(caps(), json!({"debounceMs": 10, "planTimeBudgetMs": 20000}));
+    c
+}
+
+fn codes(diags: &[Value]) -> Vec<String> {
+    diags
+        .iter()
+        .filter_map(|d| d["code"].as_str().map(str::to_string))
+        .collect()
+}
+
+fn file_uri(path: &Path) -> String {
+    format!("file://{}", path.display())
+}
+
+fn shipped_cell(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../robots/cells/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+#[test]
+fn editing_a_cell_rechecks_the_open_tasks_that_use_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let cell_path = dir.path().join("Zwei_Pumas_mit_Tisch.toml");
+    let cell = shipped_cell("Zwei_Pumas_mit_Tisch");
+    std::fs::write(&cell_path, &cell).unwrap();
+    let task_path = dir.path().join("transport.coplan");
+    std::fs::write(&task_path, task("transport")).unwrap();
+    let uri = file_uri(&task_path);
+
+    let c = started();
+    let registration = c.wait_for("the watcher registration", |m| {
+        m["method"] == "client/registerCapability"
+    });
+    let reg = &registration["params"]["registrations"][0];
+    assert_eq!(reg["method"], "workspace/didChangeWatchedFiles");
+    let globs: Vec<&str> = reg["registerOptions"]["watchers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|w| w["globPattern"].as_str())
+        .collect();
+    assert!(globs.contains(&"**/*.toml"), "{globs:?}");
+
+    c.open(&uri, 1, &task("transport"));
+    let before = c.diagnostics(&uri, 1);
+    assert!(
+        !codes(&before).contains(&"CP1012".to_string()),
+        "{before:?}"
+    );
+    let first = c.messages().len();
+
+    // The cell next to the task loses the task's object.
+    std::fs::write(
+        &cell_path,
+        cell.replace("name = \"Block\"", "name = \"Klotz\""),
+    )
+    .unwrap();
+    c.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({"changes": [{"uri": file_uri(&cell_path), "type": 2}]}),
+    );
+    let after = c.wait_for("diagnostics after the cell changed", |m| {
+        m["method"] == "textDocument/publishDiagnostics"
+            && m["params"]["uri"] == uri.as_str()
+            && m["params"]["diagnostics"]
+                .as_array()
+                .is_some_and(|d| codes(d).contains(&"CP1012".to_string()))
+    });
+    assert_eq!(after["params"]["version"], 1);
+    assert!(c.messages().len() > first);
+}
+
+#[test]
+fn commands_plan_show_the_plan_and_the_graph_and_lenses_refresh() {
+    let mut c = Client::server();
+    let init = c.initialize(caps(), json!({"debounceMs": 10, "planTimeBudgetMs": 20000}));
+    let commands = init["capabilities"]["executeCommandProvider"]["commands"].clone();
+    for name in ["coplan.showGraph", "coplan.showPlan", "coplan.planNow"] {
+        assert!(
+            commands.as_array().unwrap().iter().any(|x| x == name),
+            "{name} missing: {commands}"
+        );
+    }
+    let uri = task_uri("stange");
+    c.open(&uri, 1, &task("stange"));
+    c.diagnostics(&uri, 1);
+
+    let none = c.call(
+        "workspace/executeCommand",
+        json!({"command": "coplan.showPlan", "arguments": [uri]}),
+    );
+    assert!(none.is_null(), "no plan yet: {none}");
+
+    let graph = c.call(
+        "workspace/executeCommand",
+        json!({"command": "coplan.showGraph", "arguments": [uri]}),
+    );
+    assert!(graph["svg"].as_str().unwrap().contains("<svg"), "{graph}");
+    assert_eq!(graph["task"], "Stange");
+
+    let planned = c.call(
+        "workspace/executeCommand",
+        json!({"command": "coplan.planNow", "arguments": [uri]}),
+    );
+    assert_eq!(planned["state"], "done", "{planned}");
+    assert_eq!(planned["ok"], true, "{planned}");
+    assert_eq!(planned["version"], 1);
+    let summary = planned["summary"].as_str().unwrap().to_string();
+    assert!(summary.starts_with("planned in "), "{summary}");
+
+    let started = c.wait_for("planStatus planning", |m| {
+        m["method"] == "coplan/planStatus" && m["params"]["state"] == "planning"
+    });
+    assert_eq!(started["params"]["uri"], uri.as_str());
+    let done = c.wait_for("planStatus done", |m| {
+        m["method"] == "coplan/planStatus" && m["params"]["state"] == "done"
+    });
+    assert_eq!(done["params"]["summary"], summary.as_str());
+    c.wait_for("a code-lens refresh", |m| {
+        m["method"] == "workspace/codeLens/refresh"
+    });
+
+    let shown = c.call(
+        "workspace/executeCommand",
+        json!({"command": "coplan.showPlan", "arguments": [uri]}),
+    );
+    assert_eq!(shown["summary"], summary.as_str());
+    c.wait_for("the outcome as a message", |m| {
+        m["method"] == "window/showMessage" && m["params"]["message"] == summary.as_str()
+    });
+    let lenses = c.call(
+        "textDocument/codeLens",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    assert!(
+        lenses
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|l| l["command"]["command"] == "coplan.showPlan"
+                && l["command"]["title"] == summary.as_str()),
+        "{lenses}"
+    );
+
+    let bad = c.request(
+        "workspace/executeCommand",
+        json!({"command": "coplan.nothing", "arguments": [uri]}),
+    );
+    assert_eq!(bad["error"]["code"], -32602, "{bad}");
+    let bad = c.request(
+        "workspace/executeCommand",
+        json!({"command": "coplan.showGraph", "arguments": []}),
+    );
+    assert_eq!(bad["error"]["code"], -32602, "{bad}");
+}
+
+#[test]
+fn shutdown_with_null_params_is_accepted_and_exit_codes_follow_the_protocol() {
+    let mut c = Client::server();
+    c.initialize(json!({}), Value::Null);
+    c.send(&json!({"jsonrpc": "2.0", "id": 99, "method": "shutdown", "params": null}));
+    let r = c.wait_for("the shutdown response", |m| m["id"] == 99);
+    assert!(r.get("error").is_none(), "{r}");
+    assert_eq!(c.exit().code(), Some(0));
+
+    let mut c = Client::server();
+    c.initialize(json!({}), Value::Null);
+    assert_eq!(c.exit().code(), Some(1), "exit without shutdown");
+}
+
+#[test]
+fn the_requests_an_editor_sends_on_open_share_one_analysis() {
+    let mut c = Client::server();
+    let _ = c.call(
+        "initialize",
+        json!({"processId": null, "rootUri": null, "capabilities": caps(), "trace": "verbose",
+               "initializationOptions": {"debounceMs": 0}}),
+    );
+    c.notify("initialized", json!({}));
+    // About half a megabyte: the shipped task with many comment lines.
+    let mut text = task("transport");
+    let filler = "# a comment line that makes the task large enough to take time to analyse\n";
+    while text.len() < 500_000 {
+        text.push_str(filler);
+    }
+    let uri = task_uri("transport");
+    c.open(&uri, 1, &text);
+    let mut ids = Vec::new();
+    for method in [
+        "textDocument/semanticTokens/full",
+        "textDocument/documentSymbol",
+        "textDocument/foldingRange",
+        "textDocument/codeLens",
+    ] {
+        c.send(
+            &json!({"jsonrpc": "2.0", "id": 1000 + ids.len(), "method": method,
+                       "params": {"textDocument": {"uri": uri}}}),
+        );
+        ids.push(1000 + ids.len());
+    }
+    for id in ids {
+        let r = c.wait_for("a response", |m| m["id"] == id);
+        assert!(r.get("error").is_none(), "{r}");
+    }
+    c.diagnostics(&uri, 1);
+    let analyses = c
+        .messages()
+        .iter()
+        .filter(|m| {
+            m["method"] == "$/logTrace"
+                && m["params"]["message"]
+                    .as_str()
+                    .is_some_and(|s| s.starts_with("analysed ") && s.contains(" v1 "))
+        })
+        .count();
+    assert_eq!(analyses, 1, "one analysis of version 1");
+}
+
+#[test]
+fn a_ranged_change_edits_the_text_instead_of_replacing_it() {
+    let c = started();
+    let uri = task_uri("transport");
+    let text = task("transport");
+    c.open(&uri, 1, &text);
+    assert!(c.diagnostics(&uri, 1).iter().all(|d| d["severity"] != 1));
+    // Replace the `1` of `Greifpunkt_1 : FIXED` by `l`.
+    let mut at = pos(&text, "Greifpunkt_1 : FIXED", 0);
+    at["character"] = json!(at["character"].as_u64().unwrap() + 11);
+    let end = json!({"line": at["line"], "character": at["character"].as_u64().unwrap() + 1});
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2},
+               "contentChanges": [{"range": {"start": at, "end": end}, "text": "l"}]}),
+    );
+    let diags = c.diagnostics(&uri, 2);
+    let cs = codes(&diags);
+    assert!(cs.contains(&"CP1003".to_string()), "{diags:?}");
+    assert!(
+        cs.iter().all(|code| !code.starts_with("CP0")),
+        "no syntax error: the text was edited, not replaced: {diags:?}"
+    );
+    let d = diags.iter().find(|d| d["code"] == "CP1003").unwrap();
+    assert_eq!(d["range"]["start"]["line"], at["line"]);
+    c.wait_for("a log line about ranged changes", |m| {
+        m["method"] == "window/logMessage"
+            && m["params"]["message"]
+                .as_str()
+                .is_some_and(|s| s.contains("ranged changes"))
+    });
+}
+
+#[test]
+fn a_document_with_invalid_utf8_opens_with_replacement_characters_and_a_warning() {
+    let c = started();
+    let uri = task_uri("transport");
+    let text = task("transport").replacen("# ", "# \u{1}BAD ", 1);
+    let open = json!({"jsonrpc": "2.0", "method": "textDocument/didOpen",
+        "params": {"textDocument": {"uri": uri, "languageId": "coplan", "version": 1, "text": text}}})
+    .to_string();
+    // Two bytes that are no UTF-8 where the marker is.
+    let body = open.replace("\\u0001BAD", "\u{1}BAD").into_bytes();
+    let marker = body.windows(4).position(|w| w == b"\x01BAD").unwrap();
+    let mut body = body;
+    body.splice(marker..marker + 1, [0xff, 0xfe]);
+    let mut framed = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
+    framed.extend_from_slice(&body);
+    c.send_raw(&framed);
+    let diags = c.diagnostics(&uri, 1);
+    assert!(
+        diags.iter().all(|d| d["severity"] != 1),
+        "the bytes were in a comment: {diags:?}"
+    );
+    c.wait_for("a warning about UTF-8", |m| {
+        m["method"] == "window/showMessage"
+            && m["params"]["message"]
+                .as_str()
+                .is_some_and(|s| s.contains("textDocument/didOpen") && s.contains("UTF-8"))
+    });
+}
+
+#[test]
+fn hover_and_rename_respect_what_the_cell_binds() {
+    let mut c = started();
+    let uri = task_uri("transport");
+    let text = task("transport")
+        .replace("OBJECT   Block", "OBJECT   Klotz")
+        .replace("-> Block", "-> Klotz")
+        .replace("Transport    : Block", "Transport    : Klotz");
+    c.open(&uri, 1, &text);
+    assert!(codes(&c.diagnostics(&uri, 1)).contains(&"CP1012".to_string()));
+    let h = c.call(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": uri}, "position": pos(&text, "Klotz", 0)}),
+    );
+    let md = h["contents"]["value"].as_str().unwrap();
+    assert!(md.contains("is not an object of the environment"), "{md}");
+    assert!(!md.contains("origin frame of cell object"), "{md}");
+
+    let r = c.request(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": uri}, "position": pos(&text, "Puma_1", 0), "newName": "Arm"}),
+    );
+    let msg = r["error"]["message"].as_str().unwrap_or_default();
+    assert!(msg.contains("manipulator") && msg.contains("cell"), "{r}");
+    // Renaming the unknown object to the cell's object is the fix.
+    let r = c.call(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": uri}, "position": pos(&text, "Klotz", 0), "newName": "Block"}),
+    );
+    assert_eq!(
+        r["changes"][uri.as_str()].as_array().unwrap().len(),
+        4,
+        "{r}"
+    );
+}
