@@ -61,6 +61,7 @@ export XDG_CONFIG_HOME="$tmp/xdg/config" XDG_DATA_HOME="$tmp/xdg/data" XDG_CACHE
 
 cp "$repo/tasks/invalid/unknown_function.coplan" "$workspace/unknown_function.coplan"
 cp "$repo/tasks/stange.coplan" "$workspace/stange.coplan"
+: >"$workspace/scratch.coplan"
 
 cs_pid=""
 cleanup() {
@@ -98,11 +99,18 @@ timeout 60 "$CODE_SERVER" --config "$tmp/code-server.yaml" --user-data-dir "$use
   --extensions-dir "$extensions" --list-extensions 2>/dev/null | grep -qx 'coplan.coplan' ||
   { log "coplan.coplan is not installed"; cat "$tmp/install-extension.log" >&2; exit 1; }
 
+# The two paths are machine-overridable settings: in a remote window (code-server's
+# extension host is remote to the browser) VS Code takes them from the remote
+# machine's settings (Machine/settings.json), not from the user's.
+mkdir -p "$user_data/Machine"
 node -e '
-const [file, lsp, cli] = process.argv.slice(1);
-require("fs").writeFileSync(file, JSON.stringify({
+const fs = require("fs");
+const [user, machine, lsp, cli] = process.argv.slice(1);
+fs.writeFileSync(machine, JSON.stringify({
   "coplan.server.path": lsp,
-  "coplan.cli.path": cli,
+  "coplan.cli.path": cli
+}, null, 2));
+fs.writeFileSync(user, JSON.stringify({
   "coplan.planTimeBudgetMs": 60000,
   "security.workspace.trust.enabled": false,
   "workbench.startupEditor": "none",
@@ -116,10 +124,14 @@ require("fs").writeFileSync(file, JSON.stringify({
   "update.mode": "none",
   "editor.minimap.enabled": false,
   "editor.quickSuggestions": { "other": false, "comments": false, "strings": false },
+  "editor.suggestOnTriggerCharacters": false,
+  "editor.acceptSuggestionOnEnter": "off",
+  "editor.parameterHints.enabled": false,
+  "editor.hover.enabled": false,
   "files.autoSave": "off",
   "git.enabled": false
 }, null, 2));
-' "$user_data/User/settings.json" "$COPLAN_LSP" "$COPLANC"
+' "$user_data/User/settings.json" "$user_data/Machine/settings.json" "$COPLAN_LSP" "$COPLANC"
 
 port="$(node -e 'const s=require("net").createServer();s.listen(0,"127.0.0.1",()=>{console.log(s.address().port);s.close()})')"
 log "code-server on 127.0.0.1:$port"

@@ -3,6 +3,9 @@
 //  1. the Problems panel lists the broken task's diagnostic with its code,
 //  2. "Coplan: Show Graph" opens a webview whose frame contains an <svg>,
 //  3. after saving the plannable task the status bar shows "coplan: planned …".
+//  4. "Coplan: Plan Now" and "Coplan: Check" report their outcome,
+//  5. typing a relation into an empty task indents it in the canonical layout
+//     (language-configuration.json: on-enter and indentation rules).
 // Every wait has a timeout; a failure takes a screenshot.
 //
 //   node e2e.mjs --url URL --workspace DIR --screenshots DIR --profile DIR
@@ -26,6 +29,7 @@ const BROKEN = 'unknown_function.coplan';
 const BROKEN_CODE = 'CP2010';
 const PLANNABLE = 'stange.coplan';
 const PLANNABLE_TASK = 'Stange';
+const SCRATCH = 'scratch.coplan';
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 
 const results = [];
@@ -208,6 +212,68 @@ async function main() {
       const saved = fs.readFileSync(path.join(args.workspace, PLANNABLE), 'utf8');
       if (!saved.includes('# saved by the end-to-end test')) throw new Error('the file on disk was not saved');
       await screenshot('planned');
+    });
+
+    await step('"Coplan: Plan Now" shows the outcome', async () => {
+      await runCommand('Coplan: Plan Now');
+      const toast = page.locator('.notifications-toasts .notification-toast', { hasText: /Coplan: stange\.coplan.*planned in \d/ }).first();
+      await toast.waitFor({ state: 'visible', timeout: 120_000 });
+      log(`notification: ${((await toast.textContent()) ?? '').trim().slice(0, 120)}`);
+    });
+
+    await step('"Coplan: Check" runs coplanc check', async () => {
+      await runCommand('Coplan: Check');
+      const toast = page.locator('.notifications-toasts .notification-toast', { hasText: `Coplan: check ${PLANNABLE}: ok` }).first();
+      await toast.waitFor({ state: 'visible', timeout: 60_000 });
+    });
+
+    await step('Enter indents a relation in the canonical layout', async () => {
+      await openFromExplorer(SCRATCH);
+      const editor = page.locator('.editor-instance .monaco-editor .view-lines').first();
+      await editor.click({ timeout: 10_000 });
+      // Typed as a user would, with a short pause before Enter (VS Code tokenizes
+      // asynchronously, and the indentation rules read the line's tokens); only
+      // TERMINATION is indented by hand (Tab).
+      const keys = [
+        'RELATIONS:', 'Enter',
+        'Bahn :', 'Enter',
+        'LINEAR_INTERPOLATED :', 'Enter',
+        '(1, 2, 3, 4, 5, 6)', 'Enter',
+        'END_INTERPOLATED', 'Enter',
+        'Halten : FIXED : (0, 0, 0, 0, 0, 0)', 'Enter',
+        'Tab', 'TERMINATION:', 'Enter',
+        'Fertig : FORCE(TZ) > 3 N', 'Enter',
+        'Blockiert : FORCE(TX) > 5 N',
+      ];
+      for (const k of keys) {
+        if (k === 'Enter' || k === 'Tab') {
+          await page.waitForTimeout(300);
+          await page.keyboard.press(k);
+        } else {
+          await page.keyboard.type(k, { delay: 20 });
+        }
+      }
+      await page.keyboard.press('Control+S');
+      const expected = [
+        'RELATIONS:',
+        '  Bahn :',
+        '    LINEAR_INTERPOLATED :',
+        '      (1, 2, 3, 4, 5, 6)',
+        '    END_INTERPOLATED',
+        '  Halten : FIXED : (0, 0, 0, 0, 0, 0)',
+        '    TERMINATION:',
+        '      Fertig : FORCE(TZ) > 3 N',
+        '      Blockiert : FORCE(TX) > 5 N',
+      ].join('\n');
+      const file = path.join(args.workspace, SCRATCH);
+      await page
+        .locator('.tabs-container .tab.dirty', { hasText: SCRATCH })
+        .first()
+        .waitFor({ state: 'detached', timeout: 20_000 });
+      const text = fs.readFileSync(file, 'utf8');
+      if (text.replace(/\s+$/, '') !== expected) {
+        throw new Error(`the typed task is laid out as\n${text}\ninstead of\n${expected}`);
+      }
     });
   } finally {
     await context.close().catch(() => undefined);
