@@ -16,14 +16,28 @@
 (interpolation_constraint
   end: (interpolation_end) @indent.branch)
 
-(argument_list
-  ")" @indent.branch @indent.end)
+; A literal or argument list that spans lines: its closing parenthesis goes
+; back to the opening line's level, and the line after it is indented by what
+; follows (@indent.end). Only for such multi-line lists: after a one-line
+; `(…)` the line below is indented by the enclosing relation and section, also
+; at the end of the file, where no node follows.
+((argument_list
+  ")" @indent.branch @indent.end) @_multi_line
+  (#match? @_multi_line "\n"))
 
-(pose_literal
-  ")" @indent.branch @indent.end)
+((pose_literal
+  ")" @indent.branch @indent.end) @_multi_line
+  (#match? @_multi_line "\n"))
 
-(vector_literal
-  ")" @indent.branch @indent.end)
+((vector_literal
+  ")" @indent.branch @indent.end) @_multi_line
+  (#match? @_multi_line "\n"))
+
+; A constraint that ends in `AND`/`OR` while its right side is not typed yet
+; is an ERROR: the next line continues the constraint, one level in.
+((ERROR
+  ["AND" "OR"] .) @indent.begin
+  (#set! indent.immediate 1))
 
 [
   (argument_list)
