@@ -443,7 +443,7 @@ check('7. the code lens above GRAPH: runs coplan.showGraph client-side', functio
   assert(vim.fn.readfile(path, '', 1)[1]:match('<'), 'lens graph file is empty')
 end)
 
-check('   the plan lens runs coplan.showPlan (server answer)', function()
+check('   the plan lens runs coplan.showPlan client-side (the outcome, and whether it is stale)', function()
   local row
   for _, l in ipairs(vim.lsp.codelens.get(sbuf)) do
     if l.command and l.command.command == 'coplan.showPlan' then
@@ -457,7 +457,14 @@ check('   the plan lens runs coplan.showPlan (server answer)', function()
   local n = wait_for(20000, 'the showPlan notification', function()
     return notes[mark + 1]
   end)
-  assert(n.msg:match('planned'), 'showPlan said ' .. n.msg)
+  assert(n.msg:match('planned') and not n.msg:match('before the last change'), 'showPlan said ' .. n.msg)
+  -- after an edit the outcome belongs to an older version
+  vim.api.nvim_buf_set_lines(sbuf, -1, -1, false, { '# edited' })
+  mark = #notes
+  vim.lsp.commands['coplan.showPlan']({ arguments = { vim.uri_from_bufnr(sbuf) } }, { bufnr = sbuf })
+  n = notes[mark + 1]
+  vim.api.nvim_buf_set_lines(sbuf, -2, -1, false, {})
+  assert(n and n.msg:match('before the last change'), 'after an edit showPlan said ' .. vim.inspect(n))
 end)
 
 check(':CoplanBuild writes the controller programs', function()
@@ -603,7 +610,7 @@ check('doc/coplan.txt: :helptags succeeds and :help coplan finds it', function()
   vim.cmd('helpclose')
 end)
 
-check('Nvim 0.10 path: vim.lsp.start from the FileType autocmd', function()
+check('Nvim 0.10 path: vim.lsp.start from FileType; plan outcome from $/progress alone', function()
   vim.lsp.enable('coplan', false)
   for _, c in ipairs(vim.lsp.get_clients({ name = 'coplan' })) do
     c:stop(true)
@@ -628,6 +635,21 @@ check('Nvim 0.10 path: vim.lsp.start from the FileType autocmd', function()
     wait_for(20000, expected_diag .. ' through the 0.10 path', function()
       return vim.list_contains(lsp_diagnostics(b), expected_diag)
     end)
+    -- a server without coplan/planStatus: the outcome comes from $/progress
+    local client = coplan.client(b)
+    client.handlers['coplan/planStatus'] = function() end
+    vim.cmd.edit(vim.fn.fnameescape(copy(stange, dir .. '/legacy_stange.coplan')))
+    local sb = vim.api.nvim_get_current_buf()
+    wait_for(20000, 'the client on legacy_stange.coplan', function()
+      return coplan.client(sb) == client
+    end)
+    vim.cmd('silent write')
+    local p = wait_for(60000, 'the plan outcome from $/progress', function()
+      local st = vim.b[sb].coplan_plan
+      return type(st) == 'table' and st.state == 'done' and st
+    end)
+    assert(p.uri == nil and p.ok == true and p.summary:match('^planned in'), 'from $/progress: ' .. vim.inspect(p))
+    assert(coplan.status(sb):match('^coplan: planned'), 'status() ' .. coplan.status(sb))
   end)
   rawset(vim.lsp, 'config', cfg)
   rawset(vim.lsp, 'enable', en)

@@ -128,12 +128,14 @@ local function set_plan(buf, status)
   vim.cmd.redrawstatus({ bang = true })
 end
 
-local function announce(status)
+local function announce(status, buf)
   if not config.options.notify_plan or status.state ~= 'done' then
     return
   end
-  local name = status.uri and vim.fn.fnamemodify(vim.uri_to_fname(status.uri), ':t') or ''
-  notify(name .. ': ' .. (status.summary or ''), status.ok == false and vim.log.levels.WARN or nil)
+  local file = type(status.uri) == 'string' and vim.uri_to_fname(status.uri)
+    or (buf and vim.api.nvim_buf_get_name(buf)) or ''
+  notify(vim.fn.fnamemodify(file, ':t') .. ': ' .. (status.summary or ''),
+    status.ok == false and vim.log.levels.WARN or nil)
 end
 
 --- Handler of the server notification `coplan/planStatus`
@@ -147,7 +149,7 @@ function M.on_plan_status(_, params, ctx)
   end
   local buf = buf_of_uri(params.uri)
   set_plan(buf, params)
-  announce(params)
+  announce(params, buf)
   if params.state ~= 'planning' and buf then
     M.refresh_lenses(buf)
   end
@@ -183,7 +185,7 @@ local function on_progress(ev)
         local msg = value.message or ''
         local status = { state = 'done', ok = msg:match('^planned') ~= nil, summary = msg }
         set_plan(b, status)
-        announce(status)
+        announce(status, b)
         M.refresh_lenses(b)
       end
     end
@@ -300,7 +302,7 @@ function M.plan(opts)
       if type(result) == 'table' then
         if not plan_status_clients[client.id] then
           set_plan(buf, result)
-          announce(result)
+          announce(result, buf)
         end
         M.refresh_lenses(buf)
       end
@@ -310,26 +312,26 @@ function M.plan(opts)
     end, buf)
 end
 
---- The lens command `coplan.showPlan`: the server's last plan (or, from an
---- older server, the last outcome seen here), in a notification.
+--- The version of `buf` the client last sent to the server.
+local function buf_version(buf)
+  return vim.lsp.util.buf_versions[buf]
+end
+
+--- The lens command `coplan.showPlan`, answered here (as VS Code does in its
+--- middleware, the server command is not called, so its own message does not
+--- appear twice): the last outcome from coplan/planStatus in a notification.
 function M.show_plan(uri, buf)
   buf = buf or buf_of_uri(uri) or vim.api.nvim_get_current_buf()
-  local client = M.client(buf)
-  local supported = client and client.server_capabilities.executeCommandProvider
-  supported = type(supported) == 'table'
-    and vim.list_contains(supported.commands or {}, 'coplan.showPlan')
-  if not supported then
-    notify(format_plan(vim.b[buf].coplan_plan))
+  local p = vim.b[buf].coplan_plan
+  if type(p) ~= 'table' then
+    notify('not planned yet: save the task or run :CoplanPlan')
     return
   end
-  request(client, 'workspace/executeCommand',
-    { command = 'coplan.showPlan', arguments = { uri or current_uri(buf) } }, function(err, result)
-      if err then
-        notify(tostring(err.message), vim.log.levels.ERROR)
-        return
-      end
-      notify(format_plan(result ~= vim.NIL and result or vim.b[buf].coplan_plan))
-    end, buf)
+  local text = format_plan(p)
+  if p.version and p.version ~= vim.NIL and p.version ~= buf_version(buf) then
+    text = text .. ' (before the last change)'
+  end
+  notify(text, p.ok == false and vim.log.levels.WARN or nil)
 end
 
 -- ------------------------------------------------------------ CLI commands
