@@ -169,8 +169,12 @@ class CoplanExtension {
         }
       }),
       client.onDidChangeState((e) => {
-        if (e.newState === State.Stopped && this.client === client) {
+        if (this.client !== client) return;
+        if (e.newState === State.Stopped) {
           this.render({ text: '$(error) coplan: server stopped', tooltip: 'The coplan language server stopped. Run "Coplan: Restart Language Server".', outcome: 'failed' });
+        } else if (e.newState === State.Running && e.oldState !== State.Running) {
+          // Restarted by the client after a crash.
+          this.render(this.tracker.current());
         }
       }),
     );

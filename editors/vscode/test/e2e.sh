@@ -145,7 +145,8 @@ cs_pid=$!
 log "driving Chromium"
 timeout "$E2E_TIMEOUT" node "$here/e2e/e2e.mjs" \
   --url "http://127.0.0.1:$port/?folder=$workspace" \
-  --workspace "$workspace" --screenshots "$shots" --profile "$tmp/chromium-profile"
+  --workspace "$workspace" --screenshots "$shots" --profile "$tmp/chromium-profile" \
+  --machine-settings "$user_data/Machine/settings.json"
 # The client registers the server's commands; the extension must not register
 # them again ("command 'coplan.showGraph' already exists"), and must not fail.
 if grep -rhE "already exists|Activating extension 'coplan.coplan' failed|coplan.*(Error|error):" \

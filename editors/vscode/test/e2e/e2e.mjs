@@ -5,10 +5,12 @@
 //  3. after saving the plannable task the status bar shows "coplan: planned …".
 //  4. "Coplan: Plan Now" and "Coplan: Check" report their outcome,
 //  5. typing a relation into an empty task indents it in the canonical layout
-//     (language-configuration.json: on-enter and indentation rules).
+//     (language-configuration.json: on-enter and indentation rules),
+//  6. a server path that is wrong (changed while running) restarts the client
+//     into an error with an "Open Settings" button.
 // Every wait has a timeout; a failure takes a screenshot.
 //
-//   node e2e.mjs --url URL --workspace DIR --screenshots DIR --profile DIR
+//   node e2e.mjs --url URL --workspace DIR --screenshots DIR --profile DIR --machine-settings FILE
 import * as fs from 'node:fs';
 import * as path from 'node:path';
 import { chromium } from 'playwright-core';
@@ -18,7 +20,7 @@ const args = Object.fromEntries(
     .slice(2)
     .reduce((acc, a, i, all) => (a.startsWith('--') ? [...acc, [a.slice(2), all[i + 1]]] : acc), []),
 );
-for (const k of ['url', 'workspace', 'screenshots', 'profile']) {
+for (const k of ['url', 'workspace', 'screenshots', 'profile', 'machine-settings']) {
   if (!args[k]) {
     console.error(`e2e.mjs: --${k} is required`);
     process.exit(2);
@@ -274,6 +276,19 @@ async function main() {
       if (text.replace(/\s+$/, '') !== expected) {
         throw new Error(`the typed task is laid out as\n${text}\ninstead of\n${expected}`);
       }
+    });
+
+    await step('a wrong coplan.server.path gives an error with "Open Settings"', async () => {
+      const file = args['machine-settings'];
+      const settings = JSON.parse(fs.readFileSync(file, 'utf8'));
+      settings['coplan.server.path'] = '/nonexistent/coplan-lsp';
+      fs.writeFileSync(file, JSON.stringify(settings, null, 2));
+      const toast = page
+        .locator('.notifications-toasts .notification-toast', { hasText: 'coplan.server.path is "/nonexistent/coplan-lsp", which is not an executable file' })
+        .first();
+      await toast.waitFor({ state: 'visible', timeout: 60_000 });
+      await toast.locator('.monaco-button', { hasText: 'Open Settings' }).first().waitFor({ state: 'visible', timeout: 10_000 });
+      await page.locator('.statusbar-item', { hasText: 'coplan: no language server' }).first().waitFor({ state: 'visible', timeout: 20_000 });
     });
   } finally {
     await context.close().catch(() => undefined);
