@@ -585,6 +585,13 @@ check('8. typing a task: indent after RELATIONS:, constraints, TERMINATION:, END
   vim.fn.writefile(got, file)
   local res = vim.system({ coplanc, '--color', 'never', 'fmt', '--check', file }, { text = true }):wait(60000)
   assert(res.code == 0, 'coplanc fmt --check: ' .. (res.stdout or '') .. (res.stderr or ''))
+  -- a one-line relation that goes on after AND: one level in, where fmt puts `GOAL`
+  vim.api.nvim_buf_set_lines(b, 0, -1, false, { 'RELATIONS:' })
+  keys = vim.api.nvim_replace_termcodes('Go' .. 'Transport : START : (0, 0, 0, 0, 0, 0) AND<CR>'
+    .. 'GOAL : (1, 0, 0, 0, 0, 0)<Esc>', true, false, true)
+  vim.api.nvim_feedkeys(keys, 'ntx', false)
+  got = lines_of(b)
+  assert(got[3] == '    GOAL : (1, 0, 0, 0, 0, 0)', 'after `Name : … AND`: ' .. vim.inspect(got))
   vim.cmd('bwipeout!')
 end)
 

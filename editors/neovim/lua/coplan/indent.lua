@@ -1,8 +1,9 @@
 -- Indentation in the canonical layout of `coplanc fmt`: section keywords at
 -- column 0, one 'shiftwidth' more after a line ending with `:` (a section, a
--- relation name, `START :`-less interpolation headers, `TERMINATION:`) or an
--- opening bracket, otherwise the previous line's indent. `END_…` goes back to
--- its `…_INTERPOLATED` line, `TERMINATION:` to one level inside its relation.
+-- relation name, `LINEAR_INTERPOLATED :`, `TERMINATION:`), an opening bracket
+-- or a `Name : … AND`/`OR`, otherwise the previous line's indent. `END_…`
+-- goes back to its `…_INTERPOLATED` line, `TERMINATION:` to one level inside
+-- its relation.
 local M = {}
 
 local sections = {
@@ -13,6 +14,9 @@ local sections = {
   GLOBAL_CONSTRAINT = true,
   TERMINATION_CONDITIONS = true,
 }
+
+-- Words that begin an elementary constraint with `:` (not a relation name).
+local constraint_keywords = { START = true, GOAL = true, ZIEL = true, FIXED = true, TERMINATION = true }
 
 local function code(line)
   -- `#` starts a comment anywhere (the language has no strings)
@@ -91,6 +95,13 @@ function M.get(lnum)
   local ind = vim.fn.indent(plnum)
   local text = code(prev)
   if text:match(':$') or text:match('[%(%[]$') then
+    return ind + sw
+  end
+  -- `Name : A AND` continues one level in, where `coplanc fmt` puts the
+  -- constraints of a multi-line relation (not after `START : … AND`)
+  local name = text:match('^%s*([^%s:#]+)%s*:')
+  if name and not constraint_keywords[name] and not name:match('_INTERPOLATED$')
+    and (text:match('%f[%w_]AND$') or text:match('%f[%w_]OR$')) then
     return ind + sw
   end
   return ind
