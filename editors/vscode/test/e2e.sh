@@ -143,16 +143,20 @@ setsid "$CODE_SERVER" --config "$tmp/code-server.yaml" --bind-addr "127.0.0.1:$p
 cs_pid=$!
 
 log "driving Chromium"
+browser_status=0
 timeout "$E2E_TIMEOUT" node "$here/e2e/e2e.mjs" \
   --url "http://127.0.0.1:$port/?folder=$workspace" \
   --workspace "$workspace" --screenshots "$shots" --profile "$tmp/chromium-profile" \
-  --machine-settings "$user_data/Machine/settings.json"
+  --machine-settings "$user_data/Machine/settings.json" || browser_status=$?
+
 # The client registers the server's commands; the extension must not register
-# them again ("command 'coplan.showGraph' already exists"), and must not fail.
-if grep -rhE "already exists|Activating extension 'coplan.coplan' failed|coplan.*(Error|error):" \
-     "$user_data/logs" 2>/dev/null | grep -i coplan >"$tmp/log-errors.txt"; then
+# them again ("command 'coplan.showGraph' already exists", which fails the
+# client's initialisation), and must activate and start its client cleanly.
+if grep -rhE "command 'coplan\.[A-Za-z]+' already exists|Activating extension 'coplan\.coplan' failed|Server initialization failed|connection to server is erroring" \
+     "$user_data/logs" >"$tmp/log-errors.txt" 2>/dev/null; then
   log "errors in the VS Code logs:"
-  cat "$tmp/log-errors.txt" >&2
+  sort -u "$tmp/log-errors.txt" >&2
   exit 1
 fi
+[ "$browser_status" -eq 0 ] || exit "$browser_status"
 log "passed in $(( $(date +%s) - start )) s"
