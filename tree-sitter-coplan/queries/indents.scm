@@ -1,7 +1,7 @@
 ; Indentation (nvim-treesitter style). Section bodies, relation bodies,
 ; termination lists and interpolation blocks are indented one level; the
-; closing keyword of an interpolation block goes back to the opening line's
-; level.
+; closing keyword of an interpolation block, and the line after it, go back
+; to the opening line's level.
 [
   (graph_section)
   (relations_section)
@@ -13,8 +13,9 @@
   (interpolation_constraint)
 ] @indent.begin
 
+; The line after END_INTERPOLATED is back at the level of the opening line.
 (interpolation_constraint
-  end: (interpolation_end) @indent.branch)
+  end: (interpolation_end) @indent.branch @indent.dedent)
 
 ; A literal or argument list that spans lines: its closing parenthesis goes
 ; back to the opening line's level, and the line after it is indented by what
