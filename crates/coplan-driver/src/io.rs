@@ -128,6 +128,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_repositorys_own_tasks_read_its_cells_from_disk() {
+        let task = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks/transport.coplan");
+        let search = cell_search_path(Some(&task), &[]).unwrap();
+        assert!(
+            search.dirs().iter().any(|d| d.ends_with("robots/cells")),
+            "{:?}",
+            search.dirs()
+        );
+        let cell = search.load("Zwei_Pumas_mit_Tisch").unwrap();
+        assert!(
+            Path::new(&cell.file).is_file(),
+            "from the file on disk, not the built-in copy: {}",
+            cell.file
+        );
+    }
+
+    #[test]
     fn atomic_write_replaces_and_leaves_no_temporary() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("a.txt");

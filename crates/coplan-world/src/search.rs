@@ -103,10 +103,17 @@ impl CellSearchPath {
         }
     }
 
-    /// Adds a directory, searched after those added before and before the shipped set.
+    /// Adds a directory, searched after those added before and before the
+    /// shipped set (a directory already on the path stays where it is).
     pub fn with_dir(mut self, dir: impl Into<PathBuf>) -> Self {
-        self.dirs.push(dir.into());
+        self.push_dir(dir.into());
         self
+    }
+
+    fn push_dir(&mut self, dir: PathBuf) {
+        if !self.dirs.contains(&dir) {
+            self.dirs.push(dir);
+        }
     }
 
     /// Leaves the shipped cells and robots out (tests, sealed projects).
@@ -165,7 +172,7 @@ impl CellSearchPath {
                 })?;
                 if let Some(cells) = project.cells {
                     for p in cells.path {
-                        self.dirs.push(d.join(p.get_ref()));
+                        self.push_dir(d.join(p.get_ref()));
                     }
                     if cells.builtin == Some(false) {
                         self.embedded = false;
@@ -175,7 +182,7 @@ impl CellSearchPath {
             }
             dir = d.parent();
         }
-        self.dirs.push(task_dir.to_path_buf());
+        self.push_dir(task_dir.to_path_buf());
         Ok(self)
     }
 

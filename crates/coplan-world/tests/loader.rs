@@ -381,3 +381,22 @@ fn discover_reads_the_nearest_project_file() {
     let err = CellSearchPath::discover(&tasks).unwrap_err();
     assert!(matches!(err, CellError::Invalid { line: 2, .. }), "{err:?}");
 }
+
+#[test]
+fn a_directory_is_searched_once_however_often_it_is_added() {
+    let dir = tempfile::tempdir().unwrap();
+    let sp = CellSearchPath::new()
+        .with_dir(dir.path())
+        .discover_from(dir.path())
+        .unwrap()
+        .with_dir(dir.path());
+    assert_eq!(sp.dirs(), [dir.path().to_path_buf()]);
+    let Err(CellError::NotFound { searched, .. }) = sp.load("Nirgends") else {
+        panic!("no such cell");
+    };
+    assert_eq!(
+        searched.len(),
+        3,
+        "{searched:?}: the directory, its cells/, the shipped cells"
+    );
+}
