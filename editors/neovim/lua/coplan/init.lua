@@ -395,16 +395,24 @@ function M.human_items(text)
   return items
 end
 
+--- The task file of the buffer in `opts` and the `coplanc` to run on it
+--- (nil, with a notification when `coplanc` is missing).
+local function task_and_coplanc(opts)
+  local file = file_of(opts.bufnr or vim.api.nvim_get_current_buf())
+  local coplanc = M.find_coplanc()
+  if not coplanc then
+    notify('coplanc not found (set coplanc in setup())', vim.log.levels.ERROR)
+  end
+  if file and coplanc then
+    return file, coplanc
+  end
+end
+
 --- :CoplanCheck — `coplanc check --format json <file>` into the quickfix list.
 function M.check(opts)
   opts = opts or {}
-  local buf = opts.bufnr or vim.api.nvim_get_current_buf()
-  local file = file_of(buf)
-  local coplanc = M.find_coplanc()
-  if not (file and coplanc) then
-    if not coplanc then
-      notify('coplanc not found (set coplanc in setup())', vim.log.levels.ERROR)
-    end
+  local file, coplanc = task_and_coplanc(opts)
+  if not file then
     return
   end
   vim.system({ coplanc, '--color', 'never', 'check', '--format', 'json', file }, { text = true },
@@ -433,13 +441,8 @@ end
 --- directory); diagnostics into the quickfix list, the result as a notification.
 function M.build(opts)
   opts = opts or {}
-  local buf = opts.bufnr or vim.api.nvim_get_current_buf()
-  local file = file_of(buf)
-  local coplanc = M.find_coplanc()
-  if not (file and coplanc) then
-    if not coplanc then
-      notify('coplanc not found (set coplanc in setup())', vim.log.levels.ERROR)
-    end
+  local file, coplanc = task_and_coplanc(opts)
+  if not file then
     return
   end
   local dir = (opts.dir and opts.dir ~= '') and vim.fn.fnamemodify(vim.fn.expand(opts.dir), ':p')
