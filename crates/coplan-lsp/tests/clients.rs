@@ -342,3 +342,33 @@ fn hover_and_rename_respect_what_the_cell_binds() {
         "{r}"
     );
 }
+
+#[test]
+fn a_client_that_never_accepts_a_progress_token_still_gets_the_outcome() {
+    let mut c = Client::server_never_answering();
+    c.initialize(caps(), json!({"debounceMs": 10, "planTimeBudgetMs": 20000}));
+    let uri = task_uri("stange");
+    c.open(&uri, 1, &task("stange"));
+    c.diagnostics(&uri, 1);
+    c.notify(
+        "textDocument/didSave",
+        json!({"textDocument": {"uri": uri}}),
+    );
+    c.wait_for("the progress token request", |m| {
+        m["method"] == "window/workDoneProgress/create"
+    });
+    let done = c.wait_for("planStatus done", |m| {
+        m["method"] == "coplan/planStatus" && m["params"]["state"] == "done"
+    });
+    assert_eq!(done["params"]["ok"], true, "{done}");
+    c.wait_for("the outcome diagnostic", |m| {
+        m["method"] == "textDocument/publishDiagnostics"
+            && m["params"]["diagnostics"]
+                .as_array()
+                .is_some_and(|d| codes(d).contains(&"CP5100".to_string()))
+    });
+    assert!(
+        !c.messages().iter().any(|m| m["method"] == "$/progress"),
+        "no progress on a token the client never accepted"
+    );
+}

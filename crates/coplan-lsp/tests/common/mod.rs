@@ -55,6 +55,12 @@ fn read_message(reader: &mut impl BufRead) -> Option<Value> {
 impl Client {
     /// Starts `program` with `args`.
     pub fn start(program: &str, args: &[&str]) -> Client {
+        Client::start_answering(program, args, true)
+    }
+
+    /// Starts `program`; `answer` says whether the server's own requests
+    /// are answered (a client that never answers them tests timeouts).
+    pub fn start_answering(program: &str, args: &[&str], answer: bool) -> Client {
         let mut child = Command::new(program)
             .args(args)
             .stdin(Stdio::piped())
@@ -70,7 +76,7 @@ impl Client {
             let mut reader = BufReader::new(stdout);
             while let Some(msg) = read_message(&mut reader) {
                 // A request from the server: answer it.
-                if msg.get("method").is_some() && msg.get("id").is_some() {
+                if answer && msg.get("method").is_some() && msg.get("id").is_some() {
                     let reply = json!({"jsonrpc": "2.0", "id": msg["id"], "result": null});
                     let bytes = frame(reply.to_string().as_bytes());
                     let _ = stdin2.lock().unwrap().write_all(&bytes);
@@ -90,10 +96,12 @@ impl Client {
 
     /// Starts the `coplan-lsp` binary of this package.
     pub fn server() -> Client {
-        match option_env!("CARGO_BIN_EXE_coplan-lsp") {
-            Some(exe) => Client::start(exe, &[]),
-            None => panic!("only a test of coplan-lsp knows its server binary"),
-        }
+        Client::start(server_exe(), &[])
+    }
+
+    /// The server, talking to a client that never answers its requests.
+    pub fn server_never_answering() -> Client {
+        Client::start_answering(server_exe(), &[], false)
     }
 
     /// Writes raw bytes.
@@ -234,6 +242,13 @@ impl Drop for Client {
     fn drop(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+fn server_exe() -> &'static str {
+    match option_env!("CARGO_BIN_EXE_coplan-lsp") {
+        Some(exe) => exe,
+        None => panic!("only a test of coplan-lsp knows its server binary"),
     }
 }
 
