@@ -8,6 +8,8 @@
 //! internal method [`PARSE_ERROR`] or [`INVALID_REQUEST`], whose handlers
 //! answer with the JSON-RPC error that the message deserves (id `null`, as
 //! JSON-RPC prescribes when the id cannot be known). The server keeps serving.
+//! Frames are read by [`crate::frames`], which finds the next frame again
+//! after a broken header or a wrong length.
 //! After `exit` the guard ends the server's input, so the server stops even
 //! when the client keeps its end of the pipe open.
 //!
@@ -23,7 +25,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde_json::Value;
-use tokio::io::{AsyncBufReadExt, AsyncRead, AsyncReadExt, AsyncWrite, AsyncWriteExt, BufReader};
+use tokio::io::{AsyncRead, AsyncWrite, AsyncWriteExt};
+
+use crate::frames::{Frame, Frames};
 
 /// The internal method that answers "parse error" (-32700).
 pub const PARSE_ERROR: &str = "coplan/internal/parseError";
@@ -41,17 +45,14 @@ pub struct Session {
     pub shutdown: AtomicBool,
 }
 
-/// The largest message accepted (bigger ones are discarded and answered with an error).
-const MAX_BODY: usize = 256 * 1024 * 1024;
-
-fn frame(body: &[u8]) -> Vec<u8> {
+fn frame_bytes(body: &[u8]) -> Vec<u8> {
     let mut out = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
     out.extend_from_slice(body);
     out
 }
 
 fn replacement(method: &str) -> Vec<u8> {
-    frame(format!(r#"{{"jsonrpc":"2.0","id":null,"method":"{method}"}}"#).as_bytes())
+    frame_bytes(format!(r#"{{"jsonrpc":"2.0","id":null,"method":"{method}"}}"#).as_bytes())
 }
 
 /// True for a JSON-RPC 2.0 request, notification or response.
@@ -86,9 +87,9 @@ fn drop_null_params(v: &mut Value) -> bool {
 /// A well-formed message's body, as it is to be forwarded.
 fn forward_message(body: &[u8], mut v: Value) -> Vec<u8> {
     if drop_null_params(&mut v) {
-        frame(v.to_string().as_bytes())
+        frame_bytes(v.to_string().as_bytes())
     } else {
-        frame(body)
+        frame_bytes(body)
     }
 }
 
@@ -108,7 +109,7 @@ fn invalid_utf8_notice(method: &str) -> Vec<u8> {
         "method": INVALID_UTF8,
         "params": {"method": method},
     });
-    frame(notice.to_string().as_bytes())
+    frame_bytes(notice.to_string().as_bytes())
 }
 
 /// Copies framed messages from `input` to `output`, replacing malformed ones.
@@ -117,78 +118,38 @@ where
     I: AsyncRead + Unpin,
     O: AsyncWrite + Unpin,
 {
-    let mut reader = BufReader::new(input);
-    loop {
-        // Headers up to the blank line.
-        let mut length: Option<usize> = None;
-        let mut saw_header = false;
-        loop {
-            let mut line = Vec::new();
-            match reader.read_until(b'\n', &mut line).await {
-                Ok(0) | Err(_) => return,
-                Ok(_) => {}
-            }
-            let line = String::from_utf8_lossy(&line);
-            let line = line.trim();
-            if line.is_empty() {
-                if saw_header {
-                    break;
-                }
-                continue;
-            }
-            saw_header = true;
-            if let Some((name, value)) = line.split_once(':') {
-                if name.trim().eq_ignore_ascii_case("content-length") {
-                    length = value.trim().parse().ok();
-                }
-            }
-        }
+    let mut frames = Frames::new(input);
+    while let Some(frame) = frames.next().await {
         let mut exit = false;
-        let forward = match length {
-            None => replacement(PARSE_ERROR),
-            Some(n) if n > MAX_BODY => {
-                // Skip the body without keeping it.
-                let mut rest = (&mut reader).take(n as u64);
-                if tokio::io::copy(&mut rest, &mut tokio::io::sink())
-                    .await
-                    .is_err()
-                {
-                    return;
-                }
-                replacement(INVALID_REQUEST)
-            }
-            Some(n) => {
-                let mut body = vec![0; n];
-                if reader.read_exact(&mut body).await.is_err() {
-                    return;
-                }
-                match serde_json::from_slice::<Value>(&body) {
-                    Err(_) => match lossy_message(&body) {
-                        Some(v) => {
-                            let method = v
-                                .get("method")
-                                .and_then(Value::as_str)
-                                .unwrap_or("")
-                                .to_string();
-                            let mut v = v;
-                            drop_null_params(&mut v);
-                            let mut out = frame(v.to_string().as_bytes());
-                            out.extend(invalid_utf8_notice(&method));
-                            out
-                        }
-                        None => replacement(PARSE_ERROR),
-                    },
-                    Ok(v) if !is_message(&v) => replacement(INVALID_REQUEST),
-                    Ok(v) => {
-                        let method = v.get("method").and_then(Value::as_str);
-                        exit = method == Some("exit");
-                        if method == Some("shutdown") {
-                            session.shutdown.store(true, Ordering::SeqCst);
-                        }
-                        forward_message(&body, v)
+        let forward = match frame {
+            // The client hears of it as a parse error (id `null`); reading
+            // went on at the next frame.
+            Frame::Broken(_) => replacement(PARSE_ERROR),
+            Frame::Body(body) => match serde_json::from_slice::<Value>(&body) {
+                Err(_) => match lossy_message(&body) {
+                    Some(mut v) => {
+                        let method = v
+                            .get("method")
+                            .and_then(Value::as_str)
+                            .unwrap_or("")
+                            .to_string();
+                        drop_null_params(&mut v);
+                        let mut out = frame_bytes(v.to_string().as_bytes());
+                        out.extend(invalid_utf8_notice(&method));
+                        out
                     }
+                    None => replacement(PARSE_ERROR),
+                },
+                Ok(v) if !is_message(&v) => replacement(INVALID_REQUEST),
+                Ok(v) => {
+                    let method = v.get("method").and_then(Value::as_str);
+                    exit = method == Some("exit");
+                    if method == Some("shutdown") {
+                        session.shutdown.store(true, Ordering::SeqCst);
+                    }
+                    forward_message(&body, v)
                 }
-            }
+            },
         };
         if output.write_all(&forward).await.is_err() || output.flush().await.is_err() {
             return;

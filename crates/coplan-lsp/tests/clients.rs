@@ -372,3 +372,41 @@ fn a_client_that_never_accepts_a_progress_token_still_gets_the_outcome() {
         "no progress on a token the client never accepted"
     );
 }
+
+#[test]
+fn broken_frames_are_answered_and_the_server_reads_on() {
+    let broken: [&[u8]; 6] = [
+        b"Content-Length: abc\r\n\r\n{\"jsonrpc\":\"2.0\",\"id\":50,\"method\":\"shutdown\"}",
+        b"Content-Length: 99999999999999999999999\r\n\r\n{}",
+        b"Content-Type: application/vscode-jsonrpc\r\n\r\n{}",
+        // Shorter than its body.
+        b"Content-Length: 5\r\n\r\n{\"jsonrpc\":\"2.0\",\"method\":\"initialized\"}",
+        // Longer than its body: the next frame follows.
+        b"Content-Length: 400\r\n\r\n{\"jsonrpc\":\"2.0\",\"id\":51,\"method\":\"coplan/unknown\"}",
+        // A huge length, and then the client waits for an answer.
+        b"Content-Length: 200000000\r\n\r\n{\"jsonrpc\":\"2.0\",\"id\":52,\"method\":\"coplan/unknown\"}",
+    ];
+    for (i, bytes) in broken.iter().enumerate() {
+        let mut c = Client::server();
+        c.initialize(json!({}), Value::Null);
+        c.send_raw(bytes);
+        if i == 5 {
+            // Nothing follows: the body is taken as it is once the client is quiet.
+            let r = c.wait_for("the answer to the long-announced request", |m| {
+                m["id"] == 52
+            });
+            assert_eq!(r["error"]["code"], -32601, "{r}");
+        }
+        let r = c.request("coplan/unknownMethod", json!({}));
+        assert_eq!(r["error"]["code"], -32601, "frame {i}: {r}");
+        if i == 4 {
+            let r = c.wait_for("the answer to the long-framed request", |m| m["id"] == 51);
+            assert_eq!(r["error"]["code"], -32601, "{r}");
+        }
+        assert!(
+            c.messages().iter().any(|m| m["error"]["code"] == -32700) || i >= 4,
+            "frame {i} is answered with a parse error"
+        );
+        assert_eq!(c.shutdown().code(), Some(0), "frame {i}: exit still works");
+    }
+}
