@@ -658,3 +658,40 @@ fn the_component_slides_switch_reaches_the_local_planner() {
     assert!(c_on > 0 && c_on <= s_on, "{on}");
     assert_eq!(slides(&off).0, 0, "{off}");
 }
+
+#[test]
+fn check_never_calls_a_file_it_could_not_read_clean() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.coplan");
+    let missing = missing.to_str().unwrap();
+    let o = coplanc(&["check", missing]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!stdout(&o).contains("no errors"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("could not be checked"),
+        "{}",
+        stdout(&o)
+    );
+
+    // JSON: the file is an entry with its error, not left out.
+    let o = coplanc(&["check", "--format", "json", missing]);
+    assert_eq!(o.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["files"][0]["path"], missing);
+    assert!(
+        v["files"][0]["error"]
+            .as_str()
+            .unwrap()
+            .contains("missing.coplan")
+    );
+    assert_eq!(v["summary"]["unreadable"], 1);
+
+    // A broken coplan.toml: the task is not checked, and not called clean.
+    std::fs::write(dir.path().join("coplan.toml"), "[cells]\npath = 3\n").unwrap();
+    let task = dir.path().join("t.coplan");
+    std::fs::copy(root().join("tasks/stange.coplan"), &task).unwrap();
+    let o = coplanc(&["check", task.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("coplan.toml"), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("no errors"), "{}", stdout(&o));
+}

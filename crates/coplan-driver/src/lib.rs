@@ -64,11 +64,14 @@ pub fn diagnostics_markdown() -> String {
            \"labels\": [{\"span\": …, \"range\": …, \"message\": \"…\"}],\n\
            \"help\": [\"…\"], \"notes\": [\"…\"],\n\
            \"suggestions\": [{\"message\": \"…\", \"span\": …, \"range\": …, \"replacement\": \"…\"}]}]}],\n\
-          \"summary\": {\"errors\": 1, \"warnings\": 0, \"infos\": 0}}\n\
+          \"summary\": {\"errors\": 1, \"warnings\": 0, \"infos\": 0, \"unreadable\": 0}}\n\
          ```\n\n\
          `span` is a half-open byte range; `range` has one-based lines and columns counted in Unicode scalar \
          values. `severity` is `error`, `warning` or `info`. `suggestions` are machine-applicable replacements \
-         (the language server offers them as code actions). The exit code is 1 when any file has an error.\n\n\
+         (the language server offers them as code actions). A file that could not be checked (unreadable, \
+         or its `coplan.toml` is broken) is an entry `{\"path\": …, \"error\": \"…\", \"diagnostics\": []}` \
+         counted in `unreadable`. The exit code is 1 when any file has an error, 2 when a file could not be \
+         checked.\n\n\
          ## All codes\n\n\
          | code | name | severity | summary |\n|---|---|---|---|\n",
     );

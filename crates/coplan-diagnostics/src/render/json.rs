@@ -58,6 +58,9 @@ struct JsonDiagnostic<'a> {
 #[derive(Debug, Serialize)]
 pub struct FileReport<'a> {
     path: &'a str,
+    /// Why the file could not be checked (it could not be read).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<&'a str>,
     diagnostics: Vec<JsonDiagnostic<'a>>,
 }
 
@@ -82,6 +85,7 @@ pub fn file_report<'a>(source: Source<'a>, diagnostics: &'a [Diagnostic]) -> Fil
     let text = source.text;
     FileReport {
         path: source.path,
+        error: None,
         diagnostics: diagnostics
             .iter()
             .map(|d| JsonDiagnostic {
@@ -120,11 +124,22 @@ pub fn file_report<'a>(source: Source<'a>, diagnostics: &'a [Diagnostic]) -> Fil
 /// Renders the diagnostics of several files as one pretty-printed JSON document
 /// `{"files": [...], "summary": {"errors": n, "warnings": n, "infos": n}}`.
 pub fn render_files(files: &[(Source<'_>, &[Diagnostic])]) -> String {
+    render_files_and_failures(files, &[])
+}
+
+/// [`render_files`] with the files that could not be read, each an entry
+/// `{"path": …, "error": …, "diagnostics": []}` after the checked ones and
+/// counted in `summary.unreadable`.
+pub fn render_files_and_failures(
+    files: &[(Source<'_>, &[Diagnostic])],
+    failures: &[(&str, &str)],
+) -> String {
     #[derive(Debug, Serialize)]
     struct Summary {
         errors: usize,
         warnings: usize,
         infos: usize,
+        unreadable: usize,
     }
     #[derive(Debug, Serialize)]
     struct Document<'a> {
@@ -138,12 +153,22 @@ pub fn render_files(files: &[(Source<'_>, &[Diagnostic])]) -> String {
             .filter(|d| d.severity == sev)
             .count()
     };
+    let unreadable = failures.iter().map(|(path, error)| FileReport {
+        path,
+        error: Some(error),
+        diagnostics: Vec::new(),
+    });
     let doc = Document {
-        files: files.iter().map(|(s, d)| file_report(*s, d)).collect(),
+        files: files
+            .iter()
+            .map(|(s, d)| file_report(*s, d))
+            .chain(unreadable)
+            .collect(),
         summary: Summary {
             errors: count(crate::Severity::Error),
             warnings: count(crate::Severity::Warning),
             infos: count(crate::Severity::Info),
+            unreadable: failures.len(),
         },
     };
     serde_json::to_string_pretty(&doc).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))

@@ -26,6 +26,8 @@ enum Format {
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let mut status = Status::Clean;
     let mut checked = Vec::new();
+    // Files that could not be checked, with why (reported, never counted as checked).
+    let mut failed: Vec<(String, String)> = Vec::new();
     for path in &args.files {
         match ctx.io.read_text(path) {
             Ok(text) => {
@@ -34,6 +36,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                     Err(e) => {
                         eprintln!("coplanc: error: {e}");
                         status = Status::Failure;
+                        failed.push((path.display().to_string(), e.to_string()));
                         continue;
                     }
                 };
@@ -45,6 +48,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             Err(e) => {
                 eprintln!("coplanc: error: {e}");
                 status = Status::Failure;
+                failed.push((path.display().to_string(), e.to_string()));
             }
         }
     }
@@ -66,20 +70,60 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                     .filter(|d| d.severity == Severity::Warning)
                     .count();
             }
-            let files = checked.len();
-            if errors == 0 && warnings == 0 {
-                crate::outln!("checked {files} file(s): no errors");
-            } else {
-                crate::outln!("checked {files} file(s): {errors} error(s), {warnings} warning(s)");
-            }
+            crate::outln!("{}", summary(checked.len(), errors, warnings, failed.len()));
         }
         Format::Json => {
             let files: Vec<_> = checked
                 .iter()
                 .map(|(path, text, diagnostics)| (Source { path, text }, diagnostics.as_slice()))
                 .collect();
-            crate::outln!("{}", render::json::render_files(&files));
+            let failures: Vec<(&str, &str)> = failed
+                .iter()
+                .map(|(p, e)| (p.as_str(), e.as_str()))
+                .collect();
+            crate::outln!(
+                "{}",
+                render::json::render_files_and_failures(&files, &failures)
+            );
         }
     }
     Ok(status)
+}
+
+/// The last line of the human output.
+fn summary(files: usize, errors: usize, warnings: usize, unreadable: usize) -> String {
+    let findings = if errors == 0 && warnings == 0 {
+        "no errors".to_string()
+    } else {
+        format!("{errors} error(s), {warnings} warning(s)")
+    };
+    match (files, unreadable) {
+        (_, 0) => format!("checked {files} file(s): {findings}"),
+        (0, _) => format!("no file checked: {unreadable} file(s) could not be checked"),
+        _ => format!(
+            "checked {files} file(s): {findings}; {unreadable} more file(s) could not be checked"
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::summary;
+
+    #[test]
+    fn the_summary_never_calls_an_unchecked_file_clean() {
+        assert_eq!(summary(2, 0, 0, 0), "checked 2 file(s): no errors");
+        assert_eq!(
+            summary(0, 0, 0, 1),
+            "no file checked: 1 file(s) could not be checked"
+        );
+        assert_eq!(
+            summary(1, 0, 0, 2),
+            "checked 1 file(s): no errors; 2 more file(s) could not be checked"
+        );
+        assert_eq!(
+            summary(1, 2, 1, 0),
+            "checked 1 file(s): 2 error(s), 1 warning(s)"
+        );
+    }
 }
