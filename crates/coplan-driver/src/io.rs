@@ -45,11 +45,21 @@ pub trait Io {
 pub struct FsIo;
 
 impl Io for FsIo {
+    /// Regular files of at most [`MAX_TASK_BYTES`](coplan_world::files::MAX_TASK_BYTES) only.
     fn read_text(&self, path: &Path) -> Result<String, IoError> {
-        let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+        let read_error = |source| IoError::Read {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        let bytes =
+            coplan_world::files::read_regular_file(path, coplan_world::files::MAX_TASK_BYTES)
+                .map_err(read_error)?
+                .ok_or_else(|| {
+                    read_error(std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        "No such file or directory",
+                    ))
+                })?;
         String::from_utf8(bytes).map_err(|e| IoError::NotUtf8 {
             path: path.to_path_buf(),
             offset: e.utf8_error().valid_up_to(),

@@ -314,10 +314,11 @@ pub(crate) struct Resolved {
 
 /// Finds the URDFs and mesh files a cell refers to. Implemented by the search path.
 pub(crate) trait Resolve {
-    /// A robot reference such as `puma560`.
-    fn robot(&self, reference: &str) -> Option<Resolved>;
+    /// A robot reference such as `puma560` (`Err`: a file was found but
+    /// may not or cannot be read, with why).
+    fn robot(&self, reference: &str) -> Result<Option<Resolved>, String>;
     /// A file named relative to the cell (meshes).
-    fn relative(&self, path: &str) -> Option<Resolved>;
+    fn relative(&self, path: &str) -> Result<Option<Resolved>, String>;
 }
 
 /// Refuses references that try to leave the search path.
@@ -805,14 +806,17 @@ fn shape(
             if let Err(why) = check_reference(file.get_ref()) {
                 return Err(ctx.err(file.span(), f("file"), CellErrorKind::BadValue, why));
             }
-            let found = resolve.relative(file.get_ref()).ok_or_else(|| {
-                ctx.err(
-                    file.span(),
-                    f("file"),
-                    CellErrorKind::BadMesh,
-                    format!("mesh file `{}` not found next to the cell", file.get_ref()),
-                )
-            })?;
+            let bad_mesh =
+                |message: String| ctx.err(file.span(), f("file"), CellErrorKind::BadMesh, message);
+            let found = resolve
+                .relative(file.get_ref())
+                .map_err(&bad_mesh)?
+                .ok_or_else(|| {
+                    bad_mesh(format!(
+                        "mesh file `{}` not found next to the cell",
+                        file.get_ref()
+                    ))
+                })?;
             // OBJ coordinates are millimetres, like every length in a cell.
             let vertices = obj_vertices(&found.text, scale / 1000.0).map_err(|m| {
                 ctx.err(
@@ -853,14 +857,17 @@ fn load_robot(
     if let Err(why) = check_reference(reference) {
         return Err(ctx.err(r.urdf.span(), f("urdf"), CellErrorKind::UnknownRobot, why));
     }
-    let found = resolve.robot(reference).ok_or_else(|| {
-        ctx.err(
-            r.urdf.span(),
-            f("urdf"),
-            CellErrorKind::UnknownRobot,
-            format!("no robot `{reference}` in the robot search path (expected `{reference}/{reference}.urdf`)"),
-        )
-    })?;
+    let found = resolve
+        .robot(reference)
+        .map_err(|message| ctx.err(r.urdf.span(), f("urdf"), CellErrorKind::BadUrdf, message))?
+        .ok_or_else(|| {
+            ctx.err(
+                r.urdf.span(),
+                f("urdf"),
+                CellErrorKind::UnknownRobot,
+                format!("no robot `{reference}` in the robot search path (expected `{reference}/{reference}.urdf`)"),
+            )
+        })?;
     let mut robot = Robot::from_urdf_str(&found.text).map_err(|e| {
         ctx.err(
             r.urdf.span(),

@@ -19,6 +19,7 @@ mod cell;
 mod collide;
 mod cspace;
 mod curve;
+pub mod files;
 mod geometry;
 mod planning;
 mod pose;

@@ -34,6 +34,14 @@ mod embedded {
 pub trait CellIo: Send + Sync {
     /// The file's text, `Ok(None)` when it does not exist.
     fn read(&self, path: &Path) -> std::io::Result<Option<String>>;
+
+    /// The text of `path`, found by searching `dir`: like [`read`](Self::read),
+    /// for file systems where a path can lead out of `dir` (symbolic links)
+    /// an error when it does.
+    fn read_in(&self, dir: &Path, path: &Path) -> std::io::Result<Option<String>> {
+        let _ = dir;
+        self.read(path)
+    }
 }
 
 /// [`CellIo`] on the real file system.
@@ -41,13 +49,23 @@ pub trait CellIo: Send + Sync {
 pub struct StdIo;
 
 impl CellIo for StdIo {
+    /// Regular files of at most [`MAX_MODEL_BYTES`](crate::files::MAX_MODEL_BYTES) only.
     fn read(&self, path: &Path) -> std::io::Result<Option<String>> {
-        match std::fs::read_to_string(path) {
-            Ok(s) => Ok(Some(s)),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(e) if path.is_dir() => Err(e),
-            Err(e) => Err(e),
-        }
+        let Some(bytes) = crate::files::read_regular_file(path, crate::files::MAX_MODEL_BYTES)?
+        else {
+            return Ok(None);
+        };
+        String::from_utf8(bytes).map(Some).map_err(|e| {
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("not UTF-8 text (at byte {})", e.utf8_error().valid_up_to()),
+            )
+        })
+    }
+
+    fn read_in(&self, dir: &Path, path: &Path) -> std::io::Result<Option<String>> {
+        crate::files::check_inside(dir, path)?;
+        self.read(path)
     }
 }
 
@@ -208,7 +226,7 @@ impl CellSearchPath {
             ] {
                 let label = candidate.display().to_string();
                 searched.push(label.clone());
-                let text = self.io.read(&candidate).map_err(|e| CellError::Io {
+                let text = self.io.read_in(d, &candidate).map_err(|e| CellError::Io {
                     file: label.clone(),
                     message: e.to_string(),
                 })?;
@@ -287,19 +305,21 @@ struct Resolver<'a> {
 }
 
 impl Resolver<'_> {
-    fn read(&self, p: &Path) -> Option<Resolved> {
-        match self.path.io.read(p) {
-            Ok(Some(text)) => Some(Resolved {
+    /// `p`, found by searching `dir`.
+    fn read(&self, dir: &Path, p: &Path) -> Result<Option<Resolved>, String> {
+        match self.path.io.read_in(dir, p) {
+            Ok(Some(text)) => Ok(Some(Resolved {
                 label: p.display().to_string(),
                 text,
-            }),
-            _ => None,
+            })),
+            Ok(None) => Ok(None),
+            Err(e) => Err(format!("{}: {e}", p.display())),
         }
     }
 }
 
 impl Resolve for Resolver<'_> {
-    fn robot(&self, reference: &str) -> Option<Resolved> {
+    fn robot(&self, reference: &str) -> Result<Option<Resolved>, String> {
         let rel = Path::new(reference).join(format!("{reference}.urdf"));
         let mut dirs: Vec<PathBuf> = Vec::new();
         if let Some(c) = &self.cell_dir {
@@ -313,29 +333,29 @@ impl Resolve for Resolver<'_> {
         }
         dirs.extend(self.path.dirs.iter().cloned());
         for d in &dirs {
-            if let Some(r) = self.read(&d.join(&rel)) {
-                return Some(r);
+            if let Some(r) = self.read(d, &d.join(&rel))? {
+                return Ok(Some(r));
             }
         }
         if self.path.embedded {
             let key = format!("{reference}/{reference}.urdf");
-            return embedded_file(&key).map(|t| Resolved {
+            return Ok(embedded_file(&key).map(|t| Resolved {
                 label: format!("robots/{key}"),
                 text: t.to_owned(),
-            });
+            }));
         }
-        None
+        Ok(None)
     }
 
-    fn relative(&self, path: &str) -> Option<Resolved> {
+    fn relative(&self, path: &str) -> Result<Option<Resolved>, String> {
         match &self.cell_dir {
-            Some(c) => self.read(&c.join(path)),
+            Some(c) => self.read(c, &c.join(path)),
             None => {
                 let key = format!("cells/{path}");
-                embedded_file(&key).map(|t| Resolved {
+                Ok(embedded_file(&key).map(|t| Resolved {
                     label: format!("robots/{key}"),
                     text: t.to_owned(),
-                })
+                }))
             }
         }
     }

@@ -400,3 +400,100 @@ fn a_directory_is_searched_once_however_often_it_is_added() {
         "{searched:?}: the directory, its cells/, the shipped cells"
     );
 }
+
+/// A search directory with the `testarm` robot beside a cell `Zelle`.
+#[cfg(unix)]
+fn search_dir_with_testarm() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = dir.path().join("testarm");
+    std::fs::create_dir(&arm).unwrap();
+    std::fs::copy(
+        fixtures().join("testarm/testarm.urdf"),
+        arm.join("testarm.urdf"),
+    )
+    .unwrap();
+    dir
+}
+
+#[cfg(unix)]
+#[test]
+fn a_cell_that_links_out_of_the_search_directory_is_refused() {
+    let outside = tempfile::tempdir().unwrap();
+    std::fs::write(outside.path().join("Zelle.toml"), GOOD).unwrap();
+    let dir = search_dir_with_testarm();
+    std::os::unix::fs::symlink(
+        outside.path().join("Zelle.toml"),
+        dir.path().join("Zelle.toml"),
+    )
+    .unwrap();
+    let sp = CellSearchPath::new().without_builtin().with_dir(dir.path());
+    let err = sp.load("Zelle").unwrap_err();
+    assert!(
+        err.to_string().contains("outside the search directory"),
+        "{err}"
+    );
+    // A link that stays inside is followed.
+    std::fs::remove_file(dir.path().join("Zelle.toml")).unwrap();
+    std::fs::write(dir.path().join("Echt.toml"), GOOD).unwrap();
+    std::os::unix::fs::symlink(dir.path().join("Echt.toml"), dir.path().join("Zelle.toml"))
+        .unwrap();
+    assert_eq!(sp.load("Zelle").unwrap().name, "Zelle");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_urdf_that_links_out_of_the_search_directory_is_refused() {
+    let outside = tempfile::tempdir().unwrap();
+    let urdf = outside.path().join("testarm.urdf");
+    std::fs::copy(fixtures().join("testarm/testarm.urdf"), &urdf).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("testarm")).unwrap();
+    std::os::unix::fs::symlink(&urdf, dir.path().join("testarm/testarm.urdf")).unwrap();
+    std::fs::write(dir.path().join("Zelle.toml"), GOOD).unwrap();
+    let sp = CellSearchPath::new().without_builtin().with_dir(dir.path());
+    let err = sp.load("Zelle").unwrap_err();
+    assert!(
+        err.to_string().contains("outside the search directory"),
+        "{err}"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn fifos_and_devices_are_refused_without_waiting() {
+    let dir = search_dir_with_testarm();
+    let fifo = dir.path().join("Zelle.toml");
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let sp = CellSearchPath::new().without_builtin().with_dir(dir.path());
+    let err = sp.load("Zelle").unwrap_err();
+    assert!(err.to_string().contains("not a regular file"), "{err}");
+    std::fs::remove_file(&fifo).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &fifo).unwrap();
+    let err = sp.load("Zelle").unwrap_err();
+    assert!(
+        err.to_string().contains("outside the search directory")
+            || err.to_string().contains("not a regular file"),
+        "{err}"
+    );
+    // A project file that is a device.
+    let tasks = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink("/dev/zero", tasks.path().join("coplan.toml")).unwrap();
+    let err = CellSearchPath::discover(tasks.path()).unwrap_err();
+    assert!(err.to_string().contains("not a regular file"), "{err}");
+}
+
+#[test]
+fn a_cell_larger_than_the_limit_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = "# padding\n".repeat((coplan_world::files::MAX_MODEL_BYTES / 10 + 1) as usize);
+    std::fs::write(dir.path().join("Zelle.toml"), big).unwrap();
+    let sp = CellSearchPath::new().without_builtin().with_dir(dir.path());
+    let err = sp.load("Zelle").unwrap_err();
+    assert!(err.to_string().contains("larger than"), "{err}");
+}
