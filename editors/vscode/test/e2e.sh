@@ -31,8 +31,8 @@ if [ -z "${COPLAN_LSP:-}" ] || [ -z "${COPLANC:-}" ]; then
   log "cargo build -q -p coplanc -p coplan-lsp"
   (cd "$repo" && cargo build -q -p coplanc -p coplan-lsp)
 fi
-COPLAN_LSP="${COPLAN_LSP:-$repo/target/debug/coplan-lsp}"
-COPLANC="${COPLANC:-$repo/target/debug/coplanc}"
+COPLAN_LSP="${COPLAN_LSP:-${CARGO_TARGET_DIR:-$repo/target}/debug/coplan-lsp}"
+COPLANC="${COPLANC:-${CARGO_TARGET_DIR:-$repo/target}/debug/coplanc}"
 for b in "$COPLAN_LSP" "$COPLANC"; do [ -x "$b" ] || { log "not executable: $b"; exit 1; }; done
 
 # 3. The extension package.
