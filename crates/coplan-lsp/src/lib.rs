@@ -11,9 +11,9 @@
 //!   while its version is still the newest one, under a per-document gate so
 //!   that two publications never overtake each other.
 //! - **One analysis per version**, shared by the check and every request
-//!   of that version ([`documents`]).
-//! - **Planning** on save and on `coplan.planNow` ([`planning`]); the
-//!   commands of code lenses and editors ([`commands`]).
+//!   of that version (`documents.rs`).
+//! - **Planning** on save and on `coplan.planNow` (`planning.rs`); the
+//!   commands of code lenses and editors (`commands.rs`).
 //! - **Cells change under open tasks**: the server watches `*.toml` and
 //!   `*.urdf` files and re-checks every open task when one changes.
 //!
