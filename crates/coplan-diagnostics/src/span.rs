@@ -72,10 +72,32 @@ pub struct LineCol {
 }
 
 /// Maps byte offsets of one text to lines and columns.
+///
+/// Columns are counted from a checkpoint every [`CHECKPOINT`] bytes, so a
+/// lookup costs at most that many bytes however long the line is (a
+/// generated file may be one line of megabytes, with a position looked up
+/// for every token).
 #[derive(Clone, Debug)]
 pub struct LineIndex {
     line_starts: Vec<usize>,
     len: usize,
+    /// Characters and UTF-16 code units before byte `i * CHECKPOINT`.
+    checkpoints: Vec<(usize, usize)>,
+}
+
+/// Bytes between two column checkpoints of a [`LineIndex`].
+const CHECKPOINT: usize = 1024;
+
+/// Characters and UTF-16 code units in `bytes` (valid UTF-8 cut anywhere:
+/// a character counts at its first byte, a four-byte one twice in UTF-16).
+fn units(bytes: &[u8]) -> (usize, usize) {
+    let mut chars = 0;
+    let mut wide = 0;
+    for &b in bytes {
+        chars += usize::from(b & 0xC0 != 0x80);
+        wide += usize::from(b >= 0xF0);
+    }
+    (chars, chars + wide)
 }
 
 impl LineIndex {
@@ -83,10 +105,27 @@ impl LineIndex {
     pub fn new(text: &str) -> LineIndex {
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let mut checkpoints = Vec::with_capacity(text.len() / CHECKPOINT + 1);
+        let mut total = (0, 0);
+        checkpoints.push(total);
+        for block in text.as_bytes().chunks(CHECKPOINT) {
+            let (c, u) = units(block);
+            total = (total.0 + c, total.1 + u);
+            checkpoints.push(total);
+        }
         LineIndex {
             line_starts,
             len: text.len(),
+            checkpoints,
         }
+    }
+
+    /// Characters and UTF-16 code units of `text` before byte `offset`.
+    fn units_before(&self, text: &str, offset: usize) -> (usize, usize) {
+        let block = offset / CHECKPOINT;
+        let (c, u) = self.checkpoints.get(block).copied().unwrap_or_default();
+        let (dc, du) = units(&text.as_bytes()[block * CHECKPOINT..offset]);
+        (c + dc, u + du)
     }
 
     /// Number of lines (a final line without a newline counts).
@@ -129,11 +168,17 @@ impl LineIndex {
         }
         let line = self.line_of(offset);
         let start = self.line_start(line);
-        let prefix = &text[start..offset];
+        let (column, column_utf16) = if offset - start <= CHECKPOINT || self.len != text.len() {
+            units(&text.as_bytes()[start..offset])
+        } else {
+            let (c0, u0) = self.units_before(text, start);
+            let (c1, u1) = self.units_before(text, offset);
+            (c1 - c0, u1 - u0)
+        };
         LineCol {
             line,
-            column: prefix.chars().count(),
-            column_utf16: prefix.encode_utf16().count(),
+            column,
+            column_utf16,
         }
     }
 
@@ -191,6 +236,30 @@ mod tests {
         let index = LineIndex::new(text);
         assert_eq!(index.line_col(text, 1).column, 0);
         assert_eq!(index.line_col(text, 99).column, 1);
+    }
+
+    #[test]
+    fn columns_far_into_a_long_line_count_from_checkpoints() {
+        let line = "aö𝔸€".repeat(3000);
+        let text = format!("x\n{line}\nend");
+        let index = LineIndex::new(&text);
+        for offset in [2, 3, 5000, 5001, 20_000, 2 + line.len(), text.len()] {
+            let mut at = offset;
+            while !text.is_char_boundary(at) {
+                at -= 1;
+            }
+            let line = index.line_of(at);
+            let prefix = &text[index.line_start(line)..at];
+            assert_eq!(
+                index.line_col(&text, offset),
+                LineCol {
+                    line,
+                    column: prefix.chars().count(),
+                    column_utf16: prefix.encode_utf16().count(),
+                },
+                "offset {offset}"
+            );
+        }
     }
 
     #[test]

@@ -107,11 +107,14 @@ fn render_with_index(
         annotations[0].1 = label.1;
     }
 
-    let mut lines: Vec<usize> = annotations
-        .iter()
-        .map(|a| index.line_of(a.0.start))
+    // Each annotation with its line, grouped by line (stable: the primary
+    // annotation stays first on its line).
+    let mut annotations: Vec<(usize, Span, &str, bool)> = annotations
+        .into_iter()
+        .map(|(span, message, primary)| (index.line_of(span.start), span, message, primary))
         .collect();
-    lines.sort_unstable();
+    annotations.sort_by_key(|a| a.0);
+    let mut lines: Vec<usize> = annotations.iter().map(|a| a.0).collect();
     lines.dedup();
     let width = lines.last().map_or(1, |l| (l + 1).to_string().len());
     let pad = " ".repeat(width);
@@ -124,21 +127,35 @@ fn render_with_index(
             }
         }
         previous = Some(line);
+        let first = annotations.partition_point(|a| a.0 < line);
+        let count = annotations[first..].partition_point(|a| a.0 == line);
+        let on_line = &annotations[first..first + count];
         let line_span = index.line_span(text, line);
-        let line_text = &text[line_span.start..line_span.end];
+        // A long line is shown as a window around its first annotation.
+        let anchor = on_line.first().map_or(line_span.start, |a| a.1.start);
+        let shown = window(text, line_span, anchor);
+        let (before, after) = (
+            if shown.start > line_span.start {
+                ELLIPSIS
+            } else {
+                ""
+            },
+            if shown.end < line_span.end {
+                ELLIPSIS
+            } else {
+                ""
+            },
+        );
         let _ = writeln!(
             out,
-            "{} {}",
+            "{} {before}{}{after}",
             style.gutter(&format!("{:>width$} |", line + 1)),
-            line_text.replace('\t', "    ")
+            text[shown.start..shown.end].replace('\t', "    ")
         );
-        for &(span, message, primary) in annotations
-            .iter()
-            .filter(|a| index.line_of(a.0.start) == line)
-        {
-            let from = span.start.clamp(line_span.start, line_span.end);
-            let to = span.end.clamp(from, line_span.end);
-            let lead = display_width(&text[line_span.start..from]);
+        for &(_, span, message, primary) in on_line {
+            let from = span.start.clamp(shown.start, shown.end);
+            let to = span.end.clamp(from, shown.end);
+            let lead = display_width(before) + display_width(&text[shown.start..from]);
             let mut marks = display_width(&text[from..to]);
             if marks == 0 {
                 marks = 1;
@@ -208,6 +225,40 @@ fn render_with_index(
     out
 }
 
+/// Source lines are shown up to this many characters; a longer line is cut
+/// to a window of that size around its first annotation.
+const MAX_LINE_CHARS: usize = 160;
+
+/// Characters shown before the annotation that a window is cut around.
+const WINDOW_CONTEXT: usize = 40;
+
+/// Marks a line cut for its window.
+const ELLIPSIS: &str = "…";
+
+/// The part of the line `line` shown for an annotation at `anchor`: the
+/// whole line when it is short, else [`MAX_LINE_CHARS`] characters starting
+/// [`WINDOW_CONTEXT`] before the anchor (cost: the window, not the line).
+fn window(text: &str, line: Span, anchor: usize) -> Span {
+    let line_text = &text[line.start..line.end];
+    if line_text.len() <= MAX_LINE_CHARS {
+        return line;
+    }
+    let anchor = anchor.clamp(line.start, line.end);
+    let mut start = anchor;
+    for (i, _) in text[line.start..anchor]
+        .char_indices()
+        .rev()
+        .take(WINDOW_CONTEXT)
+    {
+        start = line.start + i;
+    }
+    let end = text[start..line.end]
+        .char_indices()
+        .nth(MAX_LINE_CHARS)
+        .map_or(line.end, |(i, _)| start + i);
+    Span::new(start, end)
+}
+
 fn display_width(s: &str) -> usize {
     UnicodeWidthStr::width(s.replace('\t', "    ").as_str())
 }
@@ -255,6 +306,32 @@ mod tests {
           |
           = help: use `FORCE(TX)`
         ");
+    }
+
+    #[test]
+    fn long_lines_are_cut_to_a_window_around_the_annotation() {
+        let text = format!("R : TZ = {0}x + {0}1\n", "1 + ".repeat(100_000));
+        let at = text.find('x').unwrap();
+        let d = Diagnostic::error(CODE, Span::new(at, at + 1), "here")
+            .with_label(Span::new(4, 6), "far away");
+        let out = render(
+            Source {
+                path: "p",
+                text: &text,
+            },
+            &d,
+            Options::default(),
+        );
+        assert!(out.len() < 1000, "{out}");
+        assert!(out.starts_with("p:1:400010: error[CP9999]"), "{out}");
+        let source_line = out.lines().find(|l| l.contains('x')).unwrap();
+        assert!(source_line.starts_with("1 | …1 + 1 + "), "{out}");
+        assert!(source_line.ends_with('…'), "{out}");
+        let caret_line = out.lines().find(|l| l.contains('^')).unwrap();
+        assert_eq!(
+            caret_line.chars().position(|c| c == '^'),
+            source_line.chars().position(|c| c == 'x')
+        );
     }
 
     #[test]
