@@ -1415,8 +1415,21 @@ fn overall(ir: &TaskIr, o: &Overall) -> String {
             .get(*i)
             .map_or_else(|| "?".into(), |s| s.name.clone()),
         Overall::Not(x) => format!("NOT {}", paren(ir, x)),
-        Overall::And(a, b) => format!("{} AND {}", paren(ir, a), paren(ir, b)),
-        Overall::Or(a, b) => format!("{} OR {}", paren(ir, a), paren(ir, b)),
+        Overall::And(..) | Overall::Or(..) => {
+            // A chain is a balanced tree of one operator: written flat,
+            // `A OR B OR C`, with the operands of the other in parentheses.
+            let and = matches!(o, Overall::And(..));
+            let mut operands = Vec::new();
+            let mut stack = vec![o];
+            while let Some(x) = stack.pop() {
+                match x {
+                    Overall::And(a, b) if and => stack.extend([&**b, &**a]),
+                    Overall::Or(a, b) if !and => stack.extend([&**b, &**a]),
+                    _ => operands.push(paren(ir, x)),
+                }
+            }
+            operands.join(if and { " AND " } else { " OR " })
+        }
         Overall::Invalid => "?".into(),
     }
 }

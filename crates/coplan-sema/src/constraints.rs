@@ -66,13 +66,8 @@ impl Checker<'_> {
     }
 
     fn single_termination(&mut self, relation: usize, item: &ast::TerminationItem) {
-        if let Some(prev) = self
-            .ir
-            .single_terminations
-            .iter()
-            .find(|s| s.name == item.name.text)
-        {
-            let prev = prev.span;
+        if let Some(&prev) = self.single_names.get(&item.name.text) {
+            let prev = self.ir.single_terminations[prev].span;
             self.emit(
                 diag(
                     &codes::DUPLICATE_TERMINATION,
@@ -94,6 +89,7 @@ impl Checker<'_> {
             c
         });
         let idx = self.ir.single_terminations.len();
+        self.single_names.insert(item.name.text.clone(), idx);
         self.ir.single_terminations.push(SingleTermination {
             name: item.name.text.clone(),
             relation,
@@ -115,8 +111,44 @@ impl Checker<'_> {
         self.ir.global_constraint = Some(c);
     }
 
-    /// Lowers a constraint tree (typed).
+    /// Lowers a constraint tree (typed). `AND`, `OR`, `NOT` and
+    /// parentheses recurse here; the other kinds are
+    /// [`leaf`](Self::leaf_condition)s, in a function of their own so that a
+    /// level of nesting costs little stack.
     pub(crate) fn condition(&mut self, c: &ast::Constraint, place: Place) -> Condition {
+        let span = c.span;
+        let kind = match &c.kind {
+            ConstraintKind::And(operands) => {
+                let mut items = Vec::with_capacity(operands.len());
+                for x in operands {
+                    let y = self.condition(x, place);
+                    match y.kind {
+                        ConditionKind::And(inner) => items.extend(inner),
+                        _ => items.push(y),
+                    }
+                }
+                ConditionKind::And(items)
+            }
+            ConstraintKind::Or(operands) => {
+                let mut items = Vec::with_capacity(operands.len());
+                for x in operands {
+                    let y = self.condition(x, place);
+                    match y.kind {
+                        ConditionKind::Or(inner) => items.extend(inner),
+                        _ => items.push(y),
+                    }
+                }
+                ConditionKind::Or(items)
+            }
+            ConstraintKind::Not(x) => ConditionKind::Not(Box::new(self.condition(x, place))),
+            ConstraintKind::Paren(x) => return self.condition(x, place),
+            _ => return self.leaf_condition(c, place),
+        };
+        Condition { kind, span }
+    }
+
+    /// A constraint other than `AND`, `OR`, `NOT` and parentheses.
+    fn leaf_condition(&mut self, c: &ast::Constraint, place: Place) -> Condition {
         let span = c.span;
         let motion_not_allowed = |s: &mut Self, what: &str| {
             let where_ = if place == Place::Global {
@@ -134,30 +166,6 @@ impl Checker<'_> {
             );
         };
         let kind = match &c.kind {
-            ConstraintKind::And(a, b) => {
-                let mut items = Vec::new();
-                for x in [a, b] {
-                    let y = self.condition(x, place);
-                    match y.kind {
-                        ConditionKind::And(inner) => items.extend(inner),
-                        _ => items.push(y),
-                    }
-                }
-                ConditionKind::And(items)
-            }
-            ConstraintKind::Or(a, b) => {
-                let mut items = Vec::new();
-                for x in [a, b] {
-                    let y = self.condition(x, place);
-                    match y.kind {
-                        ConditionKind::Or(inner) => items.extend(inner),
-                        _ => items.push(y),
-                    }
-                }
-                ConditionKind::Or(items)
-            }
-            ConstraintKind::Not(x) => ConditionKind::Not(Box::new(self.condition(x, place))),
-            ConstraintKind::Paren(x) => return self.condition(x, place),
             ConstraintKind::Fixed(p) | ConstraintKind::Start(p) | ConstraintKind::Goal(p) => {
                 let kind = match &c.kind {
                     ConstraintKind::Fixed(_) => PoseKind::Fixed,
@@ -222,7 +230,11 @@ impl Checker<'_> {
                 self.comparison(&cmp.left, cmp.op, unit_side.expr, cmp.unit, place, span)
             }
             ConstraintKind::Range(r) => self.in_range(r, place, span),
-            ConstraintKind::Missing => ConditionKind::Invalid,
+            ConstraintKind::Missing
+            | ConstraintKind::And(_)
+            | ConstraintKind::Or(_)
+            | ConstraintKind::Not(_)
+            | ConstraintKind::Paren(_) => ConditionKind::Invalid,
         };
         Condition { kind, span }
     }
@@ -791,15 +803,26 @@ impl Checker<'_> {
         for t in &rc.track {
             modes.push((t.dof, "tracked", t.span));
         }
-        for (i, (dof, mode, span)) in modes.iter().enumerate() {
-            if let Some((_, m0, s0)) = modes[..i].iter().find(|(d, m, _)| d == dof && m != mode) {
+        // The first use of each mode per DOF (at most 6 × 4): a use conflicts
+        // with the first earlier use of another mode on its DOF.
+        let mut firsts: Vec<(Dof, &'static str, Span, usize)> = Vec::new();
+        for (i, &(dof, mode, span)) in modes.iter().enumerate() {
+            let earlier = firsts
+                .iter()
+                .filter(|f| f.0 == dof && f.1 != mode && f.3 < i)
+                .min_by_key(|f| f.3)
+                .map(|f| (f.1, f.2));
+            if !firsts.iter().any(|f| f.0 == dof && f.1 == mode) {
+                firsts.push((dof, mode, span, i));
+            }
+            if let Some((m0, s0)) = earlier {
                 self.emit(
                     diag(
                         &codes::CONFLICTING_CONTROL,
-                        *span,
+                        span,
                         format!("{} of `{name}` is {m0} and {mode}", dof.as_str()),
                     )
-                    .with_label(*s0, format!("{m0} here"))
+                    .with_label(s0, format!("{m0} here"))
                     .with_help("each DOF is controlled in one way: force/torque, speed, or TRACK"),
                 );
             }
@@ -847,6 +870,8 @@ impl Checker<'_> {
             reported: bool,
         }
         let mut groups: Vec<(String, Acc, Dim)> = Vec::new();
+        let mut group_of: std::collections::HashMap<String, usize> =
+            std::collections::HashMap::new();
         for c in conjuncts {
             let items: Vec<BoundedItem> = match &c.kind {
                 ConditionKind::Compare { left, op, right } => {
@@ -885,9 +910,10 @@ impl Checker<'_> {
             for (q, lo, hi, is_eq) in items {
                 let key = q.key();
                 let dim = q.dim().unwrap_or(Dim::FREE);
-                let idx = match groups.iter().position(|g| g.0 == key) {
-                    Some(i) => i,
+                let idx = match group_of.get(&key) {
+                    Some(&i) => i,
                     None => {
+                        group_of.insert(key.clone(), groups.len());
                         let (nlo, nhi) = natural_range(&q);
                         groups.push((
                             key,
@@ -959,8 +985,15 @@ impl Checker<'_> {
                         show_dim(d, g.hi),
                         if g.hi_inc { "]" } else { ")" }
                     ));
-                    for s in &g.spans[..g.spans.len() - 1] {
+                    // The last bounds before this one (a generated
+                    // conjunction may have thousands).
+                    let earlier = &g.spans[..g.spans.len() - 1];
+                    let shown = earlier.len().min(MAX_BOUND_LABELS);
+                    for s in &earlier[earlier.len() - shown..] {
                         dg = dg.with_label(*s, "bound here");
+                    }
+                    if shown < earlier.len() {
+                        dg = dg.with_note(format!("and {} earlier bounds", earlier.len() - shown));
                     }
                     if g.spans.len() == 1 {
                         let (nlo, nhi) = natural_range(&q);
@@ -1098,6 +1131,9 @@ fn flip(op: CompareOp) -> CompareOp {
 
 /// A bounded quantity: (quantity, lower, upper, is an `=`); a bound is (value, inclusive).
 type BoundedItem = (Expr, Option<(f64, bool)>, Option<(f64, bool)>, bool);
+
+/// At most this many earlier bounds are labelled in an `empty-range` diagnostic.
+const MAX_BOUND_LABELS: usize = 16;
 
 /// The top-level conjuncts.
 pub(crate) fn flatten_and<'c>(c: &'c Condition, out: &mut Vec<&'c Condition>) {

@@ -471,7 +471,9 @@ pub struct OverallTermination {
     pub span: Span,
 }
 
-/// An overall condition over single conditions.
+/// An overall condition over single conditions. A chain `a AND b AND …`
+/// is a balanced tree of [`Overall::And`] (its depth grows with the
+/// logarithm of its length, so recursive walks stay shallow).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum Overall {
     /// `T = 1`.
@@ -817,14 +819,16 @@ pub enum ExprKind {
     VectorLiteral(Vec<Expr>),
     /// `-e`.
     Neg(Box<Expr>),
-    /// `a op b`.
+    /// `a op b op c …`: operations applied from left to right,
+    /// `((first op₁ x₁) op₂ x₂) …`, one node for a whole chain as in the
+    /// syntax tree ([`coplan_syntax::ast::ExprKind::Binary`]); each step
+    /// keeps the type and span of its result. The node's own type is the
+    /// last step's.
     Binary {
-        /// The operator.
-        op: BinOp,
-        /// Left.
-        left: Box<Expr>,
-        /// Right.
-        right: Box<Expr>,
+        /// The leftmost operand.
+        first: Box<Expr>,
+        /// The operations in order (at least one).
+        rest: Vec<BinaryStep>,
     },
     /// `f(x)`.
     Function {
@@ -839,6 +843,19 @@ pub enum ExprKind {
     Angle(Box<Expr>, Box<Expr>),
     /// Did not type-check.
     Error,
+}
+
+/// One operation of an [`ExprKind::Binary`] chain.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BinaryStep {
+    /// The operator.
+    pub op: BinOp,
+    /// The right operand.
+    pub right: Expr,
+    /// The type of the result up to here.
+    pub ty: Type,
+    /// The operation up to here (from the chain's first operand to `right`).
+    pub span: Span,
 }
 
 /// Converts six DOF values (m, rad) to a transform (Paul RPY).

@@ -81,6 +81,8 @@ pub(crate) struct Checker<'a> {
     pub(crate) frame_names: HashMap<String, ir::FrameId>,
     pub(crate) relation_names: HashMap<String, ir::RelationId>,
     pub(crate) variables: HashMap<String, usize>,
+    /// Index into `ir.single_terminations` by name.
+    pub(crate) single_names: HashMap<String, usize>,
     /// Edges that were dropped (undefined frame, self-loop): their
     /// descriptions are not reported again as `relation-not-an-edge`.
     pub(crate) dropped_edges: std::collections::HashSet<String>,
@@ -102,6 +104,7 @@ impl<'a> Checker<'a> {
             frame_names: HashMap::new(),
             relation_names: HashMap::new(),
             variables: HashMap::new(),
+            single_names: HashMap::new(),
             dropped_edges: std::collections::HashSet::new(),
             relation_name_spans: Vec::new(),
         }

@@ -22,10 +22,9 @@ impl Checker<'_> {
         let mut used = vec![false; self.ir.single_terminations.len()];
         let mut mentions_end = false;
         if let Some(tc) = &self.ast.termination_conditions {
-            let mut names: Vec<(String, Span)> = Vec::new();
+            let mut names: std::collections::HashMap<&str, Span> = std::collections::HashMap::new();
             for item in &tc.items {
-                if let Some((_, prev)) = names.iter().find(|(n, _)| *n == item.name.text) {
-                    let prev = *prev;
+                if let Some(&prev) = names.get(item.name.text.as_str()) {
                     if let Some(b) = &item.body {
                         // Resolve its names anyway: no follow-up `unused-termination`.
                         let _ = self.overall(b, &mut used);
@@ -41,7 +40,7 @@ impl Checker<'_> {
                     );
                     continue;
                 }
-                names.push((item.name.text.clone(), item.name.span));
+                names.insert(item.name.text.as_str(), item.name.span);
                 let condition = match &item.body {
                     Some(b) => self.overall(b, &mut used),
                     None => Overall::Invalid,
@@ -87,65 +86,69 @@ impl Checker<'_> {
     fn overall(&mut self, o: &ast::Overall, used: &mut [bool]) -> Overall {
         match &o.kind {
             OverallKind::End => Overall::End,
-            OverallKind::Reference(id) => {
-                match self
-                    .ir
-                    .single_terminations
-                    .iter()
-                    .position(|s| s.name == id.text)
-                {
-                    Some(i) => {
-                        used[i] = true;
-                        Overall::Single(i)
-                    }
-                    None => {
-                        let mut d = diag(
-                            &codes::UNDEFINED_TERMINATION,
-                            id.span,
-                            format!(
-                                "no relation defines a single termination condition `{}`",
-                                id.text
-                            ),
-                        );
-                        let names: Vec<&str> = self
-                            .ir
-                            .single_terminations
-                            .iter()
-                            .map(|s| s.name.as_str())
-                            .collect();
-                        if let Some(s) = did_you_mean(&id.text, names) {
-                            let s = s.to_string();
-                            d = d.with_suggestion(format!("replace with `{s}`"), id.span, s);
-                        } else {
-                            d = d.with_help(
-                                "single conditions are defined in a relation's `TERMINATION:` list",
-                            );
-                        }
-                        self.emit(d);
-                        Overall::Invalid
-                    }
-                }
-            }
+            OverallKind::Reference(id) => self.reference(id, used),
             OverallKind::Not(x) => Overall::Not(Box::new(self.overall(x, used))),
-            OverallKind::And(a, b) => Overall::And(
-                Box::new(self.overall(a, used)),
-                Box::new(self.overall(b, used)),
-            ),
-            OverallKind::Or(a, b) => Overall::Or(
-                Box::new(self.overall(a, used)),
-                Box::new(self.overall(b, used)),
-            ),
+            OverallKind::And(items) => {
+                let items = items.iter().map(|x| self.overall(x, used)).collect();
+                balanced(items, Overall::And)
+            }
+            OverallKind::Or(items) => {
+                let items = items.iter().map(|x| self.overall(x, used)).collect();
+                balanced(items, Overall::Or)
+            }
             OverallKind::Paren(x) => self.overall(x, used),
             OverallKind::Missing => Overall::Invalid,
         }
     }
 
+    /// A single condition named in an overall condition.
+    fn reference(&mut self, id: &ast::Ident, used: &mut [bool]) -> Overall {
+        match self.single_names.get(&id.text).copied() {
+            Some(i) => {
+                used[i] = true;
+                Overall::Single(i)
+            }
+            None => {
+                let mut d = diag(
+                    &codes::UNDEFINED_TERMINATION,
+                    id.span,
+                    format!(
+                        "no relation defines a single termination condition `{}`",
+                        id.text
+                    ),
+                );
+                let names: Vec<&str> = self
+                    .ir
+                    .single_terminations
+                    .iter()
+                    .map(|s| s.name.as_str())
+                    .collect();
+                if let Some(s) = did_you_mean(&id.text, names) {
+                    let s = s.to_string();
+                    d = d.with_suggestion(format!("replace with `{s}`"), id.span, s);
+                } else {
+                    d = d.with_help(
+                        "single conditions are defined in a relation's `TERMINATION:` list",
+                    );
+                }
+                self.emit(d);
+                Overall::Invalid
+            }
+        }
+    }
+
     fn check_truth(&mut self, c: &Overall, item: &ast::OverallItem) {
         let mut atoms = Vec::new();
-        if !collect_atoms(c, &mut atoms) || atoms.len() > 12 {
+        let mut nodes = 0;
+        if !collect_atoms(c, &mut atoms, &mut nodes) {
             return;
         }
         let n = atoms.len();
+        // Every assignment of the atoms evaluates the whole formula: skip
+        // formulas too large for that (a generated chain of thousands).
+        if nodes << n > MAX_TRUTH_TABLE_WORK {
+            return;
+        }
         let (mut any_true, mut any_false) = (false, false);
         for mask in 0u32..(1 << n) {
             if eval(c, &atoms, mask) {
@@ -186,25 +189,46 @@ fn contains_end(c: &Overall) -> bool {
     }
 }
 
-/// Atoms: `None` is `T = 1`, `Some(i)` a single condition. False when invalid.
-fn collect_atoms(c: &Overall, atoms: &mut Vec<Option<usize>>) -> bool {
-    let add = |a: Option<usize>, atoms: &mut Vec<Option<usize>>| {
+/// At most this many atoms are checked for tautologies and contradictions.
+const MAX_TRUTH_TABLE_ATOMS: usize = 12;
+
+/// At most this many formula nodes times assignments are evaluated.
+const MAX_TRUTH_TABLE_WORK: usize = 1 << 22;
+
+/// `items` (at least one) joined by `join` as a balanced tree: a chain of
+/// thousands of operands is a few dozen levels deep, not thousands.
+fn balanced(mut items: Vec<Overall>, join: fn(Box<Overall>, Box<Overall>) -> Overall) -> Overall {
+    while items.len() > 1 {
+        let mut next = Vec::with_capacity(items.len().div_ceil(2));
+        let mut pairs = items.into_iter();
+        while let Some(a) = pairs.next() {
+            next.push(match pairs.next() {
+                Some(b) => join(Box::new(a), Box::new(b)),
+                None => a,
+            });
+        }
+        items = next;
+    }
+    items.pop().unwrap_or(Overall::Invalid)
+}
+
+/// Atoms: `None` is `T = 1`, `Some(i)` a single condition; `nodes` counts
+/// the formula's nodes. False when invalid or when there are more than
+/// [`MAX_TRUTH_TABLE_ATOMS`] atoms.
+fn collect_atoms(c: &Overall, atoms: &mut Vec<Option<usize>>, nodes: &mut usize) -> bool {
+    let mut add = |a: Option<usize>| {
         if !atoms.contains(&a) {
             atoms.push(a);
         }
+        atoms.len() <= MAX_TRUTH_TABLE_ATOMS
     };
+    *nodes += 1;
     match c {
-        Overall::End => {
-            add(None, atoms);
-            true
-        }
-        Overall::Single(i) => {
-            add(Some(*i), atoms);
-            true
-        }
-        Overall::Not(x) => collect_atoms(x, atoms),
+        Overall::End => add(None),
+        Overall::Single(i) => add(Some(*i)),
+        Overall::Not(x) => collect_atoms(x, atoms, nodes),
         Overall::And(a, b) | Overall::Or(a, b) => {
-            collect_atoms(a, atoms) && collect_atoms(b, atoms)
+            collect_atoms(a, atoms, nodes) && collect_atoms(b, atoms, nodes)
         }
         Overall::Invalid => false,
     }

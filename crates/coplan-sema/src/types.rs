@@ -18,7 +18,7 @@ use coplan_syntax::suggest::did_you_mean;
 
 use crate::codes::{self, diag};
 use crate::ir::{
-    At, BinOp, Component, Dim, Dof, Expr, ExprKind, Function, Qualifier, RealTimeKind,
+    At, BinOp, BinaryStep, Component, Dim, Dof, Expr, ExprKind, Function, Qualifier, RealTimeKind,
     SetPointKind, Type,
 };
 use crate::{Checker, Place};
@@ -167,8 +167,10 @@ impl Dim {
                 }
             }
             (false, false) => {
+                // Saturating: a product of hundreds of lengths has no
+                // meaningful unit, but must not overflow.
                 let (a, b) = (self.exps(), o.exps());
-                Dim::from_exps(std::array::from_fn(|i| a[i] + b[i]))
+                Dim::from_exps(std::array::from_fn(|i| a[i].saturating_add(b[i])))
             }
         }
     }
@@ -178,7 +180,7 @@ impl Dim {
             return self;
         }
         let a = self.exps();
-        Dim::from_exps(std::array::from_fn(|i| -a[i]))
+        Dim::from_exps(std::array::from_fn(|i| a[i].saturating_neg()))
     }
 }
 
@@ -389,15 +391,19 @@ impl Expr {
         ok
     }
 
-    /// Visits every node.
+    /// Visits every node (a chain once, then its operands in order).
     pub fn walk(&self, f: &mut dyn FnMut(&Expr)) {
         f(self);
         match &self.kind {
             ExprKind::VectorLiteral(v) => v.iter().for_each(|e| e.walk(f)),
             ExprKind::Neg(e) | ExprKind::Function { arg: e, .. } => e.walk(f),
-            ExprKind::Binary { left, right, .. }
-            | ExprKind::Dist(left, right)
-            | ExprKind::Angle(left, right) => {
+            ExprKind::Binary { first, rest } => {
+                first.walk(f);
+                for step in rest {
+                    step.right.walk(f);
+                }
+            }
+            ExprKind::Dist(left, right) | ExprKind::Angle(left, right) => {
                 left.walk(f);
                 right.walk(f);
             }
@@ -411,15 +417,24 @@ impl Expr {
             ExprKind::Number { value_si, .. } => *value_si,
             ExprKind::Time => t?,
             ExprKind::Neg(e) => -e.eval(t)?,
-            ExprKind::Binary { op, left, right } => {
-                let (a, b) = (left.eval(t)?, right.eval(t)?);
-                match op {
-                    BinOp::Add => a + b,
-                    BinOp::Sub => a - b,
-                    BinOp::Mul => a * b,
-                    BinOp::Div if b != 0.0 => a / b,
-                    _ => return None,
+            ExprKind::Binary { first, rest } => {
+                let mut a = first.eval(t)?;
+                for step in rest {
+                    let b = step.right.eval(t)?;
+                    a = match step.op {
+                        BinOp::Add => a + b,
+                        BinOp::Sub => a - b,
+                        BinOp::Mul => a * b,
+                        BinOp::Div if b != 0.0 => a / b,
+                        _ => return None,
+                    };
+                    // Every intermediate result is finite, as each node of
+                    // a tree of binary operations would check.
+                    if !a.is_finite() {
+                        return None;
+                    }
                 }
+                a
             }
             ExprKind::Function { function, arg } => {
                 let x = arg.eval(t)?;
@@ -443,33 +458,76 @@ impl Expr {
     /// A canonical text of the expression (spans ignored), used to group
     /// constraints on the same quantity.
     pub fn key(&self) -> String {
+        let mut out = String::new();
+        self.write_key(&mut out);
+        out
+    }
+
+    fn write_key(&self, out: &mut String) {
+        use std::fmt::Write as _;
         match &self.kind {
-            ExprKind::Number { value_si, .. } => format!("{value_si}"),
-            ExprKind::Time => "t".into(),
-            ExprKind::Variable(v) => v.clone(),
-            ExprKind::Dof { qualifier, dof, at } => {
-                format!("{}{}({at:?})", qual_key(*qualifier), dof.as_str())
+            ExprKind::Number { value_si, .. } => {
+                let _ = write!(out, "{value_si}");
             }
-            ExprKind::Sensor { kind, dof } => format!("{kind:?}({})", dof.as_str()),
+            ExprKind::Time => out.push('t'),
+            ExprKind::Variable(v) => out.push_str(v),
+            ExprKind::Dof { qualifier, dof, at } => {
+                let _ = write!(out, "{}{}({at:?})", qual_key(*qualifier), dof.as_str());
+            }
+            ExprKind::Sensor { kind, dof } => {
+                let _ = write!(out, "{kind:?}({})", dof.as_str());
+            }
             ExprKind::RealTime { kind, dof } => {
-                format!("{kind:?}({})", dof.map_or("", |d| d.as_str()))
+                let _ = write!(out, "{kind:?}({})", dof.map_or("", |d| d.as_str()));
             }
             ExprKind::Component {
                 qualifier,
                 component,
-            } => format!("{}{component:?}", qual_key(*qualifier)),
+            } => {
+                let _ = write!(out, "{}{component:?}", qual_key(*qualifier));
+            }
             ExprKind::VectorLiteral(v) => {
-                let parts: Vec<String> = v.iter().map(Expr::key).collect();
-                format!("({})", parts.join(","))
+                out.push('(');
+                for (i, e) in v.iter().enumerate() {
+                    if i > 0 {
+                        out.push(',');
+                    }
+                    e.write_key(out);
+                }
+                out.push(')');
             }
-            ExprKind::Neg(e) => format!("-({})", e.key()),
-            ExprKind::Binary { op, left, right } => {
-                format!("({} {op:?} {})", left.key(), right.key())
+            ExprKind::Neg(e) => {
+                out.push_str("-(");
+                e.write_key(out);
+                out.push(')');
             }
-            ExprKind::Function { function, arg } => format!("{function:?}({})", arg.key()),
-            ExprKind::Dist(a, b) => format!("DIST({},{})", a.key(), b.key()),
-            ExprKind::Angle(a, b) => format!("ANGLE({},{})", a.key(), b.key()),
-            ExprKind::Error => "?".into(),
+            // `((a Add b) Add c)`: the text of the tree of binary operations.
+            ExprKind::Binary { first, rest } => {
+                out.extend(std::iter::repeat_n('(', rest.len()));
+                first.write_key(out);
+                for step in rest {
+                    let _ = write!(out, " {:?} ", step.op);
+                    step.right.write_key(out);
+                    out.push(')');
+                }
+            }
+            ExprKind::Function { function, arg } => {
+                let _ = write!(out, "{function:?}(");
+                arg.write_key(out);
+                out.push(')');
+            }
+            ExprKind::Dist(a, b) | ExprKind::Angle(a, b) => {
+                out.push_str(if matches!(self.kind, ExprKind::Dist(..)) {
+                    "DIST("
+                } else {
+                    "ANGLE("
+                });
+                a.write_key(out);
+                out.push(',');
+                b.write_key(out);
+                out.push(')');
+            }
+            ExprKind::Error => out.push('?'),
         }
     }
 }
@@ -514,41 +572,7 @@ impl Checker<'_> {
                 span,
             ),
             A::Name(id) => self.name_expr(id, place),
-            A::Vector(elems) => {
-                let mut items = Vec::new();
-                let mut dim = Dim::FREE;
-                let mut ok = true;
-                for el in elems {
-                    let x = self.expr(el, place);
-                    match x.ty {
-                        Type::Real(d) => match unify(dim, d) {
-                            Some(u) => dim = u,
-                            None => {
-                                self.emit(diag(
-                                    &codes::DIMENSION_MISMATCH,
-                                    x.span,
-                                    format!(
-                                        "vector components of different dimensions ({} and {})",
-                                        describe_dim(dim),
-                                        describe_dim(d)
-                                    ),
-                                ));
-                                ok = false;
-                            }
-                        },
-                        Type::Error => ok = false,
-                        t => {
-                            self.type_mismatch(x.span, "a vector component", "a real", t);
-                            ok = false;
-                        }
-                    }
-                    items.push(x);
-                }
-                if items.len() != 3 || !ok {
-                    return Expr::new(ExprKind::VectorLiteral(items), Type::Error, span);
-                }
-                Expr::new(ExprKind::VectorLiteral(items), Type::Vector(dim), span)
-            }
+            A::Vector(elems) => self.vector(elems, place, span),
             A::Paren(inner) => {
                 let mut x = self.expr(inner, place);
                 x.span = span;
@@ -556,27 +580,9 @@ impl Checker<'_> {
             }
             A::Unary { op, operand } => {
                 let x = self.expr(operand, place);
-                match (op, x.ty) {
-                    (_, Type::Error) => Expr::error(span),
-                    (UnaryOp::Plus, _) => x,
-                    (UnaryOp::Neg, Type::Real(_) | Type::Vector(_)) => {
-                        let ty = x.ty;
-                        Expr::new(ExprKind::Neg(Box::new(x)), ty, span)
-                    }
-                    (UnaryOp::Neg, Type::Point) => {
-                        Expr::new(ExprKind::Neg(Box::new(x)), Type::Vector(Dim::LENGTH), span)
-                    }
-                    (UnaryOp::Neg, t) => {
-                        self.type_mismatch(span, "`-`", "a real or a vector", t);
-                        Expr::error(span)
-                    }
-                }
+                self.unary(*op, x, span)
             }
-            A::Binary { op, left, right } => {
-                let l = self.expr(left, place);
-                let r = self.expr(right, place);
-                self.binary(*op, l, r, span)
-            }
+            A::Binary { first, rest } => self.chain(first, rest, place, span),
             A::Call {
                 qualifier,
                 function,
@@ -584,6 +590,62 @@ impl Checker<'_> {
             } => self.call(qualifier.as_ref(), function, args, place, span),
             A::Member { object, member } => self.member(object, member, place, span),
             A::Missing => Expr::error(span),
+        }
+    }
+
+    fn vector(&mut self, elems: &[ast::Expr], place: Place, span: Span) -> Expr {
+        let items = elems.iter().map(|el| self.expr(el, place)).collect();
+        self.vector_type(items, span)
+    }
+
+    fn vector_type(&mut self, items: Vec<Expr>, span: Span) -> Expr {
+        let mut dim = Dim::FREE;
+        let mut ok = true;
+        for x in &items {
+            match x.ty {
+                Type::Real(d) => match unify(dim, d) {
+                    Some(u) => dim = u,
+                    None => {
+                        self.emit(diag(
+                            &codes::DIMENSION_MISMATCH,
+                            x.span,
+                            format!(
+                                "vector components of different dimensions ({} and {})",
+                                describe_dim(dim),
+                                describe_dim(d)
+                            ),
+                        ));
+                        ok = false;
+                    }
+                },
+                Type::Error => ok = false,
+                t => {
+                    self.type_mismatch(x.span, "a vector component", "a real", t);
+                    ok = false;
+                }
+            }
+        }
+        if items.len() != 3 || !ok {
+            return Expr::new(ExprKind::VectorLiteral(items), Type::Error, span);
+        }
+        Expr::new(ExprKind::VectorLiteral(items), Type::Vector(dim), span)
+    }
+
+    fn unary(&mut self, op: UnaryOp, x: Expr, span: Span) -> Expr {
+        match (op, x.ty) {
+            (_, Type::Error) => Expr::error(span),
+            (UnaryOp::Plus, _) => x,
+            (UnaryOp::Neg, Type::Real(_) | Type::Vector(_)) => {
+                let ty = x.ty;
+                Expr::new(ExprKind::Neg(Box::new(x)), ty, span)
+            }
+            (UnaryOp::Neg, Type::Point) => {
+                Expr::new(ExprKind::Neg(Box::new(x)), Type::Vector(Dim::LENGTH), span)
+            }
+            (UnaryOp::Neg, t) => {
+                self.type_mismatch(span, "`-`", "a real or a vector", t);
+                Expr::error(span)
+            }
         }
     }
 
@@ -840,6 +902,9 @@ impl Checker<'_> {
         None
     }
 
+    /// A call: each kind of callee in a function of its own, the recursion
+    /// into the arguments apart from the checks (small stack frames on the
+    /// recursive path, see `coplan_syntax::ast::MAX_NESTING`).
     fn call(
         &mut self,
         qualifier: Option<&ast::Ident>,
@@ -851,262 +916,316 @@ impl Checker<'_> {
         let fname = function_id.text.as_str();
         // DOF with time argument.
         if let Some(dof) = Dof::parse(fname) {
-            let q = match qualifier {
-                Some(qid) => match self.qualifier(qid) {
-                    Some(q) => {
-                        self.check_qualified_dof(q, place, span, &format!("{}.{fname}", qid.text));
-                        Some(q)
-                    }
-                    None => return Expr::error(span),
-                },
-                None => {
-                    self.unqualified(place, function_id.span, fname);
-                    None
-                }
-            };
-            let at = self.time_argument(fname, args, span);
-            return Expr::new(
-                ExprKind::Dof {
-                    qualifier: q,
-                    dof,
-                    at: at.unwrap_or(At::Always),
-                },
-                real(dof_dim(dof)),
-                span,
-            );
+            return self.dof_call(dof, qualifier, function_id, args, place, span);
         }
         if let Some(qid) = qualifier {
-            self.emit(
-                diag(
-                    &codes::QUALIFIED_IN_RELATION,
-                    qid.span,
-                    format!("`{fname}` takes no qualifier"),
-                )
-                .with_help(format!("write `{fname}(…)`; sensor and real-time selectors refer to the relation they are written in")),
-            );
+            self.no_qualifier(qid, fname);
         }
         match fname {
-            "FORCE" | "TORQUE" => {
-                let kind = if fname == "FORCE" {
-                    SetPointKind::Force
-                } else {
-                    SetPointKind::Torque
-                };
-                let dof = self.dof_arg(fname, args, span);
-                let Some(dof) = dof else {
-                    return Expr::error(span);
-                };
-                match (kind, dof.is_translation()) {
-                    (SetPointKind::Torque, true) => {
-                        let rot = ["RX", "RY", "RZ"][dof.index()];
-                        self.emit(
-                            diag(
-                                &codes::TORQUE_ON_TRANSLATION,
-                                span,
-                                format!(
-                                    "`TORQUE({})` is not a torque: `{}` is a translation",
-                                    dof.as_str(),
-                                    dof.as_str()
-                                ),
-                            )
-                            .with_suggestion("a force along it", function_id.span, "FORCE")
-                            .with_help(format!("the torque about that axis is `TORQUE({rot})`")),
-                        );
-                        return Expr::error(span);
-                    }
-                    (SetPointKind::Force, false) => {
-                        let tr = ["TX", "TY", "TZ"][dof.index() - 3];
-                        self.emit(
-                            diag(
-                                &codes::FORCE_ON_ROTATION,
-                                span,
-                                format!(
-                                    "`FORCE({})` is not a force: `{}` is a rotation",
-                                    dof.as_str(),
-                                    dof.as_str()
-                                ),
-                            )
-                            .with_suggestion("a torque about it", function_id.span, "TORQUE")
-                            .with_help(format!("the force along that axis is `FORCE({tr})`")),
-                        );
-                        return Expr::error(span);
-                    }
-                    _ => {}
-                }
-                let dim = if kind == SetPointKind::Force {
-                    Dim {
-                        force: 1,
-                        ..Dim::NONE
-                    }
-                } else {
-                    Dim {
-                        torque: 1,
-                        ..Dim::NONE
-                    }
-                };
-                Expr::new(ExprKind::Sensor { kind, dof }, real(dim), span)
-            }
-            "SPEED" | "ACCELERATION" => {
-                let kind = if fname == "SPEED" {
-                    RealTimeKind::Speed
-                } else {
-                    RealTimeKind::Acceleration
-                };
-                let Some(dof) = self.dof_arg(fname, args, span) else {
-                    return Expr::error(span);
-                };
-                Expr::new(
-                    ExprKind::RealTime {
-                        kind,
-                        dof: Some(dof),
-                    },
-                    real(real_time_dim(kind, Some(dof))),
-                    span,
-                )
-            }
+            "FORCE" | "TORQUE" => self.sensor_call(function_id, args, span),
+            "SPEED" | "ACCELERATION" => self.real_time_call(fname, args, span),
             "DIST" | "ANGLE" => {
-                if args.len() != 2 {
-                    self.emit(diag(
-                        &codes::WRONG_ARGUMENT_COUNT,
-                        span,
-                        format!(
-                            "`{fname}` takes two frame components, found {} arguments",
-                            args.len()
-                        ),
-                    ));
+                if !self.measure_arity(fname, args, span) {
                     return Expr::error(span);
                 }
                 let a = self.expr(&args[0], place);
                 let b = self.expr(&args[1], place);
-                let mut ok = true;
-                for x in [&a, &b] {
-                    match x.ty {
-                        Type::Error => ok = false,
-                        Type::Point | Type::Vector(_) if fname == "ANGLE" => {
-                            self.emit(
-                                diag(
-                                    &codes::ANGLE_WITH_POINT,
-                                    x.span,
-                                    "`ANGLE` with a point has no meaning",
-                                )
-                                .with_help("use an axis (`Z_AXIS`) or a plane (`XY_PLANE`); for a point use `DIST`")
-                                .with_note("seed 5.2.2 and appendix B define angles between axes and planes only"),
-                            );
-                            ok = false;
-                        }
-                        Type::Point | Type::Vector(_) | Type::Axis | Type::Plane => {}
-                        t => {
-                            self.type_mismatch(
-                                x.span,
-                                &format!("`{fname}`"),
-                                "a point, an axis or a plane",
-                                t,
-                            );
-                            ok = false;
-                        }
-                    }
-                }
-                if !ok {
-                    return Expr::error(span);
-                }
-                if fname == "DIST" {
-                    Expr::new(
-                        ExprKind::Dist(Box::new(a), Box::new(b)),
-                        real(Dim::LENGTH),
-                        span,
-                    )
-                } else {
-                    Expr::new(
-                        ExprKind::Angle(Box::new(a), Box::new(b)),
-                        real(Dim::ANGLE),
-                        span,
-                    )
-                }
+                self.measure(fname, a, b, span)
             }
             _ => {
-                let Some(f) = function(fname) else {
-                    let mut d = diag(
-                        &codes::UNKNOWN_SELECTOR,
-                        function_id.span,
-                        format!("unknown function `{fname}`"),
-                    );
-                    if let Some(s) = did_you_mean(fname, FUNCTIONS.iter().copied()) {
-                        d = d.with_suggestion(format!("replace with `{s}`"), function_id.span, s);
-                    } else {
-                        d = d.with_help("the functions are EXP, SQRT, SIN, COS, TAN, ACOS, ASIN, ATAN, LOG, DIST and ANGLE");
-                    }
-                    self.emit(d);
+                let Some(f) = self.function_arity(function_id, args, span) else {
                     return Expr::error(span);
                 };
-                if args.len() != 1 {
-                    self.emit(diag(
-                        &codes::WRONG_ARGUMENT_COUNT,
+                let x = self.expr(&args[0], place);
+                self.function(f, fname, x, span)
+            }
+        }
+    }
+
+    fn dof_call(
+        &mut self,
+        dof: Dof,
+        qualifier: Option<&ast::Ident>,
+        function_id: &ast::Ident,
+        args: &[ast::Expr],
+        place: Place,
+        span: Span,
+    ) -> Expr {
+        let fname = function_id.text.as_str();
+        let q = match qualifier {
+            Some(qid) => match self.qualifier(qid) {
+                Some(q) => {
+                    self.check_qualified_dof(q, place, span, &format!("{}.{fname}", qid.text));
+                    Some(q)
+                }
+                None => return Expr::error(span),
+            },
+            None => {
+                self.unqualified(place, function_id.span, fname);
+                None
+            }
+        };
+        let at = self.time_argument(fname, args, span);
+        Expr::new(
+            ExprKind::Dof {
+                qualifier: q,
+                dof,
+                at: at.unwrap_or(At::Always),
+            },
+            real(dof_dim(dof)),
+            span,
+        )
+    }
+
+    fn no_qualifier(&mut self, qid: &ast::Ident, fname: &str) {
+        self.emit(
+            diag(
+                &codes::QUALIFIED_IN_RELATION,
+                qid.span,
+                format!("`{fname}` takes no qualifier"),
+            )
+            .with_help(format!("write `{fname}(…)`; sensor and real-time selectors refer to the relation they are written in")),
+        );
+    }
+
+    fn sensor_call(&mut self, function_id: &ast::Ident, args: &[ast::Expr], span: Span) -> Expr {
+        let fname = function_id.text.as_str();
+        let kind = if fname == "FORCE" {
+            SetPointKind::Force
+        } else {
+            SetPointKind::Torque
+        };
+        let dof = self.dof_arg(fname, args, span);
+        let Some(dof) = dof else {
+            return Expr::error(span);
+        };
+        match (kind, dof.is_translation()) {
+            (SetPointKind::Torque, true) => {
+                let rot = ["RX", "RY", "RZ"][dof.index()];
+                self.emit(
+                    diag(
+                        &codes::TORQUE_ON_TRANSLATION,
                         span,
-                        format!("`{fname}` takes one argument, found {}", args.len()),
+                        format!(
+                            "`TORQUE({})` is not a torque: `{}` is a translation",
+                            dof.as_str(),
+                            dof.as_str()
+                        ),
+                    )
+                    .with_suggestion("a force along it", function_id.span, "FORCE")
+                    .with_help(format!("the torque about that axis is `TORQUE({rot})`")),
+                );
+                return Expr::error(span);
+            }
+            (SetPointKind::Force, false) => {
+                let tr = ["TX", "TY", "TZ"][dof.index() - 3];
+                self.emit(
+                    diag(
+                        &codes::FORCE_ON_ROTATION,
+                        span,
+                        format!(
+                            "`FORCE({})` is not a force: `{}` is a rotation",
+                            dof.as_str(),
+                            dof.as_str()
+                        ),
+                    )
+                    .with_suggestion("a torque about it", function_id.span, "TORQUE")
+                    .with_help(format!("the force along that axis is `FORCE({tr})`")),
+                );
+                return Expr::error(span);
+            }
+            _ => {}
+        }
+        let dim = if kind == SetPointKind::Force {
+            Dim {
+                force: 1,
+                ..Dim::NONE
+            }
+        } else {
+            Dim {
+                torque: 1,
+                ..Dim::NONE
+            }
+        };
+        Expr::new(ExprKind::Sensor { kind, dof }, real(dim), span)
+    }
+
+    fn real_time_call(&mut self, fname: &str, args: &[ast::Expr], span: Span) -> Expr {
+        let kind = if fname == "SPEED" {
+            RealTimeKind::Speed
+        } else {
+            RealTimeKind::Acceleration
+        };
+        let Some(dof) = self.dof_arg(fname, args, span) else {
+            return Expr::error(span);
+        };
+        Expr::new(
+            ExprKind::RealTime {
+                kind,
+                dof: Some(dof),
+            },
+            real(real_time_dim(kind, Some(dof))),
+            span,
+        )
+    }
+
+    /// Whether `DIST`/`ANGLE` has its two arguments (else a diagnostic).
+    fn measure_arity(&mut self, fname: &str, args: &[ast::Expr], span: Span) -> bool {
+        if args.len() != 2 {
+            self.emit(diag(
+                &codes::WRONG_ARGUMENT_COUNT,
+                span,
+                format!(
+                    "`{fname}` takes two frame components, found {} arguments",
+                    args.len()
+                ),
+            ));
+            return false;
+        }
+        true
+    }
+
+    /// `DIST(a, b)` / `ANGLE(a, b)` of typed arguments.
+    fn measure(&mut self, fname: &str, a: Expr, b: Expr, span: Span) -> Expr {
+        let mut ok = true;
+        for x in [&a, &b] {
+            match x.ty {
+                Type::Error => ok = false,
+                Type::Point | Type::Vector(_) if fname == "ANGLE" => {
+                    self.emit(
+                        diag(
+                            &codes::ANGLE_WITH_POINT,
+                            x.span,
+                            "`ANGLE` with a point has no meaning",
+                        )
+                        .with_help("use an axis (`Z_AXIS`) or a plane (`XY_PLANE`); for a point use `DIST`")
+                        .with_note("seed 5.2.2 and appendix B define angles between axes and planes only"),
+                    );
+                    ok = false;
+                }
+                Type::Point | Type::Vector(_) | Type::Axis | Type::Plane => {}
+                t => {
+                    self.type_mismatch(
+                        x.span,
+                        &format!("`{fname}`"),
+                        "a point, an axis or a plane",
+                        t,
+                    );
+                    ok = false;
+                }
+            }
+        }
+        if !ok {
+            return Expr::error(span);
+        }
+        if fname == "DIST" {
+            Expr::new(
+                ExprKind::Dist(Box::new(a), Box::new(b)),
+                real(Dim::LENGTH),
+                span,
+            )
+        } else {
+            Expr::new(
+                ExprKind::Angle(Box::new(a), Box::new(b)),
+                real(Dim::ANGLE),
+                span,
+            )
+        }
+    }
+
+    /// The function called, when it is one and has one argument (else a diagnostic).
+    fn function_arity(
+        &mut self,
+        function_id: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Option<Function> {
+        let fname = function_id.text.as_str();
+        let Some(f) = function(fname) else {
+            let mut d = diag(
+                &codes::UNKNOWN_SELECTOR,
+                function_id.span,
+                format!("unknown function `{fname}`"),
+            );
+            if let Some(s) = did_you_mean(fname, FUNCTIONS.iter().copied()) {
+                d = d.with_suggestion(format!("replace with `{s}`"), function_id.span, s);
+            } else {
+                d = d.with_help("the functions are EXP, SQRT, SIN, COS, TAN, ACOS, ASIN, ATAN, LOG, DIST and ANGLE");
+            }
+            self.emit(d);
+            return None;
+        };
+        if args.len() != 1 {
+            self.emit(diag(
+                &codes::WRONG_ARGUMENT_COUNT,
+                span,
+                format!("`{fname}` takes one argument, found {}", args.len()),
+            ));
+            return None;
+        }
+        Some(f)
+    }
+
+    /// `f(x)` of a typed argument.
+    fn function(&mut self, f: Function, fname: &str, x: Expr, span: Span) -> Expr {
+        let Type::Real(d) = x.ty else {
+            if x.ty != Type::Error {
+                self.type_mismatch(x.span, &format!("`{fname}`"), "a real", x.ty);
+            }
+            return Expr::error(span);
+        };
+        let result = match f {
+            Function::Sqrt => {
+                if d.free {
+                    Dim::FREE
+                } else {
+                    let e = d.exps();
+                    if e.iter().any(|x| x % 2 != 0) {
+                        self.emit(diag(
+                            &codes::DIMENSION_MISMATCH,
+                            x.span,
+                            format!("`SQRT` of {} has no unit", describe_dim(d)),
+                        ));
+                        return Expr::error(span);
+                    }
+                    Dim::from_exps(e.map(|x| x / 2))
+                }
+            }
+            Function::Sin | Function::Cos | Function::Tan => {
+                if !(d.free || d.is_none() || d.same(Dim::ANGLE)) {
+                    self.emit(diag(
+                        &codes::DIMENSION_MISMATCH,
+                        x.span,
+                        format!("`{fname}` takes an angle, found {}", describe_dim(d)),
                     ));
                     return Expr::error(span);
                 }
-                let x = self.expr(&args[0], place);
-                let Type::Real(d) = x.ty else {
-                    if x.ty != Type::Error {
-                        self.type_mismatch(x.span, &format!("`{fname}`"), "a real", x.ty);
-                    }
-                    return Expr::error(span);
-                };
-                let result = match f {
-                    Function::Sqrt => {
-                        if d.free {
-                            Dim::FREE
-                        } else {
-                            let e = d.exps();
-                            if e.iter().any(|x| x % 2 != 0) {
-                                self.emit(diag(
-                                    &codes::DIMENSION_MISMATCH,
-                                    x.span,
-                                    format!("`SQRT` of {} has no unit", describe_dim(d)),
-                                ));
-                                return Expr::error(span);
-                            }
-                            Dim::from_exps(e.map(|x| x / 2))
-                        }
-                    }
-                    Function::Sin | Function::Cos | Function::Tan => {
-                        if !(d.free || d.is_none() || d.same(Dim::ANGLE)) {
-                            self.emit(diag(
-                                &codes::DIMENSION_MISMATCH,
-                                x.span,
-                                format!("`{fname}` takes an angle, found {}", describe_dim(d)),
-                            ));
-                            return Expr::error(span);
-                        }
-                        Dim::NONE
-                    }
-                    _ => {
-                        if !(d.free || d.is_none()) {
-                            self.emit(diag(
-                                &codes::DIMENSION_MISMATCH,
-                                x.span,
-                                format!("`{fname}` takes a pure number, found {}", describe_dim(d)),
-                            ));
-                            return Expr::error(span);
-                        }
-                        if matches!(f, Function::Acos | Function::Asin | Function::Atan) {
-                            Dim::ANGLE
-                        } else {
-                            Dim::NONE
-                        }
-                    }
-                };
-                Expr::new(
-                    ExprKind::Function {
-                        function: f,
-                        arg: Box::new(x),
-                    },
-                    real(result),
-                    span,
-                )
+                Dim::NONE
             }
-        }
+            _ => {
+                if !(d.free || d.is_none()) {
+                    self.emit(diag(
+                        &codes::DIMENSION_MISMATCH,
+                        x.span,
+                        format!("`{fname}` takes a pure number, found {}", describe_dim(d)),
+                    ));
+                    return Expr::error(span);
+                }
+                if matches!(f, Function::Acos | Function::Asin | Function::Atan) {
+                    Dim::ANGLE
+                } else {
+                    Dim::NONE
+                }
+            }
+        };
+        Expr::new(
+            ExprKind::Function {
+                function: f,
+                arg: Box::new(x),
+            },
+            real(result),
+            span,
+        )
     }
 
     fn time_argument(&mut self, fname: &str, args: &[ast::Expr], span: Span) -> Option<At> {
@@ -1141,27 +1260,72 @@ impl Checker<'_> {
         at
     }
 
-    fn binary(&mut self, op: BinaryOp, l: Expr, r: Expr, span: Span) -> Expr {
-        if l.ty == Type::Error || r.ty == Type::Error {
+    /// Types a chain of binary operations step by step (no recursion along
+    /// the chain, however long it is). The first failing step makes the
+    /// whole chain an error; the right operands after it are still typed.
+    fn chain(
+        &mut self,
+        first: &ast::Expr,
+        rest: &[ast::BinaryStep],
+        place: Place,
+        span: Span,
+    ) -> Expr {
+        let first = self.expr(first, place);
+        let (mut ty, mut left_span) = (first.ty, first.span);
+        let mut steps: Vec<BinaryStep> = Vec::with_capacity(rest.len());
+        let mut ok = true;
+        for step in rest {
+            let right = self.expr(&step.right, place);
+            if !ok {
+                continue;
+            }
+            match self.binary(step.op, ty, left_span, &right, step.span) {
+                Some((op, result)) => {
+                    ty = result;
+                    left_span = step.span;
+                    steps.push(BinaryStep {
+                        op,
+                        right,
+                        ty,
+                        span: step.span,
+                    });
+                }
+                None => ok = false,
+            }
+        }
+        if !ok || steps.is_empty() {
             return Expr::error(span);
+        }
+        Expr::new(
+            ExprKind::Binary {
+                first: Box::new(first),
+                rest: steps,
+            },
+            ty,
+            span,
+        )
+    }
+
+    /// The operator and result type of `left op right` (`left` of type
+    /// `lt` at `lspan`, the operation at `span`); `None` after a diagnostic,
+    /// or silently when an operand is already an error.
+    fn binary(
+        &mut self,
+        op: BinaryOp,
+        lt: Type,
+        lspan: Span,
+        r: &Expr,
+        span: Span,
+    ) -> Option<(BinOp, Type)> {
+        if lt == Type::Error || r.ty == Type::Error {
+            return None;
         }
         let vec_of = |t: Type| match t {
             Type::Vector(d) => Some(d),
             Type::Point => Some(Dim::LENGTH),
             _ => None,
         };
-        let (lt, rt) = (l.ty, r.ty);
-        let mk = |op, ty, l: Expr, r: Expr| {
-            Expr::new(
-                ExprKind::Binary {
-                    op,
-                    left: Box::new(l),
-                    right: Box::new(r),
-                },
-                ty,
-                span,
-            )
-        };
+        let rt = r.ty;
         match op {
             BinaryOp::Add | BinaryOp::Sub => {
                 let iop = if op == BinaryOp::Add {
@@ -1184,7 +1348,7 @@ impl Checker<'_> {
                                     describe_type(rt)
                                 ),
                             ));
-                            return Expr::error(span);
+                            return None;
                         }
                     },
                 };
@@ -1195,7 +1359,7 @@ impl Checker<'_> {
                         } else {
                             Type::Real(d)
                         };
-                        mk(iop, ty, l, r)
+                        Some((iop, ty))
                     }
                     None => {
                         self.emit(
@@ -1209,25 +1373,25 @@ impl Checker<'_> {
                                     describe_dim(rd)
                                 ),
                             )
-                            .with_label(l.span, describe_dim(ld))
+                            .with_label(lspan, describe_dim(ld))
                             .with_label(r.span, describe_dim(rd)),
                         );
-                        Expr::error(span)
+                        None
                     }
                 }
             }
             BinaryOp::Mul => match (lt, rt) {
-                (Type::Real(a), Type::Real(b)) => mk(BinOp::Mul, real(a.mul(b)), l, r),
+                (Type::Real(a), Type::Real(b)) => Some((BinOp::Mul, real(a.mul(b)))),
                 (Type::Real(a), _) if vec_of(rt).is_some() => {
                     let b = vec_of(rt).unwrap_or(Dim::NONE);
-                    mk(BinOp::Mul, Type::Vector(a.mul(b)), l, r)
+                    Some((BinOp::Mul, Type::Vector(a.mul(b))))
                 }
                 (_, Type::Real(b)) if vec_of(lt).is_some() => {
                     let a = vec_of(lt).unwrap_or(Dim::NONE);
-                    mk(BinOp::Mul, Type::Vector(a.mul(b)), l, r)
+                    Some((BinOp::Mul, Type::Vector(a.mul(b))))
                 }
                 _ => match (vec_of(lt), vec_of(rt)) {
-                    (Some(a), Some(b)) => mk(BinOp::Dot, real(a.mul(b)), l, r),
+                    (Some(a), Some(b)) => Some((BinOp::Dot, real(a.mul(b)))),
                     _ => {
                         self.emit(diag(
                             &codes::TYPE_MISMATCH,
@@ -1238,7 +1402,7 @@ impl Checker<'_> {
                                 describe_type(rt)
                             ),
                         ));
-                        Expr::error(span)
+                        None
                     }
                 },
             },
@@ -1249,12 +1413,12 @@ impl Checker<'_> {
                     } else {
                         a.mul(b.inv())
                     };
-                    mk(BinOp::Div, real(d), l, r)
+                    Some((BinOp::Div, real(d)))
                 }
                 (_, Type::Real(b)) if vec_of(lt).is_some() => {
                     let a = vec_of(lt).unwrap_or(Dim::NONE);
                     let d = if b.free { a } else { a.mul(b.inv()) };
-                    mk(BinOp::Div, Type::Vector(d), l, r)
+                    Some((BinOp::Div, Type::Vector(d)))
                 }
                 _ => {
                     self.emit(diag(
@@ -1266,11 +1430,11 @@ impl Checker<'_> {
                             describe_type(rt)
                         ),
                     ));
-                    Expr::error(span)
+                    None
                 }
             },
             BinaryOp::Cross => match (vec_of(lt), vec_of(rt)) {
-                (Some(a), Some(b)) => mk(BinOp::Cross, Type::Vector(a.mul(b)), l, r),
+                (Some(a), Some(b)) => Some((BinOp::Cross, Type::Vector(a.mul(b)))),
                 _ => {
                     self.emit(diag(
                         &codes::TYPE_MISMATCH,
@@ -1281,7 +1445,7 @@ impl Checker<'_> {
                             describe_type(rt)
                         ),
                     ));
-                    Expr::error(span)
+                    None
                 }
             },
         }
@@ -1314,35 +1478,16 @@ impl Checker<'_> {
                     self.settle(x, exp);
                 }
             }
-            ExprKind::Binary { op, left, right } => match op {
-                BinOp::Add | BinOp::Sub => {
-                    self.settle(left, exp);
-                    self.settle(right, exp);
-                }
-                BinOp::Mul | BinOp::Dot | BinOp::Cross | BinOp::Div => {
-                    let lf = left.dim().is_some_and(|d| d.free);
-                    let rf = right.dim().is_some_and(|d| d.free);
-                    let pure = (Dim::NONE, 1.0);
-                    let r_none = right.dim().is_some_and(Dim::is_none);
-                    let l_none = left.dim().is_some_and(Dim::is_none);
-                    let (le, re) = match (lf, rf) {
-                        (true, true) => (exp, pure),
-                        (true, false) => (if r_none { exp } else { pure }, pure),
-                        (false, true) if *op != BinOp::Div => {
-                            (pure, if l_none { exp } else { pure })
-                        }
-                        _ => (pure, pure),
-                    };
-                    self.settle(left, le);
-                    self.settle(right, re);
-                }
-            },
+            ExprKind::Binary { first, rest } => self.settle_chain(first, rest, exp),
             ExprKind::Function { function, arg } => {
                 let ae = match function {
                     Function::Sqrt => {
                         let d = exp.0;
                         let a = d.exps();
-                        (Dim::from_exps(a.map(|x| x * 2)), exp.1 * exp.1)
+                        (
+                            Dim::from_exps(a.map(|x| x.saturating_mul(2))),
+                            exp.1 * exp.1,
+                        )
                     }
                     _ => (Dim::NONE, 1.0),
                 };
@@ -1353,6 +1498,73 @@ impl Checker<'_> {
                 self.settle(b, (Dim::LENGTH, 1e-3));
             }
             _ => {}
+        }
+    }
+    /// Settles a chain: `exp` is what the whole chain expects.
+    fn settle_chain(&mut self, first: &mut Expr, rest: &mut [BinaryStep], exp: (Dim, f64)) {
+        // The expectations of the steps, from the last (the whole
+        // chain) down: a step's left operand is the chain before it.
+        let mut expected = vec![(Dim::NONE, 1.0); rest.len()];
+        let mut exp = exp;
+        for i in (0..rest.len()).rev() {
+            let step_dim = dim_of(rest[i].ty);
+            if i + 1 < rest.len() {
+                exp = match step_dim {
+                    Some(d) if !d.free => (d, d.default_factor()),
+                    _ => exp,
+                };
+            }
+            let left_dim = if i == 0 {
+                first.dim()
+            } else {
+                dim_of(rest[i - 1].ty)
+            };
+            let (le, re) = operand_expectations(rest[i].op, left_dim, rest[i].right.dim(), exp);
+            expected[i] = re;
+            exp = le;
+        }
+        // Settled left to right, as a tree would be (a real
+        // variable takes the dimension of its first use).
+        self.settle(first, exp);
+        for (step, re) in rest.iter_mut().zip(expected) {
+            self.settle(&mut step.right, re);
+        }
+    }
+}
+
+/// The dimension of a value of type `ty` (as [`Expr::dim`]).
+fn dim_of(ty: Type) -> Option<Dim> {
+    match ty {
+        Type::Real(d) | Type::Vector(d) => Some(d),
+        Type::Point => Some(Dim::LENGTH),
+        _ => None,
+    }
+}
+
+/// What the left and right operand of `op` expect, given their dimensions
+/// and what the operation expects (`settle`): a sum passes the expectation
+/// to both sides; in a product of free factors it goes to the leftmost
+/// factor, a free factor next to a quantity with a dimension is a pure number.
+fn operand_expectations(
+    op: BinOp,
+    left: Option<Dim>,
+    right: Option<Dim>,
+    exp: (Dim, f64),
+) -> ((Dim, f64), (Dim, f64)) {
+    match op {
+        BinOp::Add | BinOp::Sub => (exp, exp),
+        BinOp::Mul | BinOp::Dot | BinOp::Cross | BinOp::Div => {
+            let lf = left.is_some_and(|d| d.free);
+            let rf = right.is_some_and(|d| d.free);
+            let pure = (Dim::NONE, 1.0);
+            let r_none = right.is_some_and(Dim::is_none);
+            let l_none = left.is_some_and(Dim::is_none);
+            match (lf, rf) {
+                (true, true) => (exp, pure),
+                (true, false) => (if r_none { exp } else { pure }, pure),
+                (false, true) if op != BinOp::Div => (pure, if l_none { exp } else { pure }),
+                _ => (pure, pure),
+            }
         }
     }
 }

@@ -12,6 +12,17 @@
 use coplan_diagnostics::Span;
 use serde::Serialize;
 
+/// How deeply expressions, constraints and termination conditions may nest
+/// (levels from the top of a relation's constraint, the global constraint or
+/// an overall condition; every nested construct is a level, a chain such as
+/// `1 + 1 + … + 1` or `a AND b AND …` is one level however long it is).
+///
+/// Lowering replaces what lies deeper by a missing part and reports
+/// `nesting-too-deep` (CP0018), so every later phase may recurse over the
+/// tree: real tasks nest a few levels, and 256 levels fit the 2 MB stack
+/// of a worker thread in every phase (see `docs/benchmarks.md`).
+pub const MAX_NESTING: usize = 256;
+
 /// A name as written.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize)]
 pub struct Ident {
@@ -205,10 +216,10 @@ pub enum OverallKind {
     Reference(Ident),
     /// `NOT c`.
     Not(Box<Overall>),
-    /// `a AND b`.
-    And(Box<Overall>, Box<Overall>),
-    /// `a OR b`.
-    Or(Box<Overall>, Box<Overall>),
+    /// `a AND b AND …`: two or more operands (a flat conjunction is one node).
+    And(Vec<Overall>),
+    /// `a OR b OR …`: two or more operands.
+    Or(Vec<Overall>),
     /// `( c )`.
     Paren(Box<Overall>),
     /// Did not parse.
@@ -227,10 +238,12 @@ pub struct Constraint {
 /// The forms of a constraint (LANGUAGE.md §2.2).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum ConstraintKind {
-    /// `a AND b`.
-    And(Box<Constraint>, Box<Constraint>),
-    /// `a OR b`.
-    Or(Box<Constraint>, Box<Constraint>),
+    /// `a AND b AND …`: two or more operands. The operators are
+    /// left-associative, so a flat conjunction of any length is one node;
+    /// `a AND b OR c` is an `Or` whose first operand is an `And`.
+    And(Vec<Constraint>),
+    /// `a OR b OR …`: two or more operands.
+    Or(Vec<Constraint>),
     /// `NOT c`.
     Not(Box<Constraint>),
     /// `( c )`.
@@ -243,10 +256,11 @@ pub enum ConstraintKind {
     Goal(Pose),
     /// `LINEAR_INTERPOLATED … END_INTERPOLATED` and friends.
     Interpolated(Interpolation),
-    /// `left op right [unit]`.
-    Compare(Comparison),
+    /// `left op right [unit]` (boxed, as `Range`: the other kinds are small,
+    /// and every level of nesting holds a few constraints on the stack).
+    Compare(Box<Comparison>),
     /// `value IN [lower, upper] [unit]`.
-    Range(RangeConstraint),
+    Range(Box<RangeConstraint>),
     /// `TRACK(dof)`.
     Track(Ident),
     /// Did not parse.
@@ -497,14 +511,17 @@ pub enum ExprKind {
         /// The operand.
         operand: Box<Expr>,
     },
-    /// `a op b`.
+    /// `a op b op c …`: binary operations applied from left to right,
+    /// `((first op₁ x₁) op₂ x₂) …`. The operators are left-associative and a
+    /// left operand that is itself a binary operation continues the chain,
+    /// so `1 + 1 + … + 1` is one node however long it is, and `1 + 2 - 3 * 4`
+    /// is the chain `1`, `+ 2`, `- (3 * 4)`. `CROSS(a, b)` is a step `× b`
+    /// after `a` (continuing `a` when it is a chain, as `a × b` does).
     Binary {
-        /// The operator.
-        op: BinaryOp,
-        /// Left operand.
-        left: Box<Expr>,
-        /// Right operand.
-        right: Box<Expr>,
+        /// The leftmost operand.
+        first: Box<Expr>,
+        /// The operations in order (at least one).
+        rest: Vec<BinaryStep>,
     },
     /// `f(args)`: functions, DOF selectors with time (`TX(t)`), sensors
     /// (`FORCE(TZ)`), measures (`DIST(a, b)`), qualified selectors (`R.TZ(1)`).
@@ -525,6 +542,18 @@ pub enum ExprKind {
     },
     /// Did not parse.
     Missing,
+}
+
+/// One operation of an [`ExprKind::Binary`] chain.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BinaryStep {
+    /// The operator.
+    pub op: BinaryOp,
+    /// The right operand.
+    pub right: Expr,
+    /// The operation up to here, from the chain's first operand to `right`
+    /// (the span a binary node of this step would have).
+    pub span: Span,
 }
 
 /// Unary operators.

@@ -105,6 +105,11 @@ code!(KEYWORD_AS_NAME, "CP0017", "keyword-as-name",
     why: "Keywords (`AND`, `START`, `GOAL`, section names, …) structure the task; as names they make it unreadable and may change its meaning.",
     example: "TERMINATION_CONDITIONS:\n  ENDE : AND",
     fix: "Choose another name.");
+code!(NESTING_TOO_DEEP, "CP0018", "nesting-too-deep",
+    "An expression, constraint or termination condition is nested deeper than 256 levels.",
+    why: "Every phase walks nested constructs recursively; the limit keeps a generated or hostile file from exhausting the stack of `coplanc` or the language server. Real tasks nest a few levels, and a flat chain (`1 + 1 + … + 1`, `a AND b AND …`) is one level however long it is; only a cross product counts a level per product (`a × b × c` is `CROSS(CROSS(a, b), c)`). What lies deeper is not read.",
+    example: "RELATIONS:\n  R : TZ = SQRT(SQRT(SQRT(…)))  # 300 calls deep",
+    fix: "Write the expression with fewer levels: a sum or conjunction without parentheses, or intermediate relations and conditions.");
 
 /// Every syntax code, in order.
 pub const ALL: &[CodeInfo] = &[
@@ -125,4 +130,5 @@ pub const ALL: &[CodeInfo] = &[
     EMPTY_TERMINATION,
     END_CONDITION_NOT_ONE,
     KEYWORD_AS_NAME,
+    NESTING_TOO_DEEP,
 ];

@@ -52,28 +52,40 @@ impl<'a> ErrorCollector<'a> {
         self.index.line_of(offset) + 1
     }
 
+    /// Reports the `ERROR` and `MISSING` nodes under `root`, in source order.
+    ///
+    /// One cursor walks the parts of the tree that contain an error and keeps
+    /// the path of ancestors: tree-sitter finds a node's parent or sibling by
+    /// descending from the root again, which costs the depth of the tree for
+    /// every step up.
     pub fn collect(&mut self, root: Node<'_>) {
         if !root.has_error() {
             return;
         }
-        let mut stack = vec![root];
-        while let Some(node) = stack.pop() {
+        let mut cursor = root.walk();
+        let mut ancestors: Vec<Node<'_>> = Vec::new();
+        'walk: loop {
             if self.diagnostics.len() >= MAX_ERRORS {
                 break;
             }
+            let node = cursor.node();
             if node.is_missing() {
-                self.missing(node);
-                continue;
-            }
-            if node.is_error() {
-                self.error(node);
+                self.missing(node, &ancestors);
+            } else if node.is_error() {
                 // MISSING nodes inside an error are part of the same problem.
+                self.error(node, &ancestors);
+            } else if node.has_error() && cursor.goto_first_child() {
+                ancestors.push(node);
                 continue;
             }
-            if node.has_error() {
-                let mut cursor = node.walk();
-                let children: Vec<Node<'_>> = node.children(&mut cursor).collect();
-                stack.extend(children.into_iter().rev());
+            loop {
+                if cursor.goto_next_sibling() {
+                    continue 'walk;
+                }
+                if !cursor.goto_parent() {
+                    break 'walk;
+                }
+                ancestors.pop();
             }
         }
         self.diagnostics.sort_by_key(|d| d.span.start);
@@ -89,25 +101,29 @@ impl<'a> ErrorCollector<'a> {
         self.diagnostics.push(diagnostic);
     }
 
-    fn missing(&mut self, node: Node<'_>) {
+    /// A MISSING node; `ancestors` are its ancestors, the root first.
+    fn missing(&mut self, node: Node<'_>, ancestors: &[Node<'_>]) {
         let kind = node.kind();
         let at = Span::empty(node.start_byte());
-        let mut parent = node.parent();
+        let mut up = ancestors.len();
+        let mut parent = ancestors.last().copied();
         // An operand that is missing altogether is recovered as an empty
         // number literal around a MISSING number: say what is missing in the
         // construct around it (a pose, a comparison), not in the literal.
-        if kind == "number" {
-            if let Some(literal) =
-                parent.filter(|p| p.kind() == "number_literal" && p.start_byte() == p.end_byte())
-            {
-                parent = literal.parent();
-            }
+        if kind == "number"
+            && parent
+                .is_some_and(|p| p.kind() == "number_literal" && p.start_byte() == p.end_byte())
+        {
+            up -= 1;
+            parent = up.checked_sub(1).map(|i| ancestors[i]);
         }
         if kind.starts_with("END_") || kind == "interpolation_end" {
-            if let Some(open) =
-                parent.and_then(|p| find_ancestor_with_child(p, "interpolation_kind"))
-            {
-                self.unclosed_interpolation(at, open);
+            let open = ancestors[..up]
+                .iter()
+                .rev()
+                .find(|a| first_child_of_kind(**a, "interpolation_kind").is_some());
+            if let Some(open) = open {
+                self.unclosed_interpolation(at, *open);
                 return;
             }
         }
@@ -166,7 +182,9 @@ impl<'a> ErrorCollector<'a> {
         );
     }
 
-    fn error(&mut self, node: Node<'_>) {
+    /// An ERROR node; `ancestors` are its ancestors, the root first.
+    fn error(&mut self, node: Node<'_>, ancestors: &[Node<'_>]) {
+        let parent = ancestors.last().copied();
         let error_span = span(node);
         let text = self.text_of(node);
 
@@ -194,7 +212,7 @@ impl<'a> ErrorCollector<'a> {
         let first = first_leaf(node);
         if let Some(first) = first {
             let word = self.text_of(first);
-            let at_top = node.parent().is_none_or(|p| p.kind() == "source_file");
+            let at_top = parent.is_none_or(|p| p.kind() == "source_file");
             let followed_by_colon = self.text[first.end_byte()..]
                 .trim_start_matches([' ', '\t'])
                 .starts_with(':');
@@ -240,10 +258,8 @@ impl<'a> ErrorCollector<'a> {
         }
 
         // `R : A B` in the graph: the arrow is missing.
-        if in_graph(node)
-            || node
-                .prev_sibling()
-                .is_some_and(|p| p.kind() == "graph_section")
+        if ancestors.iter().any(|a| a.kind() == "graph_section")
+            || previous_sibling(node, parent).is_some_and(|p| p.kind() == "graph_section")
         {
             let words: Vec<&str> = text.split_whitespace().collect();
             if words.len() >= 4 && words[1] == ":" && !text.contains("->") && !text.contains('→')
@@ -332,10 +348,10 @@ impl<'a> ErrorCollector<'a> {
             primary,
             format!("unexpected {found}"),
         );
-        if let Some(expected) = self.expected_before(node) {
+        if let Some(expected) = self.expected_before(node, ancestors) {
             d = d.with_help(format!("expected {expected}"));
         }
-        if let Some(p) = node.parent().filter(|p| p.kind() != "source_file") {
+        if let Some(p) = parent.filter(|p| p.kind() != "source_file") {
             let line = self.line(p.start_byte());
             d = d.with_note(format!(
                 "in the {} that starts on line {line}",
@@ -406,8 +422,8 @@ impl<'a> ErrorCollector<'a> {
     }
 
     /// What the parser would have accepted just before `node`.
-    fn expected_before(&self, node: Node<'_>) -> Option<String> {
-        let previous = previous_leaf(node)?;
+    fn expected_before(&self, node: Node<'_>, ancestors: &[Node<'_>]) -> Option<String> {
+        let previous = previous_leaf(node, ancestors)?;
         let state = previous.next_parse_state();
         let mut iter = self.language.lookahead_iterator(state)?;
         let mut names: Vec<String> = Vec::new();
@@ -497,15 +513,6 @@ fn first_child_of_kind<'t>(node: Node<'t>, kind: &str) -> Option<Node<'t>> {
     node.children(&mut cursor).find(|c| c.kind() == kind)
 }
 
-fn find_ancestor_with_child<'t>(mut node: Node<'t>, kind: &str) -> Option<Node<'t>> {
-    loop {
-        if first_child_of_kind(node, kind).is_some() {
-            return Some(node);
-        }
-        node = node.parent()?;
-    }
-}
-
 fn find_descendant<'t>(node: Node<'t>, kind: &str) -> Option<Node<'t>> {
     let mut stack = vec![node];
     while let Some(n) = stack.pop() {
@@ -537,29 +544,34 @@ fn last_leaf(node: Node<'_>) -> Option<Node<'_>> {
     (n.id() != node.id()).then_some(n)
 }
 
-fn in_graph(node: Node<'_>) -> bool {
-    let mut n = node.parent();
-    while let Some(p) = n {
-        if p.kind() == "graph_section" {
-            return true;
+/// The sibling before `node` under `parent` (one pass over the children).
+fn previous_sibling<'t>(node: Node<'t>, parent: Option<Node<'t>>) -> Option<Node<'t>> {
+    let parent = parent?;
+    let mut cursor = parent.walk();
+    let mut previous = None;
+    for child in parent.children(&mut cursor) {
+        if child.id() == node.id() {
+            return previous;
         }
-        n = p.parent();
+        previous = Some(child);
     }
-    false
+    None
 }
 
-fn previous_leaf(node: Node<'_>) -> Option<Node<'_>> {
+/// The leaf just before `node`, whose ancestors are `ancestors` (root first).
+fn previous_leaf<'t>(node: Node<'t>, ancestors: &[Node<'t>]) -> Option<Node<'t>> {
     let mut n = node;
-    loop {
-        if let Some(prev) = n.prev_sibling() {
+    for (i, parent) in ancestors.iter().enumerate().rev() {
+        if let Some(prev) = previous_sibling(n, Some(*parent)) {
             let mut leaf = prev;
             while leaf.child_count() > 0 {
                 leaf = leaf.child(leaf.child_count() - 1)?;
             }
             return Some(leaf);
         }
-        n = n.parent()?;
+        n = ancestors[i];
     }
+    None
 }
 
 /// The last `(` or `[` in the error that no closer matches.

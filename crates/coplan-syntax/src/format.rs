@@ -183,7 +183,12 @@ impl<'a> Formatter<'a> {
     fn line(&mut self, at: usize, depth: usize, content: String) {
         self.flush_comments(at, depth);
         self.blank_line_before(at);
-        self.emitted_to = self.emitted_to.max(line_end(self.text, at));
+        // `emitted_to` is the end of a source line (or 0): a line starting
+        // before it ends there too. Looking for the end again would scan a
+        // long source line once per output line.
+        if at >= self.emitted_to {
+            self.emitted_to = line_end(self.text, at);
+        }
         self.out
             .push(format!("{}{}", INDENT.repeat(depth), content));
     }
@@ -353,169 +358,288 @@ impl<'a> Formatter<'a> {
 
     /// A constraint on one line.
     fn constraint(&self, node: Node<'_>) -> String {
+        let mut out = String::new();
+        self.write_constraint(node, &mut out);
+        out
+    }
+
+    /// Writes a constraint on one line. A chain (`a AND b OR c`) is written
+    /// from its left spine, without recursion; every other level recurses
+    /// (lowering has bounded the depth, see `ast::MAX_NESTING`).
+    fn write_constraint(&self, node: Node<'_>, out: &mut String) {
         match node.kind() {
-            "binary_constraint" => format!(
-                "{} {} {}",
-                self.sub_constraint(node, "left"),
-                self.field_text(node, "operator"),
-                self.sub_constraint(node, "right")
-            ),
-            "not_constraint" => format!("NOT {}", self.sub_constraint(node, "body")),
-            "parenthesized_constraint" => format!("({})", self.sub_constraint(node, "body")),
+            "binary_constraint" => self.write_constraint_chain(node, out),
+            "not_constraint" => {
+                out.push_str("NOT ");
+                self.sub_constraint(node, "body", out);
+            }
+            "parenthesized_constraint" => {
+                out.push('(');
+                self.sub_constraint(node, "body", out);
+                out.push(')');
+            }
             "fixed_constraint" => {
-                let pose = node
-                    .child_by_field_name("value")
-                    .map_or(String::new(), |p| self.expr(p));
                 if node.child(0).is_some_and(|c| c.kind() == "FIXED") {
-                    format!("FIXED : {pose}")
-                } else {
-                    pose
+                    out.push_str("FIXED : ");
                 }
+                self.sub_expr(node, "value", out);
             }
-            "start_constraint" => format!("START : {}", self.sub_expr(node, "value")),
-            "goal_constraint" => format!("GOAL : {}", self.sub_expr(node, "value")),
-            "interpolation_constraint" => {
-                let mut cursor = node.walk();
-                let poses: Vec<String> = node
-                    .children_by_field_name("pose", &mut cursor)
-                    .map(|p| self.expr(p))
-                    .collect();
-                format!(
-                    "{} : {} END_INTERPOLATED",
-                    self.field_text(node, "kind"),
-                    poses.join(", ")
-                )
+            "start_constraint" => {
+                out.push_str("START : ");
+                self.sub_expr(node, "value", out);
             }
-            "comparison_constraint" => {
-                let op = node
-                    .child_by_field_name("operator")
-                    .map_or("=", |o| canonical_comparison(self.src(o)));
-                let mut s = format!(
-                    "{} {op} {}",
-                    self.sub_expr(node, "left"),
-                    self.sub_expr(node, "right")
-                );
-                if let Some(unit) = node.child_by_field_name("unit") {
-                    s.push(' ');
-                    s.push_str(&canonical_unit(self.src(unit)));
-                }
-                s
+            "goal_constraint" => {
+                out.push_str("GOAL : ");
+                self.sub_expr(node, "value", out);
             }
-            "range_constraint" => {
-                let mut s = format!(
-                    "{} IN [{}, {}]",
-                    self.sub_expr(node, "value"),
-                    self.sub_expr(node, "lower"),
-                    self.sub_expr(node, "upper")
-                );
-                if let Some(unit) = node.child_by_field_name("unit") {
-                    s.push(' ');
-                    s.push_str(&canonical_unit(self.src(unit)));
-                }
-                s
+            "interpolation_constraint" => self.write_inline_interpolation(node, out),
+            "comparison_constraint" => self.write_comparison(node, out),
+            "range_constraint" => self.write_range(node, out),
+            "track_constraint" => {
+                out.push_str("TRACK(");
+                out.push_str(self.field_text(node, "dof"));
+                out.push(')');
             }
-            "track_constraint" => format!("TRACK({})", self.field_text(node, "dof")),
-            _ => self.src(node).to_string(),
+            _ => out.push_str(self.src(node)),
         }
     }
 
-    fn sub_constraint(&self, node: Node<'_>, field: &str) -> String {
-        node.child_by_field_name(field)
-            .map_or(String::new(), |n| self.constraint(n))
+    fn sub_constraint(&self, node: Node<'_>, field: &str, out: &mut String) {
+        if let Some(n) = node.child_by_field_name(field) {
+            self.write_constraint(n, out);
+        }
     }
 
-    fn sub_expr(&self, node: Node<'_>, field: &str) -> String {
-        node.child_by_field_name(field)
-            .map_or(String::new(), |n| self.expr(n))
+    fn sub_expr(&self, node: Node<'_>, field: &str, out: &mut String) {
+        if let Some(n) = node.child_by_field_name(field) {
+            self.write_expr(n, out);
+        }
     }
 
+    /// An expression (or pose) on one line.
     fn expr(&self, node: Node<'_>) -> String {
+        let mut out = String::new();
+        self.write_expr(node, &mut out);
+        out
+    }
+
+    fn write_expr(&self, node: Node<'_>, out: &mut String) {
         match node.kind() {
-            "number_literal" => {
-                let mut s = self.field_text(node, "value").to_string();
-                if let Some(unit) = node.child_by_field_name("unit") {
-                    s.push(' ');
-                    s.push_str(&canonical_unit(self.src(unit)));
+            "number_literal" => self.write_number(node, out),
+            "pi_literal" => out.push_str("PI"),
+            "identifier" => out.push_str(self.src(node)),
+            "pose_literal" | "vector_literal" => self.write_list(node, out),
+            "parenthesized_expression" => {
+                out.push('(');
+                self.sub_expr(node, "body", out);
+                out.push(')');
+            }
+            "unary_expression" => {
+                out.push_str(self.field_text(node, "operator"));
+                self.sub_expr(node, "operand", out);
+            }
+            "binary_expression" => self.write_binary(node, out),
+            "call_expression" => self.write_call(node, out),
+            "member_expression" => {
+                out.push_str(self.field_text(node, "object"));
+                out.push('.');
+                out.push_str(self.field_text(node, "member"));
+            }
+            _ => out.push_str(self.src(node)),
+        }
+    }
+
+    fn write_constraint_chain(&self, node: Node<'_>, out: &mut String) {
+        let spine = left_spine(node, "binary_constraint");
+        let bottom = spine.last().copied().unwrap_or(node);
+        if let Some(left) = bottom.child_by_field_name("left") {
+            self.write_constraint(left, out);
+        }
+        for n in spine.iter().rev() {
+            out.push(' ');
+            out.push_str(self.field_text(*n, "operator"));
+            out.push(' ');
+            if let Some(right) = n.child_by_field_name("right") {
+                self.write_constraint(right, out);
+            }
+        }
+    }
+
+    fn write_inline_interpolation(&self, node: Node<'_>, out: &mut String) {
+        out.push_str(self.field_text(node, "kind"));
+        out.push_str(" : ");
+        let mut cursor = node.walk();
+        for (i, p) in node.children_by_field_name("pose", &mut cursor).enumerate() {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            self.write_expr(p, out);
+        }
+        out.push_str(" END_INTERPOLATED");
+    }
+
+    fn write_comparison(&self, node: Node<'_>, out: &mut String) {
+        let op = node
+            .child_by_field_name("operator")
+            .map_or("=", |o| canonical_comparison(self.src(o)));
+        self.sub_expr(node, "left", out);
+        out.push(' ');
+        out.push_str(op);
+        out.push(' ');
+        self.sub_expr(node, "right", out);
+        if let Some(unit) = node.child_by_field_name("unit") {
+            out.push(' ');
+            out.push_str(&canonical_unit(self.src(unit)));
+        }
+    }
+
+    fn write_range(&self, node: Node<'_>, out: &mut String) {
+        self.sub_expr(node, "value", out);
+        out.push_str(" IN [");
+        self.sub_expr(node, "lower", out);
+        out.push_str(", ");
+        self.sub_expr(node, "upper", out);
+        out.push(']');
+        if let Some(unit) = node.child_by_field_name("unit") {
+            out.push(' ');
+            out.push_str(&canonical_unit(self.src(unit)));
+        }
+    }
+
+    fn write_number(&self, node: Node<'_>, out: &mut String) {
+        out.push_str(self.field_text(node, "value"));
+        if let Some(unit) = node.child_by_field_name("unit") {
+            out.push(' ');
+            out.push_str(&canonical_unit(self.src(unit)));
+        }
+    }
+
+    fn write_list(&self, node: Node<'_>, out: &mut String) {
+        out.push('(');
+        let mut cursor = node.walk();
+        for (i, e) in node
+            .children_by_field_name("element", &mut cursor)
+            .enumerate()
+        {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            self.write_expr(e, out);
+        }
+        out.push(')');
+        if node.child_by_field_name("transpose").is_some() {
+            out.push_str("^T");
+        }
+    }
+
+    fn write_binary(&self, node: Node<'_>, out: &mut String) {
+        // `a × b × c` is `CROSS(CROSS(a, b), c)`: the outermost
+        // product opens first.
+        let spine = left_spine(node, "binary_expression");
+        for n in &spine {
+            if self.field_text(*n, "operator") == "×" {
+                out.push_str("CROSS(");
+            }
+        }
+        let bottom = spine.last().copied().unwrap_or(node);
+        self.sub_expr(bottom, "left", out);
+        for n in spine.iter().rev() {
+            match self.field_text(*n, "operator") {
+                "×" => {
+                    out.push_str(", ");
+                    self.sub_expr(*n, "right", out);
+                    out.push(')');
                 }
-                s
-            }
-            "pi_literal" => "PI".into(),
-            "identifier" => self.src(node).to_string(),
-            "pose_literal" | "vector_literal" => {
-                let mut cursor = node.walk();
-                let elements: Vec<String> = node
-                    .children_by_field_name("element", &mut cursor)
-                    .map(|e| self.expr(e))
-                    .collect();
-                let transpose = if node.child_by_field_name("transpose").is_some() {
-                    "^T"
-                } else {
-                    ""
-                };
-                format!("({}){transpose}", elements.join(", "))
-            }
-            "parenthesized_expression" => format!("({})", self.sub_expr(node, "body")),
-            "unary_expression" => format!(
-                "{}{}",
-                self.field_text(node, "operator"),
-                self.sub_expr(node, "operand")
-            ),
-            "binary_expression" => {
-                let op = self.field_text(node, "operator");
-                let (left, right) = (self.sub_expr(node, "left"), self.sub_expr(node, "right"));
-                match op {
-                    "×" => format!("CROSS({left}, {right})"),
-                    "·" => format!("{left} * {right}"),
-                    _ => format!("{left} {op} {right}"),
+                op => {
+                    out.push(' ');
+                    out.push_str(if op == "·" { "*" } else { op });
+                    out.push(' ');
+                    self.sub_expr(*n, "right", out);
                 }
             }
-            "call_expression" => {
-                let function = node.child_by_field_name("function");
-                let name = match function {
-                    Some(f) if f.kind() == "identifier" => {
-                        crate::ast::canonical_function(self.src(f)).to_string()
-                    }
-                    Some(f) => self.expr(f),
-                    None => String::new(),
-                };
-                let args = node
-                    .child_by_field_name("arguments")
-                    .map_or(Vec::new(), |list| {
-                        let mut cursor = list.walk();
-                        list.children_by_field_name("argument", &mut cursor)
-                            .map(|a| self.expr(a))
-                            .collect()
-                    });
-                format!("{name}({})", args.join(", "))
+        }
+    }
+
+    fn write_call(&self, node: Node<'_>, out: &mut String) {
+        match node.child_by_field_name("function") {
+            Some(f) if f.kind() == "identifier" => {
+                out.push_str(crate::ast::canonical_function(self.src(f)));
             }
-            "member_expression" => format!(
-                "{}.{}",
-                self.field_text(node, "object"),
-                self.field_text(node, "member")
-            ),
-            _ => self.src(node).to_string(),
+            Some(f) => self.write_expr(f, out),
+            None => {}
+        }
+        out.push('(');
+        if let Some(list) = node.child_by_field_name("arguments") {
+            let mut cursor = list.walk();
+            for (i, a) in list
+                .children_by_field_name("argument", &mut cursor)
+                .enumerate()
+            {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                self.write_expr(a, out);
+            }
+        }
+        out.push(')');
+    }
+
+    fn write_overall_chain(&self, node: Node<'_>, out: &mut String) {
+        let spine = left_spine(node, "binary_condition");
+        let bottom = spine.last().copied().unwrap_or(node);
+        if let Some(left) = bottom.child_by_field_name("left") {
+            self.write_overall(left, out);
+        }
+        for n in spine.iter().rev() {
+            out.push(' ');
+            out.push_str(self.field_text(*n, "operator"));
+            out.push(' ');
+            if let Some(right) = n.child_by_field_name("right") {
+                self.write_overall(right, out);
+            }
         }
     }
 
     fn overall(&self, node: Node<'_>) -> String {
-        let sub = |field: &str| {
-            node.child_by_field_name(field)
-                .map_or(String::new(), |n| self.overall(n))
+        let mut out = String::new();
+        self.write_overall(node, &mut out);
+        out
+    }
+
+    fn write_overall(&self, node: Node<'_>, out: &mut String) {
+        let sub = |field: &str, out: &mut String| {
+            if let Some(n) = node.child_by_field_name(field) {
+                self.write_overall(n, out);
+            }
         };
         match node.kind() {
-            "end_condition" => "T = 1".into(),
-            "condition_reference" => self.src(node).to_string(),
-            "not_condition" => format!("NOT {}", sub("body")),
-            "binary_condition" => format!(
-                "{} {} {}",
-                sub("left"),
-                self.field_text(node, "operator"),
-                sub("right")
-            ),
-            "parenthesized_condition" => format!("({})", sub("body")),
-            _ => self.src(node).to_string(),
+            "end_condition" => out.push_str("T = 1"),
+            "condition_reference" => out.push_str(self.src(node)),
+            "not_condition" => {
+                out.push_str("NOT ");
+                sub("body", out);
+            }
+            "binary_condition" => self.write_overall_chain(node, out),
+            "parenthesized_condition" => {
+                out.push('(');
+                sub("body", out);
+                out.push(')');
+            }
+            _ => out.push_str(self.src(node)),
         }
     }
+}
+
+/// The binary nodes of kind `kind` down the left operands from `node`, top
+/// first (a flat chain `a + b + … + z` is one such spine).
+fn left_spine<'t>(node: Node<'t>, kind: &str) -> Vec<Node<'t>> {
+    let mut spine = Vec::new();
+    let mut n = Some(node);
+    while let Some(b) = n.filter(|b| b.kind() == kind) {
+        spine.push(b);
+        n = b.child_by_field_name("left");
+    }
+    spine
 }
 
 /// The offset of the end of the line containing `at`.
@@ -533,16 +657,21 @@ fn top_operator(node: Node<'_>) -> Option<&'static str> {
     Some(if op.kind() == "AND" { "AND" } else { "OR" })
 }
 
+/// The operands of the chain of `op` at `node`, in order (an explicit
+/// stack: a chain may be as long as the file).
 fn flatten<'t>(node: Node<'t>, op: &str, out: &mut Vec<Node<'t>>) {
-    if top_operator(node) == Some(op) {
-        if let Some(left) = node.child_by_field_name("left") {
-            flatten(left, op, out);
+    let mut stack = vec![node];
+    while let Some(n) = stack.pop() {
+        if top_operator(n) == Some(op) {
+            if let Some(right) = n.child_by_field_name("right") {
+                stack.push(right);
+            }
+            if let Some(left) = n.child_by_field_name("left") {
+                stack.push(left);
+            }
+        } else {
+            out.push(n);
         }
-        if let Some(right) = node.child_by_field_name("right") {
-            flatten(right, op, out);
-        }
-    } else {
-        out.push(node);
     }
 }
 
@@ -598,6 +727,26 @@ mod tests {
             "# head\n\nTASK: T  # the name\nENVIRONMENT: E\nGRAPH:\n  # edges\n  A    : B -> C\n  Long : B -> C\n  EFFECTOR P\nRELATIONS:\n  A : (0, 0, 0, 0, 0, 0)\n\n  B :\n# tail\n"
         );
         assert_eq!(format_text(&out).unwrap(), out);
+    }
+
+    #[test]
+    fn chains_are_written_flat_and_cross_products_nested() {
+        let head = "TASK: T\nENVIRONMENT: E\nGRAPH:\n  A : B -> C\nRELATIONS:\n";
+        let text = format!(
+            "{head}  A : TX * (a × b × c + d · e - f) > 1 AND ZIEL: (1,2,3,4,5,6) OR TRACK(TZ) AND TY < 2\n"
+        );
+        let out = format_text(&text).unwrap();
+        assert_eq!(
+            out,
+            format!(
+                "{head}  A :\n    TX * (CROSS(CROSS(a, b), c) + d * e - f) > 1 AND GOAL : (1, 2, 3, 4, 5, 6) OR\n    TRACK(TZ) AND TY < 2\n"
+            )
+        );
+        assert_eq!(format_text(&out).unwrap(), out);
+        // A chain of a hundred thousand terms, in linear time.
+        let long = format!("{head}  A : TX < {}\n", vec!["1"; 100_000].join("+"));
+        let out = format_text(&long).unwrap();
+        assert_eq!(out, long.replace('+', " + "));
     }
 
     #[test]

@@ -91,7 +91,8 @@ fn lower_tree(text: &str, tree: tree_sitter::Tree) -> Parse {
         (ast, lowerer.diagnostics)
     };
     // Structural findings are only reported where the text parsed: otherwise
-    // they repeat the syntax error in other words.
+    // they repeat the syntax error in other words. Too deep nesting is
+    // reported in any case: that part of the file was not read.
     if diagnostics.is_empty() {
         diagnostics = lowered;
     } else {
@@ -100,6 +101,7 @@ fn lower_tree(text: &str, tree: tree_sitter::Tree) -> Parse {
             .filter(|d| {
                 d.code == codes::SECTION_OUT_OF_ORDER.code
                     || d.code == codes::DUPLICATE_SECTION.code
+                    || d.code == codes::NESTING_TOO_DEEP.code
             })
             .collect();
         diagnostics.extend(keep);

@@ -242,6 +242,133 @@ fn is_keyword(text: &str) -> bool {
         && KEYWORDS.contains(&text)
 }
 
+/// The first token of `node` (where a `nesting-too-deep` report points: the
+/// construct itself may span the rest of the file). Only a few steps down:
+/// beyond that, the start of the node.
+fn first_token(node: Node<'_>) -> Span {
+    let mut n = node;
+    for _ in 0..16 {
+        match n.child(0) {
+            Some(c) => n = c,
+            None => return span(n),
+        }
+    }
+    Span::empty(node.start_byte())
+}
+
+/// A chain's first operand and steps: a chain is taken apart (its steps
+/// continue), anything else is the first operand of a new chain.
+fn split_chain(e: Expr) -> (Box<Expr>, Vec<BinaryStep>) {
+    match e.kind {
+        ExprKind::Binary { first, rest } => (first, rest),
+        kind => (Box::new(Expr { kind, span: e.span }), Vec::new()),
+    }
+}
+
+/// The n-ary `AND`/`OR` nodes of constraints and termination conditions.
+trait Junction: Sized {
+    /// `Some(true)` for an `AND` list, `Some(false)` for an `OR` list.
+    fn junction(&self) -> Option<bool>;
+    /// A list of `items` under `and`, ending at `span`.
+    fn join(items: Vec<Self>, and: bool, span: Span) -> Self;
+    /// The list's items.
+    fn items(&mut self) -> Option<&mut Vec<Self>>;
+    fn span_mut(&mut self) -> &mut Span;
+    fn missing() -> Self;
+}
+
+/// Adds the next operand of a chain (read bottom-up from its left spine) to
+/// `acc`: it joins the list of the same operator; a change of operator
+/// (`a AND b OR c`) puts the list so far into a new node, which is one more
+/// level of nesting (the return value).
+fn join<T: Junction>(acc: &mut T, and: bool, right: T, span: Span) -> bool {
+    let current = acc.junction();
+    if current == Some(and) {
+        if let Some(items) = acc.items() {
+            items.push(right);
+        }
+        *acc.span_mut() = span;
+        return false;
+    }
+    let left = std::mem::replace(acc, T::missing());
+    *acc = T::join(vec![left, right], and, span);
+    current.is_some()
+}
+
+impl Junction for Constraint {
+    fn junction(&self) -> Option<bool> {
+        match self.kind {
+            ConstraintKind::And(_) => Some(true),
+            ConstraintKind::Or(_) => Some(false),
+            _ => None,
+        }
+    }
+
+    fn join(items: Vec<Self>, and: bool, span: Span) -> Self {
+        let kind = if and {
+            ConstraintKind::And(items)
+        } else {
+            ConstraintKind::Or(items)
+        };
+        Constraint { kind, span }
+    }
+
+    fn items(&mut self) -> Option<&mut Vec<Self>> {
+        match &mut self.kind {
+            ConstraintKind::And(items) | ConstraintKind::Or(items) => Some(items),
+            _ => None,
+        }
+    }
+
+    fn span_mut(&mut self) -> &mut Span {
+        &mut self.span
+    }
+
+    fn missing() -> Self {
+        Constraint {
+            kind: ConstraintKind::Missing,
+            span: Span::default(),
+        }
+    }
+}
+
+impl Junction for Overall {
+    fn junction(&self) -> Option<bool> {
+        match self.kind {
+            OverallKind::And(_) => Some(true),
+            OverallKind::Or(_) => Some(false),
+            _ => None,
+        }
+    }
+
+    fn join(items: Vec<Self>, and: bool, span: Span) -> Self {
+        let kind = if and {
+            OverallKind::And(items)
+        } else {
+            OverallKind::Or(items)
+        };
+        Overall { kind, span }
+    }
+
+    fn items(&mut self) -> Option<&mut Vec<Self>> {
+        match &mut self.kind {
+            OverallKind::And(items) | OverallKind::Or(items) => Some(items),
+            _ => None,
+        }
+    }
+
+    fn span_mut(&mut self) -> &mut Span {
+        &mut self.span
+    }
+
+    fn missing() -> Self {
+        Overall {
+            kind: OverallKind::Missing,
+            span: Span::default(),
+        }
+    }
+}
+
 pub(crate) struct Lowerer<'a, 't> {
     pub text: &'a str,
     pub diagnostics: Vec<Diagnostic>,
@@ -255,6 +382,27 @@ pub(crate) struct Lowerer<'a, 't> {
     /// of field lookups, numeric poses read from the text). Off only in the
     /// test that checks them against the general path.
     fast: bool,
+    /// Nesting levels above the construct being lowered (see [`MAX_NESTING`]).
+    depth: usize,
+    /// How many constructs were too deep (reported up to [`MAX_DEPTH_REPORTS`]).
+    too_deep: usize,
+    /// Counts the constructs entered; a construct too deep is reported
+    /// unless the last report was made since the last entry (it is then a
+    /// sibling of the construct reported, under the same parent).
+    entered: usize,
+    reported_at: Option<usize>,
+}
+
+/// At most this many `nesting-too-deep` diagnostics per file: each names
+/// one place, and a generated file can have thousands.
+const MAX_DEPTH_REPORTS: usize = 8;
+
+/// The kinds of nested constructs, for the `nesting-too-deep` message.
+#[derive(Clone, Copy)]
+enum Nested {
+    Expression,
+    Constraint,
+    Condition,
 }
 
 impl<'a, 't> Lowerer<'a, 't> {
@@ -265,6 +413,10 @@ impl<'a, 't> Lowerer<'a, 't> {
             cursor: root.walk(),
             scratch: Vec::new(),
             fast: true,
+            depth: 0,
+            too_deep: 0,
+            entered: 0,
+            reported_at: None,
         }
     }
 
@@ -359,18 +511,25 @@ impl<'a, 't> Lowerer<'a, 't> {
         let start = self.scratch.len();
         let k = kinds();
         let poses = field == fields().pose;
-        for i in 0..node.named_child_count() {
-            let Some(child) = node.named_child(i) else {
-                continue;
-            };
-            let id = child.kind_id();
-            let item = if poses {
-                id == k.pose_literal
-            } else {
-                id != k.comment && id != k.transpose
-            };
-            if item {
-                self.scratch.push(child);
+        // One cursor pass (`named_child(i)` walks the children from the
+        // first each time: quadratic in a long list).
+        let cursor = &mut self.cursor;
+        cursor.reset(node);
+        if cursor.goto_first_child() {
+            loop {
+                let child = cursor.node();
+                let id = child.kind_id();
+                let item = if poses {
+                    id == k.pose_literal
+                } else {
+                    id != k.comment && id != k.transpose
+                };
+                if child.is_named() && item {
+                    self.scratch.push(child);
+                }
+                if !cursor.goto_next_sibling() {
+                    break;
+                }
             }
         }
         start
@@ -394,6 +553,67 @@ impl<'a, 't> Lowerer<'a, 't> {
             }
         }
         start
+    }
+
+    /// Whether a construct entered at the current depth lies too deep; if so
+    /// it is reported (at its first token) and left out of the tree.
+    fn too_deep(&mut self, node: Node<'t>, what: Nested) -> bool {
+        if self.depth < MAX_NESTING {
+            self.entered += 1;
+            return false;
+        }
+        self.report_too_deep(node, what);
+        true
+    }
+
+    fn report_too_deep(&mut self, node: Node<'t>, what: Nested) {
+        if self.reported_at == Some(self.entered) {
+            return;
+        }
+        self.reported_at = Some(self.entered);
+        self.too_deep += 1;
+        if self.too_deep <= MAX_DEPTH_REPORTS {
+            let what = match what {
+                Nested::Expression => "expression",
+                Nested::Constraint => "constraint",
+                Nested::Condition => "termination condition",
+            };
+            self.diagnostics.push(
+                Diagnostic::error(
+                    codes::NESTING_TOO_DEEP.code,
+                    first_token(node),
+                    format!("{what} nested deeper than {MAX_NESTING} levels"),
+                )
+                .with_help("write it with fewer levels: a flat chain (`a + b + c`, `A AND B AND C`) is one level however long; what lies deeper is not read")
+                .with_note(format!("coplan reads expressions, constraints and termination conditions up to {MAX_NESTING} levels deep")),
+            );
+        }
+    }
+
+    /// The `AND`/`OR` nodes of a chain: `first`, then each `(node,
+    /// operator, right)` of `spine` from the bottom up.
+    #[allow(clippy::type_complexity)]
+    fn junctions<T: Junction>(
+        &mut self,
+        first: T,
+        spine: &[(Node<'t>, Option<Node<'t>>, Option<Node<'t>>)],
+        what: Nested,
+        lower: fn(&mut Self, Node<'t>, Option<Node<'t>>) -> T,
+    ) -> T {
+        let mut acc = first;
+        let mut levels = 0;
+        for &(n, operator, right) in spine.iter().rev() {
+            let and = operator.is_some_and(|o| self.text(o) == "AND");
+            let right = lower(self, n, right);
+            if join(&mut acc, and, right, span(n)) {
+                levels += 1;
+                if self.depth + levels >= MAX_NESTING {
+                    self.report_too_deep(n, what);
+                    return T::missing();
+                }
+            }
+        }
+        acc
     }
 
     fn ident(&mut self, node: Option<Node<'_>>) -> Option<Ident> {
@@ -676,18 +896,26 @@ impl<'a, 't> Lowerer<'a, 't> {
     }
 
     fn overall(&mut self, node: Node<'t>) -> Overall {
+        if self.too_deep(node, Nested::Condition) {
+            return Overall {
+                kind: OverallKind::Missing,
+                span: span(node),
+            };
+        }
+        self.depth += 1;
+        let kind = self.overall_kind(node);
+        self.depth -= 1;
+        Overall {
+            kind,
+            span: span(node),
+        }
+    }
+
+    fn overall_kind(&mut self, node: Node<'t>) -> OverallKind {
         let k = kinds();
         let id = node.kind_id();
-        let kind = if id == k.end_condition {
-            let value = self.find_field(node, fields().value);
-            let text = value.map_or("1", |v| self.text(v));
-            if text.parse::<f64>().ok() != Some(1.0) {
-                self.diagnostics.push(
-                    Diagnostic::error(codes::END_CONDITION_NOT_ONE.code, value.map_or(span(node), span), format!("`T = {text}` is not an overall condition"))
-                        .with_help("formal time ends at `T = 1`; other moments are single conditions of a relation (e.g. `DURATION > 20 s`)")
-                        .with_suggestion("write `T = 1`", value.map_or(span(node), span), "1"),
-                );
-            }
+        if id == k.end_condition {
+            self.end_condition(node);
             OverallKind::End
         } else if id == k.condition_reference {
             match self.ident(node.named_child(0)) {
@@ -701,20 +929,26 @@ impl<'a, 't> Lowerer<'a, 't> {
             let body = self.find_field(node, fields().body);
             OverallKind::Paren(Box::new(self.overall_or_missing(node, body)))
         } else if id == k.binary_condition {
-            let [left, operator, right] =
-                self.find_fields(node, [fields().left, fields().operator, fields().right]);
-            let left = Box::new(self.overall_or_missing(node, left));
-            let right = Box::new(self.overall_or_missing(node, right));
-            match operator.map(|o| self.text(o)) {
-                Some("AND") => OverallKind::And(left, right),
-                _ => OverallKind::Or(left, right),
-            }
+            let (left, spine) = self.spine(node, k.binary_condition);
+            let bottom = spine.last().map_or(node, |s| s.0);
+            let first = self.overall_or_missing(bottom, left);
+            self.junctions(first, &spine, Nested::Condition, Self::overall_or_missing)
+                .kind
         } else {
             OverallKind::Missing
-        };
-        Overall {
-            kind,
-            span: span(node),
+        }
+    }
+
+    /// `T = value`: only `T = 1` is an overall condition.
+    fn end_condition(&mut self, node: Node<'t>) {
+        let value = self.find_field(node, fields().value);
+        let text = value.map_or("1", |v| self.text(v));
+        if text.parse::<f64>().ok() != Some(1.0) {
+            self.diagnostics.push(
+                Diagnostic::error(codes::END_CONDITION_NOT_ONE.code, value.map_or(span(node), span), format!("`T = {text}` is not an overall condition"))
+                    .with_help("formal time ends at `T = 1`; other moments are single conditions of a relation (e.g. `DURATION > 20 s`)")
+                    .with_suggestion("write `T = 1`", value.map_or(span(node), span), "1"),
+            );
         }
     }
 
@@ -741,31 +975,46 @@ impl<'a, 't> Lowerer<'a, 't> {
     }
 
     pub fn constraint(&mut self, node: Node<'t>) -> Constraint {
+        if self.too_deep(node, Nested::Constraint) {
+            return Constraint {
+                kind: ConstraintKind::Missing,
+                span: span(node),
+            };
+        }
+        self.depth += 1;
+        let kind = self.constraint_kind(node);
+        self.depth -= 1;
+        Constraint {
+            kind,
+            span: span(node),
+        }
+    }
+
+    /// `a AND b OR c …`: the left spine of binary constraints.
+    fn constraint_chain(&mut self, node: Node<'t>) -> ConstraintKind {
+        let (left, spine) = self.spine(node, kinds().binary_constraint);
+        let bottom = spine.last().map_or(node, |s| s.0);
+        let first = self.constraint_or_missing(bottom, left);
+        self.junctions(
+            first,
+            &spine,
+            Nested::Constraint,
+            Self::constraint_or_missing,
+        )
+        .kind
+    }
+
+    /// One level of a constraint (each kind in a function of its own, as
+    /// [`Self::expr_kind`]).
+    fn constraint_kind(&mut self, node: Node<'t>) -> ConstraintKind {
         let k = kinds();
         let id = node.kind_id();
-        let kind = if id == k.binary_constraint {
-            let [left, operator, right] = match self.at(node, 3, [0, 1, 2]) {
-                Some(children) => children,
-                None => self.find_fields(node, [fields().left, fields().operator, fields().right]),
-            };
-            let left = Box::new(self.constraint_or_missing(node, left));
-            let right = Box::new(self.constraint_or_missing(node, right));
-            match operator.map(|o| self.text(o)) {
-                Some("AND") => ConstraintKind::And(left, right),
-                _ => ConstraintKind::Or(left, right),
-            }
+        if id == k.binary_constraint {
+            self.constraint_chain(node)
         } else if id == k.not_constraint {
-            let body = match self.at(node, 2, [1]) {
-                Some([body]) => body,
-                None => self.find_field(node, fields().body),
-            };
-            ConstraintKind::Not(Box::new(self.constraint_or_missing(node, body)))
+            ConstraintKind::Not(Box::new(self.constraint_body(node, 2)))
         } else if id == k.parenthesized_constraint {
-            let body = match self.at(node, 3, [1]) {
-                Some([body]) => body,
-                None => self.find_field(node, fields().body),
-            };
-            ConstraintKind::Paren(Box::new(self.constraint_or_missing(node, body)))
+            ConstraintKind::Paren(Box::new(self.constraint_body(node, 3)))
         } else if id == k.fixed_constraint {
             ConstraintKind::Fixed(self.pose_field(node))
         } else if id == k.start_constraint {
@@ -775,74 +1024,91 @@ impl<'a, 't> Lowerer<'a, 't> {
         } else if id == k.interpolation_constraint {
             self.interpolation(node)
         } else if id == k.comparison_constraint {
-            let fast = match node.child_count() {
-                3 => self.at(node, 3, [0, 1, 2]).map(|[l, o, r]| [l, o, r, None]),
-                _ => self
-                    .at(node, 4, [0, 1, 2, 3])
-                    .filter(|c| Self::is_unit(c[3])),
-            };
-            let [left, operator, right, unit] = match fast {
-                Some(children) => children,
-                None => self.find_fields(
-                    node,
-                    [
-                        fields().left,
-                        fields().operator,
-                        fields().right,
-                        fields().unit,
-                    ],
-                ),
-            };
-            ConstraintKind::Compare(Comparison {
-                left: self.expr_or_missing(node, left),
-                op: operator
-                    .and_then(|o| CompareOp::from_text(self.text(o)))
-                    .unwrap_or(CompareOp::Eq),
-                op_span: operator.map_or(span(node), span),
-                right: self.expr_or_missing(node, right),
-                unit: self.unit(unit),
-            })
+            self.comparison(node)
         } else if id == k.range_constraint {
-            // `value IN [ lower , upper ] unit?`
-            let fast = match node.child_count() {
-                7 => self.at(node, 7, [0, 3, 5]).map(|[v, l, u]| [v, l, u, None]),
-                _ => self
-                    .at(node, 8, [0, 3, 5, 7])
-                    .filter(|c| Self::is_unit(c[3])),
-            };
-            let [value, lower, upper, unit] = match fast {
-                Some(children) => children,
-                None => self.find_fields(
-                    node,
-                    [
-                        fields().value,
-                        fields().lower,
-                        fields().upper,
-                        fields().unit,
-                    ],
-                ),
-            };
-            ConstraintKind::Range(RangeConstraint {
-                value: self.expr_or_missing(node, value),
-                lower: self.expr_or_missing(node, lower),
-                upper: self.expr_or_missing(node, upper),
-                unit: self.unit(unit),
-            })
+            self.range(node)
         } else if id == k.track_constraint {
-            let dof = match self.at(node, 4, [2]) {
-                Some([dof]) => dof,
-                None => self.find_field(node, fields().dof),
-            };
-            match self.ident(dof) {
-                Some(dof) => ConstraintKind::Track(dof),
-                None => ConstraintKind::Missing,
-            }
+            self.track(node)
         } else {
             ConstraintKind::Missing
+        }
+    }
+
+    /// The body of `NOT c` (2 children) or `( c )` (3 children).
+    fn constraint_body(&mut self, node: Node<'t>, count: usize) -> Constraint {
+        let body = match self.at(node, count, [1]) {
+            Some([body]) => body,
+            None => self.find_field(node, fields().body),
         };
-        Constraint {
-            kind,
-            span: span(node),
+        self.constraint_or_missing(node, body)
+    }
+
+    fn comparison(&mut self, node: Node<'t>) -> ConstraintKind {
+        let fast = match node.child_count() {
+            3 => self.at(node, 3, [0, 1, 2]).map(|[l, o, r]| [l, o, r, None]),
+            _ => self
+                .at(node, 4, [0, 1, 2, 3])
+                .filter(|c| Self::is_unit(c[3])),
+        };
+        let [left, operator, right, unit] = match fast {
+            Some(children) => children,
+            None => self.find_fields(
+                node,
+                [
+                    fields().left,
+                    fields().operator,
+                    fields().right,
+                    fields().unit,
+                ],
+            ),
+        };
+        ConstraintKind::Compare(Box::new(Comparison {
+            left: self.expr_or_missing(node, left),
+            op: operator
+                .and_then(|o| CompareOp::from_text(self.text(o)))
+                .unwrap_or(CompareOp::Eq),
+            op_span: operator.map_or(span(node), span),
+            right: self.expr_or_missing(node, right),
+            unit: self.unit(unit),
+        }))
+    }
+
+    fn range(&mut self, node: Node<'t>) -> ConstraintKind {
+        // `value IN [ lower , upper ] unit?`
+        let fast = match node.child_count() {
+            7 => self.at(node, 7, [0, 3, 5]).map(|[v, l, u]| [v, l, u, None]),
+            _ => self
+                .at(node, 8, [0, 3, 5, 7])
+                .filter(|c| Self::is_unit(c[3])),
+        };
+        let [value, lower, upper, unit] = match fast {
+            Some(children) => children,
+            None => self.find_fields(
+                node,
+                [
+                    fields().value,
+                    fields().lower,
+                    fields().upper,
+                    fields().unit,
+                ],
+            ),
+        };
+        ConstraintKind::Range(Box::new(RangeConstraint {
+            value: self.expr_or_missing(node, value),
+            lower: self.expr_or_missing(node, lower),
+            upper: self.expr_or_missing(node, upper),
+            unit: self.unit(unit),
+        }))
+    }
+
+    fn track(&mut self, node: Node<'t>) -> ConstraintKind {
+        let dof = match self.at(node, 4, [2]) {
+            Some([dof]) => dof,
+            None => self.find_field(node, fields().dof),
+        };
+        match self.ident(dof) {
+            Some(dof) => ConstraintKind::Track(dof),
+            None => ConstraintKind::Missing,
         }
     }
 
@@ -993,38 +1259,102 @@ impl<'a, 't> Lowerer<'a, 't> {
     }
 
     pub fn expr(&mut self, node: Node<'t>) -> Expr {
+        if self.too_deep(node, Nested::Expression) {
+            return Expr {
+                kind: ExprKind::Missing,
+                span: span(node),
+            };
+        }
+        self.depth += 1;
+        let kind = self.expr_kind(node);
+        self.depth -= 1;
+        Expr {
+            kind,
+            span: span(node),
+        }
+    }
+
+    /// The binary nodes of kind `kind` down the left operands from `node`,
+    /// top first, each with its operator and right operand; and the left
+    /// operand at the bottom. A flat chain is one spine, walked without
+    /// recursion.
+    #[allow(clippy::type_complexity)]
+    fn spine(
+        &mut self,
+        node: Node<'t>,
+        kind: u16,
+    ) -> (
+        Option<Node<'t>>,
+        Vec<(Node<'t>, Option<Node<'t>>, Option<Node<'t>>)>,
+    ) {
+        let mut spine = Vec::new();
+        let mut left = Some(node);
+        while let Some(n) = left.filter(|n| n.kind_id() == kind) {
+            let [l, operator, right] = match self.at(n, 3, [0, 1, 2]) {
+                Some(children) => children,
+                None => self.find_fields(n, [fields().left, fields().operator, fields().right]),
+            };
+            spine.push((n, operator, right));
+            left = l;
+        }
+        (left, spine)
+    }
+
+    /// `a op b op c …`: one chain for the left spine of binary expressions.
+    ///
+    /// A cross product counts a level of nesting for the operands: its
+    /// canonical spelling `CROSS(a, b)` nests (`a × b × c` is formatted
+    /// `CROSS(CROSS(a, b), c)`), and a formatted file must not nest deeper
+    /// than the file it came from.
+    fn binary_chain(&mut self, node: Node<'t>) -> ExprKind {
+        let (left, spine) = self.spine(node, kinds().binary_expression);
+        let crosses = spine
+            .iter()
+            .filter(|s| s.1.is_some_and(|o| self.text(o) == "×"))
+            .count();
+        self.depth += crosses;
+        let kind = self.binary_operands(node, left, &spine);
+        self.depth -= crosses;
+        kind
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn binary_operands(
+        &mut self,
+        node: Node<'t>,
+        left: Option<Node<'t>>,
+        spine: &[(Node<'t>, Option<Node<'t>>, Option<Node<'t>>)],
+    ) -> ExprKind {
+        let bottom = spine.last().map_or(node, |s| s.0);
+        let first = self.expr_or_missing(bottom, left);
+        let (first, mut rest) = split_chain(first);
+        rest.reserve(spine.len());
+        for &(n, operator, right) in spine.iter().rev() {
+            let op = match operator.map(|o| self.text(o)) {
+                Some("+") => BinaryOp::Add,
+                Some("-") => BinaryOp::Sub,
+                Some("/") => BinaryOp::Div,
+                Some("×") => BinaryOp::Cross,
+                _ => BinaryOp::Mul,
+            };
+            let right = self.expr_or_missing(n, right);
+            rest.push(BinaryStep {
+                op,
+                right,
+                span: span(n),
+            });
+        }
+        ExprKind::Binary { first, rest }
+    }
+
+    /// One level of an expression. Every kind is lowered by a function of
+    /// its own, so that the functions on the recursive path keep few locals:
+    /// a level then costs little stack, even in a debug build.
+    fn expr_kind(&mut self, node: Node<'t>) -> ExprKind {
         let k = kinds();
         let id = node.kind_id();
-        let kind = if id == k.number_literal {
-            // Without a unit the literal is its number (no child to look up).
-            let [number, unit] = match node.child_count() {
-                1 if self.fast && !node.has_error() => [Some(node), None],
-                _ => match self.at(node, 2, [0, 1]).filter(|c| Self::is_unit(c[1])) {
-                    Some(children) => children,
-                    None => self.find_fields(node, [fields().value, fields().unit]),
-                },
-            };
-            let text = number.map_or("", |n| self.text(n));
-            let value = match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => v,
-                _ => {
-                    if !text.is_empty() {
-                        self.diagnostics.push(
-                            Diagnostic::error(
-                                codes::NUMBER_OUT_OF_RANGE.code,
-                                span(node),
-                                format!("number `{text}` is out of range"),
-                            )
-                            .with_help("numbers must be finite 64-bit floating-point values"),
-                        );
-                    }
-                    0.0
-                }
-            };
-            ExprKind::Number {
-                value,
-                unit: self.unit(unit),
-            }
+        if id == k.number_literal {
+            self.number(node)
         } else if id == k.pi_literal {
             ExprKind::Pi
         } else if id == k.identifier {
@@ -1033,62 +1363,97 @@ impl<'a, 't> Lowerer<'a, 't> {
                 None => ExprKind::Missing,
             }
         } else if id == k.vector_literal {
-            let elements = self.exprs(node, fields().element);
-            if elements.len() != 3 && !node.has_error() {
-                self.diagnostics.push(
-                    Diagnostic::error(codes::VECTOR_ARITY.code, span(node), format!("a vector has three components, this one has {}", elements.len()))
-                        .with_help("write `(x, y, z)`; a pose `(TX, TY, TZ, RX, RY, RZ)` is a constraint of its own, not a value"),
-                );
-            }
-            ExprKind::Vector(elements)
+            self.vector(node)
         } else if id == k.parenthesized_expression {
-            let body = match self.at(node, 3, [1]) {
-                Some([body]) => body,
-                None => self.find_field(node, fields().body),
-            };
-            ExprKind::Paren(Box::new(self.expr_or_missing(node, body)))
+            self.paren_expr(node)
         } else if id == k.unary_expression {
-            let [operator, operand] = match self.at(node, 2, [0, 1]) {
-                Some(children) => children,
-                None => self.find_fields(node, [fields().operator, fields().operand]),
-            };
-            ExprKind::Unary {
-                op: match operator.map(|o| self.text(o)) {
-                    Some("+") => UnaryOp::Plus,
-                    _ => UnaryOp::Neg,
-                },
-                operand: Box::new(self.expr_or_missing(node, operand)),
-            }
+            self.unary(node)
         } else if id == k.binary_expression {
-            let [left, operator, right] = match self.at(node, 3, [0, 1, 2]) {
-                Some(children) => children,
-                None => self.find_fields(node, [fields().left, fields().operator, fields().right]),
-            };
-            ExprKind::Binary {
-                op: match operator.map(|o| self.text(o)) {
-                    Some("+") => BinaryOp::Add,
-                    Some("-") => BinaryOp::Sub,
-                    Some("/") => BinaryOp::Div,
-                    Some("×") => BinaryOp::Cross,
-                    _ => BinaryOp::Mul,
-                },
-                left: Box::new(self.expr_or_missing(node, left)),
-                right: Box::new(self.expr_or_missing(node, right)),
-            }
+            self.binary_chain(node)
         } else if id == k.call_expression {
             self.call(node)
         } else if id == k.member_expression {
-            let [object, member] = self.member_parts(node);
-            match (self.ident(object), self.ident(member)) {
-                (Some(object), Some(member)) => ExprKind::Member { object, member },
-                _ => ExprKind::Missing,
-            }
+            self.member(node)
         } else {
             ExprKind::Missing
+        }
+    }
+
+    fn number(&mut self, node: Node<'t>) -> ExprKind {
+        // Without a unit the literal is its number (no child to look up).
+        let [number, unit] = match node.child_count() {
+            1 if self.fast && !node.has_error() => [Some(node), None],
+            _ => match self.at(node, 2, [0, 1]).filter(|c| Self::is_unit(c[1])) {
+                Some(children) => children,
+                None => self.find_fields(node, [fields().value, fields().unit]),
+            },
         };
-        Expr {
-            kind,
-            span: span(node),
+        let text = number.map_or("", |n| self.text(n));
+        let value = match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => v,
+            _ => {
+                if !text.is_empty() {
+                    self.diagnostics.push(
+                        Diagnostic::error(
+                            codes::NUMBER_OUT_OF_RANGE.code,
+                            span(node),
+                            format!("number `{text}` is out of range"),
+                        )
+                        .with_help("numbers must be finite 64-bit floating-point values"),
+                    );
+                }
+                0.0
+            }
+        };
+        ExprKind::Number {
+            value,
+            unit: self.unit(unit),
+        }
+    }
+
+    fn vector(&mut self, node: Node<'t>) -> ExprKind {
+        let elements = self.exprs(node, fields().element);
+        if elements.len() != 3 && !node.has_error() {
+            self.vector_arity(node, elements.len());
+        }
+        ExprKind::Vector(elements)
+    }
+
+    fn vector_arity(&mut self, node: Node<'t>, count: usize) {
+        self.diagnostics.push(
+            Diagnostic::error(codes::VECTOR_ARITY.code, span(node), format!("a vector has three components, this one has {count}"))
+                .with_help("write `(x, y, z)`; a pose `(TX, TY, TZ, RX, RY, RZ)` is a constraint of its own, not a value"),
+        );
+    }
+
+    fn paren_expr(&mut self, node: Node<'t>) -> ExprKind {
+        let body = match self.at(node, 3, [1]) {
+            Some([body]) => body,
+            None => self.find_field(node, fields().body),
+        };
+        ExprKind::Paren(Box::new(self.expr_or_missing(node, body)))
+    }
+
+    fn unary(&mut self, node: Node<'t>) -> ExprKind {
+        let [operator, operand] = match self.at(node, 2, [0, 1]) {
+            Some(children) => children,
+            None => self.find_fields(node, [fields().operator, fields().operand]),
+        };
+        let op = match operator.map(|o| self.text(o)) {
+            Some("+") => UnaryOp::Plus,
+            _ => UnaryOp::Neg,
+        };
+        ExprKind::Unary {
+            op,
+            operand: Box::new(self.expr_or_missing(node, operand)),
+        }
+    }
+
+    fn member(&mut self, node: Node<'t>) -> ExprKind {
+        let [object, member] = self.member_parts(node);
+        match (self.ident(object), self.ident(member)) {
+            (Some(object), Some(member)) => ExprKind::Member { object, member },
+            _ => ExprKind::Missing,
         }
     }
 
@@ -1101,48 +1466,66 @@ impl<'a, 't> Lowerer<'a, 't> {
     }
 
     fn call(&mut self, node: Node<'t>) -> ExprKind {
+        let Some((qualifier, function, arguments)) = self.call_parts(node) else {
+            return ExprKind::Missing;
+        };
+        let args = match arguments {
+            Some(list) => self.exprs(list, fields().argument),
+            None => Vec::new(),
+        };
+        call_kind(qualifier, function, args, span(node))
+    }
+
+    /// The qualifier, function name and argument list of a call.
+    #[allow(clippy::type_complexity)]
+    fn call_parts(&mut self, node: Node<'t>) -> Option<(Option<Ident>, Ident, Option<Node<'t>>)> {
         let [function_node, arguments] = match self.at(node, 2, [0, 1]) {
             Some(children) => children,
             None => self.find_fields(node, [fields().function, fields().arguments]),
         };
-        let Some(function_node) = function_node else {
-            return ExprKind::Missing;
-        };
+        let function_node = function_node?;
         let (qualifier, function) = if function_node.kind_id() == kinds().member_expression {
             let [object, member] = self.member_parts(function_node);
             (self.ident(object), self.ident(member))
         } else {
             (None, self.ident(Some(function_node)))
         };
-        let Some(mut function) = function else {
-            return ExprKind::Missing;
-        };
-        let mut args = match arguments {
-            Some(list) => self.exprs(list, fields().argument),
-            None => Vec::new(),
-        };
-        if qualifier.is_none() {
-            let canonical = canonical_function(&function.text);
-            if canonical != function.text {
-                function.text = canonical.to_string();
-            }
-            if function.text == "CROSS" && args.len() == 2 {
-                let right = args.pop().map(Box::new);
-                let left = args.pop().map(Box::new);
-                if let (Some(left), Some(right)) = (left, right) {
-                    return ExprKind::Binary {
-                        op: BinaryOp::Cross,
-                        left,
-                        right,
-                    };
-                }
+        Some((qualifier, function?, arguments))
+    }
+}
+
+/// A call of `function` (at `span`): canonical function names, and
+/// `CROSS(a, b)` as the step `× b` after `a` (continuing `a` when it is a
+/// chain, as `a × b` does).
+fn call_kind(
+    qualifier: Option<Ident>,
+    mut function: Ident,
+    mut args: Vec<Expr>,
+    span: Span,
+) -> ExprKind {
+    if qualifier.is_none() {
+        let canonical = canonical_function(&function.text);
+        if canonical != function.text {
+            function.text = canonical.to_string();
+        }
+        if function.text == "CROSS" && args.len() == 2 {
+            let right = args.pop();
+            let left = args.pop();
+            if let (Some(left), Some(right)) = (left, right) {
+                let (first, mut rest) = split_chain(left);
+                rest.push(BinaryStep {
+                    op: BinaryOp::Cross,
+                    right,
+                    span,
+                });
+                return ExprKind::Binary { first, rest };
             }
         }
-        ExprKind::Call {
-            qualifier,
-            function,
-            args,
-        }
+    }
+    ExprKind::Call {
+        qualifier,
+        function,
+        args,
     }
 }
 
@@ -1342,5 +1725,149 @@ mod tests {
     #[test]
     fn shortcuts_agree_with_the_general_path_on_the_benchmark_task() {
         check("generated task", &super::bench_task::generated_task(300));
+    }
+
+    const HEAD: &str = "TASK: T\nENVIRONMENT: E\nGRAPH:\n  R : A -> B\nRELATIONS:\n";
+
+    fn deep_reports(text: &str) -> Vec<Diagnostic> {
+        crate::parse(text)
+            .diagnostics
+            .into_iter()
+            .filter(|d| d.code == codes::NESTING_TOO_DEEP.code)
+            .collect()
+    }
+
+    #[test]
+    fn nesting_is_read_up_to_the_limit_and_reported_where_it_crosses_it() {
+        // The overall condition is level 1, each parenthesis one more: 255
+        // parentheses put `A` at level 256, 256 put it at 257.
+        let condition = |n: usize| {
+            format!(
+                "{HEAD}  R : TZ = 1\n    TERMINATION:\n      A : TZ = 2\nTERMINATION_CONDITIONS:\n  E : {}A{}\n",
+                "(".repeat(n),
+                ")".repeat(n)
+            )
+        };
+        assert!(deep_reports(&condition(MAX_NESTING - 1)).is_empty());
+        let text = condition(MAX_NESTING);
+        let reports = deep_reports(&text);
+        assert_eq!(reports.len(), 1, "{reports:?}");
+        let at = text.rfind('A').unwrap();
+        assert_eq!(reports[0].span, Span::new(at, at + 1));
+        assert_eq!(
+            reports[0].message,
+            "termination condition nested deeper than 256 levels"
+        );
+        check("at the limit", &condition(MAX_NESTING - 1));
+        check("over the limit", &text);
+
+        // What lies deeper is missing from the tree; the levels above are there.
+        let parse = crate::parse(&text);
+        let mut body = &parse.ast.termination_conditions.unwrap().items[0]
+            .body
+            .clone()
+            .unwrap();
+        let mut parentheses = 0;
+        while let OverallKind::Paren(inner) = &body.kind {
+            body = inner;
+            parentheses += 1;
+        }
+        assert_eq!(parentheses, MAX_NESTING);
+        assert_eq!(body.kind, OverallKind::Missing);
+
+        // Expressions and constraints count together, from the relation.
+        let mixed = format!(
+            "{HEAD}  R : {}TZ = {}1{}{}\n",
+            "NOT (".repeat(100),
+            "-".repeat(200),
+            "",
+            ")".repeat(100)
+        );
+        let reports = deep_reports(&mixed);
+        assert_eq!(reports.len(), 1, "{reports:?}");
+        assert_eq!(
+            reports[0].message,
+            "expression nested deeper than 256 levels"
+        );
+    }
+
+    #[test]
+    fn a_long_chain_is_one_node_however_long() {
+        let relation = |body: String| {
+            let parse = crate::parse(&format!("{HEAD}  R : TZ = 0 AND {body}\n"));
+            assert!(
+                parse.diagnostics.is_empty(),
+                "{:?}",
+                &parse.diagnostics[..1]
+            );
+            let body = parse.ast.relations.unwrap().items[0].body.clone().unwrap();
+            let ConstraintKind::And(items) = body.kind else {
+                panic!("not a conjunction");
+            };
+            items
+        };
+        let items = relation(format!("TX < {}", vec!["1"; 100_000].join(" + ")));
+        let ConstraintKind::Compare(cmp) = &items[1].kind else {
+            panic!()
+        };
+        let ExprKind::Binary { rest, .. } = &cmp.right.kind else {
+            panic!()
+        };
+        assert_eq!(rest.len(), 99_999);
+        assert_eq!(relation(vec!["TX < 1"; 50_000].join(" AND ")).len(), 50_001);
+    }
+
+    #[test]
+    fn chains_keep_the_order_of_their_operations() {
+        let parse = crate::parse(&format!("{HEAD}  R : TZ = 1 + 2 - 3 * 4 / 5\n"));
+        let body = parse.ast.relations.unwrap().items[0].body.clone().unwrap();
+        let ConstraintKind::Compare(cmp) = body.kind else {
+            panic!()
+        };
+        let ExprKind::Binary { first, rest } = &cmp.right.kind else {
+            panic!()
+        };
+        assert!(matches!(first.kind, ExprKind::Number { value, .. } if value == 1.0));
+        let ops: Vec<BinaryOp> = rest.iter().map(|s| s.op).collect();
+        assert_eq!(ops, [BinaryOp::Add, BinaryOp::Sub]);
+        // `3 * 4 / 5` is the right operand of `-`: a chain of its own.
+        let ExprKind::Binary { rest: inner, .. } = &rest[1].right.kind else {
+            panic!()
+        };
+        let ops: Vec<BinaryOp> = inner.iter().map(|s| s.op).collect();
+        assert_eq!(ops, [BinaryOp::Mul, BinaryOp::Div]);
+        // Each step spans the operation up to it, as a binary node would.
+        let text = "1 + 2 - 3 * 4 / 5";
+        let start = first.span.start;
+        assert_eq!(rest[0].span, Span::new(start, start + "1 + 2".len()));
+        assert_eq!(rest[1].span, Span::new(start, start + text.len()));
+        assert_eq!(cmp.right.span, rest[1].span);
+    }
+
+    #[test]
+    fn junctions_nest_only_where_the_operator_changes() {
+        let parse = crate::parse(&format!(
+            "{HEAD}  R : TX < 1 AND TY < 1 OR TZ < 1 AND RX < 1 OR RY < 1\n"
+        ));
+        let body = parse.ast.relations.unwrap().items[0].body.clone().unwrap();
+        let ConstraintKind::Or(items) = body.kind else {
+            panic!("{:?}", body.kind)
+        };
+        assert_eq!(items.len(), 3);
+        assert!(matches!(&items[0].kind, ConstraintKind::And(a) if a.len() == 2));
+        assert!(matches!(&items[1].kind, ConstraintKind::And(a) if a.len() == 2));
+        assert!(matches!(&items[2].kind, ConstraintKind::Compare(_)));
+    }
+
+    #[test]
+    fn a_cross_product_counts_a_level_per_product() {
+        // `a × b × c` is formatted `CROSS(CROSS(a, b), c)`: as deep as that.
+        let chain = |n: usize| format!("{HEAD}  R : TZ = {}\n", vec!["X_AXIS"; n].join(" × "));
+        assert!(deep_reports(&chain(200)).is_empty());
+        assert_eq!(deep_reports(&chain(400)).len(), 1);
+        let text = chain(200);
+        let formatted = crate::format::format_text(&text).unwrap();
+        assert!(formatted.contains("CROSS(CROSS(CROSS("));
+        assert!(crate::parse(&formatted).diagnostics.is_empty());
     }
 }

@@ -653,11 +653,16 @@ fn evaluable(e: &Expr) -> Result<(), Span> {
     match &e.kind {
         ExprKind::Number { .. } | ExprKind::Time => Ok(()),
         ExprKind::Neg(x) | ExprKind::Function { arg: x, .. } => evaluable(x),
-        ExprKind::Binary {
-            op: BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div,
-            left,
-            right,
-        } => evaluable(left).and(evaluable(right)),
+        ExprKind::Binary { first, rest } => {
+            evaluable(first)?;
+            for step in rest {
+                match step.op {
+                    BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div => evaluable(&step.right)?,
+                    _ => return Err(step.span),
+                }
+            }
+            Ok(())
+        }
         _ => Err(e.span),
     }
 }
@@ -667,16 +672,16 @@ fn eval(e: &Expr, t: f64) -> f64 {
         ExprKind::Number { value_si, .. } => *value_si,
         ExprKind::Time => t,
         ExprKind::Neg(x) => -eval(x, t),
-        ExprKind::Binary { op, left, right } => {
-            let (a, b) = (eval(left, t), eval(right, t));
-            match op {
+        ExprKind::Binary { first, rest } => rest.iter().fold(eval(first, t), |a, step| {
+            let b = eval(&step.right, t);
+            match step.op {
                 BinOp::Add => a + b,
                 BinOp::Sub => a - b,
                 BinOp::Mul => a * b,
                 BinOp::Div => a / b,
                 _ => f64::NAN,
             }
-        }
+        }),
         ExprKind::Function { function, arg } => {
             let x = eval(arg, t);
             match function {

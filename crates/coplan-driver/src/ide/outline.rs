@@ -260,9 +260,10 @@ pub fn folding_ranges(doc: &Document) -> Vec<FoldingRange> {
 
 fn interpolations(c: &coplan_syntax::ast::Constraint, out: &mut Vec<Span>) {
     match &c.kind {
-        ConstraintKind::And(a, b) | ConstraintKind::Or(a, b) => {
-            interpolations(a, out);
-            interpolations(b, out);
+        ConstraintKind::And(items) | ConstraintKind::Or(items) => {
+            for x in items {
+                interpolations(x, out);
+            }
         }
         ConstraintKind::Not(a) | ConstraintKind::Paren(a) => interpolations(a, out),
         ConstraintKind::Interpolated(_) => out.push(c.span),

@@ -251,9 +251,10 @@ impl<'a> Builder<'a> {
 
     fn constraint(&mut self, c: &Constraint) {
         match &c.kind {
-            ConstraintKind::And(a, b) | ConstraintKind::Or(a, b) => {
-                self.constraint(a);
-                self.constraint(b);
+            ConstraintKind::And(items) | ConstraintKind::Or(items) => {
+                for x in items {
+                    self.constraint(x);
+                }
             }
             ConstraintKind::Not(a) | ConstraintKind::Paren(a) => self.constraint(a),
             ConstraintKind::Fixed(p) | ConstraintKind::Start(p) | ConstraintKind::Goal(p) => {
@@ -308,9 +309,11 @@ impl<'a> Builder<'a> {
             }
             ExprKind::Paren(a) => self.expr(a),
             ExprKind::Unary { operand, .. } => self.expr(operand),
-            ExprKind::Binary { left, right, .. } => {
-                self.expr(left);
-                self.expr(right);
+            ExprKind::Binary { first, rest } => {
+                self.expr(first);
+                for step in rest {
+                    self.expr(&step.right);
+                }
             }
             ExprKind::Call {
                 qualifier,
@@ -339,9 +342,10 @@ impl<'a> Builder<'a> {
         match &o.kind {
             OverallKind::Reference(ident) => self.push(NameKind::SingleTermination, ident, false),
             OverallKind::Not(a) | OverallKind::Paren(a) => self.overall(a),
-            OverallKind::And(a, b) | OverallKind::Or(a, b) => {
-                self.overall(a);
-                self.overall(b);
+            OverallKind::And(items) | OverallKind::Or(items) => {
+                for x in items {
+                    self.overall(x);
+                }
             }
             OverallKind::End | OverallKind::Missing => {}
         }
