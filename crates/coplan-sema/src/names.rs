@@ -1,6 +1,8 @@
 //! Names (CP10xx): frames, relations, descriptions, the environment's
 //! manipulators, objects and named frames, real variables.
 
+use std::collections::HashMap;
+
 use coplan_diagnostics::Span;
 use coplan_syntax::ast::{self, FrameKind, GraphItem};
 use coplan_syntax::suggest::did_you_mean;
@@ -182,7 +184,7 @@ impl Checker<'_> {
     /// `R : A -> B` lines.
     pub(crate) fn declare_edges(&mut self) {
         let Some(graph) = &self.ast.graph else { return };
-        let mut pairs: Vec<((ir::FrameId, ir::FrameId), usize)> = Vec::new();
+        let mut pairs: HashMap<(ir::FrameId, ir::FrameId), usize> = HashMap::new();
         for item in &graph.items {
             let GraphItem::Edge(edge) = item else {
                 continue;
@@ -222,8 +224,7 @@ impl Checker<'_> {
             }
             let key = (source.min(target), source.max(target));
             let id = self.ir.relations.len();
-            if let Some((_, other)) = pairs.iter().find(|(k, _)| *k == key) {
-                let other = *other;
+            if let Some(&other) = pairs.get(&key) {
                 let other_rel = &self.ir.relations[other];
                 let (oname, ospan) = (other_rel.name.clone(), other_rel.edge_span);
                 self.emit(
@@ -239,7 +240,7 @@ impl Checker<'_> {
                     .with_help("merge the constraints into one relation with `AND`"),
                 );
             }
-            pairs.push((key, id));
+            pairs.entry(key).or_insert(id);
             self.relation_names.insert(edge.name.text.clone(), id);
             self.relation_name_spans.push(edge.name.span);
             self.ir.relations.push(Relation {

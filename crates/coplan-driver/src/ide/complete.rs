@@ -3,7 +3,7 @@
 //! after `name.`, frame and relation names where they fit, units that fit
 //! the quantity on the left of a comparison.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashSet};
 
 use super::symbols::NameKind;
 use super::{Document, docs};
@@ -133,7 +133,7 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             out.keyword(s);
         }
         if section == Section::None {
-            return out.0;
+            return out.items;
         }
     }
     // Inside `NAME(`: what the call accepts.
@@ -151,7 +151,7 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             }
             _ => expression(doc, &mut out, section),
         }
-        return out.0;
+        return out.items;
     }
     // After `name.`: components and qualified DOFs.
     if let Some(object) = before.strip_suffix('.') {
@@ -164,7 +164,7 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         if is_relation || section == Section::Global {
             out.all(DOFS, CompletionKind::Selector);
         }
-        return out.0;
+        return out.items;
     }
     let trimmed = before.trim_end();
     match section {
@@ -216,7 +216,7 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
                 for u in units {
                     out.push(u, CompletionKind::Unit, None);
                 }
-                return out.0;
+                return out.items;
             }
             if trimmed.is_empty() && section == Section::Relations {
                 undescribed_relations(doc, &mut out);
@@ -228,18 +228,22 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             out.all(&["T", "AND", "OR", "NOT"], CompletionKind::Keyword);
         }
     }
-    out.0
+    out.items
 }
 
+/// The completions so far, each label once (a task may have thousands of names).
 #[derive(Default)]
-struct Items(Vec<CompletionItem>);
+struct Items {
+    items: Vec<CompletionItem>,
+    labels: HashSet<String>,
+}
 
 impl Items {
     fn push(&mut self, label: &str, kind: CompletionKind, detail: Option<&str>) {
-        if self.0.iter().any(|i| i.label == label) {
+        if !self.labels.insert(label.to_string()) {
             return;
         }
-        self.0.push(CompletionItem {
+        self.items.push(CompletionItem {
             label: label.to_string(),
             kind,
             detail: detail.map(str::to_string),

@@ -180,20 +180,25 @@ pub fn svg(ir: &TaskIr) -> String {
     let mut out = String::new();
     // Edge geometry (with bends for parallel edges).
     let mut geometry = Vec::new();
+    // Parallel edges (the same two frames, either way): each edge's rank
+    // among them, and how many there are.
+    let pair = |e: &crate::ir::GraphEdge| (e.source.min(e.target), e.source.max(e.target));
+    let mut parallel: std::collections::HashMap<(usize, usize), usize> =
+        std::collections::HashMap::new();
+    let rank: Vec<usize> = ir
+        .graph
+        .edges
+        .iter()
+        .map(|e| {
+            let count = parallel.entry(pair(e)).or_insert(0);
+            *count += 1;
+            *count - 1
+        })
+        .collect();
     for (i, e) in ir.graph.edges.iter().enumerate() {
-        let same: Vec<usize> = ir
-            .graph
-            .edges
-            .iter()
-            .enumerate()
-            .filter(|(_, o)| {
-                (o.source == e.source && o.target == e.target)
-                    || (o.source == e.target && o.target == e.source)
-            })
-            .map(|(j, _)| j)
-            .collect();
-        let k = same.iter().position(|&j| j == i).unwrap_or(0) as f64;
-        let bend = (k - (same.len() as f64 - 1.0) / 2.0) * 50.0;
+        let same = parallel.get(&pair(e)).copied().unwrap_or(1);
+        let k = rank[i] as f64;
+        let bend = (k - (same as f64 - 1.0) / 2.0) * 50.0;
         let (a0, b0) = (xy[e.source], xy[e.target]);
         let (mx, my) = ((a0.0 + b0.0) / 2.0, (a0.1 + b0.1) / 2.0);
         let (dx, dy) = (b0.0 - a0.0, b0.1 - a0.1);
