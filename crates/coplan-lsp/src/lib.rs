@@ -328,16 +328,26 @@ fn search_path(path: Option<&std::path::Path>) -> CellSearchPath {
     coplan_driver::cell_search_path(path, &[]).unwrap_or_else(|_| CellSearchPath::new())
 }
 
+/// Analyses a text on a thread of its own with a known stack
+/// ([`ide::THREAD_STACK`]), whatever runtime runs the server.
 async fn analyse(text: Arc<String>, path: Option<PathBuf>) -> Option<Arc<Document>> {
-    tokio::task::spawn_blocking(move || {
-        Arc::new(Document::new(
+    let (done, result) = tokio::sync::oneshot::channel();
+    let work = move || {
+        let doc = Document::new(
             text.as_str(),
             path.as_deref(),
             &search_path(path.as_deref()),
-        ))
-    })
-    .await
-    .ok()
+        );
+        // The receiver is gone when the request was cancelled.
+        let _ = done.send(Arc::new(doc));
+    };
+    std::thread::Builder::new()
+        .name("coplan-analysis".into())
+        .stack_size(ide::THREAD_STACK)
+        .spawn(work)
+        .ok()?;
+    // A panic in the analysis drops the sender: no document.
+    result.await.ok()
 }
 
 fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
@@ -863,6 +873,8 @@ where
 pub fn run_stdio() -> std::io::Result<Ending> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
+        // Requests walk the documents' trees on the workers too.
+        .thread_stack_size(ide::THREAD_STACK)
         .enable_all()
         .build()?;
     let ending = runtime.block_on(serve(tokio::io::stdin(), tokio::io::stdout()));

@@ -43,6 +43,14 @@ pub use outline::{
 pub use symbols::{NameKind, Occurrence};
 pub use tokens::{SemanticToken, TokenKind, TokenModifier, semantic_tokens};
 
+/// The stack for a thread that analyses documents or answers requests on
+/// them. Every tree walk is bounded by the parser's nesting limit
+/// (`coplan_syntax::ast::MAX_NESTING`): at that bound the deepest phase
+/// needs well under 1 MiB even in a debug build (see `docs/benchmarks.md`),
+/// so 8 MiB (a main thread's default) leaves a wide margin where a 2 MiB
+/// default (tokio's threads) would leave a narrow one.
+pub const THREAD_STACK: usize = 8 << 20;
+
 /// A replacement of `span` (byte offsets in the document's text) by `new_text`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TextEdit {
