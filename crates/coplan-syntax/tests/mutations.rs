@@ -5,6 +5,12 @@
 //! 10 000 cases in the default test run (`cargo test -p coplan-syntax --test mutations`);
 //! `PROPTEST_CASES=100000` runs more. The same inputs are fuzzed by
 //! `fuzz/fuzz_targets/parse.rs` (`cargo fuzz run parse`, see docs/testing.md).
+//!
+//! Generated input adds what mutations of real tasks never reach: nesting
+//! hundreds or thousands of levels deep (reported as `nesting-too-deep`
+//! beyond `MAX_NESTING`, on the test thread's stack) and chains of thousands
+//! of terms (read without it), in expressions, constraints and termination
+//! conditions, clean and then mutated.
 
 use std::path::Path;
 
@@ -185,7 +191,7 @@ fn apply(text: &str, m: &Mutation) -> String {
 }
 
 /// Parse, lower, render; and for clean parses, format.
-fn exercise(text: &str) {
+fn exercise(text: &str) -> coplan_syntax::Parse {
     let parse = coplan_syntax::parse(text);
     let source = Source {
         path: "mutated.coplan",
@@ -221,6 +227,150 @@ fn exercise(text: &str) {
             tasks_support::ast_without_spans(&formatted),
             "formatting changed the AST"
         );
+    }
+    parse
+}
+
+/// Nested constructs: the text before and after the core, and how many
+/// levels one repetition adds. `{c}` in a task template is replaced by the
+/// nesting; the core is a constraint or an expression as the template needs.
+const NESTINGS: &[(&str, &str, usize, Where)] = &[
+    ("(", ")", 1, Where::Expression),
+    ("-", "", 1, Where::Expression),
+    ("+ ", "", 1, Where::Expression),
+    ("1 + (", ")", 2, Where::Expression),
+    ("SQRT(", ")", 1, Where::Expression),
+    ("sin(", ")", 1, Where::Expression),
+    ("CROSS(", ", y)", 1, Where::Expression),
+    ("(1, 2, ", ")", 1, Where::Expression),
+    ("R.TZ * (", ")", 2, Where::Expression),
+    ("NOT ", "", 1, Where::Constraint),
+    ("(", ")", 1, Where::Constraint),
+    ("NOT (", ")", 2, Where::Constraint),
+    ("TX < 1 AND (", ")", 2, Where::Constraint),
+    ("NOT ", "", 1, Where::Condition),
+    ("(", ")", 1, Where::Condition),
+    ("A OR (", ")", 2, Where::Condition),
+];
+
+/// Where a generated construct stands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Where {
+    Expression,
+    Constraint,
+    Condition,
+}
+
+/// Elements and operators of flat chains (a chain of cross products counts
+/// a level per product: it is formatted `CROSS(CROSS(a, b), c)`).
+const CHAINS: &[(&str, &str, Where)] = &[
+    ("1", " + ", Where::Expression),
+    ("x", " - ", Where::Expression),
+    ("2", " * ", Where::Expression),
+    ("t", " / ", Where::Expression),
+    ("Z_VECTOR", " × ", Where::Expression),
+    ("X_AXIS", " · ", Where::Expression),
+    ("1", "+", Where::Expression),
+    ("TX < 1", " AND ", Where::Constraint),
+    ("TZ = 0", " OR ", Where::Constraint),
+    ("TX < 1", " AND\n    ", Where::Constraint),
+    ("A", " AND ", Where::Condition),
+    ("A", " OR ", Where::Condition),
+];
+
+/// A task with `construct` where the template puts one.
+fn generated_task(construct: &str, place: Where, template: usize) -> String {
+    let head = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  FRAME Welt\n  R : Block -> Welt\nRELATIONS:\n";
+    match (place, template % 3) {
+        (Where::Expression, 0) => format!("{head}  R : TZ = {construct}\n"),
+        (Where::Expression, 1) => format!("{head}  R : START : ({construct}, 0, 0, 0, 0, 0)\n"),
+        (Where::Expression, _) => {
+            format!(
+                "{head}  R : START : (0, 0, 0, 0, 0, 0)\nGLOBAL_CONSTRAINT:\n  R.TX IN [0, {construct}]\n"
+            )
+        }
+        (Where::Constraint, 0) => format!("{head}  R : {construct}\n"),
+        (Where::Constraint, 1) => {
+            format!("{head}  R :\n    START : (0, 0, 0, 0, 0, 0) AND\n    {construct}\n")
+        }
+        (Where::Constraint, _) => format!(
+            "{head}  R : START : (0, 0, 0, 0, 0, 0)\n    TERMINATION:\n      A : {construct}\nTERMINATION_CONDITIONS:\n  E : A\n"
+        ),
+        (Where::Condition, _) => format!(
+            "{head}  R : START : (0, 0, 0, 0, 0, 0)\n    TERMINATION:\n      A : FORCE(TZ) > 5 N\nTERMINATION_CONDITIONS:\n  E : {construct}\n"
+        ),
+    }
+}
+
+/// The core a nesting of `place` wraps.
+fn core(place: Where) -> &'static str {
+    match place {
+        Where::Expression => "1",
+        Where::Constraint => "TX < 1",
+        Where::Condition => "A",
+    }
+}
+
+/// Checks a generated task: the properties of [`exercise`], and whether the
+/// depth is reported. `levels` is the nesting (`None`: a flat chain).
+fn exercise_generated(text: &str, levels: Option<usize>, mutated: bool) {
+    let parse = exercise(text);
+    let reported = parse
+        .diagnostics
+        .iter()
+        .any(|d| d.code == coplan_syntax::codes::NESTING_TOO_DEEP.code);
+    let max = coplan_syntax::ast::MAX_NESTING;
+    if mutated {
+        return;
+    }
+    match levels {
+        // The task's own levels (relation constraint, comparison, …) come
+        // on top of the generated ones: a margin of a few.
+        Some(levels) if levels + 4 <= max => assert!(!reported, "{levels} levels reported"),
+        Some(levels) if levels > max => assert!(reported, "{levels} levels not reported"),
+        Some(_) => {}
+        None => assert!(!reported, "a flat chain reported as too deep"),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse::<u32>().ok()).map_or(64, |c| (c / 100).max(64)),
+        failure_persistence: None,
+        .. ProptestConfig::default()
+    })]
+
+    #[test]
+    fn deep_nesting_is_cut_at_the_limit(
+        nesting in 0..NESTINGS.len(),
+        repeats in prop_oneof![0usize..300, 240usize..280, 300usize..3000],
+        template in 0usize..3,
+        mutations in prop::collection::vec(mutation(), 0..3),
+    ) {
+        let (open, close, per, place) = NESTINGS[nesting];
+        let construct = format!("{}{}{}", open.repeat(repeats), core(place), close.repeat(repeats));
+        let mut text = generated_task(&construct, place, template);
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        exercise_generated(&text, Some(repeats * per), !mutations.is_empty());
+    }
+
+    #[test]
+    fn long_chains_are_read_flat(
+        chain in 0..CHAINS.len(),
+        count in prop_oneof![1usize..50, 240usize..280, 1000usize..6000],
+        template in 0usize..3,
+        mutations in prop::collection::vec(mutation(), 0..3),
+    ) {
+        let (element, separator, place) = CHAINS[chain];
+        let construct = vec![element; count].join(separator);
+        let mut text = generated_task(&construct, place, template);
+        for m in &mutations {
+            text = apply(&text, m);
+        }
+        let levels = (separator == " × ").then(|| count - 1);
+        exercise_generated(&text, levels, !mutations.is_empty());
     }
 }
 

@@ -1,5 +1,6 @@
 //! Tests of the IDE functions on the shipped tasks.
 
+use coplan_syntax::ast::MAX_NESTING;
 use coplan_world::CellSearchPath;
 
 use super::*;
@@ -230,4 +231,109 @@ fn rename_keeps_cell_bound_frames_bound_to_the_cell() {
         .replace("Transport    : Block", "Transport    : Blok");
     let d = doc(&typo);
     assert!(rename(&d, at(&typo, "Blok", 0), "Block").is_ok());
+}
+
+/// Tasks nested as deep as the parser reads, one per shape of nesting:
+/// expressions, constraints, termination conditions, the global constraint.
+fn nested_to_the_limit() -> Vec<(String, String)> {
+    let head = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT   Block\n  FRAME    Welt\n  R : Block -> Welt\nRELATIONS:\n";
+    // Before, the opener repeated, the core, the closer repeated, after.
+    let shapes: &[(&str, &str, &str, &str, &str)] = &[
+        ("  R : TZ = ", "-", "1", "", ""),
+        ("  R : TZ = ", "(", "1", ")", ""),
+        ("  R : TZ = ", "1 + (", "t", ")", ""),
+        ("  R : TZ = ", "SQRT(", "1", ")", ""),
+        ("  R : TZ = ", "CROSS(", "Z_VECTOR", ", X_VECTOR)", ""),
+        ("  R : TZ = ", "(1, 2, ", "3", ")", ""),
+        ("  R : START : (", "2 * (", "x", ")", ", 0, 0, 0, 0, 0)"),
+        ("  R : ", "NOT ", "TZ = 1", "", ""),
+        ("  R : ", "NOT (", "TZ = x", ")", ""),
+        ("  R : ", "TX < 1 AND (", "TZ = 1", ")", ""),
+        (
+            "  R : START : (0, 0, 0, 0, 0, 0)\n    TERMINATION:\n      A : FORCE(TZ) > 5 N\nTERMINATION_CONDITIONS:\n  E : ",
+            "NOT (",
+            "A",
+            ")",
+            "",
+        ),
+        (
+            "  R : START : (0, 0, 0, 0, 0, 0)\nGLOBAL_CONSTRAINT:\n  ",
+            "NOT (",
+            "R.TZ > 1",
+            ")",
+            "",
+        ),
+    ];
+    shapes
+        .iter()
+        .map(|(before, open, core, close, after)| {
+            let text = |n: usize| {
+                format!(
+                    "{head}{before}{}{core}{}{after}\n",
+                    open.repeat(n),
+                    close.repeat(n)
+                )
+            };
+            let deep = |n: usize| {
+                coplan_syntax::parse(&text(n))
+                    .diagnostics
+                    .iter()
+                    .any(|d| d.code == coplan_syntax::codes::NESTING_TOO_DEEP.code)
+            };
+            // The most repetitions that are read in full.
+            let mut n = 0;
+            while !deep(n + 1) {
+                n += 1;
+                assert!(n <= MAX_NESTING, "{open}: no limit");
+            }
+            (format!("{open}…{core}{close} × {n}"), text(n))
+        })
+        .collect()
+}
+
+#[test]
+fn every_phase_at_the_nesting_limit_fits_a_worker_threads_stack() {
+    // The default stack of a tokio or test thread. A debug build needs about
+    // a third of it at the limit, an optimised one far less; a stack
+    // overflow aborts the test run.
+    const STACK: usize = 2 << 20;
+    let shapes = nested_to_the_limit();
+    std::thread::Builder::new()
+        .stack_size(STACK)
+        .spawn(move || {
+            for (name, text) in &shapes {
+                let d = doc(text);
+                assert!(
+                    !d.diagnostics()
+                        .iter()
+                        .any(|x| x.code == coplan_syntax::codes::NESTING_TOO_DEEP.code),
+                    "{name}"
+                );
+                assert!(d.analysis().ir.is_some(), "{name}: the semantic phase ran");
+                let middle = text.len() - 10;
+                let _ = semantic_tokens(&d);
+                let _ = document_symbols(&d);
+                let _ = folding_ranges(&d);
+                let _ = code_lenses(&d);
+                let _ = code_actions(&d, Span::new(0, text.len()));
+                let _ = hover(&d, middle);
+                let _ = completions(&d, middle);
+                let _ = definition(&d, middle);
+                let _ = references(&d, middle, true);
+                let _ = graph_view(&d);
+                let edits = format(&d).expect("formats");
+                assert!(edits.len() <= 1, "{name}");
+                let ast = &d.analysis().parse.ast;
+                let json = coplan_syntax::ast_json(ast);
+                assert!(json.len() > text.len(), "{name}");
+                let copy = ast.clone();
+                assert_eq!(&copy, ast);
+                assert!(format!("{ast:?}").len() > text.len(), "{name}");
+                let ir = d.analysis().ir.clone().expect("an IR");
+                assert!(format!("{ir:?}").starts_with("TaskIr"), "{name}");
+            }
+        })
+        .unwrap()
+        .join()
+        .unwrap();
 }
