@@ -73,7 +73,7 @@ pub struct LineCol {
 
 /// Maps byte offsets of one text to lines and columns.
 ///
-/// Columns are counted from a checkpoint every [`CHECKPOINT`] bytes, so a
+/// Columns are counted from a checkpoint every `CHECKPOINT` bytes, so a
 /// lookup costs at most that many bytes however long the line is (a
 /// generated file may be one line of megabytes, with a position looked up
 /// for every token).
