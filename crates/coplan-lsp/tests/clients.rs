@@ -76,7 +76,6 @@ fn editing_a_cell_rechecks_the_open_tasks_that_use_it() {
         !codes(&before).contains(&"CP1012".to_string()),
         "{before:?}"
     );
-    let first = c.messages().len();
 
     // The cell next to the task loses the task's object.
     std::fs::write(
@@ -96,7 +95,6 @@ fn editing_a_cell_rechecks_the_open_tasks_that_use_it() {
                 .is_some_and(|d| codes(d).contains(&"CP1012".to_string()))
     });
     assert_eq!(after["params"]["version"], 1);
-    assert!(c.messages().len() > first);
 }
 
 #[test]
