@@ -5,21 +5,23 @@ use std::process::Command;
 
 /// Internal crate → the internal crates it may depend on.
 const ALLOWED: &[(&str, &[&str])] = &[
+    ("coplan-values", &[]),
     ("tree-sitter-coplan", &[]),
-    ("coplan-diagnostics", &[]),
+    ("coplan-diagnostics", &["coplan-values"]),
     (
         "coplan-syntax",
-        &["tree-sitter-coplan", "coplan-diagnostics"],
+        &["coplan-values", "tree-sitter-coplan", "coplan-diagnostics"],
     ),
-    ("coplan-robot", &[]),
-    ("coplan-plan", &[]),
-    ("coplan-world", &["coplan-robot", "coplan-plan"]),
-    ("coplan-sema", &["coplan-syntax", "coplan-diagnostics"]),
-    ("coplan-time", &["coplan-robot"]),
-    ("coplan-codegen", &[]),
+    ("coplan-robot", &["coplan-values"]),
+    ("coplan-plan", &["coplan-values"]),
+    ("coplan-world", &["coplan-values", "coplan-robot", "coplan-plan"]),
+    ("coplan-sema", &["coplan-values", "coplan-syntax", "coplan-diagnostics"]),
+    ("coplan-time", &["coplan-values", "coplan-robot"]),
+    ("coplan-codegen", &["coplan-values"]),
     (
         "coplan-driver",
         &[
+            "coplan-values",
             "tree-sitter-coplan",
             "coplan-diagnostics",
             "coplan-syntax",
@@ -31,8 +33,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "coplan-codegen",
         ],
     ),
-    ("coplan-lsp", &["coplan-driver"]),
-    ("coplanc", &["coplan-driver", "coplan-lsp"]),
+    ("coplan-lsp", &["coplan-values", "coplan-driver"]),
+    ("coplanc", &["coplan-values", "coplan-driver", "coplan-lsp"]),
 ];
 
 /// External crates that only some crates may use.
