@@ -1,6 +1,6 @@
 //! Hostile input through the real binary: deeply nested and very long
 //! expressions, constraints and conditions, generated, through `coplanc
-//! check`, `coplanc fmt --check` and `coplanc parse --ast` as processes.
+//! check`, `coplanc fmt --check`, `coplanc parse --ast` and `--tree` as processes.
 //!
 //! Every run must end by itself with exit code 0, 1 or 2 (never a signal:
 //! a stack overflow aborts), within a time bound per megabyte; nesting deeper
@@ -235,6 +235,22 @@ fn exercise(shape: &Shape, dir: &Path, commands: &[&[&str]]) -> Vec<(String, usi
                 let clean = !shape.deep && shape.flat_error.is_none();
                 assert_eq!(run.code, if clean { 0 } else { 1 }, "{what}");
             }
+            "parse" if args.contains(&"--tree") => {
+                let clean = !shape.deep && shape.flat_error.is_none();
+                assert_eq!(run.code, if clean { 0 } else { 1 }, "{what}");
+                let root = run.stdout.split(' ').next().unwrap_or("");
+                assert!(
+                    root == "source_file" || root == "ERROR",
+                    "{what}: {}",
+                    head(&run.stdout)
+                );
+                // Indentation stops growing: the tree is linear in the input.
+                assert!(
+                    run.stdout.len() < 400 * bytes,
+                    "{what}: {} bytes of tree",
+                    run.stdout.len()
+                );
+            }
             _ => {
                 // The AST as JSON: a whole document, whatever the nesting.
                 let clean = !shape.deep && shape.flat_error.is_none();
@@ -316,4 +332,10 @@ fn deep_and_long_input_through_check_and_fmt() {
 fn deep_and_long_input_through_parse_ast() {
     // The AST of a flat megabyte is over 100 MB of JSON: a smaller flat input.
     run_all(flat_bytes() / 10, &[&["parse", "--ast"]]);
+}
+
+#[test]
+fn deep_and_long_input_through_parse_tree() {
+    // One line per node: a smaller flat input, as for the AST.
+    run_all(flat_bytes() / 10, &[&["parse", "--tree"]]);
 }

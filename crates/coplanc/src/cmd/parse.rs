@@ -36,6 +36,20 @@ fn serde_json_string(ast: &coplan_driver::syntax::ast::Task) -> String {
     coplan_driver::syntax::ast_json(ast)
 }
 
+/// Indentation stops growing at this depth (deeper lines name their depth), so
+/// that the printed tree of a deeply nested task stays linear in its size.
+const MAX_INDENT: usize = 64;
+
+/// The indentation of a line at `depth`.
+fn indent(depth: usize) -> String {
+    let spaces = "  ".repeat(depth.min(MAX_INDENT));
+    if depth > MAX_INDENT {
+        format!("{spaces}[depth {depth}] ")
+    } else {
+        spaces
+    }
+}
+
 /// The tree as an indented S-expression with fields and positions, like `tree-sitter parse`.
 fn sexp(root: coplan_driver::syntax::tree_sitter::Node<'_>, text: &str) -> String {
     use std::fmt::Write as _;
@@ -59,7 +73,7 @@ fn sexp(root: coplan_driver::syntax::tree_sitter::Node<'_>, text: &str) -> Strin
             let _ = write!(
                 out,
                 "{}{field}{kind} [{}, {}] - [{}, {}]",
-                "  ".repeat(depth),
+                indent(depth),
                 start.row,
                 start.column,
                 end.row,
@@ -89,5 +103,19 @@ fn sexp(root: coplan_driver::syntax::tree_sitter::Node<'_>, text: &str) -> Strin
                 depth = depth.saturating_sub(1);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indentation_is_capped_and_names_the_depth() {
+        assert_eq!(indent(2), "    ");
+        assert_eq!(indent(MAX_INDENT).len(), 2 * MAX_INDENT);
+        let deep = indent(100_000);
+        assert!(deep.ends_with("[depth 100000] "), "{deep}");
+        assert!(deep.len() < 2 * MAX_INDENT + 20);
     }
 }
