@@ -1,5 +1,5 @@
 //! Draws each shipped cell seen from above (x-y) and from the front (x-z) as
-//! SVG, with the robots at a START pose of a seed task: `docs/cells/*.svg`.
+//! SVG, with the robots at a START pose of a thesis task: `docs/cells/*.svg`.
 //!
 //! `cargo run --release -p coplan-world --example cell_svg -- docs/cells`
 
