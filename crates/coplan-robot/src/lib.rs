@@ -46,13 +46,13 @@ mod model;
 mod numeric;
 mod state;
 
-use nalgebra::{Isometry3, Matrix6, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix6, Translation3, Unit, UnitQuaternion, Vector3};
 
 pub use error::RobotError;
 pub use state::{Arm, Elbow, KinematicState, ParseKinematicStateError, Wrist};
 
 /// A rigid transform; name values by their frames (`base_from_flange`).
-pub type Pose = Isometry3<f64>;
+pub use coplan_values::Pose;
 
 /// The largest number of movable joints a [`Robot`] may have.
 pub const MAX_DOF: usize = 6;

@@ -2,20 +2,19 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Translation3, Unit, Vector3};
 
 use crate::{
     BoundingSphere, CollisionShape, Geometry, Joint, JointKind, JointLimits, Link, MAX_DOF, Pose,
     Robot, RobotError, Segment, analytic, state,
 };
 
+/// URDF's fixed-axis roll-pitch-yaw is the same `Rot(z) · Rot(y) · Rot(x)`
+/// product as the language's Paul convention.
 fn pose_of(origin: &urdf_rs::Pose) -> Pose {
     let [x, y, z] = origin.xyz.0;
-    let [r, p, yaw] = origin.rpy.0;
-    Pose::from_parts(
-        Translation3::new(x, y, z),
-        UnitQuaternion::from_euler_angles(r, p, yaw),
-    )
+    let [roll, pitch, yaw] = origin.rpy.0;
+    coplan_values::pose_from_dofs(&[x, y, z, roll, pitch, yaw])
 }
 
 fn finite_pose(origin: &urdf_rs::Pose) -> bool {

@@ -185,49 +185,7 @@ pub struct ArmLimits {
 }
 
 /// A degree of freedom of the moving frame, along/about the reference frame's axes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub enum Dof {
-    /// Translation along x.
-    Tx,
-    /// Translation along y.
-    Ty,
-    /// Translation along z.
-    Tz,
-    /// Rotation about x.
-    Rx,
-    /// Rotation about y.
-    Ry,
-    /// Rotation about z.
-    Rz,
-}
-
-impl Dof {
-    /// True for `RX RY RZ`.
-    pub fn is_rotational(self) -> bool {
-        matches!(self, Dof::Rx | Dof::Ry | Dof::Rz)
-    }
-
-    fn axis(self) -> usize {
-        match self {
-            Dof::Tx | Dof::Rx => 0,
-            Dof::Ty | Dof::Ry => 1,
-            Dof::Tz | Dof::Rz => 2,
-        }
-    }
-}
-
-impl std::fmt::Display for Dof {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Dof::Tx => "TX",
-            Dof::Ty => "TY",
-            Dof::Tz => "TZ",
-            Dof::Rx => "RX",
-            Dof::Ry => "RY",
-            Dof::Rz => "RZ",
-        })
-    }
-}
+pub use coplan_values::Dof;
 
 /// An upper bound on the absolute rate of one DOF of the moving frame
 /// (m/s, rad/s for speeds; m/s², rad/s² for accelerations).

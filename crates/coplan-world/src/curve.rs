@@ -23,7 +23,9 @@ use std::sync::Arc;
 
 use nalgebra::{Translation3, UnitQuaternion};
 
-use crate::pose::Pose;
+use coplan_values::rotation_from_rpy;
+
+use crate::pose::{Pose, pose_from_dofs};
 
 /// How an interpolated relation moves between its support poses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,14 +126,6 @@ impl PoseCurve {
     }
 }
 
-/// Paul roll–pitch–yaw six DOF (m, rad) → pose: `Trans · Rz · Ry · Rx`.
-pub fn pose_from_dofs(d: &[f64; 6]) -> Pose {
-    Pose::from_parts(
-        Translation3::new(d[0], d[1], d[2]),
-        UnitQuaternion::from_euler_angles(d[3], d[4], d[5]),
-    )
-}
-
 /// An interpolation with its precomputed coefficients.
 #[derive(Debug, Clone)]
 pub struct InterpolatedCurve {
@@ -147,7 +141,7 @@ impl InterpolatedCurve {
     fn new(kind: Interpolation, supports: &[[f64; 6]]) -> Self {
         let rotations = supports
             .iter()
-            .map(|d| UnitQuaternion::from_euler_angles(d[3], d[4], d[5]))
+            .map(|d| rotation_from_rpy(d[3], d[4], d[5]))
             .collect();
         let second = if kind == Interpolation::Spline {
             natural_second_derivatives(supports)

@@ -35,13 +35,15 @@ pub use cspace::{
     FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction,
     interpolate_grasps, random_rotation, sample_pose,
 };
-pub use curve::{DofFunction, InterpolatedCurve, Interpolation, PoseCurve, pose_from_dofs};
+pub use curve::{DofFunction, InterpolatedCurve, Interpolation, PoseCurve};
 pub use geometry::{Geometry, Solid, obj_vertices};
 pub use planning::{
     ArmWindows, PlanningState, RadiiOfAction, TurnWindows, TwoArmWorld, WorldCounters,
     bounding_corners,
 };
-pub use pose::{Pose, pose_from_language, pose_to_language, rotation_from_language_deg};
+pub use pose::{
+    Pose, pose_from_dofs, pose_from_language, pose_to_language, rotation_from_language_deg,
+};
 pub use scene::{
     BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,
 };

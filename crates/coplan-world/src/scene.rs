@@ -789,10 +789,7 @@ mod tests {
     }
 
     fn pose(v: [f64; 6]) -> Pose {
-        Pose::from_parts(
-            nalgebra::Translation3::new(v[0], v[1], v[2]),
-            nalgebra::UnitQuaternion::from_euler_angles(v[3], v[4], v[5]),
-        )
+        crate::pose::pose_from_dofs(&v)
     }
 
     /// A scene of a long inflated rod and one other moving body: a box
