@@ -641,46 +641,8 @@ impl Checker<'_> {
     /// START/GOAL/FIXED, interpolation start, control modes.
     fn check_relation(&mut self, id: usize, rc: &mut RelationConstraints) {
         let name = self.ir.relations[id].name.clone();
-        if let Some(f) = &rc.fixed {
-            let others = [
-                rc.start.as_ref().map(|p| (p.span, "START")),
-                rc.goal.as_ref().map(|p| (p.span, "GOAL")),
-                rc.interpolation
-                    .as_ref()
-                    .map(|p| (p.span, "an interpolation")),
-            ];
-            for (span, what) in others.into_iter().flatten() {
-                self.emit(
-                    diag(
-                        &codes::FIXED_WITH_START_OR_GOAL,
-                        span,
-                        format!("`{name}` is FIXED and also has {what}"),
-                    )
-                    .with_label(f.span, "FIXED for every t here")
-                    .with_help("FIXED gives the transform for all t; drop one of them"),
-                );
-            }
-        }
-        if let (Some(s), Some(i)) = (&rc.start, &rc.interpolation)
-            && let (Some(a), Some(first)) = (
-                s.target_from_source,
-                i.poses.first().and_then(|p| p.target_from_source),
-            )
-        {
-            let d = a.inverse() * first;
-            let (dt, dr) = (d.translation.vector.norm(), d.rotation.angle());
-            if dt > CLOSE_TOL_M || dr > CLOSE_TOL_RAD {
-                let fspan = i.poses[0].span;
-                self.emit(
-                    diag(
-                        &codes::INTERPOLATION_START_MISMATCH,
-                        fspan,
-                        format!("the interpolation of `{name}` starts {:.3} mm, {:.4}° away from its START", dt * 1000.0, dr.to_degrees()),
-                    )
-                    .with_label(s.span, "START is here"),
-                );
-            }
-        }
+        self.check_fixed_alone(&name, rc);
+        self.check_interpolation_start(&name, rc);
         // Values, functions and ranges against START, GOAL, FIXED.
         let poses = [
             (
@@ -708,79 +670,160 @@ impl Checker<'_> {
         for (pose, when, code, word, t) in poses {
             let Some(pose) = pose else { continue };
             let Some(dofs) = pose.dofs_si else { continue };
-            let applies = |at: At| at == At::Always || at == when || when == At::Always;
-            for v in &rc.values {
-                if !applies(v.at) {
-                    continue;
-                }
-                let p = dofs[v.dof.index()];
-                if !same_value(v.dof, v.value_si, p) {
-                    self.emit(
-                        self.contradiction(
-                            code, v.span, pose.span, &name, v.dof, v.value_si, p, word,
-                        ),
-                    );
-                }
+            let against = PoseCheck {
+                name: &name,
+                span: pose.span,
+                dofs,
+                when,
+                code,
+                word,
+                t,
+            };
+            self.check_values_against(&against, rc);
+            self.check_functions_against(&against, rc);
+            self.check_ranges_against(&against, rc);
+        }
+        self.check_control_modes(&name, rc);
+    }
+
+    /// FIXED gives the transform for every t: no START, GOAL or interpolation beside it.
+    fn check_fixed_alone(&mut self, name: &str, rc: &RelationConstraints) {
+        let Some(f) = &rc.fixed else { return };
+        let others = [
+            rc.start.as_ref().map(|p| (p.span, "START")),
+            rc.goal.as_ref().map(|p| (p.span, "GOAL")),
+            rc.interpolation
+                .as_ref()
+                .map(|p| (p.span, "an interpolation")),
+        ];
+        for (span, what) in others.into_iter().flatten() {
+            self.emit(
+                diag(
+                    &codes::FIXED_WITH_START_OR_GOAL,
+                    span,
+                    format!("`{name}` is FIXED and also has {what}"),
+                )
+                .with_label(f.span, "FIXED for every t here")
+                .with_help("FIXED gives the transform for all t; drop one of them"),
+            );
+        }
+    }
+
+    /// An interpolation starts at the relation's START.
+    fn check_interpolation_start(&mut self, name: &str, rc: &RelationConstraints) {
+        if let (Some(s), Some(i)) = (&rc.start, &rc.interpolation)
+            && let (Some(a), Some(first)) = (
+                s.target_from_source,
+                i.poses.first().and_then(|p| p.target_from_source),
+            )
+        {
+            let d = a.inverse() * first;
+            let (dt, dr) = (d.translation.vector.norm(), d.rotation.angle());
+            if dt > CLOSE_TOL_M || dr > CLOSE_TOL_RAD {
+                let fspan = i.poses[0].span;
+                self.emit(
+                    diag(
+                        &codes::INTERPOLATION_START_MISMATCH,
+                        fspan,
+                        format!("the interpolation of `{name}` starts {:.3} mm, {:.4}° away from its START", dt * 1000.0, dr.to_degrees()),
+                    )
+                    .with_label(s.span, "START is here"),
+                );
             }
-            for f in &rc.functions {
-                if !applies(f.at) || !f.value.is_function_of_t() {
-                    continue;
-                }
-                let times: Vec<f64> = match t {
-                    Some(t) => vec![t],
-                    None => vec![0.0, 1.0],
-                };
-                for t in times {
-                    if let Some(val) = f.value.eval(Some(t))
-                        && !same_value(f.dof, val, dofs[f.dof.index()])
-                    {
-                        let p = dofs[f.dof.index()];
-                        self.emit(
-                            self.contradiction(code, f.span, pose.span, &name, f.dof, val, p, word),
-                        );
-                        break;
-                    }
-                }
+        }
+    }
+
+    /// Value constraints (`TX = 5 mm`) against a START, GOAL or FIXED pose.
+    fn check_values_against(&mut self, p: &PoseCheck<'_>, rc: &RelationConstraints) {
+        for v in &rc.values {
+            if !p.applies(v.at) {
+                continue;
             }
-            for r in &rc.ranges {
-                let ExprKind::Dof {
-                    qualifier: None,
-                    dof,
-                    at,
-                } = r.quantity.kind
-                else {
-                    continue;
-                };
-                if !applies(at) {
-                    continue;
-                }
-                let p = dofs[dof.index()];
-                let tol = if dof.is_translation() {
-                    CLOSE_TOL_M
-                } else {
-                    CLOSE_TOL_RAD
-                };
-                let below = r
-                    .lower
-                    .as_ref()
-                    .and_then(|b| b.value_si.map(|v| (v, b.inclusive)))
-                    .is_some_and(|(v, inc)| if inc { p < v - tol } else { p <= v - tol });
-                let above = r
-                    .upper
-                    .as_ref()
-                    .and_then(|b| b.value_si.map(|v| (v, b.inclusive)))
-                    .is_some_and(|(v, inc)| if inc { p > v + tol } else { p >= v + tol });
-                if below || above {
-                    let shown = show(dof, p);
-                    self.emit(
-                        diag(code, r.span, format!("{word} of `{name}` has {} = {shown}, outside this range", dof.as_str()))
-                            .with_label(pose.span, format!("{word} is here"))
-                            .with_note("seed 6.6.6: the constraints of a relation hold for every t, including the start and the goal"),
-                    );
+            let pose_value = p.dofs[v.dof.index()];
+            if !same_value(v.dof, v.value_si, pose_value) {
+                self.emit(self.contradiction(p, v.span, v.dof, v.value_si, pose_value));
+            }
+        }
+    }
+
+    /// Functions of t against a START, GOAL or FIXED pose, at the times it holds.
+    fn check_functions_against(&mut self, p: &PoseCheck<'_>, rc: &RelationConstraints) {
+        for f in &rc.functions {
+            if !p.applies(f.at) || !f.value.is_function_of_t() {
+                continue;
+            }
+            let times: Vec<f64> = match p.t {
+                Some(t) => vec![t],
+                None => vec![0.0, 1.0],
+            };
+            for t in times {
+                if let Some(val) = f.value.eval(Some(t))
+                    && !same_value(f.dof, val, p.dofs[f.dof.index()])
+                {
+                    let pose_value = p.dofs[f.dof.index()];
+                    self.emit(self.contradiction(p, f.span, f.dof, val, pose_value));
+                    break;
                 }
             }
         }
-        // Control modes per DOF.
+    }
+
+    /// Ranges of a DOF against a START, GOAL or FIXED pose.
+    fn check_ranges_against(&mut self, p: &PoseCheck<'_>, rc: &RelationConstraints) {
+        let (name, word) = (p.name, p.word);
+        for r in &rc.ranges {
+            let ExprKind::Dof {
+                qualifier: None,
+                dof,
+                at,
+            } = r.quantity.kind
+            else {
+                continue;
+            };
+            if !p.applies(at) {
+                continue;
+            }
+            let value = p.dofs[dof.index()];
+            let tol = if dof.is_translation() {
+                CLOSE_TOL_M
+            } else {
+                CLOSE_TOL_RAD
+            };
+            let below = r
+                .lower
+                .as_ref()
+                .and_then(|b| b.value_si.map(|v| (v, b.inclusive)))
+                .is_some_and(|(v, inc)| {
+                    if inc {
+                        value < v - tol
+                    } else {
+                        value <= v - tol
+                    }
+                });
+            let above = r
+                .upper
+                .as_ref()
+                .and_then(|b| b.value_si.map(|v| (v, b.inclusive)))
+                .is_some_and(|(v, inc)| {
+                    if inc {
+                        value > v + tol
+                    } else {
+                        value >= v + tol
+                    }
+                });
+            if below || above {
+                let shown = show(dof, value);
+                self.emit(
+                    diag(p.code, r.span, format!("{word} of `{name}` has {} = {shown}, outside this range", dof.as_str()))
+                        .with_label(p.span, format!("{word} is here"))
+                        .with_note("seed 6.6.6: the constraints of a relation hold for every t, including the start and the goal"),
+                );
+            }
+        }
+    }
+
+    /// Each DOF is controlled in one way: force/torque, speed or TRACK.
+    fn check_control_modes(&mut self, name: &str, rc: &RelationConstraints) {
         let mut modes: Vec<(Dof, &'static str, Span)> = Vec::new();
         for s in &rc.set_points {
             if s.op == CompareOp::Eq {
@@ -829,20 +872,18 @@ impl Checker<'_> {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// A value of `dof` at `span` that the pose of `p` contradicts.
     fn contradiction(
         &self,
-        code: &coplan_diagnostics::CodeInfo,
+        p: &PoseCheck<'_>,
         span: Span,
-        pose_span: Span,
-        name: &str,
         dof: Dof,
         value: f64,
         pose_value: f64,
-        word: &str,
     ) -> coplan_diagnostics::Diagnostic {
+        let (name, word) = (p.name, p.word);
         diag(
-            code,
+            p.code,
             span,
             format!(
                 "{} = {} contradicts the {word} of `{name}` ({} = {})",
@@ -852,7 +893,7 @@ impl Checker<'_> {
                 show(dof, pose_value)
             ),
         )
-        .with_label(pose_span, format!("{word} is here"))
+        .with_label(p.span, format!("{word} is here"))
         .with_note(
             "seed 6.6.6: a value constraint holds for every t, so START and GOAL must satisfy it",
         )
@@ -860,153 +901,16 @@ impl Checker<'_> {
 
     /// Interval reasoning over the conjuncts of one conjunction.
     fn check_intervals(&mut self, conjuncts: &[&Condition]) {
-        struct Acc {
-            lo: f64,
-            lo_inc: bool,
-            hi: f64,
-            hi_inc: bool,
-            eq: Option<(f64, Span)>,
-            spans: Vec<Span>,
-            reported: bool,
-        }
-        let mut groups: Vec<(String, Acc, Dim)> = Vec::new();
-        let mut group_of: std::collections::HashMap<String, usize> =
-            std::collections::HashMap::new();
+        let mut groups = Intervals::default();
         for c in conjuncts {
-            let items: Vec<BoundedItem> = match &c.kind {
-                ConditionKind::Compare { left, op, right } => {
-                    let (q, op, v) = if right.is_constant() {
-                        (left, *op, right)
-                    } else if left.is_constant() {
-                        (right, flip(*op), left)
-                    } else {
-                        continue;
-                    };
-                    if q.is_constant() {
-                        continue;
-                    }
-                    let Some(x) = v.eval(None) else { continue };
-                    match op {
-                        CompareOp::Eq => vec![(q.clone(), Some((x, true)), Some((x, true)), true)],
-                        CompareOp::Lt => vec![(q.clone(), None, Some((x, false)), false)],
-                        CompareOp::Le => vec![(q.clone(), None, Some((x, true)), false)],
-                        CompareOp::Gt => vec![(q.clone(), Some((x, false)), None, false)],
-                        CompareOp::Ge => vec![(q.clone(), Some((x, true)), None, false)],
-                        CompareOp::Ne => continue,
-                    }
-                }
-                ConditionKind::InRange {
-                    value,
-                    lower,
-                    upper,
-                } => {
-                    let (Some(a), Some(b)) = (lower.eval(None), upper.eval(None)) else {
-                        continue;
-                    };
-                    vec![(value.clone(), Some((a, true)), Some((b, true)), false)]
-                }
-                _ => continue,
-            };
-            for (q, lo, hi, is_eq) in items {
-                let key = q.key();
-                let dim = q.dim().unwrap_or(Dim::FREE);
-                let idx = match group_of.get(&key) {
-                    Some(&i) => i,
-                    None => {
-                        group_of.insert(key.clone(), groups.len());
-                        let (nlo, nhi) = natural_range(&q);
-                        groups.push((
-                            key,
-                            Acc {
-                                lo: nlo.0,
-                                lo_inc: nlo.1,
-                                hi: nhi.0,
-                                hi_inc: nhi.1,
-                                eq: None,
-                                spans: Vec::new(),
-                                reported: false,
-                            },
-                            dim,
-                        ));
-                        groups.len() - 1
-                    }
-                };
-                let g = &mut groups[idx].1;
-                if g.reported {
+            for (q, lo, hi, is_eq) in bounded_items(c) {
+                let idx = groups.of(&q);
+                let (acc, dim) = &mut groups.groups[idx];
+                if acc.reported {
                     continue;
                 }
-                if is_eq {
-                    if let Some((x, _)) = lo
-                        && let Some((prev, pspan)) = g.eq
-                        && (prev - x).abs() > 1e-9 * (1.0 + prev.abs())
-                    {
-                        g.reported = true;
-                        self.emit(
-                            diag(
-                                &codes::CONTRADICTORY_VALUES,
-                                c.span,
-                                format!("`{}` is given two different values", quantity_text(&q)),
-                            )
-                            .with_label(pspan, "the other value"),
-                        );
-                        continue;
-                    }
-                    if let Some((x, _)) = lo {
-                        g.eq = Some((x, c.span));
-                    }
-                }
-                if let Some((x, inc)) = lo
-                    && (x > g.lo || (x == g.lo && !inc))
-                {
-                    g.lo = x;
-                    g.lo_inc = inc;
-                }
-                if let Some((x, inc)) = hi
-                    && (x < g.hi || (x == g.hi && !inc))
-                {
-                    g.hi = x;
-                    g.hi_inc = inc;
-                }
-                g.spans.push(c.span);
-                let empty = g.lo > g.hi || (g.lo == g.hi && !(g.lo_inc && g.hi_inc));
-                if empty {
-                    g.reported = true;
-                    let d = groups[idx].2;
-                    let g = &groups[idx].1;
-                    let mut dg = diag(
-                        &codes::EMPTY_RANGE,
-                        c.span,
-                        format!("no value of `{}` satisfies these bounds", quantity_text(&q)),
-                    )
-                    .with_note(format!(
-                        "the bounds leave {} {} … {} {}",
-                        if g.lo_inc { "[" } else { "(" },
-                        show_dim(d, g.lo),
-                        show_dim(d, g.hi),
-                        if g.hi_inc { "]" } else { ")" }
-                    ));
-                    // The last bounds before this one (a generated
-                    // conjunction may have thousands).
-                    let earlier = &g.spans[..g.spans.len() - 1];
-                    let shown = earlier.len().min(MAX_BOUND_LABELS);
-                    for s in &earlier[earlier.len() - shown..] {
-                        dg = dg.with_label(*s, "bound here");
-                    }
-                    if shown < earlier.len() {
-                        dg = dg.with_note(format!("and {} earlier bounds", earlier.len() - shown));
-                    }
-                    if g.spans.len() == 1 {
-                        let (nlo, nhi) = natural_range(&q);
-                        if nlo.0 > f64::NEG_INFINITY || nhi.0 < f64::INFINITY {
-                            dg = dg.with_help(format!(
-                                "`{}` lies in {} … {}",
-                                quantity_text(&q),
-                                show_dim(d, nlo.0),
-                                show_dim(d, nhi.0)
-                            ));
-                        }
-                    }
-                    self.emit(dg);
+                if let Some(d) = acc.add(&q, lo, hi, is_eq, c.span, *dim) {
+                    self.emit(d);
                 }
             }
         }
@@ -1129,11 +1033,214 @@ fn flip(op: CompareOp) -> CompareOp {
     }
 }
 
+/// A START, GOAL or FIXED pose of a relation that its other constraints are checked against.
+struct PoseCheck<'a> {
+    /// The relation's name.
+    name: &'a str,
+    /// Where the pose is given.
+    span: Span,
+    /// The pose's six DOF values (SI).
+    dofs: [f64; 6],
+    /// When the pose holds.
+    when: At,
+    /// The code of a contradiction.
+    code: &'static coplan_diagnostics::CodeInfo,
+    /// `START`, `GOAL` or `FIXED`.
+    word: &'static str,
+    /// The formal time of the pose (`None`: every t).
+    t: Option<f64>,
+}
+
+impl PoseCheck<'_> {
+    /// Whether a constraint that holds `at` meets the pose.
+    fn applies(&self, at: At) -> bool {
+        at == At::Always || at == self.when || self.when == At::Always
+    }
+}
+
 /// A bounded quantity: (quantity, lower, upper, is an `=`); a bound is (value, inclusive).
 type BoundedItem = (Expr, Option<(f64, bool)>, Option<(f64, bool)>, bool);
 
 /// At most this many earlier bounds are labelled in an `empty-range` diagnostic.
 const MAX_BOUND_LABELS: usize = 16;
+
+/// The bounds that a conjunct puts on its quantity: a comparison with a
+/// constant side, or an `IN` range with constant ends.
+fn bounded_items(c: &Condition) -> Vec<BoundedItem> {
+    match &c.kind {
+        ConditionKind::Compare { left, op, right } => {
+            let (q, op, v) = if right.is_constant() {
+                (left, *op, right)
+            } else if left.is_constant() {
+                (right, flip(*op), left)
+            } else {
+                return Vec::new();
+            };
+            if q.is_constant() {
+                return Vec::new();
+            }
+            let Some(x) = v.eval(None) else {
+                return Vec::new();
+            };
+            match op {
+                CompareOp::Eq => vec![(q.clone(), Some((x, true)), Some((x, true)), true)],
+                CompareOp::Lt => vec![(q.clone(), None, Some((x, false)), false)],
+                CompareOp::Le => vec![(q.clone(), None, Some((x, true)), false)],
+                CompareOp::Gt => vec![(q.clone(), Some((x, false)), None, false)],
+                CompareOp::Ge => vec![(q.clone(), Some((x, true)), None, false)],
+                CompareOp::Ne => Vec::new(),
+            }
+        }
+        ConditionKind::InRange {
+            value,
+            lower,
+            upper,
+        } => {
+            let (Some(a), Some(b)) = (lower.eval(None), upper.eval(None)) else {
+                return Vec::new();
+            };
+            vec![(value.clone(), Some((a, true)), Some((b, true)), false)]
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// The bounds of every quantity of one conjunction, by canonical form.
+#[derive(Default)]
+struct Intervals {
+    groups: Vec<(Interval, Dim)>,
+    group_of: std::collections::HashMap<String, usize>,
+}
+
+impl Intervals {
+    /// The index of `q`'s interval, which starts as its natural range.
+    fn of(&mut self, q: &Expr) -> usize {
+        let key = q.key();
+        if let Some(&i) = self.group_of.get(&key) {
+            return i;
+        }
+        self.group_of.insert(key, self.groups.len());
+        let (lo, hi) = natural_range(q);
+        let dim = q.dim().unwrap_or(Dim::FREE);
+        self.groups.push((
+            Interval {
+                lo: lo.0,
+                lo_inc: lo.1,
+                hi: hi.0,
+                hi_inc: hi.1,
+                eq: None,
+                spans: Vec::new(),
+                reported: false,
+            },
+            dim,
+        ));
+        self.groups.len() - 1
+    }
+}
+
+/// The intersection of a quantity's bounds so far.
+struct Interval {
+    lo: f64,
+    lo_inc: bool,
+    hi: f64,
+    hi_inc: bool,
+    /// The first `=` value and where it was given.
+    eq: Option<(f64, Span)>,
+    /// Every bound, in order.
+    spans: Vec<Span>,
+    /// A contradiction was reported: later bounds are not checked.
+    reported: bool,
+}
+
+impl Interval {
+    /// Narrows the interval by one bound of `q` at `span`; the diagnostic if
+    /// that contradicts an earlier value or leaves no value.
+    fn add(
+        &mut self,
+        q: &Expr,
+        lo: Option<(f64, bool)>,
+        hi: Option<(f64, bool)>,
+        is_eq: bool,
+        span: Span,
+        dim: Dim,
+    ) -> Option<coplan_diagnostics::Diagnostic> {
+        if is_eq {
+            if let Some((x, _)) = lo
+                && let Some((prev, pspan)) = self.eq
+                && (prev - x).abs() > 1e-9 * (1.0 + prev.abs())
+            {
+                self.reported = true;
+                return Some(
+                    diag(
+                        &codes::CONTRADICTORY_VALUES,
+                        span,
+                        format!("`{}` is given two different values", quantity_text(q)),
+                    )
+                    .with_label(pspan, "the other value"),
+                );
+            }
+            if let Some((x, _)) = lo {
+                self.eq = Some((x, span));
+            }
+        }
+        if let Some((x, inc)) = lo
+            && (x > self.lo || (x == self.lo && !inc))
+        {
+            self.lo = x;
+            self.lo_inc = inc;
+        }
+        if let Some((x, inc)) = hi
+            && (x < self.hi || (x == self.hi && !inc))
+        {
+            self.hi = x;
+            self.hi_inc = inc;
+        }
+        self.spans.push(span);
+        let empty = self.lo > self.hi || (self.lo == self.hi && !(self.lo_inc && self.hi_inc));
+        if !empty {
+            return None;
+        }
+        self.reported = true;
+        Some(self.empty_range(q, span, dim))
+    }
+
+    /// The `empty-range` diagnostic; it labels the last earlier bounds (a
+    /// generated conjunction may have thousands).
+    fn empty_range(&self, q: &Expr, span: Span, d: Dim) -> coplan_diagnostics::Diagnostic {
+        let mut dg = diag(
+            &codes::EMPTY_RANGE,
+            span,
+            format!("no value of `{}` satisfies these bounds", quantity_text(q)),
+        )
+        .with_note(format!(
+            "the bounds leave {} {} … {} {}",
+            if self.lo_inc { "[" } else { "(" },
+            show_dim(d, self.lo),
+            show_dim(d, self.hi),
+            if self.hi_inc { "]" } else { ")" }
+        ));
+        let earlier = &self.spans[..self.spans.len() - 1];
+        let shown = earlier.len().min(MAX_BOUND_LABELS);
+        for s in &earlier[earlier.len() - shown..] {
+            dg = dg.with_label(*s, "bound here");
+        }
+        if shown < earlier.len() {
+            dg = dg.with_note(format!("and {} earlier bounds", earlier.len() - shown));
+        }
+        if self.spans.len() == 1 {
+            let (nlo, nhi) = natural_range(q);
+            if nlo.0 > f64::NEG_INFINITY || nhi.0 < f64::INFINITY {
+                dg = dg.with_help(format!(
+                    "`{}` lies in {} … {}",
+                    quantity_text(q),
+                    show_dim(d, nlo.0),
+                    show_dim(d, nhi.0)
+                ));
+            }
+        }
+        dg
+    }
+}
 
 /// The top-level conjuncts.
 pub(crate) fn flatten_and<'c>(c: &'c Condition, out: &mut Vec<&'c Condition>) {

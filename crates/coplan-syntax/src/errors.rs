@@ -123,7 +123,7 @@ impl<'a> ErrorCollector<'a> {
                 .rev()
                 .find(|a| first_child_of_kind(**a, "interpolation_kind").is_some());
             if let Some(open) = open {
-                self.unclosed_interpolation(at, *open);
+                self.push(self.unclosed_interpolation(at, *open));
                 return;
             }
         }
@@ -166,176 +166,174 @@ impl<'a> ErrorCollector<'a> {
         self.push(d);
     }
 
-    fn unclosed_interpolation(&mut self, at: Span, open: Node<'_>) {
+    fn unclosed_interpolation(&self, at: Span, open: Node<'_>) -> Diagnostic {
         let kind_node = first_child_of_kind(open, "interpolation_kind").unwrap_or(open);
         let keyword = self.text_of(kind_node);
         let line = self.line(kind_node.start_byte());
-        self.push(
-            Diagnostic::error(
-                codes::UNCLOSED_INTERPOLATION.code,
-                at,
-                format!("expected `END_INTERPOLATED` to close the interpolation opened on line {line}"),
-            )
-            .with_label(span(kind_node), format!("`{keyword}` opened here"))
-            .with_suggestion("insert `END_INTERPOLATED`", at, "END_INTERPOLATED")
-            .with_help("an interpolation lists its poses and ends with `END_INTERPOLATED` (or `END_<TYPE>`)"),
-        );
+        Diagnostic::error(
+            codes::UNCLOSED_INTERPOLATION.code,
+            at,
+            format!("expected `END_INTERPOLATED` to close the interpolation opened on line {line}"),
+        )
+        .with_label(span(kind_node), format!("`{keyword}` opened here"))
+        .with_suggestion("insert `END_INTERPOLATED`", at, "END_INTERPOLATED")
+        .with_help(
+            "an interpolation lists its poses and ends with `END_INTERPOLATED` (or `END_<TYPE>`)",
+        )
     }
 
-    /// An ERROR node; `ancestors` are its ancestors, the root first.
+    /// An ERROR node; `ancestors` are its ancestors, the root first. The
+    /// first recogniser of a known mistake that matches says what it is.
     fn error(&mut self, node: Node<'_>, ancestors: &[Node<'_>]) {
-        let parent = ancestors.last().copied();
-        let error_span = span(node);
-        let text = self.text_of(node);
-
-        // An interpolation that never ends.
-        if let Some(kind_node) = find_descendant(node, "interpolation_kind") {
-            let ended = find_descendant(node, "interpolation_end").is_some();
-            if !ended {
-                let mut open = kind_node;
-                if let Some(p) = kind_node.parent() {
-                    open = p;
-                }
-                let at = Span::empty(node.end_byte());
-                self.unclosed_interpolation(at, open);
-                return;
-            }
-        }
-
-        // A hyphen inside a name: `Greif-punkt`.
-        if let Some(d) = self.hyphenated_name(node) {
-            self.push(d);
-            return;
-        }
-
-        // An unknown section keyword at the top level: `RELATION:`.
         let first = first_leaf(node);
-        if let Some(first) = first {
-            let word = self.text_of(first);
-            let at_top = parent.is_none_or(|p| p.kind() == "source_file");
-            let followed_by_colon = self.text[first.end_byte()..]
-                .trim_start_matches([' ', '\t'])
-                .starts_with(':');
-            if at_top
-                && followed_by_colon
-                && is_upper_word(word)
-                && !SECTION_KEYWORDS.contains(&word)
-            {
-                let mut d = Diagnostic::error(codes::UNKNOWN_SECTION.code, span(first), format!("unknown section `{word}`"))
-                    .with_note("the sections are TASK, ENVIRONMENT, GRAPH, RELATIONS, GLOBAL_CONSTRAINT and TERMINATION_CONDITIONS");
-                if let Some(best) =
-                    crate::suggest::did_you_mean(word, SECTION_KEYWORDS.iter().copied())
-                {
-                    d = d
-                        .with_help(format!("did you mean `{best}`?"))
-                        .with_suggestion(format!("replace with `{best}`"), span(first), best);
-                }
-                self.push(d);
-                return;
-            }
-        }
+        let diagnostic = self
+            .never_ended_interpolation(node)
+            .or_else(|| self.hyphenated_name(node))
+            .or_else(|| first.and_then(|f| self.unknown_section(f, ancestors)))
+            .or_else(|| first.and_then(|f| self.keyword_without_colon(f)))
+            .or_else(|| self.edge_without_arrow(node, ancestors))
+            .or_else(|| first.and_then(|f| self.stray_closer(f)))
+            .or_else(|| self.trailing_connective(node))
+            .or_else(|| self.unclosed_delimiter(node))
+            .unwrap_or_else(|| self.unexpected(node, first, ancestors));
+        self.push(diagnostic);
+    }
 
-        // `START (…)`: a keyword without its colon.
-        if let Some(first) = first {
-            let word = self.text_of(first);
-            let rest = self.text[first.end_byte()..].trim_start_matches([' ', '\t']);
-            if matches!(word, "START" | "GOAL" | "ZIEL" | "FIXED") && rest.starts_with('(') {
-                let at = Span::empty(first.end_byte());
-                self.push(
-                    Diagnostic::error(
-                        codes::MISSING_TOKEN.code,
-                        at,
-                        format!("expected `:` after `{word}`"),
-                    )
-                    .with_label(
-                        span(first),
-                        format!("`{word}` is followed by `:` and a pose"),
-                    )
-                    .with_suggestion("insert `:`", at, " :"),
-                );
-                return;
-            }
+    /// An interpolation that never ends.
+    fn never_ended_interpolation(&self, node: Node<'_>) -> Option<Diagnostic> {
+        let kind_node = find_descendant(node, "interpolation_kind")?;
+        if find_descendant(node, "interpolation_end").is_some() {
+            return None;
         }
+        let open = kind_node.parent().unwrap_or(kind_node);
+        Some(self.unclosed_interpolation(Span::empty(node.end_byte()), open))
+    }
 
-        // `R : A B` in the graph: the arrow is missing.
-        if ancestors.iter().any(|a| a.kind() == "graph_section")
-            || previous_sibling(node, parent).is_some_and(|p| p.kind() == "graph_section")
+    /// An unknown section keyword at the top level: `RELATION:`.
+    fn unknown_section(&self, first: Node<'_>, ancestors: &[Node<'_>]) -> Option<Diagnostic> {
+        let word = self.text_of(first);
+        let at_top = ancestors.last().is_none_or(|p| p.kind() == "source_file");
+        let followed_by_colon = self.text[first.end_byte()..]
+            .trim_start_matches([' ', '\t'])
+            .starts_with(':');
+        if !(at_top && followed_by_colon && is_upper_word(word)) || SECTION_KEYWORDS.contains(&word)
         {
-            let words: Vec<&str> = text.split_whitespace().collect();
-            if words.len() >= 4 && words[1] == ":" && !text.contains("->") && !text.contains('→')
-            {
-                let target = words[3];
-                let at = text
-                    .find(target)
-                    .map_or(node.start_byte(), |p| node.start_byte() + p);
-                let at = Span::empty(at);
-                self.push(
-                    Diagnostic::error(codes::MISSING_TOKEN.code, at, format!("expected `->` between `{}` and `{target}`", words[2]))
-                        .with_help("an edge is `Relation : Frame -> ReferenceFrame`: the arrow points at the frame the relation is described in")
-                        .with_suggestion("insert `->`", at, "-> "),
-                );
-                return;
-            }
+            return None;
         }
-
-        // A closer that closes nothing.
-        if let Some(first) = first {
-            let word = self.text_of(first);
-            if word == ")" || word == "]" {
-                let opener = if word == ")" { "(" } else { "[" };
-                self.push(
-                    Diagnostic::error(
-                        codes::SYNTAX_ERROR.code,
-                        span(first),
-                        format!("unexpected `{word}`: no `{opener}` is open here"),
-                    )
-                    .with_suggestion(
-                        format!("remove `{word}`"),
-                        span(first),
-                        "",
-                    ),
-                );
-                return;
-            }
+        let mut d = Diagnostic::error(codes::UNKNOWN_SECTION.code, span(first), format!("unknown section `{word}`"))
+            .with_note("the sections are TASK, ENVIRONMENT, GRAPH, RELATIONS, GLOBAL_CONSTRAINT and TERMINATION_CONDITIONS");
+        if let Some(best) = crate::suggest::did_you_mean(word, SECTION_KEYWORDS.iter().copied()) {
+            d = d
+                .with_help(format!("did you mean `{best}`?"))
+                .with_suggestion(format!("replace with `{best}`"), span(first), best);
         }
+        Some(d)
+    }
 
-        // `… AND` with nothing after it.
-        if let Some(last) = last_leaf(node) {
-            let word = self.text_of(last);
-            if matches!(word, "AND" | "OR" | "NOT") {
-                self.push(
-                    Diagnostic::error(codes::MISSING_TOKEN.code, span(last), format!("expected a constraint after `{word}`"))
-                        .with_help(format!("remove the trailing `{word}` or add the constraint it combines; a `Name :` at the relation's column starts the next relation")),
-                );
-                return;
-            }
+    /// `START (…)`: a keyword without its colon.
+    fn keyword_without_colon(&self, first: Node<'_>) -> Option<Diagnostic> {
+        let word = self.text_of(first);
+        let rest = self.text[first.end_byte()..].trim_start_matches([' ', '\t']);
+        if !(matches!(word, "START" | "GOAL" | "ZIEL" | "FIXED") && rest.starts_with('(')) {
+            return None;
         }
+        let at = Span::empty(first.end_byte());
+        Some(
+            Diagnostic::error(
+                codes::MISSING_TOKEN.code,
+                at,
+                format!("expected `:` after `{word}`"),
+            )
+            .with_label(
+                span(first),
+                format!("`{word}` is followed by `:` and a pose"),
+            )
+            .with_suggestion("insert `:`", at, " :"),
+        )
+    }
 
-        // An opening parenthesis that is never closed.
-        if let Some(open) = unmatched_open(node, self.text) {
-            let line = self.line(open.start);
-            let closer = if &self.text[open.start..open.end] == "(" {
-                ")"
-            } else {
-                "]"
-            };
-            let at = Span::empty(node.end_byte());
-            self.push(
-                Diagnostic::error(
-                    codes::UNCLOSED_DELIMITER.code,
-                    at,
-                    format!(
-                        "expected `{closer}` to close the `{}` opened on line {line}",
-                        &self.text[open.start..open.end]
-                    ),
-                )
-                .with_label(open, "opened here"),
-            );
-            return;
+    /// `R : A B` in the graph: the arrow is missing.
+    fn edge_without_arrow(&self, node: Node<'_>, ancestors: &[Node<'_>]) -> Option<Diagnostic> {
+        let parent = ancestors.last().copied();
+        let in_graph = ancestors.iter().any(|a| a.kind() == "graph_section")
+            || previous_sibling(node, parent).is_some_and(|p| p.kind() == "graph_section");
+        if !in_graph {
+            return None;
         }
+        let text = self.text_of(node);
+        let words: Vec<&str> = text.split_whitespace().collect();
+        let has_arrow = text.contains("->") || text.contains('→');
+        if words.len() < 4 || words[1] != ":" || has_arrow {
+            return None;
+        }
+        let target = words[3];
+        let at = text
+            .find(target)
+            .map_or(node.start_byte(), |p| node.start_byte() + p);
+        let at = Span::empty(at);
+        Some(
+            Diagnostic::error(codes::MISSING_TOKEN.code, at, format!("expected `->` between `{}` and `{target}`", words[2]))
+                .with_help("an edge is `Relation : Frame -> ReferenceFrame`: the arrow points at the frame the relation is described in")
+                .with_suggestion("insert `->`", at, "-> "),
+        )
+    }
 
-        // Anything else: say what was found and what could have come.
-        let shown = first.map_or(text, |f| self.text_of(f));
+    /// A closer that closes nothing.
+    fn stray_closer(&self, first: Node<'_>) -> Option<Diagnostic> {
+        let word = self.text_of(first);
+        let opener = match word {
+            ")" => "(",
+            "]" => "[",
+            _ => return None,
+        };
+        Some(
+            Diagnostic::error(
+                codes::SYNTAX_ERROR.code,
+                span(first),
+                format!("unexpected `{word}`: no `{opener}` is open here"),
+            )
+            .with_suggestion(format!("remove `{word}`"), span(first), ""),
+        )
+    }
+
+    /// `… AND` with nothing after it.
+    fn trailing_connective(&self, node: Node<'_>) -> Option<Diagnostic> {
+        let last = last_leaf(node)?;
+        let word = self.text_of(last);
+        if !matches!(word, "AND" | "OR" | "NOT") {
+            return None;
+        }
+        Some(
+            Diagnostic::error(codes::MISSING_TOKEN.code, span(last), format!("expected a constraint after `{word}`"))
+                .with_help(format!("remove the trailing `{word}` or add the constraint it combines; a `Name :` at the relation's column starts the next relation")),
+        )
+    }
+
+    /// An opening parenthesis that is never closed.
+    fn unclosed_delimiter(&self, node: Node<'_>) -> Option<Diagnostic> {
+        let open = unmatched_open(node, self.text)?;
+        let line = self.line(open.start);
+        let opener = &self.text[open.start..open.end];
+        let closer = if opener == "(" { ")" } else { "]" };
+        Some(
+            Diagnostic::error(
+                codes::UNCLOSED_DELIMITER.code,
+                Span::empty(node.end_byte()),
+                format!("expected `{closer}` to close the `{opener}` opened on line {line}"),
+            )
+            .with_label(open, "opened here"),
+        )
+    }
+
+    /// Anything else: say what was found and what could have come.
+    fn unexpected(
+        &self,
+        node: Node<'_>,
+        first: Option<Node<'_>>,
+        ancestors: &[Node<'_>],
+    ) -> Diagnostic {
+        let error_span = span(node);
+        let shown = first.map_or(self.text_of(node), |f| self.text_of(f));
         let shown: String = shown.chars().take(40).collect();
         let found = if shown.trim().is_empty() {
             "end of file".to_string()
@@ -351,7 +349,7 @@ impl<'a> ErrorCollector<'a> {
         if let Some(expected) = self.expected_before(node, ancestors) {
             d = d.with_help(format!("expected {expected}"));
         }
-        if let Some(p) = parent.filter(|p| p.kind() != "source_file") {
+        if let Some(p) = ancestors.last().filter(|p| p.kind() != "source_file") {
             let line = self.line(p.start_byte());
             d = d.with_note(format!(
                 "in the {} that starts on line {line}",
@@ -361,7 +359,7 @@ impl<'a> ErrorCollector<'a> {
         if error_span.len() > primary.len() {
             d = d.with_label(error_span, "the parser skipped this text");
         }
-        self.push(d);
+        d
     }
 
     fn hyphenated_name(&self, node: Node<'_>) -> Option<Diagnostic> {

@@ -488,9 +488,53 @@ pub(crate) fn load_cell(
         )
     })?;
     let raw: RawCell = serde_path_to_error::deserialize(de).map_err(|e| serde_error(&ctx, e))?;
+    let guard_layer_m = guard_layer(&ctx, raw.guard_layer_mm.as_ref())?;
+    let workspace = raw
+        .workspace
+        .as_ref()
+        .map(|w| workspace(&ctx, w))
+        .transpose()?;
+    let mut names = Names::default();
+    let mut robots = Vec::new();
+    for (i, r) in raw.robot.iter().enumerate() {
+        names.claim(&ctx, &r.name, &format!("robot[{i}].name"))?;
+        robots.push(load_robot(&ctx, r, i, resolve)?);
+    }
+    let mut obstacles = Vec::new();
+    for (i, o) in raw.obstacle.iter().enumerate() {
+        names.claim(&ctx, &o.name, &format!("obstacle[{i}].name"))?;
+        obstacles.push(load_obstacle(&ctx, o, i, resolve)?);
+    }
+    let mut objects = Vec::new();
+    for (i, o) in raw.object.iter().enumerate() {
+        names.claim(&ctx, &o.name, &format!("object[{i}].name"))?;
+        objects.push(load_object(&ctx, o, i, resolve)?);
+    }
+    let known = BodyNames {
+        robots: &robots,
+        obstacles: &obstacles,
+        objects: &objects,
+    };
+    let allowed_contacts = allowed_contacts(&ctx, &raw.allowed_contact, &known)?;
+    Ok(Cell {
+        name: name.to_owned(),
+        file: file.to_owned(),
+        description: raw.description.unwrap_or_default(),
+        guard_layer_m,
+        workspace,
+        robots,
+        obstacles,
+        objects,
+        allowed_contacts,
+    })
+}
 
-    let mut names: BTreeMap<String, Range<usize>> = BTreeMap::new();
-    let mut claim = |n: &Spanned<String>, field: &str| -> Result<(), CellError> {
+/// The names of a cell's robots, obstacles and objects, each used once.
+#[derive(Default)]
+struct Names(BTreeMap<String, Range<usize>>);
+
+impl Names {
+    fn claim(&mut self, ctx: &Ctx<'_>, n: &Spanned<String>, field: &str) -> Result<(), CellError> {
         let s = n.get_ref();
         if s.is_empty() || s.contains('/') {
             return Err(ctx.err(
@@ -500,7 +544,7 @@ pub(crate) fn load_cell(
                 "a name must be non-empty and without `/`",
             ));
         }
-        if let Some(first) = names.get(s) {
+        if let Some(first) = self.0.get(s) {
             let (l, c) = ctx.line_col(first.start);
             return Err(ctx.err(
                 n.span(),
@@ -509,102 +553,108 @@ pub(crate) fn load_cell(
                 format!("the name `{s}` is already used at {l}:{c}"),
             ));
         }
-        names.insert(s.clone(), n.span());
+        self.0.insert(s.clone(), n.span());
         Ok(())
-    };
+    }
+}
 
-    let guard_layer_m = match &raw.guard_layer_mm {
-        Some(g) => {
-            let v = *g.get_ref();
-            if !v.is_finite() || v < 0.0 {
-                return Err(ctx.err(
-                    g.span(),
-                    "guard_layer_mm",
-                    CellErrorKind::NegativeSize,
-                    "must be ≥ 0",
-                ));
-            }
-            v / 1000.0
-        }
-        None => DEFAULT_GUARD_LAYER_M,
+/// `guard_layer_mm` in metres, [`DEFAULT_GUARD_LAYER_M`] when absent.
+fn guard_layer(ctx: &Ctx<'_>, raw: Option<&Spanned<f64>>) -> Result<f64, CellError> {
+    let Some(g) = raw else {
+        return Ok(DEFAULT_GUARD_LAYER_M);
     };
+    let v = *g.get_ref();
+    if !v.is_finite() || v < 0.0 {
+        return Err(ctx.err(
+            g.span(),
+            "guard_layer_mm",
+            CellErrorKind::NegativeSize,
+            "must be ≥ 0",
+        ));
+    }
+    Ok(v / 1000.0)
+}
 
-    let workspace = match &raw.workspace {
-        Some(w) => {
-            let lo = three(&ctx, &w.min_mm, "workspace.min_mm")?;
-            let hi = three(&ctx, &w.max_mm, "workspace.max_mm")?;
-            if (0..3).any(|i| hi[i] <= lo[i]) {
-                return Err(ctx.err(
-                    w.max_mm.span(),
-                    "workspace.max_mm",
-                    CellErrorKind::NegativeSize,
-                    "every coordinate of max_mm must exceed min_mm",
-                ));
-            }
-            Some(WorkspaceBox {
-                min_m: Point3::from(lo / 1000.0),
-                max_m: Point3::from(hi / 1000.0),
-            })
-        }
+fn workspace(ctx: &Ctx<'_>, w: &RawWorkspace) -> Result<WorkspaceBox, CellError> {
+    let lo = three(ctx, &w.min_mm, "workspace.min_mm")?;
+    let hi = three(ctx, &w.max_mm, "workspace.max_mm")?;
+    if (0..3).any(|i| hi[i] <= lo[i]) {
+        return Err(ctx.err(
+            w.max_mm.span(),
+            "workspace.max_mm",
+            CellErrorKind::NegativeSize,
+            "every coordinate of max_mm must exceed min_mm",
+        ));
+    }
+    Ok(WorkspaceBox {
+        min_m: Point3::from(lo / 1000.0),
+        max_m: Point3::from(hi / 1000.0),
+    })
+}
+
+fn load_obstacle(
+    ctx: &Ctx<'_>,
+    o: &RawObstacle,
+    i: usize,
+    resolve: &dyn Resolve,
+) -> Result<Obstacle, CellError> {
+    let f = |s: &str| format!("obstacle[{i}].{s}");
+    let world_from_obstacle = match &o.pose {
+        Some(p) => ctx.pose(p, &f("pose"))?,
+        None => Pose::identity(),
+    };
+    let solids = shapes(ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
+    let frames = named_frames(ctx, &o.frames, &f("frames"))?;
+    Ok(Obstacle {
+        name: o.name.get_ref().clone(),
+        world_from_obstacle,
+        solids,
+        frames,
+    })
+}
+
+fn load_object(
+    ctx: &Ctx<'_>,
+    o: &RawObject,
+    i: usize,
+    resolve: &dyn Resolve,
+) -> Result<CellObject, CellError> {
+    let f = |s: &str| format!("object[{i}].{s}");
+    let solids = shapes(ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
+    let frames = named_frames(ctx, &o.frames, &f("frames"))?;
+    let world_from_object = match &o.pose {
+        Some(p) => Some(ctx.pose(p, &f("pose"))?),
         None => None,
     };
+    Ok(CellObject {
+        world_from_object,
+        name: o.name.get_ref().clone(),
+        solids,
+        frames,
+    })
+}
 
-    let mut robots = Vec::new();
-    for (i, r) in raw.robot.iter().enumerate() {
-        let f = |s: &str| format!("robot[{i}].{s}");
-        claim(&r.name, &f("name"))?;
-        robots.push(load_robot(&ctx, r, i, resolve)?);
+/// The named frames of an obstacle or object, as poses in its frame.
+fn named_frames(
+    ctx: &Ctx<'_>,
+    raw: &BTreeMap<String, SVec>,
+    field: &str,
+) -> Result<BTreeMap<String, Pose>, CellError> {
+    let mut frames = BTreeMap::new();
+    for (k, v) in raw {
+        frames.insert(k.clone(), ctx.pose(v, &format!("{field}.{k}"))?);
     }
+    Ok(frames)
+}
 
-    let mut obstacles = Vec::new();
-    for (i, o) in raw.obstacle.iter().enumerate() {
-        let f = |s: &str| format!("obstacle[{i}].{s}");
-        claim(&o.name, &f("name"))?;
-        let world_from_obstacle = match &o.pose {
-            Some(p) => ctx.pose(p, &f("pose"))?,
-            None => Pose::identity(),
-        };
-        let solids = shapes(&ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
-        let mut frames = BTreeMap::new();
-        for (k, v) in &o.frames {
-            frames.insert(k.clone(), ctx.pose(v, &f(&format!("frames.{k}")))?);
-        }
-        obstacles.push(Obstacle {
-            name: o.name.get_ref().clone(),
-            world_from_obstacle,
-            solids,
-            frames,
-        });
-    }
-
-    let mut objects = Vec::new();
-    for (i, o) in raw.object.iter().enumerate() {
-        let f = |s: &str| format!("object[{i}].{s}");
-        claim(&o.name, &f("name"))?;
-        let solids = shapes(&ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
-        let mut frames = BTreeMap::new();
-        for (k, v) in &o.frames {
-            frames.insert(k.clone(), ctx.pose(v, &f(&format!("frames.{k}")))?);
-        }
-        let world_from_object = match &o.pose {
-            Some(p) => Some(ctx.pose(p, &f("pose"))?),
-            None => None,
-        };
-        objects.push(CellObject {
-            world_from_object,
-            name: o.name.get_ref().clone(),
-            solids,
-            frames,
-        });
-    }
-
-    let known = BodyNames {
-        robots: &robots,
-        obstacles: &obstacles,
-        objects: &objects,
-    };
-    let mut allowed_contacts = Vec::new();
-    for (i, c) in raw.allowed_contact.iter().enumerate() {
+/// The pairs of bodies that may touch, each side a body of the cell.
+fn allowed_contacts(
+    ctx: &Ctx<'_>,
+    raw: &[RawContact],
+    known: &BodyNames<'_>,
+) -> Result<Vec<(String, String)>, CellError> {
+    let mut allowed = Vec::new();
+    for (i, c) in raw.iter().enumerate() {
         for (side, v) in [("a", &c.a), ("b", &c.b)] {
             if !known.contains(v.get_ref()) {
                 return Err(ctx.err(
@@ -618,20 +668,9 @@ pub(crate) fn load_cell(
                 ));
             }
         }
-        allowed_contacts.push((c.a.get_ref().clone(), c.b.get_ref().clone()));
+        allowed.push((c.a.get_ref().clone(), c.b.get_ref().clone()));
     }
-
-    Ok(Cell {
-        name: name.to_owned(),
-        file: file.to_owned(),
-        description: raw.description.unwrap_or_default(),
-        guard_layer_m,
-        workspace,
-        robots,
-        obstacles,
-        objects,
-        allowed_contacts,
-    })
+    Ok(allowed)
 }
 
 struct BodyNames<'a> {
@@ -853,29 +892,7 @@ fn load_robot(
     resolve: &dyn Resolve,
 ) -> Result<CellRobot, CellError> {
     let f = |s: &str| format!("robot[{i}].{s}");
-    let reference = r.urdf.get_ref();
-    if let Err(why) = check_reference(reference) {
-        return Err(ctx.err(r.urdf.span(), f("urdf"), CellErrorKind::UnknownRobot, why));
-    }
-    let found = resolve
-        .robot(reference)
-        .map_err(|message| ctx.err(r.urdf.span(), f("urdf"), CellErrorKind::BadUrdf, message))?
-        .ok_or_else(|| {
-            ctx.err(
-                r.urdf.span(),
-                f("urdf"),
-                CellErrorKind::UnknownRobot,
-                format!("no robot `{reference}` in the robot search path (expected `{reference}/{reference}.urdf`)"),
-            )
-        })?;
-    let mut robot = Robot::from_urdf_str(&found.text).map_err(|e| {
-        ctx.err(
-            r.urdf.span(),
-            f("urdf"),
-            CellErrorKind::BadUrdf,
-            format!("{}: {e}", found.label),
-        )
-    })?;
+    let (mut robot, urdf_file) = robot_of(ctx, &r.urdf, &f("urdf"), resolve)?;
     let world_from_base = ctx.pose(&r.base, &f("base"))?;
     let flange_from_tcp = match &r.tool {
         Some(t) => ctx.pose(t, &f("tool"))?,
@@ -887,92 +904,169 @@ fn load_robot(
         .enumerate()
         .map(|(k, s)| shape(ctx, s, &f(&format!("tool_shape[{k}]")), resolve))
         .collect::<Result<Vec<_>, _>>()?;
-
-    let dof = robot.dof();
     let mut limits: Vec<JointLimits> = robot.joints().iter().map(|j| j.limits).collect();
-    let urdf_limits = limits.clone();
-    if let Some(l) = &r.limits {
-        let per_joint = |v: &Option<SVec>, name: &str| -> Result<Option<Vec<f64>>, CellError> {
-            let Some(v) = v else { return Ok(None) };
-            if v.get_ref().len() != dof {
-                return Err(ctx.err(
-                    v.span(),
-                    f(&format!("limits.{name}")),
-                    CellErrorKind::BadPoseLength,
-                    format!(
-                        "expected {dof} numbers (one per joint), found {}",
-                        v.get_ref().len()
-                    ),
-                ));
-            }
-            ctx.finite(v, &f(&format!("limits.{name}")))?;
-            Ok(Some(v.get_ref().iter().map(|x| x.to_radians()).collect()))
+    if let Some(raw) = &r.limits {
+        let overrides = LimitOverrides {
+            ctx,
+            raw,
+            field: f("limits"),
+            dof: robot.dof(),
         };
-        if let Some(lo) = per_joint(&l.lower_deg, "lower_deg")? {
+        overrides.narrow_positions(&robot, &mut limits)?;
+        overrides.set_rates(&mut robot, &mut limits)?;
+    }
+    Ok(CellRobot {
+        name: r.name.get_ref().clone(),
+        urdf: r.urdf.get_ref().clone(),
+        urdf_file,
+        robot: Arc::new(robot),
+        world_from_base,
+        flange_from_tcp,
+        tool,
+        limits,
+    })
+}
+
+/// The robot a cell's `urdf` reference names, and the label of its file.
+fn robot_of(
+    ctx: &Ctx<'_>,
+    urdf: &Spanned<String>,
+    field: &str,
+    resolve: &dyn Resolve,
+) -> Result<(Robot, String), CellError> {
+    let reference = urdf.get_ref();
+    if let Err(why) = check_reference(reference) {
+        return Err(ctx.err(urdf.span(), field, CellErrorKind::UnknownRobot, why));
+    }
+    let found = resolve
+        .robot(reference)
+        .map_err(|message| ctx.err(urdf.span(), field, CellErrorKind::BadUrdf, message))?
+        .ok_or_else(|| {
+            ctx.err(
+                urdf.span(),
+                field,
+                CellErrorKind::UnknownRobot,
+                format!("no robot `{reference}` in the robot search path (expected `{reference}/{reference}.urdf`)"),
+            )
+        })?;
+    let robot = Robot::from_urdf_str(&found.text).map_err(|e| {
+        ctx.err(
+            urdf.span(),
+            field,
+            CellErrorKind::BadUrdf,
+            format!("{}: {e}", found.label),
+        )
+    })?;
+    Ok((robot, found.label))
+}
+
+/// A robot's `limits` table: per-joint overrides of the URDF's limits.
+struct LimitOverrides<'a> {
+    ctx: &'a Ctx<'a>,
+    raw: &'a RawLimits,
+    /// `robot[i].limits`.
+    field: String,
+    dof: usize,
+}
+
+impl LimitOverrides<'_> {
+    /// One number per joint, in radians (the file gives degrees).
+    fn per_joint(&self, v: &Option<SVec>, name: &str) -> Result<Option<Vec<f64>>, CellError> {
+        let Some(v) = v else { return Ok(None) };
+        let (ctx, dof) = (self.ctx, self.dof);
+        let field = format!("{}.{name}", self.field);
+        if v.get_ref().len() != dof {
+            return Err(ctx.err(
+                v.span(),
+                field,
+                CellErrorKind::BadPoseLength,
+                format!(
+                    "expected {dof} numbers (one per joint), found {}",
+                    v.get_ref().len()
+                ),
+            ));
+        }
+        ctx.finite(v, &field)?;
+        Ok(Some(v.get_ref().iter().map(|x| x.to_radians()).collect()))
+    }
+
+    /// `lower_deg` and `upper_deg`, which narrow the URDF's range and never widen it.
+    fn narrow_positions(&self, robot: &Robot, limits: &mut [JointLimits]) -> Result<(), CellError> {
+        let (ctx, l) = (self.ctx, self.raw);
+        let urdf_limits = limits.to_vec();
+        if let Some(lo) = self.per_joint(&l.lower_deg, "lower_deg")? {
             for (lim, x) in limits.iter_mut().zip(lo) {
                 lim.lower_rad = x;
             }
         }
-        if let Some(hi) = per_joint(&l.upper_deg, "upper_deg")? {
+        if let Some(hi) = self.per_joint(&l.upper_deg, "upper_deg")? {
             for (lim, x) in limits.iter_mut().zip(hi) {
                 lim.upper_rad = x;
             }
         }
-        if let Some(v) = &l.lower_deg.as_ref().or(l.upper_deg.as_ref()) {
-            if limits.iter().any(|lim| lim.upper_rad < lim.lower_rad) {
-                return Err(ctx.err(
-                    v.span(),
-                    f("limits"),
-                    CellErrorKind::BadValue,
-                    "a lower limit exceeds its upper limit",
-                ));
-            }
-            // Overrides narrow the URDF's range; they never widen it.
-            if let Some((k, _)) = limits
-                .iter()
-                .zip(&urdf_limits)
-                .enumerate()
-                .find(|(_, (l, u))| {
-                    l.lower_rad < u.lower_rad - 1e-12 || l.upper_rad > u.upper_rad + 1e-12
-                })
-            {
-                return Err(ctx.err(
-                    v.span(),
-                    f("limits"),
-                    CellErrorKind::BadValue,
-                    format!(
-                        "joint {} (`{}`): a cell may only narrow the URDF's position limits [{:.1}°, {:.1}°]",
-                        k + 1,
-                        robot.joints()[k].name,
-                        urdf_limits[k].lower_rad.to_degrees(),
-                        urdf_limits[k].upper_rad.to_degrees()
-                    ),
-                ));
-            }
+        let Some(v) = &l.lower_deg.as_ref().or(l.upper_deg.as_ref()) else {
+            return Ok(());
+        };
+        if limits.iter().any(|lim| lim.upper_rad < lim.lower_rad) {
+            return Err(ctx.err(
+                v.span(),
+                self.field.as_str(),
+                CellErrorKind::BadValue,
+                "a lower limit exceeds its upper limit",
+            ));
         }
+        if let Some((k, _)) = limits
+            .iter()
+            .zip(&urdf_limits)
+            .enumerate()
+            .find(|(_, (l, u))| {
+                l.lower_rad < u.lower_rad - 1e-12 || l.upper_rad > u.upper_rad + 1e-12
+            })
+        {
+            return Err(ctx.err(
+                v.span(),
+                self.field.as_str(),
+                CellErrorKind::BadValue,
+                format!(
+                    "joint {} (`{}`): a cell may only narrow the URDF's position limits [{:.1}°, {:.1}°]",
+                    k + 1,
+                    robot.joints()[k].name,
+                    urdf_limits[k].lower_rad.to_degrees(),
+                    urdf_limits[k].upper_rad.to_degrees()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `velocity_deg_s` and `acceleration_deg_s2`, each positive; the
+    /// accelerations also go to the robot.
+    fn set_rates(&self, robot: &mut Robot, limits: &mut [JointLimits]) -> Result<(), CellError> {
+        let (ctx, l) = (self.ctx, self.raw);
         for (name, vals, vel) in [
             (
                 "velocity_deg_s",
-                per_joint(&l.velocity_deg_s, "velocity_deg_s")?,
+                self.per_joint(&l.velocity_deg_s, "velocity_deg_s")?,
                 true,
             ),
             (
                 "acceleration_deg_s2",
-                per_joint(&l.acceleration_deg_s2, "acceleration_deg_s2")?,
+                self.per_joint(&l.acceleration_deg_s2, "acceleration_deg_s2")?,
                 false,
             ),
         ] {
             let Some(vals) = vals else { continue };
+            let raw = if vel {
+                &l.velocity_deg_s
+            } else {
+                &l.acceleration_deg_s2
+            };
+            let span = raw.as_ref().map_or(0..0, Spanned::span);
+            let field = format!("{}.{name}", self.field);
             if vals.iter().any(|x| *x <= 0.0) {
-                let span = if vel {
-                    &l.velocity_deg_s
-                } else {
-                    &l.acceleration_deg_s2
-                };
-                let span = span.as_ref().map_or(0..0, Spanned::span);
                 return Err(ctx.err(
                     span,
-                    f(&format!("limits.{name}")),
+                    field,
                     CellErrorKind::NegativeSize,
                     "every limit must be positive",
                 ));
@@ -985,25 +1079,11 @@ fn load_robot(
                 }
             }
             if !vel {
-                robot.set_acceleration_limits(&vals).map_err(|e| {
-                    ctx.err(
-                        l.acceleration_deg_s2.as_ref().map_or(0..0, Spanned::span),
-                        f("limits.acceleration_deg_s2"),
-                        CellErrorKind::BadValue,
-                        e.to_string(),
-                    )
-                })?;
+                robot
+                    .set_acceleration_limits(&vals)
+                    .map_err(|e| ctx.err(span, field, CellErrorKind::BadValue, e.to_string()))?;
             }
         }
+        Ok(())
     }
-    Ok(CellRobot {
-        name: r.name.get_ref().clone(),
-        urdf: reference.clone(),
-        urdf_file: found.label,
-        robot: Arc::new(robot),
-        world_from_base,
-        flange_from_tcp,
-        tool,
-        limits,
-    })
 }

@@ -69,6 +69,27 @@ pub fn render(source: Source<'_>, diagnostic: &Diagnostic, options: Options) -> 
     render_with_index(source, &LineIndex::new(source.text), diagnostic, options)
 }
 
+/// One underline of a diagnostic: its line, span, message and whether it is the primary one.
+#[derive(Clone, Copy)]
+struct Annotation<'a> {
+    line: usize,
+    span: Span,
+    message: &'a str,
+    primary: bool,
+}
+
+/// What every part of one diagnostic's rendering needs.
+struct Layout<'a> {
+    text: &'a str,
+    index: &'a LineIndex,
+    style: Style,
+    severity: Severity,
+    /// Digits of the largest line number shown.
+    width: usize,
+    /// `width` spaces, the gutter of lines without a number.
+    pad: String,
+}
+
 fn render_with_index(
     source: Source<'_>,
     index: &LineIndex,
@@ -76,8 +97,37 @@ fn render_with_index(
     options: Options,
 ) -> String {
     let style = Style { on: options.color };
-    let text = source.text;
-    let start = index.line_col(text, diagnostic.span.start);
+    let mut out = header(source, index, diagnostic, &style);
+    let annotations = annotations_by_line(index, diagnostic);
+    let mut lines: Vec<usize> = annotations.iter().map(|a| a.line).collect();
+    lines.dedup();
+    let width = lines.last().map_or(1, |l| (l + 1).to_string().len());
+    let layout = Layout {
+        text: source.text,
+        index,
+        style,
+        severity: diagnostic.severity,
+        width,
+        pad: " ".repeat(width),
+    };
+    let _ = writeln!(out, "{} {}", layout.pad, layout.style.gutter("|"));
+    let mut previous: Option<usize> = None;
+    for &line in &lines {
+        if previous.is_some_and(|prev| line > prev + 1) {
+            let _ = writeln!(out, "{}", layout.style.gutter("..."));
+        }
+        previous = Some(line);
+        let first = annotations.partition_point(|a| a.line < line);
+        let count = annotations[first..].partition_point(|a| a.line == line);
+        layout.write_line(&mut out, line, &annotations[first..first + count]);
+    }
+    layout.write_notes_and_help(&mut out, diagnostic);
+    out
+}
+
+/// `path:line:col: error[CODE]: message`.
+fn header(source: Source<'_>, index: &LineIndex, diagnostic: &Diagnostic, style: &Style) -> String {
+    let start = index.line_col(source.text, diagnostic.span.start);
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -91,127 +141,132 @@ fn render_with_index(
         ),
         style.bold(&diagnostic.message),
     );
+    out
+}
 
-    // Primary annotation first, then labels in source order.
-    let mut annotations: Vec<(Span, &str, bool)> = vec![(diagnostic.span, "", true)];
+/// The primary annotation and the labels, sorted by line (stable: the
+/// primary annotation stays first on its line, labels in source order).
+fn annotations_by_line<'a>(index: &LineIndex, diagnostic: &'a Diagnostic) -> Vec<Annotation<'a>> {
+    let annotation = |span: Span, message: &'a str, primary: bool| Annotation {
+        line: 0,
+        span,
+        message,
+        primary,
+    };
+    let mut annotations = vec![annotation(diagnostic.span, "", true)];
     let mut labels: Vec<_> = diagnostic.labels.iter().collect();
     labels.sort_by_key(|l| l.span.start);
-    annotations.extend(labels.iter().map(|l| (l.span, l.message.as_str(), false)));
+    annotations.extend(
+        labels
+            .iter()
+            .map(|l| annotation(l.span, l.message.as_str(), false)),
+    );
     // The primary span's message is the first label at the same span, if any.
     if let Some(pos) = annotations
         .iter()
         .skip(1)
-        .position(|a| a.0 == diagnostic.span)
+        .position(|a| a.span == diagnostic.span)
     {
         let label = annotations.remove(pos + 1);
-        annotations[0].1 = label.1;
+        annotations[0].message = label.message;
     }
+    for a in &mut annotations {
+        a.line = index.line_of(a.span.start);
+    }
+    annotations.sort_by_key(|a| a.line);
+    annotations
+}
 
-    // Each annotation with its line, grouped by line (stable: the primary
-    // annotation stays first on its line).
-    let mut annotations: Vec<(usize, Span, &str, bool)> = annotations
-        .into_iter()
-        .map(|(span, message, primary)| (index.line_of(span.start), span, message, primary))
-        .collect();
-    annotations.sort_by_key(|a| a.0);
-    let mut lines: Vec<usize> = annotations.iter().map(|a| a.0).collect();
-    lines.dedup();
-    let width = lines.last().map_or(1, |l| (l + 1).to_string().len());
-    let pad = " ".repeat(width);
-    let _ = writeln!(out, "{pad} {}", style.gutter("|"));
-    let mut previous: Option<usize> = None;
-    for &line in &lines {
-        if let Some(prev) = previous {
-            if line > prev + 1 {
-                let _ = writeln!(out, "{}", style.gutter("..."));
-            }
-        }
-        previous = Some(line);
-        let first = annotations.partition_point(|a| a.0 < line);
-        let count = annotations[first..].partition_point(|a| a.0 == line);
-        let on_line = &annotations[first..first + count];
-        let line_span = index.line_span(text, line);
+impl Layout<'_> {
+    /// One source line and the underlines of its annotations.
+    fn write_line(&self, out: &mut String, line: usize, on_line: &[Annotation<'_>]) {
+        let (text, style, width) = (self.text, &self.style, self.width);
+        let line_span = self.index.line_span(text, line);
         // A long line is shown as a window around its first annotation.
-        let anchor = on_line.first().map_or(line_span.start, |a| a.1.start);
+        let anchor = on_line.first().map_or(line_span.start, |a| a.span.start);
         let shown = window(text, line_span, anchor);
-        let (before, after) = (
-            if shown.start > line_span.start {
-                ELLIPSIS
-            } else {
-                ""
-            },
-            if shown.end < line_span.end {
-                ELLIPSIS
-            } else {
-                ""
-            },
-        );
+        let before = if shown.start > line_span.start {
+            ELLIPSIS
+        } else {
+            ""
+        };
+        let after = if shown.end < line_span.end {
+            ELLIPSIS
+        } else {
+            ""
+        };
         let _ = writeln!(
             out,
             "{} {before}{}{after}",
             style.gutter(&format!("{:>width$} |", line + 1)),
             text[shown.start..shown.end].replace('\t', "    ")
         );
-        for &(_, span, message, primary) in on_line {
-            let from = span.start.clamp(shown.start, shown.end);
-            let to = span.end.clamp(from, shown.end);
-            let lead = display_width(before) + display_width(&text[shown.start..from]);
-            let mut marks = display_width(&text[from..to]);
-            if marks == 0 {
-                marks = 1;
-            }
-            let mark = if primary { "^" } else { "-" };
-            let underline = format!("{}{}", " ".repeat(lead), mark.repeat(marks));
-            let painted = if primary {
-                style.severity(diagnostic.severity, &underline)
-            } else {
-                style.gutter(&underline)
-            };
-            let message = if message.is_empty() {
-                String::new()
-            } else {
-                format!(" {message}")
-            };
-            let painted_message = if primary {
-                style.severity(diagnostic.severity, &message)
-            } else {
-                style.gutter(&message)
-            };
-            let _ = writeln!(
-                out,
-                "{pad} {} {painted}{painted_message}",
-                style.gutter("|")
-            );
+        for a in on_line {
+            self.write_underline(out, shown, before, a);
         }
     }
-    if !diagnostic.help.is_empty()
-        || !diagnostic.notes.is_empty()
-        || !diagnostic.suggestions.is_empty()
-    {
-        let _ = writeln!(out, "{pad} {}", style.gutter("|"));
-    }
-    for note in &diagnostic.notes {
+
+    /// `^^^ message` (primary) or `--- message` under the shown part of a line.
+    fn write_underline(&self, out: &mut String, shown: Span, before: &str, a: &Annotation<'_>) {
+        let (text, style) = (self.text, &self.style);
+        let from = a.span.start.clamp(shown.start, shown.end);
+        let to = a.span.end.clamp(from, shown.end);
+        let lead = display_width(before) + display_width(&text[shown.start..from]);
+        let marks = display_width(&text[from..to]).max(1);
+        let mark = if a.primary { "^" } else { "-" };
+        let underline = format!("{}{}", " ".repeat(lead), mark.repeat(marks));
+        let message = if a.message.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", a.message)
+        };
+        let paint = |s: &str| {
+            if a.primary {
+                style.severity(self.severity, s)
+            } else {
+                style.gutter(s)
+            }
+        };
         let _ = writeln!(
             out,
-            "{pad} {} {}",
-            style.gutter("="),
-            indent_continuation(&format!("{}: {note}", style.bold("note")), width)
+            "{} {} {}{}",
+            self.pad,
+            style.gutter("|"),
+            paint(&underline),
+            paint(&message)
         );
     }
-    for help in &diagnostic.help {
-        let _ = writeln!(
-            out,
-            "{pad} {} {}",
-            style.gutter("="),
-            indent_continuation(&format!("{}: {help}", style.bold("help")), width)
-        );
-    }
-    // Suggestions are shown as help only where no help line says it already.
-    for suggestion in diagnostic
-        .suggestions
-        .iter()
-        .filter(|_| diagnostic.help.is_empty())
-    {
+
+    /// The `= note:` and `= help:` lines after the snippet.
+    fn write_notes_and_help(&self, out: &mut String, diagnostic: &Diagnostic) {
+        let (style, pad, width) = (&self.style, &self.pad, self.width);
+        if !diagnostic.help.is_empty()
+            || !diagnostic.notes.is_empty()
+            || !diagnostic.suggestions.is_empty()
+        {
+            let _ = writeln!(out, "{pad} {}", style.gutter("|"));
+        }
+        for note in &diagnostic.notes {
+            let _ = writeln!(
+                out,
+                "{pad} {} {}",
+                style.gutter("="),
+                indent_continuation(&format!("{}: {note}", style.bold("note")), width)
+            );
+        }
+        for help in &diagnostic.help {
+            let _ = writeln!(
+                out,
+                "{pad} {} {}",
+                style.gutter("="),
+                indent_continuation(&format!("{}: {help}", style.bold("help")), width)
+            );
+        }
+        // Suggestions are shown as help only where no help line says it already.
+        for suggestion in diagnostic
+            .suggestions
+            .iter()
+            .filter(|_| diagnostic.help.is_empty())
         {
             let _ = writeln!(
                 out,
@@ -222,7 +277,6 @@ fn render_with_index(
             );
         }
     }
-    out
 }
 
 /// Source lines are shown up to this many characters; a longer line is cut

@@ -6,12 +6,12 @@
 //! sweeps. Edges are straight (parallel edges bent apart); every closed
 //! chain is a coloured band under its edges, listed in a legend.
 
-use std::collections::VecDeque;
+use std::collections::{HashMap, VecDeque};
 use std::fmt::Write as _;
 
 use super::{chain_colour, edge_chains, is_implicit, title};
 use crate::graph::edge_label;
-use crate::ir::{FrameKind, TaskIr};
+use crate::ir::{FrameKind, FrameRole, GraphEdge, TaskIr};
 
 const LAYER_GAP: f64 = 130.0;
 const NODE_GAP: f64 = 60.0;
@@ -32,54 +32,70 @@ fn node_width(name: &str) -> f64 {
 
 /// The graph as a standalone SVG document.
 pub fn svg(ir: &TaskIr) -> String {
-    let n = ir.frames.len();
-    let mut adj = vec![Vec::new(); n];
-    for e in &ir.graph.edges {
+    let all = neighbours(ir, |_| true);
+    let layer = layer_of_each_frame(ir, &all);
+    let layers = ordered_layers(&layer, &all);
+    let placed = Placement::of(ir, &layers);
+    let geometry = edge_geometry(ir, &layer, &placed);
+    let mut out = String::new();
+    write_header(&mut out, ir, &placed, &geometry);
+    write_chain_bands(&mut out, ir, &geometry);
+    write_edges(&mut out, ir, &geometry);
+    write_edge_labels(&mut out, ir, &geometry);
+    write_nodes(&mut out, ir, &placed.xy);
+    write_legend(&mut out, ir, &placed);
+    out.push_str("</svg>\n");
+    out
+}
+
+/// For each frame, the frames it shares an edge with (edges that `keep`
+/// selects, either direction).
+fn neighbours(ir: &TaskIr, keep: impl Fn(&GraphEdge) -> bool) -> Vec<Vec<usize>> {
+    let mut adj = vec![Vec::new(); ir.frames.len()];
+    for e in ir.graph.edges.iter().filter(|e| keep(e)) {
         adj[e.source].push(e.target);
         adj[e.target].push(e.source);
     }
-    // Layers: distance from the world over the task's relations first, so
-    // that the implicit arm edges do not flatten the picture.
-    let mut explicit = vec![Vec::new(); n];
-    for e in ir.graph.edges.iter().filter(|e| !is_implicit(&e.kind)) {
-        explicit[e.source].push(e.target);
-        explicit[e.target].push(e.source);
-    }
-    let mut layer = vec![usize::MAX; n];
-    let mut roots: Vec<usize> = ir
-        .frames
-        .iter()
-        .position(|f| f.role == crate::ir::FrameRole::World)
-        .into_iter()
-        .collect();
-    roots.extend(0..n);
-    let bfs = |graph: &Vec<Vec<usize>>, layer: &mut Vec<usize>, q: &mut VecDeque<usize>| {
-        while let Some(u) = q.pop_front() {
-            for &v in &graph[u] {
-                if layer[v] == usize::MAX {
-                    layer[v] = layer[u] + 1;
-                    q.push_back(v);
-                }
+    adj
+}
+
+/// Gives every frame without a layer that `graph` reaches from the queue the
+/// layer after its discoverer (breadth first).
+fn spread_layers(graph: &[Vec<usize>], layer: &mut [usize], q: &mut VecDeque<usize>) {
+    while let Some(u) = q.pop_front() {
+        for &v in &graph[u] {
+            if layer[v] == usize::MAX {
+                layer[v] = layer[u] + 1;
+                q.push_back(v);
             }
         }
-    };
-    let has_world = ir
-        .frames
-        .iter()
-        .any(|f| f.role == crate::ir::FrameRole::World);
+    }
+}
+
+/// The layer of each frame: its distance from the world over the task's
+/// relations first, so that the implicit arm edges do not flatten the
+/// picture, then over every edge.
+fn layer_of_each_frame(ir: &TaskIr, all: &[Vec<usize>]) -> Vec<usize> {
+    let n = ir.frames.len();
+    let explicit = neighbours(ir, |e| !is_implicit(&e.kind));
+    let mut layer = vec![usize::MAX; n];
+    let world = ir.frames.iter().position(|f| f.role == FrameRole::World);
+    let mut roots: Vec<usize> = world.into_iter().collect();
+    roots.extend(0..n);
+    let has_world = world.is_some();
     for (i, &r) in roots.iter().enumerate() {
         if layer[r] == usize::MAX && (!explicit[r].is_empty() || i == 0) {
             // Components without the world hang below it.
             layer[r] = usize::from(has_world && i > 0);
-            bfs(&explicit, &mut layer, &mut VecDeque::from([r]));
+            spread_layers(&explicit, &mut layer, &mut VecDeque::from([r]));
         }
     }
     let mut q: VecDeque<usize> = (0..n).filter(|&f| layer[f] != usize::MAX).collect();
-    bfs(&adj, &mut layer, &mut q);
+    spread_layers(all, &mut layer, &mut q);
     for &r in &roots {
         if layer[r] == usize::MAX {
             layer[r] = 0;
-            bfs(&adj, &mut layer, &mut VecDeque::from([r]));
+            spread_layers(all, &mut layer, &mut VecDeque::from([r]));
         }
     }
     for l in layer.iter_mut() {
@@ -87,13 +103,17 @@ pub fn svg(ir: &TaskIr) -> String {
             *l = 0;
         }
     }
+    layer
+}
+
+/// The frames of each layer, ordered by a few barycentre sweeps.
+fn ordered_layers(layer: &[usize], adj: &[Vec<usize>]) -> Vec<Vec<usize>> {
     let depth = layer.iter().copied().max().unwrap_or(0) + 1;
     let mut layers: Vec<Vec<usize>> = vec![Vec::new(); depth];
     for (f, &l) in layer.iter().enumerate() {
         layers[l].push(f);
     }
-    // Barycentre sweeps.
-    let mut pos = vec![0.0f64; n];
+    let mut pos = vec![0.0f64; layer.len()];
     let set_pos = |layers: &Vec<Vec<usize>>, pos: &mut Vec<f64>| {
         for l in layers {
             for (i, &f) in l.iter().enumerate() {
@@ -114,77 +134,102 @@ pub fn svg(ir: &TaskIr) -> String {
             } else {
                 l + 1
             };
-            let mut keyed: Vec<(f64, usize)> = layers[l]
-                .iter()
-                .map(|&f| {
-                    let ns: Vec<f64> = adj[f]
-                        .iter()
-                        .filter(|&&v| layer[v] == neighbour_layer)
-                        .map(|&v| pos[v])
-                        .collect();
-                    let b = if ns.is_empty() {
-                        pos[f]
-                    } else {
-                        ns.iter().sum::<f64>() / ns.len() as f64
-                    };
-                    (b, f)
-                })
-                .collect();
+            let barycentre = |f: usize| {
+                let ns: Vec<f64> = adj[f]
+                    .iter()
+                    .filter(|&&v| layer[v] == neighbour_layer)
+                    .map(|&v| pos[v])
+                    .collect();
+                if ns.is_empty() {
+                    pos[f]
+                } else {
+                    ns.iter().sum::<f64>() / ns.len() as f64
+                }
+            };
+            let mut keyed: Vec<(f64, usize)> =
+                layers[l].iter().map(|&f| (barycentre(f), f)).collect();
             keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             layers[l] = keyed.into_iter().map(|(_, f)| f).collect();
             set_pos(&layers, &mut pos);
         }
     }
-    // Coordinates: each layer centred.
-    let widths: Vec<f64> = layers
-        .iter()
-        .map(|l| {
-            l.iter()
-                .map(|&f| node_width(&ir.frames[f].name))
-                .sum::<f64>()
-                + NODE_GAP * (l.len().saturating_sub(1)) as f64
-        })
-        .collect();
-    let legend_w = ir
-        .graph
-        .cycles
-        .iter()
-        .map(|c| {
-            let chars: usize = c
-                .frames
-                .iter()
-                .map(|&f| ir.frames[f].name.chars().count() + 3)
-                .sum();
-            (chars + 30) as f64 * 7.2 + 2.0 * MARGIN
-        })
-        .fold(720.0, f64::max);
-    let content_w = widths
-        .iter()
-        .copied()
-        .fold(legend_w - 2.0 * MARGIN, f64::max);
-    let mut xy = vec![(0.0, 0.0); n];
-    for (li, l) in layers.iter().enumerate() {
-        let mut x = MARGIN + (content_w - widths[li]) / 2.0;
-        let y = MARGIN + 30.0 + li as f64 * LAYER_GAP;
-        for &f in l {
-            let w = node_width(&ir.frames[f].name);
-            xy[f] = (x + w / 2.0, y + NODE_H / 2.0);
-            x += w + NODE_GAP;
+    layers
+}
+
+/// Where the frames and the legend go.
+struct Placement {
+    /// The centre of each frame's box.
+    xy: Vec<(f64, f64)>,
+    /// The width of the widest layer or of the legend.
+    content_w: f64,
+    width: f64,
+    height: f64,
+    legend_h: f64,
+}
+
+impl Placement {
+    /// Each layer centred, one below the other, the legend under them.
+    fn of(ir: &TaskIr, layers: &[Vec<usize>]) -> Placement {
+        let widths: Vec<f64> = layers
+            .iter()
+            .map(|l| {
+                l.iter()
+                    .map(|&f| node_width(&ir.frames[f].name))
+                    .sum::<f64>()
+                    + NODE_GAP * (l.len().saturating_sub(1)) as f64
+            })
+            .collect();
+        let legend_w = ir
+            .graph
+            .cycles
+            .iter()
+            .map(|c| {
+                let chars: usize = c
+                    .frames
+                    .iter()
+                    .map(|&f| ir.frames[f].name.chars().count() + 3)
+                    .sum();
+                (chars + 30) as f64 * 7.2 + 2.0 * MARGIN
+            })
+            .fold(720.0, f64::max);
+        let content_w = widths
+            .iter()
+            .copied()
+            .fold(legend_w - 2.0 * MARGIN, f64::max);
+        let mut xy = vec![(0.0, 0.0); ir.frames.len()];
+        for (li, l) in layers.iter().enumerate() {
+            let mut x = MARGIN + (content_w - widths[li]) / 2.0;
+            let y = MARGIN + 30.0 + li as f64 * LAYER_GAP;
+            for &f in l {
+                let w = node_width(&ir.frames[f].name);
+                xy[f] = (x + w / 2.0, y + NODE_H / 2.0);
+                x += w + NODE_GAP;
+            }
+        }
+        let depth = layers.len();
+        let legend_h = 22.0 * ir.graph.cycles.len() as f64 + 30.0;
+        Placement {
+            xy,
+            content_w,
+            width: content_w + 2.0 * MARGIN,
+            height: MARGIN + 30.0 + depth as f64 * LAYER_GAP - (LAYER_GAP - NODE_H)
+                + legend_h
+                + MARGIN,
+            legend_h,
         }
     }
-    let chains = edge_chains(ir);
-    let legend_h = 22.0 * ir.graph.cycles.len() as f64 + 30.0;
-    let width = content_w + 2.0 * MARGIN;
-    let height =
-        MARGIN + 30.0 + depth as f64 * LAYER_GAP - (LAYER_GAP - NODE_H) + legend_h + MARGIN;
-    let mut out = String::new();
-    // Edge geometry (with bends for parallel edges).
-    let mut geometry = Vec::new();
-    // Parallel edges (the same two frames, either way): each edge's rank
-    // among them, and how many there are.
-    let pair = |e: &crate::ir::GraphEdge| (e.source.min(e.target), e.source.max(e.target));
-    let mut parallel: std::collections::HashMap<(usize, usize), usize> =
-        std::collections::HashMap::new();
+}
+
+/// An edge as a quadratic curve: its two ends on the frame boxes and the control point.
+type Curve = ((f64, f64), (f64, f64), (f64, f64));
+
+/// The curve of each edge: straight, parallel edges (the same two frames,
+/// either way) bent apart, edges that skip layers bent outwards around the
+/// frames between.
+fn edge_geometry(ir: &TaskIr, layer: &[usize], placed: &Placement) -> Vec<Curve> {
+    let xy = &placed.xy;
+    let pair = |e: &GraphEdge| (e.source.min(e.target), e.source.max(e.target));
+    let mut parallel: HashMap<(usize, usize), usize> = HashMap::new();
     let rank: Vec<usize> = ir
         .graph
         .edges
@@ -195,6 +240,7 @@ pub fn svg(ir: &TaskIr) -> String {
             *count - 1
         })
         .collect();
+    let mut geometry = Vec::new();
     for (i, e) in ir.graph.edges.iter().enumerate() {
         let same = parallel.get(&pair(e)).copied().unwrap_or(1);
         let k = rank[i] as f64;
@@ -204,10 +250,9 @@ pub fn svg(ir: &TaskIr) -> String {
         let (dx, dy) = (b0.0 - a0.0, b0.1 - a0.1);
         let len = (dx * dx + dy * dy).sqrt().max(1.0);
         let (mut cx, mut cy) = (mx - dy / len * bend, my + dx / len * bend);
-        // Edges that skip layers bend outwards, around the frames between.
         let skipped = layer[e.source].abs_diff(layer[e.target]);
         if skipped > 1 || (is_implicit(&e.kind) && skipped == 0) {
-            let centre = MARGIN + content_w / 2.0;
+            let centre = MARGIN + placed.content_w / 2.0;
             let out = 60.0 + 0.45 * dy.abs() + 40.0 * k;
             cx = if mx < centre - 1.0 {
                 a0.0.min(b0.0) - out
@@ -220,8 +265,15 @@ pub fn svg(ir: &TaskIr) -> String {
         let b = clip(b0, (cx, cy), &ir.frames[e.target].name);
         geometry.push((a, b, (cx, cy)));
     }
-    let (mut min_x, mut max_x) = (0.0f64, width);
-    for (a, b, c) in &geometry {
+    geometry
+}
+
+/// The `<svg>` element (its view box wide enough for the outward bends),
+/// the arrow marker, the background and the title.
+fn write_header(out: &mut String, ir: &TaskIr, placed: &Placement, geometry: &[Curve]) {
+    let height = placed.height;
+    let (mut min_x, mut max_x) = (0.0f64, placed.width);
+    for (a, b, c) in geometry {
         let x = 0.5 * c.0 + 0.25 * (a.0 + b.0);
         min_x = min_x.min(x - 50.0);
         max_x = max_x.max(x + 50.0);
@@ -242,10 +294,12 @@ pub fn svg(ir: &TaskIr) -> String {
         MARGIN - 8.0,
         esc(&title(ir))
     );
-    // Chain bands under the edges (wider first).
-    for (i, _) in ir.graph.edges.iter().enumerate() {
-        let (a, b, c) = geometry[i];
-        let ks = &chains[i];
+}
+
+/// The closed chains as coloured bands under the edges (wider first).
+fn write_chain_bands(out: &mut String, ir: &TaskIr, geometry: &[Curve]) {
+    let chains = edge_chains(ir);
+    for (&(a, b, c), ks) in geometry.iter().zip(&chains) {
         for (j, &k) in ks.iter().enumerate().rev() {
             let w = 7.0 + 7.0 * j as f64;
             let _ = writeln!(
@@ -261,8 +315,11 @@ pub fn svg(ir: &TaskIr) -> String {
             );
         }
     }
-    for (i, e) in ir.graph.edges.iter().enumerate() {
-        let (a, b, c) = geometry[i];
+}
+
+/// The edges as arrows, the cell's implicit ones dashed.
+fn write_edges(out: &mut String, ir: &TaskIr, geometry: &[Curve]) {
+    for (e, &(a, b, c)) in ir.graph.edges.iter().zip(geometry) {
         let dash = if is_implicit(&e.kind) {
             " stroke-dasharray=\"6 4\""
         } else {
@@ -274,9 +331,11 @@ pub fn svg(ir: &TaskIr) -> String {
             a.0, a.1, c.0, c.1, b.0, b.1
         );
     }
-    // Labels at the curve midpoints.
-    for (i, e) in ir.graph.edges.iter().enumerate() {
-        let (a, b, c) = geometry[i];
+}
+
+/// The edge labels at the curve midpoints.
+fn write_edge_labels(out: &mut String, ir: &TaskIr, geometry: &[Curve]) {
+    for (e, &(a, b, c)) in ir.graph.edges.iter().zip(geometry) {
         let (lx, ly) = (
             0.25 * a.0 + 0.5 * c.0 + 0.25 * b.0,
             0.25 * a.1 + 0.5 * c.1 + 0.25 * b.1,
@@ -297,7 +356,10 @@ pub fn svg(ir: &TaskIr) -> String {
             esc(&text)
         );
     }
-    // Nodes.
+}
+
+/// The frames as boxes in the seed's three styles.
+fn write_nodes(out: &mut String, ir: &TaskIr, xy: &[(f64, f64)]) {
     for (f, frame) in ir.frames.iter().enumerate() {
         let w = node_width(&frame.name);
         let (x, y) = (xy[f].0 - w / 2.0, xy[f].1 - NODE_H / 2.0);
@@ -314,8 +376,11 @@ pub fn svg(ir: &TaskIr) -> String {
             esc(&frame.name)
         );
     }
-    // Legend.
-    let mut ly = height - MARGIN - legend_h + 20.0;
+}
+
+/// The key to the box styles and one line per closed chain.
+fn write_legend(out: &mut String, ir: &TaskIr, placed: &Placement) {
+    let mut ly = placed.height - MARGIN - placed.legend_h + 20.0;
     let _ = writeln!(
         out,
         "<text x=\"{MARGIN}\" y=\"{ly:.0}\" font-size=\"11\" fill=\"#555\">thick rounded: effector · thin rounded: object · rectangle: auxiliary · dashed: cell (arm, named frame)</text>"
@@ -338,8 +403,6 @@ pub fn svg(ir: &TaskIr) -> String {
             esc(names[0])
         );
     }
-    out.push_str("</svg>\n");
-    out
 }
 
 /// The point where the segment from the centre `a` towards `b` leaves the box of `name` at `a`.
