@@ -1,5 +1,7 @@
 //! Reachability analysis (TOPP-RA), certification, `DURATION` and sampling.
 
+mod validate;
+
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use crate::spline::Spline;
@@ -7,6 +9,7 @@ use crate::{
     Arm, ArmLimits, Limiting, PathSample, Quantity, ScalingOptions, TaskConstraints, TimeLaw,
     TimeScalingError, TimedSample, TimedTrajectory,
 };
+use validate::validate;
 
 /// Cap on `x = ṡ²` where nothing limits it (a path segment on which nothing moves).
 const X_MAX: f64 = 1e12;
@@ -324,138 +327,6 @@ fn next_rows(delta: f64, lo: f64, hi: f64) -> [Row; 2] {
             gamma: -lo,
         },
     ]
-}
-
-fn check_finite(index: usize, what: &'static str, v: &[f64]) -> Result<(), TimeScalingError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(TimeScalingError::NonFiniteSample { index, what })
-    }
-}
-
-fn positive(quantity: Quantity, value: f64) -> Result<(), TimeScalingError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(TimeScalingError::InvalidConstraint { quantity, value })
-    }
-}
-
-fn validate(
-    path: &[PathSample],
-    limits: &[ArmLimits; 2],
-    tc: &TaskConstraints,
-    options: &ScalingOptions,
-) -> Result<(), TimeScalingError> {
-    if path.len() < 2 {
-        return Err(TimeScalingError::TooFewSamples { count: path.len() });
-    }
-    let (first, last) = (path[0].s, path[path.len() - 1].s);
-    if first != 0.0 || last != 1.0 {
-        return Err(TimeScalingError::FormalTimeRange { first, last });
-    }
-    for (a, arm) in limits.iter().enumerate() {
-        for (j, l) in arm.joints.iter().enumerate() {
-            for (quantity, value) in [
-                (Quantity::JointVelocity, l.velocity_rad_s),
-                (Quantity::JointAcceleration, l.acceleration_rad_s2),
-            ] {
-                if !(value.is_finite() && value > 0.0) {
-                    return Err(TimeScalingError::InvalidJointLimit {
-                        arm: Arm::from_index(a),
-                        joint: j,
-                        quantity,
-                        value,
-                    });
-                }
-            }
-        }
-    }
-    for (i, sample) in path.iter().enumerate() {
-        check_finite(i, "formal time", &[sample.s])?;
-        if i > 0 && sample.s <= path[i - 1].s {
-            return Err(TimeScalingError::NonMonotoneFormalTime {
-                index: i,
-                previous: path[i - 1].s,
-                s: sample.s,
-            });
-        }
-        for (a, q) in [&sample.q1_rad, &sample.q2_rad].into_iter().enumerate() {
-            if q.len() != limits[a].joints.len() {
-                return Err(TimeScalingError::JointCountMismatch {
-                    arm: Arm::from_index(a),
-                    index: i,
-                    expected: limits[a].joints.len(),
-                    found: q.len(),
-                });
-            }
-            check_finite(i, "joint position", q)?;
-        }
-        if let Some(f) = &sample.frame {
-            check_finite(i, "frame position", &f.position_m)?;
-            check_finite(i, "frame orientation", &f.orientation_wxyz)?;
-            let norm = f.orientation_wxyz.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if norm < 1e-9 {
-                return Err(TimeScalingError::InvalidOrientation { index: i, norm });
-            }
-        }
-    }
-    if let Some(v) = tc.max_speed_m_s {
-        positive(Quantity::Speed, v)?;
-    }
-    if let Some(v) = tc.min_speed_m_s {
-        positive(Quantity::MinSpeed, v)?;
-    }
-    if let Some(v) = tc.max_acceleration_m_s2 {
-        positive(Quantity::Acceleration, v)?;
-    }
-    for d in &tc.dof_speed {
-        positive(Quantity::DofSpeed(d.dof), d.max)?;
-    }
-    for d in &tc.dof_acceleration {
-        positive(Quantity::DofAcceleration(d.dof), d.max)?;
-    }
-    let dur = tc.duration;
-    for v in [dur.min_s, dur.max_s, dur.exact_s].into_iter().flatten() {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(TimeScalingError::InvalidConstraint {
-                quantity: Quantity::Duration,
-                value: v,
-            });
-        }
-    }
-    let contradict = match (dur.min_s, dur.max_s, dur.exact_s) {
-        (Some(lo), Some(hi), _) if lo > hi => true,
-        (Some(lo), _, Some(e)) if e < lo => true,
-        (_, Some(hi), Some(e)) if e > hi => true,
-        _ => false,
-    };
-    if contradict {
-        return Err(TimeScalingError::DurationBoundsContradict {
-            min_s: dur.min_s,
-            max_s: dur.max_s,
-            exact_s: dur.exact_s,
-        });
-    }
-    positive(Quantity::Rate, options.rate_hz)?;
-    if tc.needs_frame() {
-        let quantity = if tc.max_speed_m_s.is_some() {
-            Quantity::Speed
-        } else if tc.min_speed_m_s.is_some() {
-            Quantity::MinSpeed
-        } else if tc.max_acceleration_m_s2.is_some() {
-            Quantity::Acceleration
-        } else if let Some(d) = tc.dof_speed.first() {
-            Quantity::DofSpeed(d.dof)
-        } else {
-            Quantity::DofAcceleration(tc.dof_acceleration[0].dof)
-        };
-        if let Some(index) = path.iter().position(|p| p.frame.is_none()) {
-            return Err(TimeScalingError::MissingFramePose { index, quantity });
-        }
-    }
-    Ok(())
 }
 
 fn build_model(path: &[PathSample], tc: &TaskConstraints) -> PathModel {
@@ -911,42 +782,4 @@ pub fn scale(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn projection_of_a_box() {
-        // 0 ≤ u ≤ 1, x ≤ 2 - u  → x ∈ [0, 2]
-        let rows = [
-            Row {
-                alpha: 1.0,
-                beta: 0.0,
-                gamma: 1.0,
-            },
-            Row {
-                alpha: -1.0,
-                beta: 0.0,
-                gamma: 0.0,
-            },
-            Row {
-                alpha: 1.0,
-                beta: 1.0,
-                gamma: 2.0,
-            },
-        ];
-        let (mut up, mut down) = (Vec::new(), Vec::new());
-        let (lo, hi) = project(rows.into_iter(), 10.0, &mut up, &mut down).unwrap();
-        assert_eq!((lo, hi), (0.0, 2.0));
-    }
-
-    #[test]
-    fn grid_contains_every_knot() {
-        let g = grid_of(&[0.0, 0.5, 1.0], 5);
-        assert_eq!(g.len(), 7);
-        assert_eq!((g[0], g[3], g[6]), (0.0, 0.5, 1.0));
-        assert!(
-            g.windows(2)
-                .all(|w| (w[1] - w[0] - 1.0 / 6.0).abs() < 1e-12)
-        );
-    }
-}
+mod tests;
