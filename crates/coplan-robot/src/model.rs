@@ -142,20 +142,22 @@ impl<'u> Tree<'u> {
         self.link_index[self.urdf.joints[joint].parent.link.as_str()]
     }
 
+    /// The one link that `is` holds for, else the names of all it holds for.
+    fn only_link(&self, is: impl Fn(usize) -> bool) -> Result<usize, Vec<String>> {
+        let found: Vec<usize> = (0..self.urdf.links.len()).filter(|&l| is(l)).collect();
+        match found[..] {
+            [one] => Ok(one),
+            _ => Err(found
+                .iter()
+                .map(|&l| self.urdf.links[l].name.clone())
+                .collect()),
+        }
+    }
+
     /// The one link without a parent joint.
     fn root(&self) -> Result<usize, RobotError> {
-        let roots: Vec<usize> = (0..self.urdf.links.len())
-            .filter(|&l| self.parent_joint[l].is_none())
-            .collect();
-        if roots.len() != 1 {
-            return Err(RobotError::RootNotUnique {
-                roots: roots
-                    .iter()
-                    .map(|&l| self.urdf.links[l].name.clone())
-                    .collect(),
-            });
-        }
-        Ok(roots[0])
+        self.only_link(|l| self.parent_joint[l].is_none())
+            .map_err(|roots| RobotError::RootNotUnique { roots })
     }
 
     /// Every link hangs from the root (detects cycles in other components).
@@ -185,18 +187,8 @@ impl<'u> Tree<'u> {
         if let Some(&t) = named.or_else(|| self.link_index.get("tool0")) {
             return Ok(t);
         }
-        let leaves: Vec<usize> = (0..self.urdf.links.len())
-            .filter(|&l| self.children[l].is_empty())
-            .collect();
-        if leaves.len() != 1 {
-            return Err(RobotError::AmbiguousTip {
-                leaves: leaves
-                    .iter()
-                    .map(|&l| self.urdf.links[l].name.clone())
-                    .collect(),
-            });
-        }
-        Ok(leaves[0])
+        self.only_link(|l| self.children[l].is_empty())
+            .map_err(|leaves| RobotError::AmbiguousTip { leaves })
     }
 
     /// The joints from the root to `tip`, in order.

@@ -246,21 +246,15 @@ impl Layout<'_> {
         {
             let _ = writeln!(out, "{pad} {}", style.gutter("|"));
         }
-        for note in &diagnostic.notes {
-            let _ = writeln!(
-                out,
-                "{pad} {} {}",
-                style.gutter("="),
-                indent_continuation(&format!("{}: {note}", style.bold("note")), width)
-            );
-        }
-        for help in &diagnostic.help {
-            let _ = writeln!(
-                out,
-                "{pad} {} {}",
-                style.gutter("="),
-                indent_continuation(&format!("{}: {help}", style.bold("help")), width)
-            );
+        for (word, lines) in [("note", &diagnostic.notes), ("help", &diagnostic.help)] {
+            for line in lines {
+                let _ = writeln!(
+                    out,
+                    "{pad} {} {}",
+                    style.gutter("="),
+                    indent_continuation(&format!("{}: {line}", style.bold(word)), width)
+                );
+            }
         }
         // Suggestions are shown as help only where no help line says it already.
         for suggestion in diagnostic

@@ -7,13 +7,14 @@ use std::ops::Range;
 use nalgebra::{Point3, Vector3};
 use toml::Spanned;
 
-use super::raw::{RawCell, RawContact, RawObject, RawObstacle, RawWorkspace, SVec};
+use super::raw::{RawBody, RawCell, RawContact, RawWorkspace, SVec};
 use super::robot::load_robot;
 use super::shape::shapes;
 use super::{
     Cell, CellError, CellErrorKind, CellObject, CellRobot, DEFAULT_GUARD_LAYER_M, Obstacle,
     Resolve, WorkspaceBox,
 };
+use crate::geometry::Solid;
 use crate::pose::{Pose, pose_from_language};
 
 /// The file being loaded, for errors with line, column and field.
@@ -59,6 +60,15 @@ impl Ctx<'_> {
             "a pose is [x_mm, y_mm, z_mm, rx_deg, ry_deg, rz_deg]",
         )?;
         Ok(pose_from_language(&arr))
+    }
+
+    /// An optional pose field; the identity when it is absent.
+    pub(super) fn pose_or_identity(
+        &self,
+        v: Option<&SVec>,
+        field: &str,
+    ) -> Result<Pose, CellError> {
+        v.map_or(Ok(Pose::identity()), |v| self.pose(v, field))
     }
 
     pub(super) fn six(&self, v: &SVec, field: &str, what: &str) -> Result<[f64; 6], CellError> {
@@ -270,17 +280,13 @@ fn workspace(ctx: &Ctx<'_>, w: &RawWorkspace) -> Result<WorkspaceBox, CellError>
 
 fn load_obstacle(
     ctx: &Ctx<'_>,
-    o: &RawObstacle,
+    o: &RawBody,
     i: usize,
     resolve: &dyn Resolve,
 ) -> Result<Obstacle, CellError> {
     let f = |s: &str| format!("obstacle[{i}].{s}");
-    let world_from_obstacle = match &o.pose {
-        Some(p) => ctx.pose(p, &f("pose"))?,
-        None => Pose::identity(),
-    };
-    let solids = shapes(ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
-    let frames = named_frames(ctx, &o.frames, &f("frames"))?;
+    let world_from_obstacle = ctx.pose_or_identity(o.pose.as_ref(), &f("pose"))?;
+    let (solids, frames) = shapes_and_frames(ctx, o, &f, resolve)?;
     Ok(Obstacle {
         name: o.name.get_ref().clone(),
         world_from_obstacle,
@@ -291,13 +297,12 @@ fn load_obstacle(
 
 fn load_object(
     ctx: &Ctx<'_>,
-    o: &RawObject,
+    o: &RawBody,
     i: usize,
     resolve: &dyn Resolve,
 ) -> Result<CellObject, CellError> {
     let f = |s: &str| format!("object[{i}].{s}");
-    let solids = shapes(ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
-    let frames = named_frames(ctx, &o.frames, &f("frames"))?;
+    let (solids, frames) = shapes_and_frames(ctx, o, &f, resolve)?;
     let world_from_object = match &o.pose {
         Some(p) => Some(ctx.pose(p, &f("pose"))?),
         None => None,
@@ -308,6 +313,18 @@ fn load_object(
         solids,
         frames,
     })
+}
+
+/// The shapes and named frames of an obstacle or object; `f` names its fields.
+fn shapes_and_frames(
+    ctx: &Ctx<'_>,
+    o: &RawBody,
+    f: &dyn Fn(&str) -> String,
+    resolve: &dyn Resolve,
+) -> Result<(Vec<Solid>, BTreeMap<String, Pose>), CellError> {
+    let solids = shapes(ctx, &o.shape, &f("shape"), o.name.span(), resolve)?;
+    let frames = named_frames(ctx, &o.frames, &f("frames"))?;
+    Ok((solids, frames))
 }
 
 /// The named frames of an obstacle or object, as poses in its frame.

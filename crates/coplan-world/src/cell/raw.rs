@@ -20,9 +20,9 @@ pub(super) struct RawCell {
     #[serde(default)]
     pub(super) robot: Vec<RawRobot>,
     #[serde(default)]
-    pub(super) obstacle: Vec<RawObstacle>,
+    pub(super) obstacle: Vec<RawBody>,
     #[serde(default)]
-    pub(super) object: Vec<RawObject>,
+    pub(super) object: Vec<RawBody>,
     #[serde(default)]
     pub(super) allowed_contact: Vec<RawContact>,
 }
@@ -79,20 +79,10 @@ pub(super) struct RawShape {
     pub(super) scale: Option<Spanned<f64>>,
 }
 
+/// An obstacle or an object: both are named bodies with shapes and named frames.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct RawObstacle {
-    pub(super) name: Spanned<String>,
-    #[serde(default)]
-    pub(super) pose: Option<SVec>,
-    pub(super) shape: Vec<RawShape>,
-    #[serde(default)]
-    pub(super) frames: BTreeMap<String, SVec>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawObject {
+pub(super) struct RawBody {
     pub(super) name: Spanned<String>,
     #[serde(default)]
     pub(super) pose: Option<SVec>,

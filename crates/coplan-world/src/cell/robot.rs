@@ -10,7 +10,6 @@ use super::load::Ctx;
 use super::raw::{RawLimits, RawRobot, SVec};
 use super::shape::shape;
 use super::{CellError, CellErrorKind, CellRobot, Resolve, check_reference};
-use crate::pose::Pose;
 
 /// A robot of the cell: its URDF, base, tool and limit overrides.
 pub(super) fn load_robot(
@@ -22,10 +21,7 @@ pub(super) fn load_robot(
     let f = |s: &str| format!("robot[{i}].{s}");
     let (mut robot, urdf_file) = robot_of(ctx, &r.urdf, &f("urdf"), resolve)?;
     let world_from_base = ctx.pose(&r.base, &f("base"))?;
-    let flange_from_tcp = match &r.tool {
-        Some(t) => ctx.pose(t, &f("tool"))?,
-        None => Pose::identity(),
-    };
+    let flange_from_tcp = ctx.pose_or_identity(r.tool.as_ref(), &f("tool"))?;
     let tool = r
         .tool_shape
         .iter()

@@ -10,7 +10,6 @@ use super::load::{Ctx, three};
 use super::raw::RawShape;
 use super::{CellError, CellErrorKind, Resolve, check_reference};
 use crate::geometry::{Geometry, Solid, obj_vertices};
-use crate::pose::Pose;
 
 /// The shapes of a body, at least one.
 pub(super) fn shapes(
@@ -41,10 +40,7 @@ pub(super) fn shape(
     resolve: &dyn Resolve,
 ) -> Result<Solid, CellError> {
     let f = |x: &str| format!("{field}.{x}");
-    let body_from_shape = match &s.pose {
-        Some(p) => ctx.pose(p, &f("pose"))?,
-        None => Pose::identity(),
-    };
+    let body_from_shape = ctx.pose_or_identity(s.pose.as_ref(), &f("pose"))?;
     let missing = |what: &str| {
         ctx.err(
             s.kind.span(),
@@ -53,30 +49,33 @@ pub(super) fn shape(
             format!("a `{}` needs `{what}`", s.kind.get_ref()),
         )
     };
-    let refuse = |present: bool, what: &str, span: Option<Range<usize>>| -> Result<(), CellError> {
-        if present {
-            return Err(ctx.err(
-                span.unwrap_or_else(|| s.kind.span()),
-                f(what),
-                CellErrorKind::UnknownField,
-                format!("a `{}` has no `{what}`", s.kind.get_ref()),
-            ));
+    // A length the kind needs, in millimetres and positive.
+    let length = |what: &str, v: &Option<Spanned<f64>>| {
+        ctx.positive(v.as_ref().ok_or_else(|| missing(what))?, &f(what))
+    };
+    // The size fields a kind does not take, refused in this order.
+    let refuse_all_but = |takes: &[&str]| -> Result<(), CellError> {
+        let fields = [
+            ("size_mm", s.size_mm.as_ref().map(Spanned::span)),
+            ("radius_mm", s.radius_mm.as_ref().map(Spanned::span)),
+            ("length_mm", s.length_mm.as_ref().map(Spanned::span)),
+            ("file", s.file.as_ref().map(Spanned::span)),
+        ];
+        for (what, span) in fields {
+            if let Some(span) = span.filter(|_| !takes.contains(&what)) {
+                return Err(ctx.err(
+                    span,
+                    f(what),
+                    CellErrorKind::UnknownField,
+                    format!("a `{}` has no `{what}`", s.kind.get_ref()),
+                ));
+            }
         }
         Ok(())
     };
     let geometry = match s.kind.get_ref().as_str() {
         "box" => {
-            refuse(
-                s.radius_mm.is_some(),
-                "radius_mm",
-                s.radius_mm.as_ref().map(Spanned::span),
-            )?;
-            refuse(
-                s.length_mm.is_some(),
-                "length_mm",
-                s.length_mm.as_ref().map(Spanned::span),
-            )?;
-            refuse(s.file.is_some(), "file", s.file.as_ref().map(Spanned::span))?;
+            refuse_all_but(&["size_mm"])?;
             let size = s.size_mm.as_ref().ok_or_else(|| missing("size_mm"))?;
             let v = three(ctx, size, &f("size_mm"))?;
             if v.iter().any(|x| *x <= 0.0) {
@@ -95,41 +94,17 @@ pub(super) fn shape(
             }
         }
         "cylinder" => {
-            refuse(
-                s.size_mm.is_some(),
-                "size_mm",
-                s.size_mm.as_ref().map(Spanned::span),
-            )?;
-            refuse(s.file.is_some(), "file", s.file.as_ref().map(Spanned::span))?;
-            let r = ctx.positive(
-                s.radius_mm.as_ref().ok_or_else(|| missing("radius_mm"))?,
-                &f("radius_mm"),
-            )?;
-            let l = ctx.positive(
-                s.length_mm.as_ref().ok_or_else(|| missing("length_mm"))?,
-                &f("length_mm"),
-            )?;
+            refuse_all_but(&["radius_mm", "length_mm"])?;
+            let r = length("radius_mm", &s.radius_mm)?;
+            let l = length("length_mm", &s.length_mm)?;
             Geometry::Cylinder {
                 radius_m: r / 1000.0,
                 length_m: l / 1000.0,
             }
         }
         "sphere" => {
-            refuse(
-                s.size_mm.is_some(),
-                "size_mm",
-                s.size_mm.as_ref().map(Spanned::span),
-            )?;
-            refuse(
-                s.length_mm.is_some(),
-                "length_mm",
-                s.length_mm.as_ref().map(Spanned::span),
-            )?;
-            refuse(s.file.is_some(), "file", s.file.as_ref().map(Spanned::span))?;
-            let r = ctx.positive(
-                s.radius_mm.as_ref().ok_or_else(|| missing("radius_mm"))?,
-                &f("radius_mm"),
-            )?;
+            refuse_all_but(&["radius_mm"])?;
+            let r = length("radius_mm", &s.radius_mm)?;
             Geometry::Sphere {
                 radius_m: r / 1000.0,
             }
