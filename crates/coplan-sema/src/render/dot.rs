@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use super::{chain_colour, edge_chains, is_implicit, title};
+use super::{chain_colour, chain_names, edge_chains, is_implicit, title};
 use crate::graph::edge_label;
 use crate::ir::{FrameKind, TaskIr};
 
@@ -45,11 +45,7 @@ pub fn dot(ir: &TaskIr) -> String {
         );
     }
     for (k, c) in ir.graph.cycles.iter().enumerate() {
-        let names: Vec<&str> = c
-            .frames
-            .iter()
-            .map(|&f| ir.frames[f].name.as_str())
-            .collect();
+        let names = chain_names(ir, c);
         let _ = writeln!(
             out,
             "  // closed chain {} ({}): {}",

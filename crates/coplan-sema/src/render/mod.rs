@@ -16,7 +16,7 @@ pub use json::{GraphJson, json, json_value};
 pub use mermaid::mermaid;
 pub use svg::svg;
 
-use crate::ir::{EdgeKind, TaskIr};
+use crate::ir::{Cycle, EdgeKind, TaskIr};
 
 /// The colours of the closed chains, in order (colour-blind friendly).
 pub const CHAIN_COLOURS: &[&str] = &[
@@ -37,6 +37,15 @@ pub(crate) fn edge_chains(ir: &TaskIr) -> Vec<Vec<usize>> {
         }
     }
     out
+}
+
+/// The names of the frames of a closed chain, in its order.
+pub(crate) fn chain_names<'a>(ir: &'a TaskIr, chain: &Cycle) -> Vec<&'a str> {
+    chain
+        .frames
+        .iter()
+        .map(|&f| ir.frames[f].name.as_str())
+        .collect()
 }
 
 pub(crate) fn is_implicit(kind: &EdgeKind) -> bool {

@@ -9,7 +9,7 @@
 use std::collections::{HashMap, VecDeque};
 use std::fmt::Write as _;
 
-use super::{chain_colour, edge_chains, is_implicit, title};
+use super::{chain_colour, chain_names, edge_chains, is_implicit, title};
 use crate::graph::edge_label;
 use crate::ir::{FrameKind, FrameRole, GraphEdge, TaskIr};
 
@@ -387,11 +387,7 @@ fn write_legend(out: &mut String, ir: &TaskIr, placed: &Placement) {
     );
     for (k, c) in ir.graph.cycles.iter().enumerate() {
         ly += 22.0;
-        let names: Vec<&str> = c
-            .frames
-            .iter()
-            .map(|&f| ir.frames[f].name.as_str())
-            .collect();
+        let names = chain_names(ir, c);
         let _ = writeln!(
             out,
             "<rect x=\"{MARGIN}\" y=\"{:.0}\" width=\"24\" height=\"10\" fill=\"{}\" fill-opacity=\"0.6\"/><text x=\"{:.0}\" y=\"{ly:.0}\" font-size=\"12\">closed chain {}: {} → {}</text>",
