@@ -6,14 +6,17 @@
 //!   transforms are named `target_from_source` (`ᴮT_A`).
 //! - Poses are [`Isometry3<f64>`] with Paul's roll-pitch-yaw,
 //!   `T = Trans(x, y, z) · Rot(z, RZ) · Rot(y, RY) · Rot(x, RX)`; millimetres and
-//!   degrees are converted here, once ([`pose_from_dofs_si`]).
+//!   degrees are converted once, by [`coplan_values::pose_from_dofs`].
 //! - Frames and relations are referred to by index ([`FrameId`], [`RelationId`]).
 //! - Every item keeps the byte [`Span`] of the source it came from, so later
 //!   phases (planner, time scaling, code generation) report at the right place.
 
 use coplan_diagnostics::Span;
 pub use coplan_syntax::ast::{CompareOp, FrameKind, InterpolationKind};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+pub use coplan_values::Dof;
+/// The SI pose conversion under its former name.
+pub use coplan_values::pose_from_dofs as pose_from_dofs_si;
+use nalgebra::Isometry3;
 use serde::Serialize;
 
 /// Index into [`TaskIr::frames`].
@@ -134,56 +137,6 @@ impl Relation {
     pub fn is_time_dependent(&self) -> bool {
         let c = &self.constraints;
         c.interpolation.is_some() || c.functions.iter().any(|f| f.depends_on_t)
-    }
-}
-
-/// The six degrees of freedom of a relation (`TX TY TZ RX RY RZ`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum Dof {
-    /// Translation along X.
-    Tx,
-    /// Translation along Y.
-    Ty,
-    /// Translation along Z.
-    Tz,
-    /// Rotation about X.
-    Rx,
-    /// Rotation about Y.
-    Ry,
-    /// Rotation about Z.
-    Rz,
-}
-
-impl Dof {
-    /// All six, in pose order.
-    pub const ALL: [Dof; 6] = [Dof::Tx, Dof::Ty, Dof::Tz, Dof::Rx, Dof::Ry, Dof::Rz];
-
-    /// Parses `TX` … `RZ`.
-    pub fn parse(text: &str) -> Option<Dof> {
-        Some(match text {
-            "TX" => Dof::Tx,
-            "TY" => Dof::Ty,
-            "TZ" => Dof::Tz,
-            "RX" => Dof::Rx,
-            "RY" => Dof::Ry,
-            "RZ" => Dof::Rz,
-            _ => return None,
-        })
-    }
-
-    /// `TX` … `RZ`.
-    pub fn as_str(self) -> &'static str {
-        ["TX", "TY", "TZ", "RX", "RY", "RZ"][self.index()]
-    }
-
-    /// Position in a pose 6-tuple.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// True for `TX TY TZ`.
-    pub fn is_translation(self) -> bool {
-        self.index() < 3
     }
 }
 
@@ -856,12 +809,4 @@ pub struct BinaryStep {
     pub ty: Type,
     /// The operation up to here (from the chain's first operand to `right`).
     pub span: Span,
-}
-
-/// Converts six DOF values (m, rad) to a transform (Paul RPY).
-pub fn pose_from_dofs_si(d: &[f64; 6]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(d[0], d[1], d[2]),
-        UnitQuaternion::from_euler_angles(d[3], d[4], d[5]),
-    )
 }

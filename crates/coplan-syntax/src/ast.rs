@@ -10,6 +10,7 @@
 //! the syntax diagnostics say why.
 
 use coplan_diagnostics::Span;
+pub use coplan_values::CompareOp;
 use serde::Serialize;
 
 /// How deeply expressions, constraints and termination conditions may nest
@@ -349,50 +350,6 @@ pub struct RangeConstraint {
     pub upper: Expr,
     /// A unit after the interval, applying to both bounds.
     pub unit: Option<UnitLit>,
-}
-
-/// Comparison operators (`≤ ≥ ≠` are `<= >= <>`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum CompareOp {
-    /// `=`.
-    Eq,
-    /// `<>`, `≠`.
-    Ne,
-    /// `<`.
-    Lt,
-    /// `<=`, `≤`.
-    Le,
-    /// `>`.
-    Gt,
-    /// `>=`, `≥`.
-    Ge,
-}
-
-impl CompareOp {
-    /// The main spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CompareOp::Eq => "=",
-            CompareOp::Ne => "<>",
-            CompareOp::Lt => "<",
-            CompareOp::Le => "<=",
-            CompareOp::Gt => ">",
-            CompareOp::Ge => ">=",
-        }
-    }
-
-    /// Parses any spelling.
-    pub fn from_text(text: &str) -> Option<Self> {
-        Some(match text {
-            "=" => CompareOp::Eq,
-            "<>" | "≠" => CompareOp::Ne,
-            "<" => CompareOp::Lt,
-            "<=" | "≤" => CompareOp::Le,
-            ">" => CompareOp::Gt,
-            ">=" | "≥" => CompareOp::Ge,
-            _ => return None,
-        })
-    }
 }
 
 /// A unit as written.
