@@ -39,7 +39,21 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "coplan-codegen",
         ],
     ),
-    ("coplan-lsp", &["coplan-values", "coplan-driver"]),
+    (
+        "coplan-ide",
+        &[
+            "coplan-values",
+            "coplan-diagnostics",
+            "coplan-syntax",
+            "coplan-sema",
+            "coplan-world",
+            "coplan-driver",
+        ],
+    ),
+    (
+        "coplan-lsp",
+        &["coplan-values", "coplan-driver", "coplan-ide"],
+    ),
     ("coplanc", &["coplan-values", "coplan-driver", "coplan-lsp"]),
 ];
 

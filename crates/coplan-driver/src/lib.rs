@@ -9,7 +9,6 @@ pub mod bridge;
 pub mod build;
 mod check;
 pub mod cspace;
-pub mod ide;
 mod io;
 pub mod plan;
 pub mod verify;

@@ -2,7 +2,7 @@
 //! between the driver's values and `lsp_types`.
 
 use coplan_driver::diagnostics::{Diagnostic, LineIndex, Severity, Span};
-use coplan_driver::ide::{self, Document};
+use coplan_ide::{self as ide, Document};
 use tower_lsp::lsp_types as lsp;
 
 /// How the client counts columns.

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use coplan_driver::diagnostics::LineIndex;
-use coplan_driver::ide::Document;
+use coplan_ide::Document;
 use tokio::sync::OnceCell;
 use tower_lsp::lsp_types as lsp;
 

@@ -1,7 +1,7 @@
 //! `coplan-lsp`: the coplan language server (tower-lsp over stdio).
 //!
-//! Every handler converts LSP types, calls the driver
-//! ([`coplan_driver::ide`], [`coplan_driver::plan`]) and converts back; the
+//! Every handler converts LSP types, calls the IDE layer or the driver
+//! ([`coplan_ide`], [`coplan_driver::plan`]) and converts back; the
 //! server itself only keeps documents, schedules work and talks the protocol:
 //!
 //! - **Versions.** tower-lsp runs handlers concurrently and can reorder
@@ -32,8 +32,8 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use coplan_driver::ide::{self, Document};
 use coplan_driver::world::CellSearchPath;
+use coplan_ide::{self as ide, Document};
 use serde::{Deserialize, Serialize};
 use tower_lsp::jsonrpc::{Error, ErrorCode, Result};
 use tower_lsp::lsp_types as lsp;

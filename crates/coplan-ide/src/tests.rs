@@ -158,7 +158,10 @@ fn formatting_is_the_fmt_engine() {
     let text = "TASK:   T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\nRELATIONS:\n";
     let d = doc(text);
     let edits = format(&d).unwrap();
-    assert_eq!(edits[0].new_text, crate::format_source(text).unwrap());
+    assert_eq!(
+        edits[0].new_text,
+        coplan_driver::format_source(text).unwrap()
+    );
 }
 
 #[test]

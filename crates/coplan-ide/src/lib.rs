@@ -29,7 +29,7 @@ use std::path::Path;
 use coplan_diagnostics::{Diagnostic, LineIndex, Span};
 use coplan_world::CellSearchPath;
 
-use crate::Analysis;
+use coplan_driver::Analysis;
 
 pub use actions::{CodeAction, CodeLens, LensCommand, code_actions, code_lenses};
 pub use complete::{CompletionItem, CompletionKind, completions};
@@ -76,7 +76,7 @@ impl Document {
     /// ENVIRONMENT, exactly as `coplanc check` does.
     pub fn new(text: impl Into<String>, path: Option<&Path>, search: &CellSearchPath) -> Document {
         let text = text.into();
-        let analysis = crate::check_source_at(&text, path, search);
+        let analysis = coplan_driver::check_source_at(&text, path, search);
         let line_index = LineIndex::new(&text);
         let index = symbols::Index::build(&analysis);
         let tokens = tokens::lex(&text, &analysis);
@@ -128,7 +128,7 @@ impl Document {
 /// the whole text, none when it is already formatted; `Err` when the text
 /// has syntax errors.
 pub fn format(doc: &Document) -> Result<Vec<TextEdit>, coplan_syntax::format::FormatError> {
-    let formatted = crate::format_source(&doc.text)?;
+    let formatted = coplan_driver::format_source(&doc.text)?;
     if formatted == doc.text {
         return Ok(Vec::new());
     }

@@ -5,7 +5,7 @@ use coplan_diagnostics::Span;
 
 use super::Document;
 use super::symbols::{Index, NameKind};
-use crate::Analysis;
+use coplan_driver::Analysis;
 
 /// What a token is (the language server maps these onto its legend).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -8,7 +8,7 @@ use coplan_syntax::ast::{
     self, Constraint, ConstraintKind, Expr, ExprKind, GraphItem, Overall, OverallKind, Pose,
 };
 
-use crate::Analysis;
+use coplan_driver::Analysis;
 
 /// What a name names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
