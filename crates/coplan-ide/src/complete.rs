@@ -5,6 +5,12 @@
 
 use std::collections::{BTreeSet, HashSet};
 
+use coplan_syntax::ast::Dimension;
+use coplan_syntax::builtins::{
+    Argument, BUILTINS, Builtin, BuiltinKind, KEYWORDS, KeywordKind, UNITS, builtin_named,
+};
+use coplan_values::Dof;
+
 use super::symbols::NameKind;
 use super::{Document, docs};
 
@@ -40,63 +46,39 @@ pub struct CompletionItem {
     pub detail: Option<String>,
 }
 
-const SECTIONS: &[&str] = &[
-    "TASK",
-    "ENVIRONMENT",
-    "GRAPH",
-    "RELATIONS",
-    "GLOBAL_CONSTRAINT",
-    "TERMINATION_CONDITIONS",
-];
-const DOFS: &[&str] = &["TX", "TY", "TZ", "RX", "RY", "RZ"];
-const COMPONENTS: &[&str] = &[
-    "ORIGIN", "X_VECTOR", "Y_VECTOR", "Z_VECTOR", "X_AXIS", "Y_AXIS", "Z_AXIS", "XY_PLANE",
-    "XZ_PLANE", "YZ_PLANE",
-];
-const CONSTRAINT_KEYWORDS: &[&str] = &[
-    "FIXED",
-    "START",
-    "GOAL",
-    "LINEAR_INTERPOLATED",
-    "QUADRATIC_INTERPOLATED",
-    "CUBIC_INTERPOLATED",
-    "SPLINE_INTERPOLATED",
-    "END_INTERPOLATED",
-    "TRACK",
-    "AND",
-    "OR",
-    "NOT",
-    "IN",
-    "TERMINATION",
-    "PI",
-];
-const EXPRESSION_SELECTORS: &[&str] = &[
-    "TX",
-    "TY",
-    "TZ",
-    "RX",
-    "RY",
-    "RZ",
-    "FORCE",
-    "TORQUE",
-    "SPEED",
-    "ACCELERATION",
-    "DURATION",
-    "DIST",
-    "ANGLE",
-    "CROSS",
-    "EXP",
-    "SQRT",
-    "SIN",
-    "COS",
-    "TAN",
-    "ACOS",
-    "ASIN",
-    "ATAN",
-    "LOG",
-];
-const LENGTHS: &[&str] = &["mm", "cm", "m"];
-const ANGLES: &[&str] = &["deg", "grad", "°", "rad"];
+/// The keywords of one kind, in table order.
+fn keywords(kind: KeywordKind) -> impl Iterator<Item = &'static str> {
+    KEYWORDS
+        .iter()
+        .filter(move |k| k.kind == kind)
+        .map(|k| k.name)
+}
+
+/// The built-ins of the kinds `wanted` accepts, in table order.
+fn builtins_where(wanted: fn(BuiltinKind) -> bool) -> impl Iterator<Item = &'static Builtin> {
+    BUILTINS.iter().filter(move |b| wanted(b.kind))
+}
+
+/// The frame components (after `F.`).
+fn is_component(kind: BuiltinKind) -> bool {
+    matches!(kind, BuiltinKind::Component(_))
+}
+
+/// The DOF selectors.
+fn is_dof(kind: BuiltinKind) -> bool {
+    matches!(kind, BuiltinKind::Dof(_))
+}
+
+/// What an expression may start with: DOFs, sensors, real-time selectors,
+/// measures, functions (components follow a frame's name).
+fn is_expression(kind: BuiltinKind) -> bool {
+    !is_component(kind)
+}
+
+/// The names of the DOFs of the DOF selectors.
+fn dof_names(dofs: &[Dof]) -> Vec<&'static str> {
+    dofs.iter().map(|d| d.as_str()).collect()
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Section {
@@ -129,7 +111,7 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
 
     // At the very start of a line: the next sections.
     if before.is_empty() {
-        for s in SECTIONS {
+        for s in keywords(KeywordKind::Section) {
             out.keyword(s);
         }
         if section == Section::None {
@@ -138,14 +120,17 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
     }
     // Inside `NAME(`: what the call accepts.
     if let Some(function) = open_call(before) {
-        match function.as_str() {
-            "TORQUE" => out.all(&["RX", "RY", "RZ"], CompletionKind::Selector),
-            "FORCE" => out.all(&["TX", "TY", "TZ"], CompletionKind::Selector),
-            "SPEED" | "ACCELERATION" | "TRACK" => out.all(DOFS, CompletionKind::Selector),
-            "TX" | "TY" | "TZ" | "RX" | "RY" | "RZ" => {
-                out.all(&["t", "0", "1"], CompletionKind::Keyword)
-            }
-            "DIST" | "DISTANCE" | "ANGLE" | "CROSS" => {
+        let argument = match function.as_str() {
+            "TRACK" => Some(Argument::Dof {
+                dofs: &Dof::ALL,
+                optional: false,
+            }),
+            f => builtin_named(f).map(|b| b.argument),
+        };
+        match argument {
+            Some(Argument::Dof { dofs, .. }) => out.all(&dof_names(dofs), CompletionKind::Selector),
+            Some(Argument::Time) => out.all(&["t", "0", "1"], CompletionKind::Keyword),
+            Some(Argument::Components) => {
                 names(doc, &mut out, NameKind::Frame);
                 names(doc, &mut out, NameKind::Relation);
             }
@@ -160,9 +145,10 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             .occurrences
             .iter()
             .any(|o| o.kind == NameKind::Relation && object.ends_with(o.name.as_str()));
-        out.all(COMPONENTS, CompletionKind::Selector);
+        let names = |wanted| builtins_where(wanted).map(|b| b.name).collect::<Vec<_>>();
+        out.all(&names(is_component), CompletionKind::Selector);
         if is_relation || section == Section::Global {
-            out.all(DOFS, CompletionKind::Selector);
+            out.all(&names(is_dof), CompletionKind::Selector);
         }
         return out.items;
     }
@@ -176,7 +162,8 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         }
         Section::Graph => {
             if trimmed.is_empty() {
-                out.all(&["EFFECTOR", "OBJECT", "FRAME"], CompletionKind::Keyword);
+                let declarations: Vec<_> = keywords(KeywordKind::FrameDeclaration).collect();
+                out.all(&declarations, CompletionKind::Keyword);
                 // Relations described in RELATIONS but missing from the graph.
                 undeclared_relations(doc, &mut out);
             } else if trimmed.ends_with("EFFECTOR")
@@ -214,7 +201,7 @@ pub fn completions(doc: &Document, offset: usize) -> Vec<CompletionItem> {
         Section::Relations | Section::Global => {
             if let Some(units) = units_here(before) {
                 for u in units {
-                    out.push(u, CompletionKind::Unit, None);
+                    out.push(&u, CompletionKind::Unit, None);
                 }
                 return out.items;
             }
@@ -284,21 +271,23 @@ fn names(doc: &Document, out: &mut Items, kind: NameKind) {
 }
 
 fn expression(doc: &Document, out: &mut Items, section: Section) {
-    for k in CONSTRAINT_KEYWORDS {
-        if section == Section::Global
-            && matches!(*k, "TERMINATION" | "FIXED" | "START" | "GOAL" | "TRACK")
-        {
-            continue;
+    for k in KEYWORDS {
+        let fits = match k.kind {
+            KeywordKind::RelationClause => section != Section::Global,
+            KeywordKind::Interpolation | KeywordKind::Operator | KeywordKind::Constant => true,
+            _ => false,
+        };
+        if fits {
+            out.keyword(k.name);
         }
-        out.keyword(k);
     }
-    for s in EXPRESSION_SELECTORS {
-        let kind = if DOFS.contains(s) {
+    for b in builtins_where(is_expression) {
+        let kind = if is_dof(b.kind) {
             CompletionKind::Selector
         } else {
             CompletionKind::Function
         };
-        out.push(s, kind, docs::selector_doc(s).map(|d| d.signature));
+        out.push(b.name, kind, Some(b.signature));
     }
     names(doc, out, NameKind::Frame);
     names(doc, out, NameKind::Relation);
@@ -391,7 +380,7 @@ fn open_call(before: &str) -> Option<String> {
 
 /// Units fitting the quantity on the left, when the cursor follows a number
 /// (or a value) on the right side of a comparison.
-fn units_here(before: &str) -> Option<Vec<&'static str>> {
+fn units_here(before: &str) -> Option<Vec<String>> {
     let t = before.trim_end();
     if t.len() == before.len() {
         return None; // no space after the value
@@ -427,47 +416,43 @@ fn units_here(before: &str) -> Option<Vec<&'static str>> {
     Some(units_for(left))
 }
 
-fn units_for(left: &str) -> Vec<&'static str> {
+/// The units of the quantity `left` stands for: the first built-in it
+/// uses that gives a quantity with a unit, else its bare DOF, else any unit.
+fn units_for(left: &str) -> Vec<String> {
     let rotational = ["(RX", "(RY", "(RZ"].iter().any(|d| left.contains(d));
-    let speed_len = ["mm/s", "cm/s", "m/s"];
-    let speed_ang = ["deg/s", "grad/s", "rad/s"];
-    let acc_len = ["mm/s^2", "cm/s^2", "m/s^2"];
-    let acc_ang = ["deg/s^2", "grad/s^2", "rad/s^2"];
-    if left.contains("TORQUE") {
-        vec!["Nm"]
-    } else if left.contains("FORCE") {
-        vec!["N"]
-    } else if left.contains("DURATION") {
-        vec!["s"]
-    } else if left.contains("ACCELERATION") {
-        if rotational {
-            acc_ang.to_vec()
-        } else {
-            acc_len.to_vec()
-        }
-    } else if left.contains("SPEED") {
-        if rotational {
-            speed_ang.to_vec()
-        } else {
-            speed_len.to_vec()
-        }
-    } else if left.contains("ANGLE") {
-        ANGLES.to_vec()
-    } else if left.contains("DIST") {
-        LENGTHS.to_vec()
-    } else {
-        let bare = left.rsplit('.').next().unwrap_or(left);
-        if ["RX", "RY", "RZ"].iter().any(|d| bare.starts_with(d)) {
-            ANGLES.to_vec()
-        } else if ["TX", "TY", "TZ"].iter().any(|d| bare.starts_with(d)) {
-            LENGTHS.to_vec()
-        } else {
-            let mut all = LENGTHS.to_vec();
-            all.extend_from_slice(ANGLES);
-            all.extend_from_slice(&["s", "N", "Nm"]);
-            all.extend_from_slice(&speed_len);
-            all.extend_from_slice(&speed_ang);
+    let measured = BUILTINS
+        .iter()
+        .filter(|b| !matches!(b.kind, BuiltinKind::Dof(_) | BuiltinKind::Function(_)))
+        .filter_map(|b| Some((b, b.result.dimension(rotational)?)))
+        .find(|(b, _)| {
+            std::iter::once(&b.name)
+                .chain(b.aliases)
+                .any(|n| left.contains(n))
+        });
+    if let Some((_, (dimension, rate))) = measured {
+        return units_of(dimension, rate);
+    }
+    let bare = left.rsplit('.').next().unwrap_or(left);
+    let dof = Dof::ALL.into_iter().find(|d| bare.starts_with(d.as_str()));
+    match dof {
+        Some(d) if d.is_rotational() => units_of(Dimension::Angle, 0),
+        Some(_) => units_of(Dimension::Length, 0),
+        None => {
+            let mut all: Vec<String> = UNITS.iter().map(|u| u.text.to_string()).collect();
+            all.extend(units_of(Dimension::Length, 1));
+            all.extend(units_of(Dimension::Angle, 1));
             all
         }
     }
+}
+
+/// The spellings of a dimension's units, per second `rate` times (rates in
+/// their ASCII spellings).
+fn units_of(dimension: Dimension, rate: u8) -> Vec<String> {
+    let suffix = ["", "/s", "/s^2"][usize::from(rate.min(2))];
+    UNITS
+        .iter()
+        .filter(|u| u.dimension == dimension && (rate == 0 || (u.has_rates && u.text.is_ascii())))
+        .map(|u| format!("{}{suffix}", u.text))
+        .collect()
 }

@@ -44,20 +44,20 @@ pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
             markdown,
         });
     }
-    let span = tokens::keyword_at(doc, offset)?;
+    let span = tokens::keyword_at(doc, offset).or_else(|| tokens::name_at(doc, offset))?;
     let word = &doc.text[span.start..span.end];
     let d = docs::keyword_doc(word).or_else(|| docs::selector_doc(word))?;
     Some(Hover {
         span,
-        markdown: format!("**{}** — {} ({})", word, d.summary, d.seed),
+        markdown: format!("**{}** — {} (seed {})", word, d.summary, d.thesis),
     })
 }
 
 fn selector(doc: &Document, name: &str, offset: usize) -> Option<String> {
     let d = docs::selector_doc(name)?;
     let mut s = format!(
-        "**{}** `{}`\n\n{} ({})",
-        d.keyword, d.signature, d.summary, d.seed
+        "**{}** `{}`\n\n{} (seed {})",
+        d.keyword, d.signature, d.summary, d.thesis
     );
     if let (Some(ir), Some(rel)) = (&doc.analysis.ir, enclosing_relation(doc, offset)) {
         let r = &ir.relations[rel];

@@ -68,47 +68,15 @@ pub(crate) struct Index {
     pub(crate) occurrences: Vec<Occurrence>,
 }
 
-/// DOF selectors and frame components an identifier inside an expression can be.
-const DOF_AND_COMPONENT_SELECTORS: &[&str] = &[
-    "TX", "TY", "TZ", "RX", "RY", "RZ", "ORIGIN", "X_VECTOR", "Y_VECTOR", "Z_VECTOR", "X_AXIS",
-    "Y_AXIS", "Z_AXIS", "XY_PLANE", "XZ_PLANE", "YZ_PLANE",
-];
-
-/// Sensor, real-time, measure and real functions (with their aliases), which
-/// semantic tokens show as functions.
-pub(crate) const FUNCTION_SELECTORS: &[&str] = &[
-    "FORCE",
-    "TORQUE",
-    "SPEED",
-    "ACCELERATION",
-    "DURATION",
-    "DIST",
-    "DISTANCE",
-    "ANGLE",
-    "CROSS",
-    "EXP",
-    "SQRT",
-    "SIN",
-    "COS",
-    "TAN",
-    "ACOS",
-    "ASIN",
-    "ATAN",
-    "LOG",
-    "exp",
-    "sqrt",
-    "sin",
-    "cos",
-    "tan",
-    "acos",
-    "asin",
-    "atan",
-    "log",
-];
-
-/// True for a built-in selector or function name.
+/// True for a built-in selector or function name, in any spelling.
 pub(crate) fn is_selector(name: &str) -> bool {
-    DOF_AND_COMPONENT_SELECTORS.contains(&name) || FUNCTION_SELECTORS.contains(&name)
+    coplan_syntax::builtins::builtin_named(name).is_some()
+}
+
+/// True for the built-ins that semantic tokens show as functions (sensors,
+/// real-time selectors, measures, functions, with their aliases).
+pub(crate) fn is_function(name: &str) -> bool {
+    coplan_syntax::builtins::builtin_named(name).is_some_and(|b| b.kind.is_function())
 }
 
 struct Builder<'a> {

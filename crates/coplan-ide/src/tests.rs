@@ -340,3 +340,90 @@ fn every_phase_at_the_nesting_limit_fits_a_worker_threads_stack() {
         .join()
         .unwrap();
 }
+
+/// A constraint of the relation `Transport` (Block in Welt) that uses `spelling`.
+fn use_of(builtin: &coplan_syntax::builtins::Builtin, spelling: &str) -> String {
+    use coplan_syntax::builtins::{Argument, BuiltinKind};
+    match (builtin.kind, builtin.argument) {
+        (BuiltinKind::Component(_), _) => format!("DIST(Block.{spelling}, Welt.ORIGIN) < 5"),
+        (BuiltinKind::Cross, _) => {
+            format!("DIST({spelling}(Block.Z_VECTOR, Welt.X_VECTOR), Welt.ORIGIN) < 5")
+        }
+        (_, Argument::Time) => format!("{spelling}(t) = 1"),
+        (_, Argument::Dof { dofs, .. }) => format!("{spelling}({}) < 5", dofs[0]),
+        (_, Argument::Components) => format!("{spelling}(Block.Z_AXIS, Welt.Z_AXIS) < 5"),
+        (_, Argument::None) => format!("{spelling} < 5"),
+        _ => format!("{spelling}(0.5) < 5"),
+    }
+}
+
+#[test]
+fn every_builtin_is_completed_hovered_and_typed() {
+    use coplan_syntax::builtins::{BUILTINS, BuiltinKind};
+    let head = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : ";
+    let labels = |text: &str| -> Vec<String> {
+        completions(&doc(text), text.len())
+            .into_iter()
+            .map(|c| c.label)
+            .collect()
+    };
+    let in_expression = labels(head);
+    let after_frame = labels(&format!("{head}Block."));
+    for b in BUILTINS {
+        let completed = match b.kind {
+            BuiltinKind::Component(_) => &after_frame,
+            _ => &in_expression,
+        };
+        assert!(
+            completed.iter().any(|l| l == b.name),
+            "`{}` is not completed",
+            b.name
+        );
+        for spelling in std::iter::once(&b.name).chain(b.aliases) {
+            let text = format!("{head}{}\n", use_of(b, spelling));
+            let d = doc(&text);
+            let types: Vec<_> = d
+                .diagnostics()
+                .iter()
+                .filter(|x| x.code.code.starts_with("CP0") || x.code.code.starts_with("CP2"))
+                .collect();
+            assert!(types.is_empty(), "`{spelling}` in\n{text}\n{types:#?}");
+            let offset = text.rfind(spelling).unwrap() + 1;
+            let h = hover(&d, offset).unwrap_or_else(|| panic!("no hover on `{spelling}`"));
+            assert!(h.markdown.contains(b.doc), "`{spelling}`: {}", h.markdown);
+        }
+    }
+}
+
+#[test]
+fn every_keyword_is_hovered_and_completed_where_it_fits() {
+    use coplan_syntax::builtins::{KEYWORDS, KeywordKind};
+    let head = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : ";
+    let labels = |text: &str| -> Vec<String> {
+        completions(&doc(text), text.len())
+            .into_iter()
+            .map(|c| c.label)
+            .collect()
+    };
+    let line_start = labels("");
+    let in_graph = labels("TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  ");
+    let in_expression = labels(head);
+    let in_terminations = labels(&format!("{head}TZ = 1\nTERMINATION_CONDITIONS:\n  A : "));
+    for k in KEYWORDS {
+        let completed = match k.kind {
+            KeywordKind::Section => &line_start,
+            KeywordKind::FrameDeclaration => &in_graph,
+            KeywordKind::EndOfTime => &in_terminations,
+            _ => &in_expression,
+        };
+        assert!(
+            completed.iter().any(|l| l == k.name),
+            "`{}` is not completed",
+            k.name
+        );
+        for spelling in std::iter::once(&k.name).chain(k.aliases) {
+            let d = docs::keyword_doc(spelling).unwrap();
+            assert_eq!(d.summary, k.doc, "`{spelling}`");
+        }
+    }
+}

@@ -148,9 +148,7 @@ fn classify(text: &str, lexemes: &[Lexeme], index: &Index) -> Vec<SemanticToken>
                     TokenKind::Termination
                 }
                 NameKind::Variable => TokenKind::Variable,
-                NameKind::Selector if super::symbols::FUNCTION_SELECTORS.contains(&name) => {
-                    TokenKind::Function
-                }
+                NameKind::Selector if super::symbols::is_function(name) => TokenKind::Function,
                 NameKind::Selector => TokenKind::Selector,
                 NameKind::Time => TokenKind::Time,
                 NameKind::Task | NameKind::Environment => TokenKind::Module,
@@ -186,10 +184,18 @@ fn classify(text: &str, lexemes: &[Lexeme], index: &Index) -> Vec<SemanticToken>
 
 /// The keyword lexeme under `offset`, if any.
 pub(crate) fn keyword_at(doc: &Document, offset: usize) -> Option<Span> {
+    lexeme_at(doc, offset, TokenKind::Keyword)
+}
+
+/// The name lexeme under `offset`, if any (also names that the index does
+/// not hold, such as `CROSS`, which lowering turns into an operator).
+pub(crate) fn name_at(doc: &Document, offset: usize) -> Option<Span> {
+    lexeme_at(doc, offset, TokenKind::Variable)
+}
+
+fn lexeme_at(doc: &Document, offset: usize, kind: TokenKind) -> Option<Span> {
     doc.tokens
         .iter()
-        .find(|lx| {
-            lx.kind == TokenKind::Keyword && lx.span.start <= offset && offset <= lx.span.end
-        })
+        .find(|lx| lx.kind == kind && lx.span.start <= offset && offset <= lx.span.end)
         .map(|lx| lx.span)
 }

@@ -13,6 +13,7 @@
 
 use coplan_diagnostics::Span;
 pub use coplan_syntax::ast::{CompareOp, FrameKind, InterpolationKind};
+pub use coplan_syntax::builtins::{Component, Function, RealTimeKind, SetPointKind};
 pub use coplan_values::Dof;
 /// The SI pose conversion under its former name.
 pub use coplan_values::pose_from_dofs as pose_from_dofs_si;
@@ -274,17 +275,6 @@ pub struct RangeConstraint {
     pub span: Span,
 }
 
-/// The real-time selectors (seed 5.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum RealTimeKind {
-    /// `DURATION` (s).
-    Duration,
-    /// `SPEED[(dof)]` (m/s or rad/s).
-    Speed,
-    /// `ACCELERATION[(dof)]` (m/s² or rad/s²).
-    Acceleration,
-}
-
 /// `DURATION op value`, `SPEED[(dof)] op value`, `ACCELERATION[(dof)] op value`.
 #[derive(Clone, Debug, Serialize)]
 pub struct RealTimeConstraint {
@@ -300,15 +290,6 @@ pub struct RealTimeConstraint {
     pub value_si: Option<f64>,
     /// The constraint.
     pub span: Span,
-}
-
-/// Force or torque.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum SetPointKind {
-    /// `FORCE` (N), on `TX TY TZ`.
-    Force,
-    /// `TORQUE` (Nm), on `RX RY RZ`.
-    Torque,
 }
 
 /// `FORCE(dof) op value` / `TORQUE(dof) op value`, along the axes of the
@@ -669,42 +650,6 @@ pub enum Qualifier {
     Relation(RelationId),
     /// `F.ORIGIN`: a frame (world coordinates).
     Frame(FrameId),
-}
-
-/// Frame components (seed 5.2.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum Component {
-    /// `ORIGIN` (point, or position vector).
-    Origin,
-    /// `X_VECTOR` … `Z_VECTOR` (unit vectors, by axis index 0–2).
-    Vector(u8),
-    /// `X_AXIS` … `Z_AXIS`.
-    Axis(u8),
-    /// `YZ_PLANE` (normal X = 0), `XZ_PLANE` (1), `XY_PLANE` (2).
-    Plane(u8),
-}
-
-/// Built-in real functions.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum Function {
-    /// `EXP`.
-    Exp,
-    /// `SQRT`.
-    Sqrt,
-    /// `SIN`.
-    Sin,
-    /// `COS`.
-    Cos,
-    /// `TAN`.
-    Tan,
-    /// `ACOS` (result in rad).
-    Acos,
-    /// `ASIN` (result in rad).
-    Asin,
-    /// `ATAN` (result in rad).
-    Atan,
-    /// `LOG` (natural).
-    Log,
 }
 
 /// Binary operators of the IR.

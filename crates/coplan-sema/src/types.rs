@@ -14,6 +14,7 @@
 
 use coplan_diagnostics::Span;
 use coplan_syntax::ast::{self, BinaryOp, Dimension, ExprKind as A, UnaryOp, Unit};
+use coplan_syntax::builtins::{Argument, BUILTINS, Builtin, BuiltinKind, Measure, Quantity};
 use coplan_syntax::suggest::did_you_mean;
 
 use crate::codes::{self, diag};
@@ -25,55 +26,50 @@ use crate::{Checker, Place};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// Every selector and member name (for "did you mean").
-pub const SELECTORS: &[&str] = &[
-    "TX",
-    "TY",
-    "TZ",
-    "RX",
-    "RY",
-    "RZ",
-    "ORIGIN",
-    "X_VECTOR",
-    "Y_VECTOR",
-    "Z_VECTOR",
-    "X_AXIS",
-    "Y_AXIS",
-    "Z_AXIS",
-    "XY_PLANE",
-    "XZ_PLANE",
-    "YZ_PLANE",
-    "SPEED",
-    "ACCELERATION",
-    "DURATION",
-    "FORCE",
-    "TORQUE",
-];
+/// The main spellings of the built-ins of the given kinds (for "did you mean").
+fn builtin_names(kinds: fn(BuiltinKind) -> bool) -> impl Iterator<Item = &'static str> {
+    BUILTINS
+        .iter()
+        .filter(move |b| kinds(b.kind))
+        .map(|b| b.name)
+}
 
-/// Every function name (for "did you mean").
-pub const FUNCTIONS: &[&str] = &[
-    "EXP",
-    "SQRT",
-    "SIN",
-    "COS",
-    "TAN",
-    "ACOS",
-    "ASIN",
-    "ATAN",
-    "LOG",
-    "DIST",
-    "ANGLE",
-    "FORCE",
-    "TORQUE",
-    "SPEED",
-    "ACCELERATION",
-    "TX",
-    "TY",
-    "TZ",
-    "RX",
-    "RY",
-    "RZ",
-];
+/// Selectors written without arguments, and members after `F.`.
+fn is_selector(kind: BuiltinKind) -> bool {
+    matches!(
+        kind,
+        BuiltinKind::Dof(_)
+            | BuiltinKind::Component(_)
+            | BuiltinKind::Sensor(_)
+            | BuiltinKind::RealTime(_)
+    )
+}
+
+/// Members after `F.`.
+fn is_member(kind: BuiltinKind) -> bool {
+    matches!(kind, BuiltinKind::Dof(_) | BuiltinKind::Component(_))
+}
+
+/// The DOFs.
+fn is_dof(kind: BuiltinKind) -> bool {
+    matches!(kind, BuiltinKind::Dof(_))
+}
+
+/// What can be called with arguments (the cross product is lowered before).
+fn is_callable(kind: BuiltinKind) -> bool {
+    !matches!(
+        kind,
+        BuiltinKind::Component(_)
+            | BuiltinKind::Cross
+            | BuiltinKind::RealTime(RealTimeKind::Duration)
+    )
+}
+
+/// The built-in whose main spelling is `name` (lowering has replaced the
+/// aliases of unqualified calls).
+fn builtin(name: &str) -> Option<&'static Builtin> {
+    BUILTINS.iter().find(|b| b.name == name)
+}
 
 impl Dim {
     /// A dimensionless pure number.
@@ -107,15 +103,20 @@ impl Dim {
 
     /// The dimension of a unit.
     pub fn of_unit(u: &Unit) -> Dim {
+        Dim::of_dimension(u.dimension, u.per_second)
+    }
+
+    /// A base dimension, per second `per_second` times.
+    pub fn of_dimension(dimension: Dimension, per_second: u8) -> Dim {
         let mut d = Dim::NONE;
-        match u.dimension {
+        match dimension {
             Dimension::Length => d.length = 1,
             Dimension::Angle => d.angle = 1,
             Dimension::Time => d.time = 1,
             Dimension::Force => d.force = 1,
             Dimension::Torque => d.torque = 1,
         }
-        d.time -= u.per_second as i8;
+        d.time -= per_second as i8;
         d
     }
 
@@ -278,19 +279,10 @@ fn describe_type(t: Type) -> String {
 }
 
 fn component(name: &str) -> Option<Component> {
-    Some(match name {
-        "ORIGIN" => Component::Origin,
-        "X_VECTOR" => Component::Vector(0),
-        "Y_VECTOR" => Component::Vector(1),
-        "Z_VECTOR" => Component::Vector(2),
-        "X_AXIS" => Component::Axis(0),
-        "Y_AXIS" => Component::Axis(1),
-        "Z_AXIS" => Component::Axis(2),
-        "YZ_PLANE" => Component::Plane(0),
-        "XZ_PLANE" => Component::Plane(1),
-        "XY_PLANE" => Component::Plane(2),
-        _ => return None,
-    })
+    match builtin(name)?.kind {
+        BuiltinKind::Component(c) => Some(c),
+        _ => None,
+    }
 }
 
 fn component_type(c: Component) -> Type {
@@ -303,26 +295,18 @@ fn component_type(c: Component) -> Type {
 }
 
 fn dof_dim(dof: Dof) -> Dim {
-    if dof.is_translation() {
-        Dim::LENGTH
-    } else {
-        Dim::ANGLE
-    }
+    quantity_dim(Quantity::OfDof, Some(dof))
 }
 
-fn function(name: &str) -> Option<Function> {
-    Some(match name {
-        "EXP" => Function::Exp,
-        "SQRT" => Function::Sqrt,
-        "SIN" => Function::Sin,
-        "COS" => Function::Cos,
-        "TAN" => Function::Tan,
-        "ACOS" => Function::Acos,
-        "ASIN" => Function::Asin,
-        "ATAN" => Function::Atan,
-        "LOG" => Function::Log,
-        _ => return None,
-    })
+/// The dimension of a built-in's result; the DOF decides between length and
+/// angle (none: the origin, a length). A quantity without a unit of its own
+/// (a pure number, a point) is dimensionless.
+fn quantity_dim(q: Quantity, dof: Option<Dof>) -> Dim {
+    let rotational = dof.is_some_and(Dof::is_rotational);
+    q.dimension(rotational)
+        .map_or(Dim::NONE, |(d, per_second)| {
+            Dim::of_dimension(d, per_second)
+        })
 }
 
 /// The real-time selector and its dimension.
@@ -686,13 +670,8 @@ impl Checker<'_> {
                 span,
             );
         }
-        match name {
-            "DURATION" | "SPEED" | "ACCELERATION" => {
-                let kind = match name {
-                    "DURATION" => RealTimeKind::Duration,
-                    "SPEED" => RealTimeKind::Speed,
-                    _ => RealTimeKind::Acceleration,
-                };
+        match builtin(name).map(|b| b.kind) {
+            Some(BuiltinKind::RealTime(kind)) => {
                 if kind != RealTimeKind::Duration {
                     self.unqualified(place, span, name);
                 }
@@ -702,7 +681,7 @@ impl Checker<'_> {
                     span,
                 );
             }
-            "FORCE" | "TORQUE" => {
+            Some(BuiltinKind::Sensor(_)) => {
                 self.emit(
                     diag(
                         &codes::WRONG_ARGUMENT_COUNT,
@@ -737,7 +716,7 @@ impl Checker<'_> {
             && name
                 .chars()
                 .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_');
-        if selector_like && let Some(s) = did_you_mean(name, SELECTORS.iter().copied()) {
+        if selector_like && let Some(s) = did_you_mean(name, builtin_names(is_selector)) {
             self.emit(
                 diag(
                     &codes::UNKNOWN_SELECTOR,
@@ -826,7 +805,7 @@ impl Checker<'_> {
                 member.span,
                 format!("unknown selector `{}.{name}`", object.text),
             );
-            let members = SELECTORS[..16].iter().copied();
+            let members = builtin_names(is_member);
             if let Some(s) = did_you_mean(name, members) {
                 d = d.with_suggestion(format!("replace with `{s}`"), member.span, s);
             } else {
@@ -880,7 +859,7 @@ impl Checker<'_> {
                 a.span,
                 format!("`{}` is not a DOF", id.text),
             );
-            if let Some(s) = did_you_mean(&id.text, SELECTORS[..6].iter().copied()) {
+            if let Some(s) = did_you_mean(&id.text, builtin_names(is_dof)) {
                 d = d.with_suggestion(format!("replace with `{s}`"), a.span, s);
             } else {
                 d = d.with_help("the DOF are `TX`, `TY`, `TZ`, `RX`, `RY`, `RZ`");
@@ -921,23 +900,25 @@ impl Checker<'_> {
         if let Some(qid) = qualifier {
             self.no_qualifier(qid, fname);
         }
-        match fname {
-            "FORCE" | "TORQUE" => self.sensor_call(function_id, args, span),
-            "SPEED" | "ACCELERATION" => self.real_time_call(fname, args, span),
-            "DIST" | "ANGLE" => {
+        match builtin(fname).map(|b| (b, b.kind)) {
+            Some((_, BuiltinKind::Sensor(kind))) => self.sensor_call(kind, function_id, args, span),
+            Some((_, BuiltinKind::RealTime(kind))) if kind != RealTimeKind::Duration => {
+                self.real_time_call(kind, fname, args, span)
+            }
+            Some((_, BuiltinKind::Measure(measure))) => {
                 if !self.measure_arity(fname, args, span) {
                     return Expr::error(span);
                 }
                 let a = self.expr(&args[0], place);
                 let b = self.expr(&args[1], place);
-                self.measure(fname, a, b, span)
+                self.measure(measure, fname, a, b, span)
             }
             _ => {
-                let Some(f) = self.function_arity(function_id, args, span) else {
+                let Some((b, f)) = self.function_arity(function_id, args, span) else {
                     return Expr::error(span);
                 };
                 let x = self.expr(&args[0], place);
-                self.function(f, fname, x, span)
+                self.function(b, f, x, span)
             }
         }
     }
@@ -988,13 +969,14 @@ impl Checker<'_> {
         );
     }
 
-    fn sensor_call(&mut self, function_id: &ast::Ident, args: &[ast::Expr], span: Span) -> Expr {
+    fn sensor_call(
+        &mut self,
+        kind: SetPointKind,
+        function_id: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Expr {
         let fname = function_id.text.as_str();
-        let kind = if fname == "FORCE" {
-            SetPointKind::Force
-        } else {
-            SetPointKind::Torque
-        };
         let dof = self.dof_arg(fname, args, span);
         let Some(dof) = dof else {
             return Expr::error(span);
@@ -1036,26 +1018,21 @@ impl Checker<'_> {
             }
             _ => {}
         }
-        let dim = if kind == SetPointKind::Force {
-            Dim {
-                force: 1,
-                ..Dim::NONE
-            }
-        } else {
-            Dim {
-                torque: 1,
-                ..Dim::NONE
-            }
-        };
-        Expr::new(ExprKind::Sensor { kind, dof }, real(dim), span)
+        let result = builtin(fname).map_or(Quantity::PureNumber, |b| b.result);
+        Expr::new(
+            ExprKind::Sensor { kind, dof },
+            real(quantity_dim(result, Some(dof))),
+            span,
+        )
     }
 
-    fn real_time_call(&mut self, fname: &str, args: &[ast::Expr], span: Span) -> Expr {
-        let kind = if fname == "SPEED" {
-            RealTimeKind::Speed
-        } else {
-            RealTimeKind::Acceleration
-        };
+    fn real_time_call(
+        &mut self,
+        kind: RealTimeKind,
+        fname: &str,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Expr {
         let Some(dof) = self.dof_arg(fname, args, span) else {
             return Expr::error(span);
         };
@@ -1086,12 +1063,12 @@ impl Checker<'_> {
     }
 
     /// `DIST(a, b)` / `ANGLE(a, b)` of typed arguments.
-    fn measure(&mut self, fname: &str, a: Expr, b: Expr, span: Span) -> Expr {
+    fn measure(&mut self, measure: Measure, fname: &str, a: Expr, b: Expr, span: Span) -> Expr {
         let mut ok = true;
         for x in [&a, &b] {
             match x.ty {
                 Type::Error => ok = false,
-                Type::Point | Type::Vector(_) if fname == "ANGLE" => {
+                Type::Point | Type::Vector(_) if measure == Measure::Angle => {
                     self.emit(
                         diag(
                             &codes::ANGLE_WITH_POINT,
@@ -1118,10 +1095,10 @@ impl Checker<'_> {
         if !ok {
             return Expr::error(span);
         }
-        if fname == "DIST" {
+        if measure == Measure::Dist {
             Expr::new(
                 ExprKind::Dist(Box::new(a), Box::new(b)),
-                real(Dim::LENGTH),
+                real(quantity_dim(Quantity::Length, None)),
                 span,
             )
         } else {
@@ -1139,15 +1116,19 @@ impl Checker<'_> {
         function_id: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
-    ) -> Option<Function> {
+    ) -> Option<(&'static Builtin, Function)> {
         let fname = function_id.text.as_str();
-        let Some(f) = function(fname) else {
+        let function = builtin(fname).and_then(|b| match b.kind {
+            BuiltinKind::Function(f) => Some((b, f)),
+            _ => None,
+        });
+        let Some(function) = function else {
             let mut d = diag(
                 &codes::UNKNOWN_SELECTOR,
                 function_id.span,
                 format!("unknown function `{fname}`"),
             );
-            if let Some(s) = did_you_mean(fname, FUNCTIONS.iter().copied()) {
+            if let Some(s) = did_you_mean(fname, builtin_names(is_callable)) {
                 d = d.with_suggestion(format!("replace with `{s}`"), function_id.span, s);
             } else {
                 d = d.with_help("the functions are EXP, SQRT, SIN, COS, TAN, ACOS, ASIN, ATAN, LOG, DIST and ANGLE");
@@ -1163,60 +1144,51 @@ impl Checker<'_> {
             ));
             return None;
         }
-        Some(f)
+        Some(function)
     }
 
-    /// `f(x)` of a typed argument.
-    fn function(&mut self, f: Function, fname: &str, x: Expr, span: Span) -> Expr {
+    /// `f(x)` of a typed argument, by the argument and result of its built-in.
+    fn function(&mut self, b: &Builtin, f: Function, x: Expr, span: Span) -> Expr {
+        let fname = b.name;
         let Type::Real(d) = x.ty else {
             if x.ty != Type::Error {
                 self.type_mismatch(x.span, &format!("`{fname}`"), "a real", x.ty);
             }
             return Expr::error(span);
         };
-        let result = match f {
-            Function::Sqrt => {
-                if d.free {
-                    Dim::FREE
-                } else {
-                    let e = d.exps();
-                    if e.iter().any(|x| x % 2 != 0) {
-                        self.emit(diag(
-                            &codes::DIMENSION_MISMATCH,
-                            x.span,
-                            format!("`SQRT` of {} has no unit", describe_dim(d)),
-                        ));
-                        return Expr::error(span);
-                    }
-                    Dim::from_exps(e.map(|x| x / 2))
-                }
-            }
-            Function::Sin | Function::Cos | Function::Tan => {
-                if !(d.free || d.is_none() || d.same(Dim::ANGLE)) {
+        let accepted = match b.argument {
+            Argument::Angle => d.free || d.is_none() || d.same(Dim::ANGLE),
+            Argument::PureNumber => d.free || d.is_none(),
+            _ => true,
+        };
+        if !accepted {
+            let wanted = if b.argument == Argument::Angle {
+                "an angle"
+            } else {
+                "a pure number"
+            };
+            self.emit(diag(
+                &codes::DIMENSION_MISMATCH,
+                x.span,
+                format!("`{fname}` takes {wanted}, found {}", describe_dim(d)),
+            ));
+            return Expr::error(span);
+        }
+        let result = match b.result {
+            Quantity::SquareRoot if d.free => Dim::FREE,
+            Quantity::SquareRoot => {
+                let e = d.exps();
+                if e.iter().any(|x| x % 2 != 0) {
                     self.emit(diag(
                         &codes::DIMENSION_MISMATCH,
                         x.span,
-                        format!("`{fname}` takes an angle, found {}", describe_dim(d)),
+                        format!("`{fname}` of {} has no unit", describe_dim(d)),
                     ));
                     return Expr::error(span);
                 }
-                Dim::NONE
+                Dim::from_exps(e.map(|x| x / 2))
             }
-            _ => {
-                if !(d.free || d.is_none()) {
-                    self.emit(diag(
-                        &codes::DIMENSION_MISMATCH,
-                        x.span,
-                        format!("`{fname}` takes a pure number, found {}", describe_dim(d)),
-                    ));
-                    return Expr::error(span);
-                }
-                if matches!(f, Function::Acos | Function::Asin | Function::Atan) {
-                    Dim::ANGLE
-                } else {
-                    Dim::NONE
-                }
-            }
+            q => quantity_dim(q, None),
         };
         Expr::new(
             ExprKind::Function {

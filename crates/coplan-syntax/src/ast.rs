@@ -402,19 +402,11 @@ impl Unit {
         } else {
             (text, 0)
         };
-        let (base, dimension, si_factor): (&'static str, _, _) = match base {
-            "mm" => ("mm", Dimension::Length, 1e-3),
-            "cm" => ("cm", Dimension::Length, 1e-2),
-            "m" => ("m", Dimension::Length, 1.0),
-            "grad" => ("grad", Dimension::Angle, std::f64::consts::PI / 180.0),
-            "deg" => ("deg", Dimension::Angle, std::f64::consts::PI / 180.0),
-            "°" => ("°", Dimension::Angle, std::f64::consts::PI / 180.0),
-            "rad" => ("rad", Dimension::Angle, 1.0),
-            "s" if per_second == 0 => ("s", Dimension::Time, 1.0),
-            "N" if per_second == 0 => ("N", Dimension::Force, 1.0),
-            "Nm" if per_second == 0 => ("Nm", Dimension::Torque, 1.0),
-            _ => return None,
-        };
+        let spelling = crate::builtins::unit_named(base)?;
+        if per_second > 0 && !spelling.has_rates {
+            return None;
+        }
+        let (base, dimension, si_factor) = (spelling.text, spelling.dimension, spelling.si_factor);
         Some(Unit {
             base,
             dimension,
@@ -550,24 +542,4 @@ impl BinaryOp {
     }
 }
 
-/// Built-in function names and their aliases, main spelling first.
-pub const FUNCTION_ALIASES: &[(&str, &str)] = &[
-    ("DISTANCE", "DIST"),
-    ("exp", "EXP"),
-    ("sqrt", "SQRT"),
-    ("sin", "SIN"),
-    ("cos", "COS"),
-    ("tan", "TAN"),
-    ("acos", "ACOS"),
-    ("asin", "ASIN"),
-    ("atan", "ATAN"),
-    ("log", "LOG"),
-];
-
-/// The main spelling of a function name (`DISTANCE` → `DIST`, `sin` → `SIN`).
-pub fn canonical_function(name: &str) -> &str {
-    FUNCTION_ALIASES
-        .iter()
-        .find(|(alias, _)| *alias == name)
-        .map_or(name, |(_, main)| main)
-}
+pub use crate::builtins::canonical_function;

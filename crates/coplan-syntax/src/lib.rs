@@ -13,6 +13,7 @@
 //! `docs/benchmarks.md`).
 
 pub mod ast;
+pub mod builtins;
 pub mod codes;
 mod errors;
 pub mod format;

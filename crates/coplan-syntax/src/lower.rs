@@ -20,39 +20,6 @@ use tree_sitter::{Node, TreeCursor};
 use crate::ast::*;
 use crate::codes;
 
-/// Words that are keywords of the language and never names.
-pub(crate) const KEYWORDS: &[&str] = &[
-    "TASK",
-    "ENVIRONMENT",
-    "GRAPH",
-    "RELATIONS",
-    "GLOBAL_CONSTRAINT",
-    "TERMINATION_CONDITIONS",
-    "TERMINATION",
-    "EFFECTOR",
-    "OBJECT",
-    "FRAME",
-    "AND",
-    "OR",
-    "NOT",
-    "START",
-    "GOAL",
-    "ZIEL",
-    "FIXED",
-    "TRACK",
-    "IN",
-    "PI",
-    "LINEAR_INTERPOLATED",
-    "QUADRATIC_INTERPOLATED",
-    "CUBIC_INTERPOLATED",
-    "SPLINE_INTERPOLATED",
-    "END_INTERPOLATED",
-    "END_LINEAR_INTERPOLATED",
-    "END_QUADRATIC_INTERPOLATED",
-    "END_CUBIC_INTERPOLATED",
-    "END_SPLINE_INTERPOLATED",
-];
-
 /// Order of the sections (LANGUAGE.md §2).
 const SECTION_ORDER: [&str; 6] = [
     "task_section",
@@ -233,13 +200,13 @@ pub(crate) fn span(node: Node<'_>) -> Span {
     Span::new(node.start_byte(), node.end_byte())
 }
 
-/// True for the words of [`KEYWORDS`].
+/// True for the reserved words of [`crate::builtins::KEYWORDS`].
 fn is_keyword(text: &str) -> bool {
     // Every keyword is upper-case ASCII with underscores: most names fail this
     // test at their first lower-case letter or digit.
     text.len() >= 2
         && text.bytes().all(|b| b.is_ascii_uppercase() || b == b'_')
-        && KEYWORDS.contains(&text)
+        && crate::builtins::is_reserved(text)
 }
 
 /// The first token of `node` (where a `nesting-too-deep` report points: the
