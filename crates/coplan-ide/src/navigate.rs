@@ -19,19 +19,17 @@ fn target(doc: &Document, offset: usize) -> Option<&Occurrence> {
 /// variable's first use.
 pub fn definition(doc: &Document, offset: usize) -> Option<Span> {
     let occ = target(doc, offset)?;
-    let def = doc
-        .index
-        .all_of(occ.kind, &occ.name)
-        .find(|o| o.is_definition)?;
-    let mut all = doc.index.all_of(occ.kind, &occ.name);
-    if def.span == occ.span && occ.kind == super::NameKind::Relation {
+    let def = occ.definition?;
+    if def == occ.span && occ.kind == super::NameKind::Relation {
         // On the edge itself: jump to the description.
-        return all
+        return doc
+            .index
+            .all_of(occ.kind, &occ.name)
             .find(|o| !o.is_definition)
             .map(|o| o.span)
-            .or(Some(def.span));
+            .or(Some(def));
     }
-    Some(def.span)
+    Some(def)
 }
 
 /// Every occurrence of the name at `offset`, in source order (with or

@@ -32,6 +32,7 @@ mod env;
 pub mod graph;
 pub mod ir;
 pub mod names;
+pub mod occurrences;
 pub mod plannability;
 pub mod render;
 pub mod termination;
