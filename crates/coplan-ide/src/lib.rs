@@ -10,9 +10,10 @@
 //!
 //! A [`Document`] is one analysed version of a task text: the text, its
 //! [`LineIndex`], the [`Analysis`] of `check` (syntax, then semantics against
-//! the task's cell found through the CLI's search path) and an index of every
-//! name occurrence (frames, relations, termination conditions, real
-//! variables, selectors and keywords).
+//! the task's cell found through the CLI's search path) and the index of
+//! every name occurrence that semantic analysis resolved
+//! ([`coplan_sema::occurrences`]). Keywords, selectors, functions and units
+//! come from the vocabulary table [`coplan_syntax::builtins`].
 
 mod actions;
 mod complete;

@@ -21,7 +21,8 @@
 //! [`constraints`] (the constraint IR and the CP30xx consistency checks),
 //! [`termination`] (overall conditions) and [`plannability`] (CP5001). Every
 //! code is defined once, with its documentation, in [`codes`]. The graph
-//! pictures of `coplanc graph` are in [`render`].
+//! pictures of `coplanc graph` are in [`render`]. [`occurrences`] lists every
+//! name use with the definition it resolves to, for the IDE.
 //!
 //! The environment (cell) is passed in as an [`Environment`] catalogue that the
 //! driver fills from `coplan-world`; `None` skips the checks against the cell.
