@@ -6,14 +6,18 @@
 //!   transforms are named `target_from_source` (`ᴮT_A`).
 //! - Poses are [`Isometry3<f64>`] with Paul's roll-pitch-yaw,
 //!   `T = Trans(x, y, z) · Rot(z, RZ) · Rot(y, RY) · Rot(x, RX)`; millimetres and
-//!   degrees are converted here, once ([`pose_from_dofs_si`]).
+//!   degrees are converted once, by [`coplan_values::pose_from_dofs`].
 //! - Frames and relations are referred to by index ([`FrameId`], [`RelationId`]).
 //! - Every item keeps the byte [`Span`] of the source it came from, so later
 //!   phases (planner, time scaling, code generation) report at the right place.
 
 use coplan_diagnostics::Span;
 pub use coplan_syntax::ast::{CompareOp, FrameKind, InterpolationKind};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+pub use coplan_syntax::builtins::{Component, Function, RealTimeKind, SetPointKind};
+pub use coplan_values::Dof;
+/// The SI pose conversion under its former name.
+pub use coplan_values::pose_from_dofs as pose_from_dofs_si;
+use nalgebra::Isometry3;
 use serde::Serialize;
 
 /// Index into [`TaskIr::frames`].
@@ -134,56 +138,6 @@ impl Relation {
     pub fn is_time_dependent(&self) -> bool {
         let c = &self.constraints;
         c.interpolation.is_some() || c.functions.iter().any(|f| f.depends_on_t)
-    }
-}
-
-/// The six degrees of freedom of a relation (`TX TY TZ RX RY RZ`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum Dof {
-    /// Translation along X.
-    Tx,
-    /// Translation along Y.
-    Ty,
-    /// Translation along Z.
-    Tz,
-    /// Rotation about X.
-    Rx,
-    /// Rotation about Y.
-    Ry,
-    /// Rotation about Z.
-    Rz,
-}
-
-impl Dof {
-    /// All six, in pose order.
-    pub const ALL: [Dof; 6] = [Dof::Tx, Dof::Ty, Dof::Tz, Dof::Rx, Dof::Ry, Dof::Rz];
-
-    /// Parses `TX` … `RZ`.
-    pub fn parse(text: &str) -> Option<Dof> {
-        Some(match text {
-            "TX" => Dof::Tx,
-            "TY" => Dof::Ty,
-            "TZ" => Dof::Tz,
-            "RX" => Dof::Rx,
-            "RY" => Dof::Ry,
-            "RZ" => Dof::Rz,
-            _ => return None,
-        })
-    }
-
-    /// `TX` … `RZ`.
-    pub fn as_str(self) -> &'static str {
-        ["TX", "TY", "TZ", "RX", "RY", "RZ"][self.index()]
-    }
-
-    /// Position in a pose 6-tuple.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// True for `TX TY TZ`.
-    pub fn is_translation(self) -> bool {
-        self.index() < 3
     }
 }
 
@@ -321,17 +275,6 @@ pub struct RangeConstraint {
     pub span: Span,
 }
 
-/// The real-time selectors (seed 5.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum RealTimeKind {
-    /// `DURATION` (s).
-    Duration,
-    /// `SPEED[(dof)]` (m/s or rad/s).
-    Speed,
-    /// `ACCELERATION[(dof)]` (m/s² or rad/s²).
-    Acceleration,
-}
-
 /// `DURATION op value`, `SPEED[(dof)] op value`, `ACCELERATION[(dof)] op value`.
 #[derive(Clone, Debug, Serialize)]
 pub struct RealTimeConstraint {
@@ -347,15 +290,6 @@ pub struct RealTimeConstraint {
     pub value_si: Option<f64>,
     /// The constraint.
     pub span: Span,
-}
-
-/// Force or torque.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum SetPointKind {
-    /// `FORCE` (N), on `TX TY TZ`.
-    Force,
-    /// `TORQUE` (Nm), on `RX RY RZ`.
-    Torque,
 }
 
 /// `FORCE(dof) op value` / `TORQUE(dof) op value`, along the axes of the
@@ -718,42 +652,6 @@ pub enum Qualifier {
     Frame(FrameId),
 }
 
-/// Frame components (seed 5.2.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum Component {
-    /// `ORIGIN` (point, or position vector).
-    Origin,
-    /// `X_VECTOR` … `Z_VECTOR` (unit vectors, by axis index 0–2).
-    Vector(u8),
-    /// `X_AXIS` … `Z_AXIS`.
-    Axis(u8),
-    /// `YZ_PLANE` (normal X = 0), `XZ_PLANE` (1), `XY_PLANE` (2).
-    Plane(u8),
-}
-
-/// Built-in real functions.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum Function {
-    /// `EXP`.
-    Exp,
-    /// `SQRT`.
-    Sqrt,
-    /// `SIN`.
-    Sin,
-    /// `COS`.
-    Cos,
-    /// `TAN`.
-    Tan,
-    /// `ACOS` (result in rad).
-    Acos,
-    /// `ASIN` (result in rad).
-    Asin,
-    /// `ATAN` (result in rad).
-    Atan,
-    /// `LOG` (natural).
-    Log,
-}
-
 /// Binary operators of the IR.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum BinOp {
@@ -856,12 +754,4 @@ pub struct BinaryStep {
     pub ty: Type,
     /// The operation up to here (from the chain's first operand to `right`).
     pub span: Span,
-}
-
-/// Converts six DOF values (m, rad) to a transform (Paul RPY).
-pub fn pose_from_dofs_si(d: &[f64; 6]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(d[0], d[1], d[2]),
-        UnitQuaternion::from_euler_angles(d[3], d[4], d[5]),
-    )
 }

@@ -10,6 +10,7 @@
 //! the syntax diagnostics say why.
 
 use coplan_diagnostics::Span;
+pub use coplan_values::CompareOp;
 use serde::Serialize;
 
 /// How deeply expressions, constraints and termination conditions may nest
@@ -351,50 +352,6 @@ pub struct RangeConstraint {
     pub unit: Option<UnitLit>,
 }
 
-/// Comparison operators (`≤ ≥ ≠` are `<= >= <>`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-pub enum CompareOp {
-    /// `=`.
-    Eq,
-    /// `<>`, `≠`.
-    Ne,
-    /// `<`.
-    Lt,
-    /// `<=`, `≤`.
-    Le,
-    /// `>`.
-    Gt,
-    /// `>=`, `≥`.
-    Ge,
-}
-
-impl CompareOp {
-    /// The main spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CompareOp::Eq => "=",
-            CompareOp::Ne => "<>",
-            CompareOp::Lt => "<",
-            CompareOp::Le => "<=",
-            CompareOp::Gt => ">",
-            CompareOp::Ge => ">=",
-        }
-    }
-
-    /// Parses any spelling.
-    pub fn from_text(text: &str) -> Option<Self> {
-        Some(match text {
-            "=" => CompareOp::Eq,
-            "<>" | "≠" => CompareOp::Ne,
-            "<" => CompareOp::Lt,
-            "<=" | "≤" => CompareOp::Le,
-            ">" => CompareOp::Gt,
-            ">=" | "≥" => CompareOp::Ge,
-            _ => return None,
-        })
-    }
-}
-
 /// A unit as written.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct UnitLit {
@@ -445,19 +402,11 @@ impl Unit {
         } else {
             (text, 0)
         };
-        let (base, dimension, si_factor): (&'static str, _, _) = match base {
-            "mm" => ("mm", Dimension::Length, 1e-3),
-            "cm" => ("cm", Dimension::Length, 1e-2),
-            "m" => ("m", Dimension::Length, 1.0),
-            "grad" => ("grad", Dimension::Angle, std::f64::consts::PI / 180.0),
-            "deg" => ("deg", Dimension::Angle, std::f64::consts::PI / 180.0),
-            "°" => ("°", Dimension::Angle, std::f64::consts::PI / 180.0),
-            "rad" => ("rad", Dimension::Angle, 1.0),
-            "s" if per_second == 0 => ("s", Dimension::Time, 1.0),
-            "N" if per_second == 0 => ("N", Dimension::Force, 1.0),
-            "Nm" if per_second == 0 => ("Nm", Dimension::Torque, 1.0),
-            _ => return None,
-        };
+        let spelling = crate::builtins::unit_named(base)?;
+        if per_second > 0 && !spelling.has_rates {
+            return None;
+        }
+        let (base, dimension, si_factor) = (spelling.text, spelling.dimension, spelling.si_factor);
         Some(Unit {
             base,
             dimension,
@@ -593,24 +542,4 @@ impl BinaryOp {
     }
 }
 
-/// Built-in function names and their aliases, main spelling first.
-pub const FUNCTION_ALIASES: &[(&str, &str)] = &[
-    ("DISTANCE", "DIST"),
-    ("exp", "EXP"),
-    ("sqrt", "SQRT"),
-    ("sin", "SIN"),
-    ("cos", "COS"),
-    ("tan", "TAN"),
-    ("acos", "ACOS"),
-    ("asin", "ASIN"),
-    ("atan", "ATAN"),
-    ("log", "LOG"),
-];
-
-/// The main spelling of a function name (`DISTANCE` → `DIST`, `sin` → `SIN`).
-pub fn canonical_function(name: &str) -> &str {
-    FUNCTION_ALIASES
-        .iter()
-        .find(|(alias, _)| *alias == name)
-        .map_or(name, |(_, main)| main)
-}
+pub use crate::builtins::canonical_function;

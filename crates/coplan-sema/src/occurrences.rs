@@ -1,17 +1,23 @@
-//! The name index: every occurrence of a frame, relation, termination
-//! condition, real variable and selector, with its role.
+//! Name occurrences: every use of a frame, relation, termination
+//! condition, real variable, selector, the time `t`, the task's and the
+//! environment's name, with the definition each resolves to (the IDE's
+//! navigation, highlighting and rename read this instead of resolving names
+//! themselves). It works on the syntax tree alone, so that a file with
+//! syntax errors still has its names.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use coplan_diagnostics::Span;
 use coplan_syntax::ast::{
     self, Constraint, ConstraintKind, Expr, ExprKind, GraphItem, Overall, OverallKind, Pose,
 };
+use coplan_syntax::builtins;
+use serde::Serialize;
 
-use crate::Analysis;
+use crate::TaskIr;
 
 /// What a name names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub enum NameKind {
     /// A coordinate frame (declared in GRAPH, or the world).
     Frame,
@@ -48,7 +54,7 @@ impl NameKind {
 }
 
 /// One occurrence of a name.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Occurrence {
     /// What it names.
     pub kind: NameKind,
@@ -60,55 +66,11 @@ pub struct Occurrence {
     /// relation's GRAPH edge, a termination entry, the first use of a world
     /// frame that is not declared, the first use of a real variable).
     pub is_definition: bool,
-}
-
-/// All occurrences, in source order.
-#[derive(Debug, Default)]
-pub(crate) struct Index {
-    pub(crate) occurrences: Vec<Occurrence>,
-}
-
-/// DOF selectors and frame components an identifier inside an expression can be.
-const DOF_AND_COMPONENT_SELECTORS: &[&str] = &[
-    "TX", "TY", "TZ", "RX", "RY", "RZ", "ORIGIN", "X_VECTOR", "Y_VECTOR", "Z_VECTOR", "X_AXIS",
-    "Y_AXIS", "Z_AXIS", "XY_PLANE", "XZ_PLANE", "YZ_PLANE",
-];
-
-/// Sensor, real-time, measure and real functions (with their aliases), which
-/// semantic tokens show as functions.
-pub(crate) const FUNCTION_SELECTORS: &[&str] = &[
-    "FORCE",
-    "TORQUE",
-    "SPEED",
-    "ACCELERATION",
-    "DURATION",
-    "DIST",
-    "DISTANCE",
-    "ANGLE",
-    "CROSS",
-    "EXP",
-    "SQRT",
-    "SIN",
-    "COS",
-    "TAN",
-    "ACOS",
-    "ASIN",
-    "ATAN",
-    "LOG",
-    "exp",
-    "sqrt",
-    "sin",
-    "cos",
-    "tan",
-    "acos",
-    "asin",
-    "atan",
-    "log",
-];
-
-/// True for a built-in selector or function name.
-pub(crate) fn is_selector(name: &str) -> bool {
-    DOF_AND_COMPONENT_SELECTORS.contains(&name) || FUNCTION_SELECTORS.contains(&name)
+    /// Where the name it resolves to is defined (the span of the defining
+    /// occurrence; itself at a definition), for the kinds that are
+    /// [navigable](NameKind::is_navigable); `None` for built-ins and for
+    /// names without a definition.
+    pub definition: Option<Span>,
 }
 
 struct Builder<'a> {
@@ -117,112 +79,106 @@ struct Builder<'a> {
     out: Vec<Occurrence>,
 }
 
-impl Index {
-    pub(crate) fn build(analysis: &Analysis) -> Index {
-        let task = &analysis.parse.ast;
-        let mut b = Builder {
-            frames: HashSet::new(),
-            relations: HashSet::new(),
-            out: Vec::new(),
-        };
-        if let Some(ir) = &analysis.ir {
-            for f in &ir.frames {
-                b.frames.insert(f.name.as_str());
-            }
+/// Every name occurrence of `task` in source order, each with the definition
+/// it resolves to. `ir` (when semantic analysis ran) adds the frames it knows
+/// beyond the declarations, such as the world used only as a qualifier.
+pub fn occurrences(task: &ast::Task, ir: Option<&TaskIr>) -> Vec<Occurrence> {
+    let mut b = Builder {
+        frames: HashSet::new(),
+        relations: HashSet::new(),
+        out: Vec::new(),
+    };
+    if let Some(ir) = ir {
+        for f in &ir.frames {
+            b.frames.insert(f.name.as_str());
         }
-        if let Some(n) = &task.name {
-            b.push(NameKind::Task, n, true);
-        }
-        if let Some(n) = &task.environment {
-            b.push(NameKind::Environment, n, true);
-        }
-        if let Some(graph) = &task.graph {
-            for item in &graph.items {
-                match item {
-                    GraphItem::Frames(decl) => {
-                        for n in &decl.names {
-                            b.frames.insert(n.text.as_str());
-                            b.push(NameKind::Frame, n, true);
-                        }
+    }
+    if let Some(n) = &task.name {
+        b.push(NameKind::Task, n, true);
+    }
+    if let Some(n) = &task.environment {
+        b.push(NameKind::Environment, n, true);
+    }
+    if let Some(graph) = &task.graph {
+        for item in &graph.items {
+            match item {
+                GraphItem::Frames(decl) => {
+                    for n in &decl.names {
+                        b.frames.insert(n.text.as_str());
+                        b.push(NameKind::Frame, n, true);
                     }
-                    GraphItem::Edge(e) => {
-                        b.relations.insert(e.name.text.as_str());
-                        b.frames.insert(e.source.text.as_str());
-                        b.frames.insert(e.target.text.as_str());
-                        b.push(NameKind::Relation, &e.name, true);
-                        b.push(NameKind::Frame, &e.source, false);
-                        b.push(NameKind::Frame, &e.target, false);
-                    }
+                }
+                GraphItem::Edge(e) => {
+                    b.relations.insert(e.name.text.as_str());
+                    b.frames.insert(e.source.text.as_str());
+                    b.frames.insert(e.target.text.as_str());
+                    b.push(NameKind::Relation, &e.name, true);
+                    b.push(NameKind::Frame, &e.source, false);
+                    b.push(NameKind::Frame, &e.target, false);
                 }
             }
         }
-        if let Some(rels) = &task.relations {
-            for r in &rels.items {
-                b.push(NameKind::Relation, &r.name, false);
-                if let Some(c) = &r.body {
-                    b.constraint(c);
-                }
-                if let Some(t) = &r.termination {
-                    for item in &t.items {
-                        b.push(NameKind::SingleTermination, &item.name, true);
-                        if let Some(c) = &item.body {
-                            b.constraint(c);
-                        }
-                    }
-                }
-            }
-        }
-        if let Some(g) = &task.global_constraint {
-            if let Some(c) = &g.body {
+    }
+    if let Some(rels) = &task.relations {
+        for r in &rels.items {
+            b.push(NameKind::Relation, &r.name, false);
+            if let Some(c) = &r.body {
                 b.constraint(c);
             }
-        }
-        if let Some(tc) = &task.termination_conditions {
-            for item in &tc.items {
-                b.push(NameKind::OverallTermination, &item.name, true);
-                if let Some(o) = &item.body {
-                    b.overall(o);
+            if let Some(t) = &r.termination {
+                for item in &t.items {
+                    b.push(NameKind::SingleTermination, &item.name, true);
+                    if let Some(c) = &item.body {
+                        b.constraint(c);
+                    }
                 }
             }
         }
-        let mut out = b.out;
-        out.sort_by_key(|o| (o.span.start, o.span.end));
-        // A name that is used but never declared (the world, a real
-        // variable) is defined at its first occurrence.
-        let mut defined: HashSet<(NameKind, String)> = out
-            .iter()
-            .filter(|o| o.is_definition)
-            .map(|o| (o.kind, o.name.clone()))
-            .collect();
-        for o in &mut out {
-            if matches!(o.kind, NameKind::Frame | NameKind::Variable)
-                && defined.insert((o.kind, o.name.clone()))
-            {
-                o.is_definition = true;
+    }
+    if let Some(g) = &task.global_constraint {
+        if let Some(c) = &g.body {
+            b.constraint(c);
+        }
+    }
+    if let Some(tc) = &task.termination_conditions {
+        for item in &tc.items {
+            b.push(NameKind::OverallTermination, &item.name, true);
+            if let Some(o) = &item.body {
+                b.overall(o);
             }
         }
-        Index { occurrences: out }
     }
-
-    /// The occurrence under `offset` (the end of a name counts, for cursors
-    /// just after it).
-    pub(crate) fn at(&self, offset: usize) -> Option<&Occurrence> {
-        let inside = self
-            .occurrences
-            .iter()
-            .find(|o| o.span.start <= offset && offset < o.span.end);
-        inside.or_else(|| self.occurrences.iter().find(|o| o.span.end == offset))
+    let mut out = b.out;
+    out.sort_by_key(|o| (o.span.start, o.span.end));
+    // A name that is used but never declared (the world, a real
+    // variable) is defined at its first occurrence.
+    let mut defined: HashSet<(NameKind, String)> = out
+        .iter()
+        .filter(|o| o.is_definition)
+        .map(|o| (o.kind, o.name.clone()))
+        .collect();
+    for o in &mut out {
+        if matches!(o.kind, NameKind::Frame | NameKind::Variable)
+            && defined.insert((o.kind, o.name.clone()))
+        {
+            o.is_definition = true;
+        }
     }
+    link_definitions(&mut out);
+    out
+}
 
-    /// Every occurrence of the same name and kind.
-    pub(crate) fn all_of<'s>(
-        &'s self,
-        kind: NameKind,
-        name: &'s str,
-    ) -> impl Iterator<Item = &'s Occurrence> + 's {
-        self.occurrences
-            .iter()
-            .filter(move |o| o.kind == kind && o.name == name)
+/// Sets every navigable occurrence's `definition` to the span of the
+/// defining occurrence of the same kind and name.
+fn link_definitions(out: &mut [Occurrence]) {
+    let definitions: HashMap<(NameKind, String), Span> = out
+        .iter()
+        .filter(|o| o.is_definition && o.kind.is_navigable())
+        .map(|o| ((o.kind, o.name.clone()), o.span))
+        .rev()
+        .collect();
+    for o in out.iter_mut().filter(|o| o.kind.is_navigable()) {
+        o.definition = definitions.get(&(o.kind, o.name.clone())).copied();
     }
 }
 
@@ -236,6 +192,7 @@ impl<'a> Builder<'a> {
             name: ident.text.clone(),
             span: ident.span,
             is_definition,
+            definition: None,
         });
     }
 
@@ -289,7 +246,7 @@ impl<'a> Builder<'a> {
         match &e.kind {
             ExprKind::Name(ident) => {
                 let name = ident.text.as_str();
-                let kind = if is_selector(name) {
+                let kind = if builtins::builtin_named(name).is_some() {
                     NameKind::Selector
                 } else if name == "t" {
                     NameKind::Time
@@ -349,5 +306,31 @@ impl<'a> Builder<'a> {
             }
             OverallKind::End | OverallKind::Missing => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_use_resolves_to_its_definition() {
+        let text = "TASK: T\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\nRELATIONS:\n  Transport : DIST(Block.ORIGIN, Welt.ORIGIN) < h\n";
+        let parse = coplan_syntax::parse(text);
+        let all = occurrences(&parse.ast, None);
+        let block_decl = text.find("Block").unwrap();
+        let edge = text.find("Transport").unwrap();
+        for o in &all {
+            match (o.kind, o.name.as_str()) {
+                (NameKind::Frame, "Block") => {
+                    assert_eq!(o.definition.map(|d| d.start), Some(block_decl))
+                }
+                (NameKind::Relation, _) => assert_eq!(o.definition.map(|d| d.start), Some(edge)),
+                (NameKind::Variable, "h") => assert_eq!(o.definition, Some(o.span)),
+                (NameKind::Selector, _) => assert_eq!(o.definition, None),
+                _ => {}
+            }
+        }
+        assert_eq!(all.iter().filter(|o| o.kind == NameKind::Frame).count(), 5);
     }
 }

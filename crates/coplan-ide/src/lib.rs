@@ -10,9 +10,10 @@
 //!
 //! A [`Document`] is one analysed version of a task text: the text, its
 //! [`LineIndex`], the [`Analysis`] of `check` (syntax, then semantics against
-//! the task's cell found through the CLI's search path) and an index of every
-//! name occurrence (frames, relations, termination conditions, real
-//! variables, selectors and keywords).
+//! the task's cell found through the CLI's search path) and the index of
+//! every name occurrence that semantic analysis resolved
+//! ([`coplan_sema::occurrences`]). Keywords, selectors, functions and units
+//! come from the vocabulary table [`coplan_syntax::builtins`].
 
 mod actions;
 mod complete;
@@ -29,7 +30,7 @@ use std::path::Path;
 use coplan_diagnostics::{Diagnostic, LineIndex, Span};
 use coplan_world::CellSearchPath;
 
-use crate::Analysis;
+use coplan_driver::Analysis;
 
 pub use actions::{CodeAction, CodeLens, LensCommand, code_actions, code_lenses};
 pub use complete::{CompletionItem, CompletionKind, completions};
@@ -76,7 +77,7 @@ impl Document {
     /// ENVIRONMENT, exactly as `coplanc check` does.
     pub fn new(text: impl Into<String>, path: Option<&Path>, search: &CellSearchPath) -> Document {
         let text = text.into();
-        let analysis = crate::check_source_at(&text, path, search);
+        let analysis = coplan_driver::check_source_at(&text, path, search);
         let line_index = LineIndex::new(&text);
         let index = symbols::Index::build(&analysis);
         let tokens = tokens::lex(&text, &analysis);
@@ -128,7 +129,7 @@ impl Document {
 /// the whole text, none when it is already formatted; `Err` when the text
 /// has syntax errors.
 pub fn format(doc: &Document) -> Result<Vec<TextEdit>, coplan_syntax::format::FormatError> {
-    let formatted = crate::format_source(&doc.text)?;
+    let formatted = coplan_driver::format_source(&doc.text)?;
     if formatted == doc.text {
         return Ok(Vec::new());
     }
