@@ -14,8 +14,14 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     ("coplan-robot", &["coplan-values"]),
     ("coplan-plan", &["coplan-values"]),
-    ("coplan-world", &["coplan-values", "coplan-robot", "coplan-plan"]),
-    ("coplan-sema", &["coplan-values", "coplan-syntax", "coplan-diagnostics"]),
+    (
+        "coplan-world",
+        &["coplan-values", "coplan-robot", "coplan-plan"],
+    ),
+    (
+        "coplan-sema",
+        &["coplan-values", "coplan-syntax", "coplan-diagnostics"],
+    ),
     ("coplan-time", &["coplan-values", "coplan-robot"]),
     ("coplan-codegen", &["coplan-values"]),
     (

@@ -218,9 +218,9 @@ fn main() {
                 };
                 let qb = Config::from_isometry(&rim.pose(&d, tb), tb);
                 let goal = GoalSpace::at_time(tb)
-                    .with(Coordinate::Pose(Dof::X), qb.pose[0])
-                    .with(Coordinate::Pose(Dof::Y), qb.pose[1])
-                    .with(Coordinate::Pose(Dof::Z), qb.pose[2]);
+                    .with(Coordinate::Pose(Dof::Tx), qb.pose[0])
+                    .with(Coordinate::Pose(Dof::Ty), qb.pose[1])
+                    .with(Coordinate::Pose(Dof::Tz), qb.pose[2]);
                 for (name, g) in [("position", goal), ("t only", GoalSpace::at_time(tb))] {
                     let (path, stats) = local_plan(
                         &space,

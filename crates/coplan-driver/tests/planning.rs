@@ -101,12 +101,12 @@ fn every_seed_task_becomes_a_planning_problem() {
     }
     let t = task_of(&text("transport")).unwrap();
     // TZ = 1027, RX = 0, RY = 0 fix their DOF (seed 6.6.6)
-    assert_eq!(t.problem.space.fixed[Dof::Z.index()], Some(1.027));
+    assert_eq!(t.problem.space.fixed[Dof::Tz.index()], Some(1.027));
     assert_eq!(t.problem.space.fixed[Dof::Rx.index()], Some(0.0));
     assert_eq!(t.problem.space.fixed[Dof::Ry.index()], Some(0.0));
-    assert_eq!(t.problem.space.fixed[Dof::X.index()], None);
+    assert_eq!(t.problem.space.fixed[Dof::Tx.index()], None);
     assert_eq!(
-        t.problem.goal.values[Coordinate::Pose(Dof::Y).index()],
+        t.problem.goal.values[Coordinate::Pose(Dof::Ty).index()],
         Some(0.9)
     );
 }

@@ -1258,7 +1258,7 @@ mod tests {
             (-pi, pi),
             (-pi, pi),
         ])
-        .fix(Dof::Z, 0.5)
+        .fix(Dof::Tz, 0.5)
         .fix(Dof::Rx, 0.0)
         .fix(Dof::Ry, 0.0)
         .with_time_independent(true);

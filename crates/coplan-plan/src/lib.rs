@@ -129,7 +129,7 @@
 //!
 //! // The task: TRANSPORT-like, TZ and RX, RY fixed by value constraints.
 //! let space = StateSpace::new([(-1.0, 1.0), (-1.0, 1.0), (0.5, 1.5), (-3.1, 3.1), (-3.1, 3.1), (-3.1, 3.1)])
-//!     .fix(Dof::Z, 1.027).fix(Dof::Rx, 0.0).fix(Dof::Ry, 0.0);
+//!     .fix(Dof::Tz, 1.027).fix(Dof::Rx, 0.0).fix(Dof::Ry, 0.0);
 //! let start = Config::new([0.094, -0.112, 1.027, 0.0, 0.0, 0.0], 0.0);
 //! let goal = GoalSpace::configuration(&Config::new([0.094, 0.9, 1.027, 0.0, 0.0, 0.0], 1.0));
 //! let problem = Problem { space, start, goal, states: (0..16).map(KinematicStateIndex).collect() };

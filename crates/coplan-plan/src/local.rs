@@ -33,7 +33,7 @@
 //!
 //! Time never runs against the run's [`TimeDirection`].
 
-use nalgebra::{Rotation3, Unit, Vector3};
+use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
 
 use crate::ctx::{Ctx, Stop};
 use crate::goal::GoalSpace;
@@ -864,7 +864,7 @@ pub fn gamma_goal(delta: f64, beta: f64) -> f64 {
 /// (both equivalent triples are considered).
 pub fn nearest_rpy(r: &Rotation3<f64>, reference: [f64; 3]) -> [f64; 3] {
     use std::f64::consts::{PI, TAU};
-    let (a, b, c) = r.euler_angles();
+    let (a, b, c) = coplan_values::rpy_from_rotation(&UnitQuaternion::from_rotation_matrix(r));
     let unwrap = |v: f64, refv: f64| v + TAU * ((refv - v) / TAU).round();
     let cands = [[a, b, c], [a + PI, PI - b, c + PI]];
     let mut best = [0.0; 3];

@@ -750,7 +750,7 @@ mod tests {
             (0.0, 0.0),
             (0.0, 0.0),
         ])
-        .fix(Dof::Z, 0.0)
+        .fix(Dof::Tz, 0.0)
         .fix(Dof::Rx, 0.0)
         .fix(Dof::Ry, 0.0)
         .fix(Dof::Rz, 0.0)

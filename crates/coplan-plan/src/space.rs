@@ -11,9 +11,8 @@
 //! # Rotation parameterisation
 //!
 //! `rx, ry, rz` are fixed-axis roll–pitch–yaw angles: the object's rotation
-//! is `R = Rz(rz) · Ry(ry) · Rx(rx)` (nalgebra's
-//! `Rotation3::from_euler_angles(rx, ry, rz)`), the convention of the
-//! language's pose literals and of `coplan-world`. The planner treats the
+//! is `R = Rz(rz) · Ry(ry) · Rx(rx)`, the Paul convention of the language's
+//! pose literals, converted by [`coplan_values::pose`] alone. The planner treats the
 //! three angles as coordinates (straight interpolation, component
 //! distances as in seed 6.6.3) and leaves them unwrapped; only the rotational
 //! sliding step of appendix D composes rotations on SO(3) and converts back to
@@ -28,7 +27,8 @@
 //! [`StateSpace::time_scale_m`]. The guard layer is *not* measured in this
 //! metric but by the world ([`crate::MotionValidator`]).
 
-use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use coplan_values::{dofs_from_pose, pose_from_dofs};
+use nalgebra::{Isometry3, Rotation3, Vector3};
 use serde::Serialize;
 
 /// Number of object-pose DOF.
@@ -39,37 +39,9 @@ pub const COORDS: usize = 7;
 pub const TIME: usize = 6;
 
 /// One DOF of the object pose (world_from_object), in the order of the
-/// language's pose literal `(x, y, z, rx, ry, rz)`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-pub enum Dof {
-    /// Translation along world x, metres.
-    X,
-    /// Translation along world y, metres.
-    Y,
-    /// Translation along world z, metres.
-    Z,
-    /// Roll about world x, radians.
-    Rx,
-    /// Pitch about world y, radians.
-    Ry,
-    /// Yaw about world z, radians.
-    Rz,
-}
-
-impl Dof {
-    /// All six DOF in coordinate order.
-    pub const ALL: [Dof; POSE_DOF] = [Dof::X, Dof::Y, Dof::Z, Dof::Rx, Dof::Ry, Dof::Rz];
-
-    /// Coordinate index (0..6).
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// Whether the DOF is rotational.
-    pub fn is_rotational(self) -> bool {
-        matches!(self, Dof::Rx | Dof::Ry | Dof::Rz)
-    }
-}
+/// language's pose literal `(x, y, z, rx, ry, rz)`: translations in metres,
+/// rotations in radians.
+pub use coplan_values::Dof;
 
 /// A coordinate of a configuration: a pose DOF or the formal time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -112,9 +84,7 @@ impl Config {
 
     /// A configuration from a world_from_object isometry and a formal time.
     pub fn from_isometry(world_from_object: &Isometry3<f64>, t: f64) -> Self {
-        let tr = world_from_object.translation.vector;
-        let (rx, ry, rz) = world_from_object.rotation.euler_angles();
-        Self::new([tr.x, tr.y, tr.z, rx, ry, rz], t)
+        Self::new(dofs_from_pose(world_from_object), t)
     }
 
     /// Coordinate `i` (0..7; 6 is time).
@@ -148,10 +118,7 @@ impl Config {
 
     /// The object pose as world_from_object.
     pub fn isometry(&self) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::from(self.translation_m()),
-            UnitQuaternion::from_euler_angles(self.pose[3], self.pose[4], self.pose[5]),
-        )
+        pose_from_dofs(&self.pose)
     }
 
     /// The point at fraction `lambda` of the straight line from `self` to `other`

@@ -71,7 +71,7 @@ fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
 #[test]
 fn goal_space_at_time_one_and_ablations() {
     let (mut problem, mut world) = wall_problem();
-    problem.goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::X), 2.0);
+    problem.goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Tx), 2.0);
     let variants = [
         opts(),
         PlannerOptions {
@@ -390,8 +390,8 @@ fn enclosed_goal(states: usize) -> ([Vec<Capsule>; 2], Problem) {
         space: plane_space(0.1),
         start: xy(0.0, 0.0, 0.0),
         goal: GoalSpace::at_time(1.0)
-            .with(Coordinate::Pose(Dof::X), 2.0)
-            .with(Coordinate::Pose(Dof::Y), 0.0),
+            .with(Coordinate::Pose(Dof::Tx), 2.0)
+            .with(Coordinate::Pose(Dof::Ty), 0.0),
         states: (0..states).map(KinematicStateIndex).collect(),
     };
     ([enclosed, vec![wall]], problem)
@@ -537,7 +537,7 @@ fn states_are_worked_by_their_start_repulsion() {
 fn range_constraints_reject_and_repel() {
     let (mut problem, mut world) = wall_problem();
     problem.space = problem.space.with_range(RangeConstraint {
-        coordinate: Coordinate::Pose(Dof::Y),
+        coordinate: Coordinate::Pose(Dof::Ty),
         lower: None,
         upper: Some(1.2),
     });

@@ -134,7 +134,7 @@ fn continued_slides_follow_a_wall_with_fewer_checks() {
     let wall = Capsule::new([-0.3, 0.8], [1.2, 1.3], 0.05);
     let mut world = PointWorld::new(vec![wall]);
     let start = xy(0.1, 0.0, 0.0);
-    let goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Y), 2.0);
+    let goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Ty), 2.0);
     let seed_only = PlannerOptions {
         slide_continuation: false,
         ..opts(0.01)
@@ -191,7 +191,7 @@ fn abb32_goal_space_reached_by_sliding_where_goal_configuration_is_not() {
         "a goal configuration must not be reached"
     );
 
-    let goal_space = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Y), 2.0);
+    let goal_space = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Ty), 2.0);
     let p = run(&mut world, &space, &o, start, goal_space);
     assert_eq!(
         p.outcome,
@@ -270,7 +270,7 @@ fn component_slides_do_not_creep_along_a_wall_across_the_way() {
 #[test]
 fn value_and_range_constraints_hold_along_local_paths() {
     let space = plane_space(0.01).with_range(RangeConstraint {
-        coordinate: Coordinate::Pose(Dof::Y),
+        coordinate: Coordinate::Pose(Dof::Ty),
         lower: Some(-0.2),
         upper: Some(0.35),
     });

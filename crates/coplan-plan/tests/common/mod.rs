@@ -104,7 +104,7 @@ pub fn plane_space(time_scale_m: f64) -> StateSpace {
         (0.0, 0.0),
         (0.0, 0.0),
     ])
-    .fix(Dof::Z, 0.0)
+    .fix(Dof::Tz, 0.0)
     .fix(Dof::Rx, 0.0)
     .fix(Dof::Ry, 0.0)
     .fix(Dof::Rz, 0.0)
