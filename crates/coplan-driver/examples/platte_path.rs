@@ -197,7 +197,7 @@ fn main() {
             println!("state {}", task.state_name(k));
             let mut opts = task.default_options();
             if let Ok(v) = std::env::var("REP") {
-                opts.repulsion_weight = v.parse().unwrap();
+                opts.local.repulsion_weight = v.parse().unwrap();
             }
             let mut space = task.problem.space.clone();
             if let Ok(v) = std::env::var("ROT") {

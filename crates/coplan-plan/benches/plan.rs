@@ -14,7 +14,10 @@ use slot::*;
 
 fn options() -> PlannerOptions {
     PlannerOptions {
-        d_schutz_m: 0.02,
+        local: LocalOptions {
+            d_schutz_m: 0.02,
+            ..LocalOptions::default()
+        },
         termination: Termination::checks(5_000_000),
         ..PlannerOptions::default()
     }
@@ -29,7 +32,10 @@ fn bench(c: &mut Criterion) {
             "slot_4dof_goal_configurations",
             false,
             PlannerOptions {
-                goal_mode: GoalMode::Configurations,
+                global: GlobalOptions {
+                    goal_mode: GoalMode::Configurations,
+                    ..options().global
+                },
                 ..options()
             },
         ),
@@ -37,7 +43,10 @@ fn bench(c: &mut Criterion) {
             "slot_4dof_fixed_weighting",
             false,
             PlannerOptions {
-                weighting: Weighting::Fixed(1.0),
+                local: LocalOptions {
+                    weighting: Weighting::Fixed(1.0),
+                    ..options().local
+                },
                 ..options()
             },
         ),
@@ -45,7 +54,10 @@ fn bench(c: &mut Criterion) {
             "slot_4dof_no_sliding",
             false,
             PlannerOptions {
-                sliding: false,
+                local: LocalOptions {
+                    sliding: false,
+                    ..options().local
+                },
                 ..options()
             },
         ),
@@ -53,7 +65,10 @@ fn bench(c: &mut Criterion) {
             "slot_4dof_no_post_processing",
             false,
             PlannerOptions {
-                post_process: false,
+                simplification: SimplificationOptions {
+                    post_process: false,
+                    ..options().simplification
+                },
                 ..options()
             },
         ),

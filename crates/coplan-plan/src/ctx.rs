@@ -112,7 +112,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
 
     /// Whether the step `a → b` keeps the guard layer (`d_max < d_schutz`).
     pub fn guard_ok(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> bool {
-        self.displacement(a, b, state) < self.opts.d_schutz_m
+        self.displacement(a, b, state) < self.opts.local.d_schutz_m
     }
 
     /// Seed 6.6.2: scale the step `from → to` by `f = k · d_schutz / d_max`
@@ -128,11 +128,11 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         let mut q = *to;
         for _ in 0..24 {
             let d = self.displacement(from, &q, state);
-            if d < self.opts.d_schutz_m {
+            if d < self.opts.local.d_schutz_m {
                 return Some(q);
             }
             let f = if d.is_finite() {
-                self.opts.step_scale_k * self.opts.d_schutz_m / d
+                self.opts.local.step_scale_k * self.opts.local.d_schutz_m / d
             } else {
                 0.5
             };
@@ -176,7 +176,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         }
         grad.clear();
         grad.resize(coords.len(), 0.0);
-        let w = self.opts.repulsion_weight;
+        let w = self.opts.local.repulsion_weight;
         let mut rep = 0.0;
         for (j, &s) in self.joints.iter().enumerate() {
             if !(s > 0.0 && s < 1.0) {
@@ -191,7 +191,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             }
         }
         rep *= w;
-        if let Some(rp) = self.opts.range_potential {
+        if let Some(rp) = self.opts.local.range_potential {
             for r in &self.space.ranges {
                 let c = r.coordinate.index();
                 let v = q.coord(c);
@@ -251,8 +251,8 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             // that a centred joint contributes nothing.
             rep += 1.0 / (s * (1.0 - s)) - 4.0;
         }
-        rep *= self.opts.repulsion_weight;
-        if let Some(rp) = self.opts.range_potential {
+        rep *= self.opts.local.repulsion_weight;
+        if let Some(rp) = self.opts.local.range_potential {
             for r in &self.space.ranges {
                 let v = q.coord(r.coordinate.index());
                 for margin in [r.lower.map(|l| v - l), r.upper.map(|u| u - v)]

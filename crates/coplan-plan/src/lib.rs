@@ -24,9 +24,9 @@
 //! | 6.7.1–6.7.2 | start→goal, goal→start, random intermediate goal spaces (rotations freed), `N` nearest, components inside goal spaces (Abb. 39/40), time monotonicity | [`global`] |
 //! | 6.7.3 | one graph per admissible composite kinematic state, worked quasi-parallel | [`global`] |
 //! | 6.8 | the figures: time, intermediate goal spaces, checks | [`PlanStats`] |
-//! | — | shortcut post-processing (halving, then random shortcuts by arc length) keeping guard layer, joint margins and time monotonicity | [`shortcut`](crate::PlannerOptions::post_process) |
-//! | — | component slides: the colliding step with coordinate groups dropped when no side step is free | [`local`] ([`PlannerOptions::component_slides`]) |
-//! | — | intermediate goal spaces near dead ends and meeting points, state shares by START's repulsion | [`global`] ([`PlannerOptions::near_dead_end_m`], [`PlannerOptions::near_meeting_share`], [`PlannerOptions::state_share_exponent`]) |
+//! | — | shortcut post-processing (halving, then random shortcuts by arc length) keeping guard layer, joint margins and time monotonicity | [`shortcut`](crate::SimplificationOptions::post_process) |
+//! | — | component slides: the colliding step with coordinate groups dropped when no side step is free | [`local`] ([`LocalOptions::component_slides`]) |
+//! | — | intermediate goal spaces near dead ends and meeting points, state shares by START's repulsion | [`global`] ([`GlobalOptions::near_dead_end_m`], [`GlobalOptions::near_meeting_share`], [`GlobalOptions::state_share_exponent`]) |
 //!
 //! Ablations ([`PlannerOptions`]): [`GoalMode::Configurations`] (intermediate
 //! goal configurations instead of spaces), [`Weighting::Fixed`], `sliding:
@@ -154,7 +154,10 @@ pub mod world;
 pub use global::{local_plan, plan};
 pub use goal::GoalSpace;
 pub use local::{LocalOutcome, LocalPath, TimeDirection};
-pub use options::{GoalMode, PlannerOptions, RangePotential, Termination, Weighting};
+pub use options::{
+    GlobalOptions, GoalMode, LocalOptions, MAX_SPLIT_DEPTH, PlannerOptions, RangePotential,
+    SimplificationOptions, Termination, Weighting,
+};
 pub use result::{Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
 pub use space::{
     COORDS, Config, Coordinate, Dof, KinematicStateIndex, POSE_DOF, RangeConstraint, StateSpace,

@@ -167,10 +167,10 @@ pub struct PlanStats {
     /// Sliding steps taken.
     pub sliding_steps: u64,
     /// Of the sliding steps, those that dropped coordinate groups of the
-    /// colliding step ([`crate::PlannerOptions::component_slides`]).
+    /// colliding step ([`crate::LocalOptions::component_slides`]).
     pub component_slides: u64,
     /// Of the sliding steps, those that repeated the last sliding step
-    /// ([`crate::PlannerOptions::slide_continuation`]).
+    /// ([`crate::LocalOptions::slide_continuation`]).
     pub continued_slides: u64,
     /// Chains of continued slides given up because the seed's sliding had
     /// no free side step where they ended (the run went back to where the
@@ -179,15 +179,15 @@ pub struct PlanStats {
     /// Intermediate goal spaces generated (all kinematic states).
     pub intermediate_goal_spaces: u64,
     /// Failed connections of two components inside one goal space (the
-    /// meeting points of [`crate::PlannerOptions::near_meeting_share`]).
+    /// meeting points of [`crate::GlobalOptions::near_meeting_share`]).
     pub meeting_points: u64,
     /// Turning connections tried after a failed connection inside a goal
-    /// space ([`crate::PlannerOptions::turning_connections`]).
+    /// space ([`crate::GlobalOptions::turning_connections`]).
     pub turning_connections: u64,
     /// Of those, the ones that joined the two components.
     pub turning_connections_joined: u64,
     /// Turning reaches tried after a dead end mostly a rotation away from
-    /// its goal space ([`crate::PlannerOptions::turning_reaches`]).
+    /// its goal space ([`crate::GlobalOptions::turning_reaches`]).
     pub turning_reaches: u64,
     /// Of those, the ones that arrived in the goal space.
     pub turning_reaches_arrived: u64,
@@ -201,7 +201,7 @@ pub struct PlanStats {
     /// Admissible composite kinematic states worked on.
     pub admissible_states: Vec<KinematicStateIndex>,
     /// Per admissible state (same order): the share of the local-planner
-    /// runs its graph gets ([`crate::PlannerOptions::state_share_exponent`]).
+    /// runs its graph gets ([`crate::GlobalOptions::state_share_exponent`]).
     pub state_shares: Vec<f64>,
     /// Per admissible state (same order): the turns its graph was worked
     /// (one local-planner run each, the last perhaps cut short).
@@ -232,7 +232,8 @@ pub struct PlanResult<R> {
 }
 
 impl Problem {
-    /// Checks the problem for contradictions that need no world query.
+    /// Checks the problem for contradictions that need no world query, and
+    /// its space ([`StateSpace::validate`]).
     pub fn validate(&self) -> Result<(), ProblemError> {
         if self.states.is_empty() {
             return Err(ProblemError::NoKinematicStates);
@@ -295,6 +296,6 @@ impl Problem {
             }
         }
         debug_assert_eq!(self.goal.values.len(), COORDS);
-        Ok(())
+        self.space.validate()
     }
 }

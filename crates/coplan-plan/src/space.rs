@@ -31,6 +31,8 @@ use coplan_values::{dofs_from_pose, pose_from_dofs};
 use nalgebra::{Isometry3, Rotation3, Vector3};
 use serde::Serialize;
 
+use crate::result::ProblemError;
+
 /// Number of object-pose DOF.
 pub const POSE_DOF: usize = 6;
 /// Number of coordinates of a configuration (pose DOF plus formal time).
@@ -141,7 +143,7 @@ impl Config {
 ///
 /// Steps into configurations outside the range are rejected before the
 /// validity check, as if they collided; with
-/// [`crate::PlannerOptions::range_potential`] the constraint also enters the
+/// [`crate::LocalOptions::range_potential`] the constraint also enters the
 /// repulsive potential (seed 6.9).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RangeConstraint {
@@ -270,6 +272,31 @@ impl StateSpace {
     /// Whether `q` satisfies every range constraint.
     pub fn in_ranges(&self, q: &Config) -> bool {
         self.ranges.iter().all(|r| r.holds(q))
+    }
+
+    /// Checks the metric scales (`> 0`, finite) and the sampling box (finite,
+    /// lower ≤ upper).
+    pub fn validate(&self) -> Result<(), ProblemError> {
+        for (name, v) in [
+            ("rotation_scale_m_per_rad", self.rotation_scale_m_per_rad),
+            ("time_scale_m", self.time_scale_m),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(ProblemError::InvalidOption {
+                    name,
+                    value: v,
+                    expected: "> 0 and finite",
+                });
+            }
+        }
+        for (lo, hi) in self.bounds {
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return Err(ProblemError::NonFinite {
+                    what: "bounds".into(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Copies the fixed values into `q`.

@@ -14,7 +14,10 @@ const D: f64 = 0.02;
 
 fn opts() -> PlannerOptions {
     PlannerOptions {
-        d_schutz_m: D,
+        local: LocalOptions {
+            d_schutz_m: D,
+            ..LocalOptions::default()
+        },
         termination: Termination::checks(400_000),
         ..PlannerOptions::default()
     }
@@ -75,19 +78,31 @@ fn goal_space_at_time_one_and_ablations() {
     let variants = [
         opts(),
         PlannerOptions {
-            goal_mode: GoalMode::Configurations,
+            global: GlobalOptions {
+                goal_mode: GoalMode::Configurations,
+                ..opts().global
+            },
             ..opts()
         },
         PlannerOptions {
-            weighting: Weighting::Fixed(1.0),
+            local: LocalOptions {
+                weighting: Weighting::Fixed(1.0),
+                ..opts().local
+            },
             ..opts()
         },
         PlannerOptions {
-            sliding: false,
+            local: LocalOptions {
+                sliding: false,
+                ..opts().local
+            },
             ..opts()
         },
         PlannerOptions {
-            post_process: false,
+            simplification: SimplificationOptions {
+                post_process: false,
+                ..opts().simplification
+            },
             ..opts()
         },
     ];
@@ -96,7 +111,7 @@ fn goal_space_at_time_one_and_ablations() {
         assert_eq!(r.status, PlanStatus::Solved, "variant {i}: {:?}", r.status);
         let path = r.path.unwrap();
         assert_path_solves(&mut world, &problem, &path);
-        if !o.post_process {
+        if !o.simplification.post_process {
             assert_eq!(r.stats.path_length_m, r.stats.raw_path_length_m);
         }
     }
@@ -112,13 +127,19 @@ fn shortcuts_must_gain_their_share() {
     let (problem, mut world) = wall_problem();
     let run = |world: &mut _, gain: f64| {
         let o = PlannerOptions {
-            shortcut_min_gain: gain,
+            simplification: SimplificationOptions {
+                shortcut_min_gain: gain,
+                ..opts().simplification
+            },
             ..opts()
         };
         plan(&problem, world, &o, 5, &no_cancel()).unwrap()
     };
     let every = run(&mut world, 0.0);
-    let default = run(&mut world, PlannerOptions::default().shortcut_min_gain);
+    let default = run(
+        &mut world,
+        PlannerOptions::default().simplification.shortcut_min_gain,
+    );
     let none = run(&mut world, 0.99);
     for r in [&every, &default, &none] {
         assert_eq!(r.status, PlanStatus::Solved);
@@ -144,8 +165,11 @@ fn halving_and_random_shortcuts_each_shorten_the_path() {
     let (problem, mut world) = wall_problem();
     let run = |world: &mut _, depth: usize, attempts: usize| {
         let o = PlannerOptions {
-            shortcut_split_depth: depth,
-            shortcut_attempts: attempts,
+            simplification: SimplificationOptions {
+                shortcut_split_depth: depth,
+                shortcut_attempts: attempts,
+                ..opts().simplification
+            },
             ..opts()
         };
         plan(&problem, world, &o, 5, &no_cancel()).unwrap()
@@ -313,7 +337,10 @@ fn problem_errors() {
     ));
     let (problem, _) = wall_problem();
     let o = PlannerOptions {
-        d_schutz_m: 0.0,
+        local: LocalOptions {
+            d_schutz_m: 0.0,
+            ..opts().local
+        },
         ..opts()
     };
     assert!(matches!(
@@ -334,38 +361,56 @@ fn problem_errors() {
     };
     for bad in [-0.1, 1.0, f64::NAN] {
         let o = PlannerOptions {
-            shortcut_min_gain: bad,
+            simplification: SimplificationOptions {
+                shortcut_min_gain: bad,
+                ..opts().simplification
+            },
             ..opts()
         };
         invalid(o, "shortcut_min_gain", &mut world);
     }
     for bad in [-0.01, 0.5, f64::NAN] {
         let o = PlannerOptions {
-            shortcut_joint_margin: bad,
+            simplification: SimplificationOptions {
+                shortcut_joint_margin: bad,
+                ..opts().simplification
+            },
             ..opts()
         };
         invalid(o, "shortcut_joint_margin", &mut world);
     }
     let o = PlannerOptions {
-        shortcut_split_depth: 33,
+        simplification: SimplificationOptions {
+            shortcut_split_depth: 33,
+            ..opts().simplification
+        },
         ..opts()
     };
     invalid(o, "shortcut_split_depth", &mut world);
     let o = PlannerOptions {
-        bisection_iterations: 31,
+        local: LocalOptions {
+            bisection_iterations: 31,
+            ..opts().local
+        },
         ..opts()
     };
     invalid(o, "bisection_iterations", &mut world);
     for bad in [-0.1, 1.5, f64::NAN] {
         let o = PlannerOptions {
-            near_meeting_share: bad,
+            global: GlobalOptions {
+                near_meeting_share: bad,
+                ..opts().global
+            },
             ..opts()
         };
         invalid(o, "near_meeting_share", &mut world);
     }
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
         let o = PlannerOptions {
-            state_share_exponent: bad,
+            global: GlobalOptions {
+                state_share_exponent: bad,
+                ..opts().global
+            },
             ..opts()
         };
         invalid(o, "state_share_exponent", &mut world);
@@ -459,7 +504,10 @@ fn plan_jointed(
         joint: joint.to_vec(),
     };
     let o = PlannerOptions {
-        state_share_exponent: exponent,
+        global: GlobalOptions {
+            state_share_exponent: exponent,
+            ..opts().global
+        },
         ..opts()
     };
     let r = plan(problem, &mut world, &o, 4, &no_cancel()).unwrap();
@@ -549,7 +597,10 @@ fn range_constraints_reject_and_repel() {
         }),
     ] {
         let o = PlannerOptions {
-            range_potential: rp,
+            local: LocalOptions {
+                range_potential: rp,
+                ..opts().local
+            },
             ..opts()
         };
         let r = plan(&problem, &mut world, &o, 11, &no_cancel()).unwrap();

@@ -11,7 +11,10 @@ const K0: KinematicStateIndex = KinematicStateIndex(0);
 
 fn opts(d_schutz_m: f64) -> PlannerOptions {
     PlannerOptions {
-        d_schutz_m,
+        local: LocalOptions {
+            d_schutz_m,
+            ..LocalOptions::default()
+        },
         ..PlannerOptions::default()
     }
 }
@@ -66,7 +69,10 @@ fn abb33_line_robots_saddle_fixed_fails_adaptive_passes() {
     assert!(saddle > 5.0 * rep(&s), "no saddle between start and goal");
 
     let fixed = PlannerOptions {
-        weighting: Weighting::Fixed(1.0),
+        local: LocalOptions {
+            weighting: Weighting::Fixed(1.0),
+            ..opts(0.02).local
+        },
         ..opts(0.02)
     };
     let p = run(&mut world, &space, &fixed, start, goal);
@@ -106,7 +112,10 @@ fn sliding_gets_around_an_oblique_wall() {
     let goal = GoalSpace::configuration(&xy(2.0, 0.0, 1.0));
 
     let no_slide = PlannerOptions {
-        sliding: false,
+        local: LocalOptions {
+            sliding: false,
+            ..opts(0.01).local
+        },
         ..opts(0.01)
     };
     let p = run(&mut world, &space, &no_slide, start, goal);
@@ -136,7 +145,10 @@ fn continued_slides_follow_a_wall_with_fewer_checks() {
     let start = xy(0.1, 0.0, 0.0);
     let goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Ty), 2.0);
     let seed_only = PlannerOptions {
-        slide_continuation: false,
+        local: LocalOptions {
+            slide_continuation: false,
+            ..opts(0.01).local
+        },
         ..opts(0.01)
     };
     let mut checks = Vec::new();
@@ -151,7 +163,7 @@ fn continued_slides_follow_a_wall_with_fewer_checks() {
             stats.sliding_steps
         );
         assert!(stats.continued_slides <= stats.sliding_steps);
-        if o.slide_continuation {
+        if o.local.slide_continuation {
             assert!(
                 stats.continued_slides > stats.sliding_steps / 2,
                 "{} of {} slides continued",
@@ -225,7 +237,10 @@ fn component_slides_climb_out_of_a_slot_narrower_than_a_step() {
     let goal = GoalSpace::configuration(&xy(1.0, 0.8, 1.0));
 
     let seed_only = PlannerOptions {
-        component_slides: false,
+        local: LocalOptions {
+            component_slides: false,
+            ..opts(0.01).local
+        },
         ..opts(0.01)
     };
     let p = run(&mut world, &space, &seed_only, start, goal);
@@ -255,7 +270,10 @@ fn component_slides_do_not_creep_along_a_wall_across_the_way() {
     let start = xy(0.0, 0.0, 0.0);
     let goal = GoalSpace::configuration(&xy(0.2, 2.0, 1.0));
     let seed_only = PlannerOptions {
-        component_slides: false,
+        local: LocalOptions {
+            component_slides: false,
+            ..opts(0.01).local
+        },
         ..opts(0.01)
     };
     let (a, _) = run_with_stats(&mut world, &space, &seed_only, start, goal);
@@ -286,7 +304,10 @@ fn value_and_range_constraints_hold_along_local_paths() {
         }),
     ] {
         let o = PlannerOptions {
-            range_potential: rp,
+            local: LocalOptions {
+                range_potential: rp,
+                ..opts(0.01).local
+            },
             ..opts(0.01)
         };
         let p = run(&mut world, &space, &o, start, goal);

@@ -13,7 +13,10 @@ use slot::*;
 
 fn opts() -> PlannerOptions {
     PlannerOptions {
-        d_schutz_m: 0.02,
+        local: LocalOptions {
+            d_schutz_m: 0.02,
+            ..LocalOptions::default()
+        },
         termination: Termination::checks(2_000_000),
         ..PlannerOptions::default()
     }

@@ -286,10 +286,9 @@ impl PlanningTask {
 
     /// Planner options for this task: the defaults with the cell's guard layer.
     pub fn default_options(&self) -> PlannerOptions {
-        PlannerOptions {
-            d_schutz_m: self.d_schutz_m,
-            ..PlannerOptions::default()
-        }
+        let mut options = PlannerOptions::default();
+        options.local.d_schutz_m = self.d_schutz_m;
+        options
     }
 
     /// Plans with `options` (its `d_schutz_m` should be the task's).

@@ -20,7 +20,7 @@ pub(super) fn new_intermediate<W: PlanningWorld>(
     };
     let mut found = None;
     let mut near_meeting = false;
-    for _ in 0..ctx.opts.sample_attempts.max(1) {
+    for _ in 0..ctx.opts.global.sample_attempts.max(1) {
         if let Some(stop) = ctx.interrupted() {
             return Some(stop);
         }
@@ -46,8 +46,8 @@ pub(super) fn new_intermediate<W: PlanningWorld>(
         // region, where an intermediate goal space helps (6.7.1, 6.7.2).
         // Once components met without connecting, `near_meeting_share` of
         // the samples lie near such a meeting point instead.
-        let r = ctx.opts.near_dead_end_m;
-        let share = ctx.opts.near_meeting_share;
+        let r = ctx.opts.global.near_dead_end_m;
+        let share = ctx.opts.global.near_meeting_share;
         near_meeting = r > 0.0 && share > 0.0 && !g.meetings.is_empty() && g.rng.random_bool(share);
         let centre = if near_meeting {
             let k = g.rng.random_range(0..g.meetings.len());
@@ -76,7 +76,7 @@ pub(super) fn new_intermediate<W: PlanningWorld>(
     }
     let q = found?;
     let mut goal = GoalSpace::configuration(&q);
-    if ctx.opts.goal_mode == GoalMode::Spaces {
+    if ctx.opts.global.goal_mode == GoalMode::Spaces {
         for dof in [Dof::Rx, Dof::Ry, Dof::Rz] {
             goal = goal.without(Coordinate::Pose(dof));
         }
@@ -106,7 +106,7 @@ pub(super) fn new_intermediate<W: PlanningWorld>(
         })
         .collect();
     near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    near.truncate(ctx.opts.nearest_n.max(1));
+    near.truncate(ctx.opts.global.nearest_n.max(1));
     // The task's goal space is always among them.
     if !near.iter().any(|&(_, s)| s == GOAL) {
         near.push((f64::INFINITY, GOAL));

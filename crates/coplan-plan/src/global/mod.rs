@@ -116,107 +116,6 @@ struct Graph {
 const START: usize = 0;
 const GOAL: usize = 1;
 
-/// Largest [`PlannerOptions::shortcut_split_depth`] (the halving recurses
-/// that deep at most).
-const MAX_SPLIT_DEPTH: usize = 32;
-
-fn check_options(o: &PlannerOptions) -> Result<(), ProblemError> {
-    let pos = |name, v: f64| {
-        if v > 0.0 && v.is_finite() {
-            Ok(())
-        } else {
-            Err(ProblemError::InvalidOption {
-                name,
-                value: v,
-                expected: "> 0 and finite",
-            })
-        }
-    };
-    pos("d_schutz_m", o.d_schutz_m)?;
-    pos("step_scale_k", o.step_scale_k)?;
-    if o.step_scale_k >= 1.0 {
-        return Err(ProblemError::InvalidOption {
-            name: "step_scale_k",
-            value: o.step_scale_k,
-            expected: "< 1",
-        });
-    }
-    if !(o.shortcut_min_gain >= 0.0 && o.shortcut_min_gain < 1.0) {
-        return Err(ProblemError::InvalidOption {
-            name: "shortcut_min_gain",
-            value: o.shortcut_min_gain,
-            expected: "in [0, 1)",
-        });
-    }
-    if !(o.shortcut_joint_margin >= 0.0 && o.shortcut_joint_margin < 0.5) {
-        return Err(ProblemError::InvalidOption {
-            name: "shortcut_joint_margin",
-            value: o.shortcut_joint_margin,
-            expected: "in [0, 0.5)",
-        });
-    }
-    if o.shortcut_split_depth > MAX_SPLIT_DEPTH {
-        return Err(ProblemError::InvalidOption {
-            name: "shortcut_split_depth",
-            value: o.shortcut_split_depth as f64,
-            expected: "at most 32",
-        });
-    }
-    if o.bisection_iterations > crate::local::MAX_BISECTION_ITERATIONS {
-        return Err(ProblemError::InvalidOption {
-            name: "bisection_iterations",
-            value: o.bisection_iterations as f64,
-            expected: "at most 30",
-        });
-    }
-    if !(o.state_share_exponent >= 0.0 && o.state_share_exponent.is_finite()) {
-        return Err(ProblemError::InvalidOption {
-            name: "state_share_exponent",
-            value: o.state_share_exponent,
-            expected: ">= 0 and finite",
-        });
-    }
-    if !(0.0..=1.0).contains(&o.near_meeting_share) {
-        return Err(ProblemError::InvalidOption {
-            name: "near_meeting_share",
-            value: o.near_meeting_share,
-            expected: "in [0, 1]",
-        });
-    }
-    if !(o.boundary_scale > 0.0 && o.boundary_scale < 1.0) {
-        return Err(ProblemError::InvalidOption {
-            name: "boundary_scale",
-            value: o.boundary_scale,
-            expected: "in (0, 1)",
-        });
-    }
-    Ok(())
-}
-
-fn check_space(space: &StateSpace) -> Result<(), ProblemError> {
-    let pos = |name, v: f64| {
-        if v > 0.0 && v.is_finite() {
-            Ok(())
-        } else {
-            Err(ProblemError::InvalidOption {
-                name,
-                value: v,
-                expected: "> 0 and finite",
-            })
-        }
-    };
-    pos("rotation_scale_m_per_rad", space.rotation_scale_m_per_rad)?;
-    pos("time_scale_m", space.time_scale_m)?;
-    for (lo, hi) in space.bounds {
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(ProblemError::NonFinite {
-                what: "bounds".into(),
-            });
-        }
-    }
-    Ok(())
-}
-
 /// Plans a synchronous, collision-free, time-monotone path for `problem` in
 /// `world` (seed chapter 6).
 ///
@@ -232,8 +131,7 @@ pub fn plan<W: PlanningWorld>(
     cancel: &AtomicBool,
 ) -> Result<PlanResult<W::Reason>, ProblemError> {
     problem.validate()?;
-    check_options(options)?;
-    check_space(&problem.space)?;
+    options.validate()?;
     // A time-independent problem is searched at the start's time; the goal's
     // time is restored by `retime` on the found path.
     let end_t = problem.goal.time().unwrap_or(1.0);
@@ -343,7 +241,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
             Job::Reach { from, to } => {
                 let goal = g.spaces[to].goal;
                 let kind = g.spaces[to].kind;
-                let joined = if ctx.opts.skip_connected_reaches {
+                let joined = if ctx.opts.global.skip_connected_reaches {
                     [TimeDirection::Forward, TimeDirection::Backward].map(|d| g.reaching(to, d))
                 } else {
                     Default::default()
@@ -364,7 +262,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                 let dir = direction(&q, &goal, g.spaces[to].kind);
                 let run = LocalPlanner::new(ctx, g.state, goal, dir).run(&q);
                 let run = match run.outcome {
-                    LocalOutcome::DeadEnd if ctx.opts.turning_reaches => {
+                    LocalOutcome::DeadEnd if ctx.opts.global.turning_reaches => {
                         match turning_reach(ctx, g.state, run, &goal, dir) {
                             Ok(run) => run,
                             Err(stop) => return Turn::Stopped(stop),
@@ -382,7 +280,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                 let s = g.nodes[node].space;
                 let rn = g.find(node);
                 let rr = g.find(root);
-                if rn == rr || attempt >= ctx.opts.nearest_n.max(1) {
+                if rn == rr || attempt >= ctx.opts.global.nearest_n.max(1) {
                     continue;
                 }
                 let q = g.nodes[node].q;
@@ -404,7 +302,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                     let qm = &g.nodes[m].q;
                     if distinct
                         .iter()
-                        .all(|&k| space.distance(&g.nodes[k].q, qm) > ctx.opts.d_schutz_m)
+                        .all(|&k| space.distance(&g.nodes[k].q, qm) > ctx.opts.local.d_schutz_m)
                     {
                         distinct.push(m);
                     }
@@ -432,7 +330,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                         }
                     }
                     LocalOutcome::DeadEnd => {
-                        if ctx.opts.turning_connections {
+                        if ctx.opts.global.turning_connections {
                             if let Some(turn) = turning_space(&g.spaces[s].goal, &tq, space) {
                                 ctx.stats.turning_connections += 1;
                                 match turn_and_connect(ctx, g.state, &q, &tq, &turn, dir) {
@@ -498,11 +396,10 @@ fn after_run<W: PlanningWorld>(
             let first_arrival = g.spaces[to].members.is_empty();
             // An arrival at an existing configuration (a goal space of
             // dimension 0, such as the start) joins that node.
-            let same = g.spaces[to]
-                .members
-                .iter()
-                .copied()
-                .find(|&m| space.distance(&g.nodes[m].q, &q) <= ctx.opts.goal_tolerance_m);
+            let same =
+                g.spaces[to].members.iter().copied().find(|&m| {
+                    space.distance(&g.nodes[m].q, &q) <= ctx.opts.local.goal_tolerance_m
+                });
             let n = match same {
                 Some(m) => m,
                 None => g.add_node(q, to),
@@ -605,7 +502,7 @@ fn solved<W: PlanningWorld>(
 ) -> PlanResult<W::Reason> {
     let space = ctx.space;
     ctx.stats.raw_path_length_m = path.length_m(space);
-    if ctx.opts.post_process {
+    if ctx.opts.simplification.post_process {
         let started = ctx.elapsed_s();
         let before = ctx.stats.validity_checks + ctx.stats.motion_checks;
         let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x5EED);

@@ -48,13 +48,13 @@ pub(super) fn admissible_states<W: PlanningWorld>(
 pub(super) const MIN_STATE_WEIGHT: f64 = 0.02;
 
 /// The share of the local-planner runs of each state's graph
-/// ([`PlannerOptions::state_share_exponent`]), summing to 1.
+/// ([`crate::GlobalOptions::state_share_exponent`]), summing to 1.
 pub(super) fn state_shares<W: PlanningWorld>(
     problem: &Problem,
     states: &[KinematicStateIndex],
     ctx: &mut Ctx<'_, W>,
 ) -> Vec<f64> {
-    let x = ctx.opts.state_share_exponent;
+    let x = ctx.opts.global.state_share_exponent;
     let mut w = vec![1.0; states.len()];
     if x > 0.0 && states.len() > 1 {
         let excess: Vec<f64> = states

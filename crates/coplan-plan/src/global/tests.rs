@@ -1,6 +1,7 @@
 //! Unit tests of the global strategy's private parts.
 
 use super::*;
+use crate::options::GlobalOptions;
 use crate::world::{JointLimits, MotionValidator, ValidityChecker};
 
 /// A world without obstacles or joints.
@@ -102,10 +103,13 @@ fn problem() -> Problem {
 fn sample_near_meeting(share: f64, n: usize) -> (usize, u64) {
     let problem = problem();
     let opts = PlannerOptions {
-        near_meeting_share: share,
+        global: GlobalOptions {
+            near_meeting_share: share,
+            ..GlobalOptions::default()
+        },
         ..PlannerOptions::default()
     };
-    let r = opts.near_dead_end_m;
+    let r = opts.global.near_dead_end_m;
     let cancel = AtomicBool::new(false);
     let mut world = Open;
     let mut ctx = Ctx::new(&mut world, &problem.space, &opts, &cancel);
@@ -187,7 +191,10 @@ fn meeting_in_front_of_the_band(problem: &Problem) -> (Graph, usize, usize) {
 fn a_failed_connection_inside_a_goal_space_is_a_meeting_point() {
     let problem = problem();
     let opts = PlannerOptions {
-        turning_connections: false,
+        global: GlobalOptions {
+            turning_connections: false,
+            ..GlobalOptions::default()
+        },
         ..PlannerOptions::default()
     };
     let cancel = AtomicBool::new(false);
@@ -244,7 +251,7 @@ fn a_turning_connection_moves_aside_to_turn() {
     }
     for w in edge.configs.windows(2) {
         let d = SlantedBand.max_displacement_m(&w[0], &w[1], KinematicStateIndex(0));
-        assert!(d < opts.d_schutz_m, "a step of {d} m");
+        assert!(d < opts.local.d_schutz_m, "a step of {d} m");
     }
 }
 
@@ -274,7 +281,7 @@ fn a_turning_reach_turns_a_dead_end_into_the_goal_space() {
     );
     // The run is continued from its dead end into the goal space.
     assert_eq!(&run.configs[..2], &[problem.start, end]);
-    assert!(goal.distance(space, run.configs.last().unwrap()) <= opts.goal_tolerance_m);
+    assert!(goal.distance(space, run.configs.last().unwrap()) <= opts.local.goal_tolerance_m);
     assert!(
         run.configs.iter().any(|c| c.pose[0] < -0.1),
         "it did not move aside"
@@ -284,7 +291,7 @@ fn a_turning_reach_turns_a_dead_end_into_the_goal_space() {
     }
     for w in run.configs[1..].windows(2) {
         let d = SlantedBand.max_displacement_m(&w[0], &w[1], state);
-        assert!(d < opts.d_schutz_m, "a step of {d} m");
+        assert!(d < opts.local.d_schutz_m, "a step of {d} m");
     }
     // A dead end mostly a translation away is left as it is.
     let far = Config::new([0.8, 0.0, 0.5, 0.0, 0.0, 1.2], 0.0);
@@ -352,7 +359,10 @@ fn a_reach_starts_from_a_member_not_yet_joined_to_its_target() {
     let problem = problem();
     let run = |skip: bool| {
         let opts = PlannerOptions {
-            skip_connected_reaches: skip,
+            global: GlobalOptions {
+                skip_connected_reaches: skip,
+                ..GlobalOptions::default()
+            },
             ..PlannerOptions::default()
         };
         let cancel = AtomicBool::new(false);
@@ -386,7 +396,10 @@ fn a_reach_starts_from_a_member_not_yet_joined_to_its_target() {
 fn an_isolated_start_is_among_the_nearest_spaces() {
     let problem = problem();
     let opts = PlannerOptions {
-        nearest_n: 1,
+        global: GlobalOptions {
+            nearest_n: 1,
+            ..GlobalOptions::default()
+        },
         ..PlannerOptions::default()
     };
     let cancel = AtomicBool::new(false);

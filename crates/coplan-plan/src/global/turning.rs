@@ -72,7 +72,7 @@ pub(super) fn turn_and_connect<W: PlanningWorld>(
 }
 
 /// Share of a dead end's distance from its goal space that its rotation
-/// must make up for a turning reach ([`crate::PlannerOptions::turning_reaches`]).
+/// must make up for a turning reach ([`crate::GlobalOptions::turning_reaches`]).
 pub(super) const TURNING_REACH_SHARE: f64 = 0.6;
 
 /// A turning reach after `run` towards `goal` ended in a dead end mostly a
@@ -98,7 +98,7 @@ pub(super) fn turning_reach<W: PlanningWorld>(
         }
     }
     let rotation = turn.distance(space, &end);
-    if rotation <= ctx.opts.d_schutz_m
+    if rotation <= ctx.opts.local.d_schutz_m
         || rotation < TURNING_REACH_SHARE * goal.distance(space, &end)
     {
         return Ok(run);

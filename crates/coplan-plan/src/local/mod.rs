@@ -191,11 +191,11 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         let mut configs = vec![q];
         let mut best = self.goal_distance(&q);
         let opts = self.ctx.opts;
-        let mut weight = match opts.weighting {
+        let mut weight = match opts.local.weighting {
             Weighting::Adaptive { initial, .. } => initial,
             Weighting::Fixed(k) => k,
         };
-        let reach = 2.0 * opts.d_schutz_m;
+        let reach = 2.0 * opts.local.d_schutz_m;
         let mut stagnant = 0usize;
         // The last sliding step (continued by the next colliding step), where
         // the present chain of continued slides began, and whether they may
@@ -207,14 +207,14 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             if time_interval(q.t, self.dir, &self.target).is_none() {
                 break 'run LocalOutcome::DeadEnd;
             }
-            for _ in 0..opts.max_local_steps {
+            for _ in 0..opts.local.max_local_steps {
                 match self.ctx.interrupted() {
                     Some(Stop::Cancelled) => break 'run LocalOutcome::Cancelled,
                     Some(Stop::Budget) => break 'run LocalOutcome::BudgetExhausted,
                     None => {}
                 }
                 let d = self.goal_distance(&q);
-                if d <= opts.goal_tolerance_m {
+                if d <= opts.local.goal_tolerance_m {
                     break 'run LocalOutcome::Arrived;
                 }
                 // Final step: project onto the goal space when within reach.
@@ -237,9 +237,9 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                     chain = None;
                     may_continue = true;
                     s
-                } else if opts.sliding {
+                } else if opts.local.sliding {
                     let cont = match last_slide {
-                        Some(v) if opts.slide_continuation && may_continue => {
+                        Some(v) if opts.local.slide_continuation && may_continue => {
                             self.continue_slide(&q, &v, d)
                         }
                         _ => None,
@@ -285,11 +285,11 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                     break 'run LocalOutcome::DeadEnd;
                 };
                 let dn = self.goal_distance(&next);
-                if dn < best - 0.01 * opts.d_schutz_m {
+                if dn < best - 0.01 * opts.local.d_schutz_m {
                     stagnant = 0;
                 } else {
                     stagnant += 1;
-                    if stagnant > opts.max_stagnant_steps {
+                    if stagnant > opts.local.max_stagnant_steps {
                         break 'run LocalOutcome::DeadEnd;
                     }
                 }
@@ -322,13 +322,13 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
     /// configuration ([`Gradient`]); a change of `AG` only re-weights it, so
     /// the retries of the weighting cost one trial step each, no new
     /// differences. The retries are capped at
-    /// [`crate::PlannerOptions::max_weighting_retries`].
+    /// [`crate::LocalOptions::max_weighting_retries`].
     fn potential_step(&mut self, q: &Config, weight: &mut f64) -> Option<Config> {
         let d0 = self.goal_distance(q);
         let eps = 1e-9 * (1.0 + d0);
         let tint = time_interval(q.t, self.dir, &self.target)?;
         let grad = self.gradient(q, d0, tint)?;
-        match self.ctx.opts.weighting {
+        match self.ctx.opts.local.weighting {
             Weighting::Fixed(k) => {
                 let s = self.bounded_gradient_step(q, &grad, k, tint)?;
                 (self.goal_distance(&s) < d0 - eps).then_some(s)
@@ -340,7 +340,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                 factor_n,
                 max,
             } => {
-                for _ in 0..self.ctx.opts.max_weighting_retries.max(1) {
+                for _ in 0..self.ctx.opts.local.max_weighting_retries.max(1) {
                     let s = self.bounded_gradient_step(q, &grad, *weight, tint);
                     let (f, closer) = match &s {
                         Some(s) => {
@@ -410,7 +410,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         if !rep0.is_finite() {
             return None;
         }
-        let h_m = 1e-4 * self.ctx.opts.d_schutz_m;
+        let h_m = 1e-4 * self.ctx.opts.local.d_schutz_m;
         for k in 0..self.free.len() {
             let i = self.free[k];
             let w = self.space().weight(i);
@@ -488,9 +488,9 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         let opts = self.ctx.opts;
         let dir = self.descent(q0, grad, weight, tint)?;
         let pc = weight * self.goal_distance(q0) + grad.rep0;
-        let mut len = (opts.step_scale_k * opts.d_schutz_m / self.ratio.max(1e-6))
-            .min(4.0 * opts.d_schutz_m)
-            .max(1e-3 * opts.d_schutz_m);
+        let mut len = (opts.local.step_scale_k * opts.local.d_schutz_m / self.ratio.max(1e-6))
+            .min(4.0 * opts.local.d_schutz_m)
+            .max(1e-3 * opts.local.d_schutz_m);
         for _ in 0..4 {
             if self.ctx.interrupted().is_some() {
                 return None;
@@ -510,7 +510,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             if lt(ps, pc) {
                 return Some(s);
             }
-            len = slen * opts.boundary_scale * 0.5;
+            len = slen * opts.local.boundary_scale * 0.5;
         }
         None
     }

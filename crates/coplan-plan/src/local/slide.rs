@@ -33,7 +33,10 @@ impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
         // Bisection on the colliding step: q_m is the last free configuration
         // on its grid of 2^iterations cells, found by bisection started at
         // the cell after the later of the last two slides' contacts.
-        let bits = opts.bisection_iterations.min(MAX_BISECTION_ITERATIONS);
+        let bits = opts
+            .local
+            .bisection_iterations
+            .min(MAX_BISECTION_ITERATIONS);
         let cells = 1u64 << bits;
         let hint = self.contacts.iter().flatten().max().map(|&c| c + 1);
         let lo = last_free_index(cells, hint, |i| {
@@ -47,7 +50,7 @@ impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
         let step = sub(bad, q);
         let space = self.ctx.space;
         let step_len = space.distance(q, bad);
-        let max_len = step_len.max(opts.d_schutz_m);
+        let max_len = step_len.max(opts.local.d_schutz_m);
 
         let mut cands: Vec<Config> = Vec::new();
         let trans: Vec<usize> = (0..3).filter(|&i| space.is_free(i)).collect();
@@ -75,7 +78,7 @@ impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
                 return Some(c);
             }
         }
-        if opts.component_slides {
+        if opts.local.component_slides {
             return self.component_step(q, &step, d);
         }
         None
@@ -254,7 +257,7 @@ impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
         let beta = (qm.rotation() * rq.transpose()).angle();
         // Condition 1: σ'' ≤ σ' (the colliding step's angle; at least the
         // guard layer's angle when the colliding step did not rotate).
-        let sigma_lim = sigma1.max(self.ctx.opts.d_schutz_m / space.rotation_scale_m_per_rad);
+        let sigma_lim = sigma1.max(self.ctx.opts.local.d_schutz_m / space.rotation_scale_m_per_rad);
         let gamma1 = gamma_bound(sigma_lim.min(1.5), beta);
         // Condition 2: δ' ≤ δ (only if the goal space selects the rotation).
         let rot_selected = (3..6).all(|i| self.target.values[i].is_some());

@@ -7,8 +7,8 @@
 //! admissible. Because `t(q_i) ≤ t(q_j)` and the line is straight, time
 //! stays monotone. A shortcut is taken only when it is shorter than the
 //! stretch it replaces by at least
-//! [`crate::PlannerOptions::shortcut_min_gain`] of it, and its inserted
-//! samples keep [`crate::PlannerOptions::shortcut_joint_margin`] of every
+//! [`crate::SimplificationOptions::shortcut_min_gain`] of it, and its inserted
+//! samples keep [`crate::SimplificationOptions::shortcut_joint_margin`] of every
 //! joint's range from the limits (or as much as the nearer end of the line
 //! has): the controller's joint path between two samples may bulge past a
 //! sample's joint values, and a line that grazes a limit left PLATTE's
@@ -17,11 +17,11 @@
 //! 1. **Halving** (deterministic): the whole path is tried as one line;
 //!    where that fails, it is split at half its arc length and both halves
 //!    are tried the same way, down to
-//!    [`crate::PlannerOptions::shortcut_split_depth`] levels. A path that
+//!    [`crate::SimplificationOptions::shortcut_split_depth`] levels. A path that
 //!    has a free straight line from end to end gets it at the cost of its
 //!    probes and one walk; a winding one gets the longest free lines
 //!    between the split points.
-//! 2. **Random shortcuts**: [`crate::PlannerOptions::shortcut_attempts`]
+//! 2. **Random shortcuts**: [`crate::SimplificationOptions::shortcut_attempts`]
 //!    lines between two points drawn uniformly by arc length (long, sparse
 //!    steps weigh as much as they are long) and rounded outwards to the
 //!    path's configurations. A draw that cannot gain its share (both ends
@@ -120,7 +120,7 @@ fn straight_with<W: PlanningWorld>(
         // A step that reached the far end says little about the next line.
         if next != *b || expected.is_none() {
             *expected = (d > 0.0 && d.is_finite())
-                .then(|| step * ctx.opts.step_scale_k * ctx.opts.d_schutz_m / d);
+                .then(|| step * ctx.opts.local.step_scale_k * ctx.opts.local.d_schutz_m / d);
         }
         // Progress along the whole line (every step stays on it).
         let reached = ctx.space.distance(a, &next);
@@ -154,7 +154,7 @@ fn margin_floor<W: PlanningWorld>(
     a: &Config,
     b: &Config,
 ) -> Option<Vec<f64>> {
-    let margin = ctx.opts.shortcut_joint_margin;
+    let margin = ctx.opts.simplification.shortcut_joint_margin;
     let mut floor = Vec::new();
     if margin > 0.0 {
         let mut here = Vec::new();
@@ -202,7 +202,7 @@ fn gains<W: PlanningWorld>(ctx: &Ctx<'_, W>, path: &[Config]) -> bool {
     let direct = ctx.space.distance(a, b);
     // Only a shortcut that gains its share: walking a line costs about
     // two checks per guard-layer step, whatever it gains.
-    direct < old - 1e-12 && old - direct >= ctx.opts.shortcut_min_gain * old
+    direct < old - 1e-12 && old - direct >= ctx.opts.simplification.shortcut_min_gain * old
 }
 
 /// A step of the working path: walked under the guard layer (or a step of
@@ -384,7 +384,7 @@ fn probe_line<W: PlanningWorld>(
     a: &Config,
     b: &Config,
 ) -> Option<Probed> {
-    let cells = ctx.space.distance(a, b) / (PROBE_SPACING * ctx.opts.d_schutz_m);
+    let cells = ctx.space.distance(a, b) / (PROBE_SPACING * ctx.opts.local.d_schutz_m);
     let levels = if cells > 8.0 {
         (cells.log2().ceil() as u32).min(8)
     } else {
@@ -554,12 +554,12 @@ pub(crate) fn shortcut<W: PlanningWorld>(
     }
     let mut lines = Lines::default();
     let mut path = Stretch::walked(path);
-    if ctx.opts.shortcut_split_depth > 0 {
+    if ctx.opts.simplification.shortcut_split_depth > 0 {
         let mut out = Stretch {
             configs: vec![path.configs[0]],
             segs: Vec::new(),
         };
-        let depth = ctx.opts.shortcut_split_depth - 1;
+        let depth = ctx.opts.simplification.shortcut_split_depth - 1;
         halve(ctx, state, &path, depth, &mut lines, &mut out);
         path = out;
     }
@@ -568,7 +568,7 @@ pub(crate) fn shortcut<W: PlanningWorld>(
     // joined): random shortcuts are tried again, up to `RANDOM_ROUNDS`
     // rounds in all, the later ones with a quarter of the attempts.
     let mut bad = Vec::new();
-    let attempts = ctx.opts.shortcut_attempts;
+    let attempts = ctx.opts.simplification.shortcut_attempts;
     for round in 0..RANDOM_ROUNDS {
         let n = if round == 0 {
             attempts
@@ -596,7 +596,7 @@ const RANDOM_ROUNDS: usize = 3;
 const LATER_ROUND_DIVISOR: usize = 4;
 
 /// Pass 2: `attempts` random shortcuts (the first round
-/// [`crate::PlannerOptions::shortcut_attempts`]), each taken on its probes.
+/// [`crate::SimplificationOptions::shortcut_attempts`]), each taken on its probes.
 fn random_shortcuts<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,

@@ -6,6 +6,7 @@ use rand::SeedableRng;
 
 use super::*;
 use crate::options::PlannerOptions;
+use crate::options::{LocalOptions, SimplificationOptions};
 use crate::space::{Dof, StateSpace};
 use crate::world::{JointLimits, MotionValidator, Validity, ValidityChecker};
 
@@ -111,7 +112,10 @@ fn polyline(points: &[[f64; 2]]) -> Vec<Config> {
 
 fn opts() -> PlannerOptions {
     PlannerOptions {
-        d_schutz_m: D,
+        local: LocalOptions {
+            d_schutz_m: D,
+            ..LocalOptions::default()
+        },
         ..PlannerOptions::default()
     }
 }
@@ -164,7 +168,10 @@ fn a_line_is_walked_with_one_measure_per_sample() {
     let mut world = Plane::default();
     let space = space();
     let o = PlannerOptions {
-        shortcut_joint_margin: 0.0,
+        simplification: SimplificationOptions {
+            shortcut_joint_margin: 0.0,
+            ..opts().simplification
+        },
         ..opts()
     };
     let cancel = AtomicBool::new(false);
@@ -184,7 +191,7 @@ fn a_line_is_walked_with_one_measure_per_sample() {
     // All but the last step near `k · d_schutz`.
     for w in line[..line.len() - 1].windows(2) {
         let d = (w[1].translation_m() - w[0].translation_m()).norm();
-        assert!(d > 0.8 * o.step_scale_k * D, "{d}");
+        assert!(d > 0.8 * o.local.step_scale_k * D, "{d}");
     }
 }
 
@@ -194,8 +201,11 @@ fn halving_straightens_a_zigzag_in_free_space() {
     let path = zigzag();
     // The halving alone: its first line is the straight one.
     let o = PlannerOptions {
-        shortcut_attempts: 0,
-        shortcut_joint_margin: 0.0,
+        simplification: SimplificationOptions {
+            shortcut_attempts: 0,
+            shortcut_joint_margin: 0.0,
+            ..opts().simplification
+        },
         ..opts()
     };
     let out = run(&mut world, &o, &path, 1);
@@ -208,8 +218,11 @@ fn halving_straightens_a_zigzag_in_free_space() {
     );
     // The random shortcuts alone shorten it too, but not as far.
     let o = PlannerOptions {
-        shortcut_split_depth: 0,
-        shortcut_joint_margin: 0.0,
+        simplification: SimplificationOptions {
+            shortcut_split_depth: 0,
+            shortcut_joint_margin: 0.0,
+            ..opts().simplification
+        },
         ..opts()
     };
     let random = run(&mut world, &o, &path, 1);
@@ -236,7 +249,10 @@ fn a_path_around_an_obstacle_is_shortened_and_stays_valid() {
     ]);
     assert_valid(&mut world, &path, &path);
     let o = PlannerOptions {
-        shortcut_joint_margin: 0.0,
+        simplification: SimplificationOptions {
+            shortcut_joint_margin: 0.0,
+            ..opts().simplification
+        },
         ..opts()
     };
     let out = run(&mut world, &o, &path, 7);
@@ -271,7 +287,10 @@ fn shortcuts_keep_their_joint_margin() {
     assert_eq!(least(&mut world, &path), 0.5);
     // Without a margin: the straight line, 0.03 from the limit at (1, 0).
     let o = PlannerOptions {
-        shortcut_joint_margin: 0.0,
+        simplification: SimplificationOptions {
+            shortcut_joint_margin: 0.0,
+            ..opts().simplification
+        },
         ..opts()
     };
     let free = run(&mut world, &o, &path, 3);
@@ -280,7 +299,10 @@ fn shortcuts_keep_their_joint_margin() {
     assert!(least(&mut world, &free) < 0.05);
     // With 0.05: every sample keeps it, and the path is still shortened.
     let o = PlannerOptions {
-        shortcut_joint_margin: 0.05,
+        simplification: SimplificationOptions {
+            shortcut_joint_margin: 0.05,
+            ..opts().simplification
+        },
         ..opts()
     };
     let kept = run(&mut world, &o, &path, 3);
@@ -296,7 +318,10 @@ fn a_line_near_a_joint_limit_fails_on_its_probes() {
     let mut world = Plane::default();
     let space = space();
     let o = PlannerOptions {
-        shortcut_joint_margin: 0.05,
+        simplification: SimplificationOptions {
+            shortcut_joint_margin: 0.05,
+            ..opts().simplification
+        },
         ..opts()
     };
     let cancel = AtomicBool::new(false);
@@ -407,7 +432,10 @@ fn a_joined_line_is_walked_once_through_its_corners_with_their_margins() {
     };
     let space = space();
     let o = PlannerOptions {
-        shortcut_joint_margin: 0.1,
+        simplification: SimplificationOptions {
+            shortcut_joint_margin: 0.1,
+            ..opts().simplification
+        },
         ..opts()
     };
     let cancel = AtomicBool::new(false);
@@ -544,8 +572,11 @@ fn cancelled_or_switched_off_keeps_the_path() {
     let mut world = Plane::default();
     let path = zigzag();
     let o = PlannerOptions {
-        shortcut_split_depth: 0,
-        shortcut_attempts: 0,
+        simplification: SimplificationOptions {
+            shortcut_split_depth: 0,
+            shortcut_attempts: 0,
+            ..opts().simplification
+        },
         ..opts()
     };
     assert_eq!(run(&mut world, &o, &path, 0), path);

@@ -92,23 +92,23 @@ impl Ablation {
         let mut o = task.default_options();
         o.termination = Termination::time(budget);
         if self.goal_configurations {
-            o.goal_mode = GoalMode::Configurations;
+            o.global.goal_mode = GoalMode::Configurations;
         }
         if self.fixed_weighting {
-            o.weighting = Weighting::Fixed(1.0);
+            o.local.weighting = Weighting::Fixed(1.0);
         }
-        o.sliding = !self.no_sliding;
-        o.component_slides = !self.no_component_slides;
-        o.slide_continuation = !self.no_slide_continuation;
-        o.post_process = !self.no_post_process;
-        o.skip_connected_reaches = !self.all_reaches;
-        o.turning_connections = !self.no_turning_connections;
-        o.turning_reaches = !self.no_turning_reaches;
+        o.local.sliding = !self.no_sliding;
+        o.local.component_slides = !self.no_component_slides;
+        o.local.slide_continuation = !self.no_slide_continuation;
+        o.simplification.post_process = !self.no_post_process;
+        o.global.skip_connected_reaches = !self.all_reaches;
+        o.global.turning_connections = !self.no_turning_connections;
+        o.global.turning_reaches = !self.no_turning_reaches;
         if self.no_meeting_samples {
-            o.near_meeting_share = 0.0;
+            o.global.near_meeting_share = 0.0;
         }
         if self.equal_state_shares {
-            o.state_share_exponent = 0.0;
+            o.global.state_share_exponent = 0.0;
         }
         o.termination.max_checks = self.max_checks;
         o
