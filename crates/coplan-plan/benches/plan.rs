@@ -82,7 +82,8 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let mut world = SlotWorld::default();
                 seed = seed.wrapping_add(1);
-                let r = plan(&problem, &mut world, &opts, seed % 16, &cancel).unwrap();
+                let mut r = plan(&problem, &mut world, &opts, seed % 16, &cancel).unwrap();
+                simplify(&problem, &mut world, &opts, seed % 16, &cancel, &mut r);
                 black_box(r.stats.validity_checks)
             })
         });

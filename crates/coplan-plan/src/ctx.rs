@@ -3,7 +3,7 @@
 //! budget and cancellation.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use crate::options::PlannerOptions;
 use crate::result::PlanStats;
@@ -51,6 +51,24 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             stopped: None,
             last_displacement: f64::INFINITY,
         }
+    }
+
+    /// A context that continues a finished run: its counters start at
+    /// `stats` and its clock at `elapsed_s`, so that the budget covers both.
+    pub fn resume(
+        world: &'a mut W,
+        space: &'a StateSpace,
+        opts: &'a PlannerOptions,
+        cancel: &'a AtomicBool,
+        stats: PlanStats,
+        elapsed_s: f64,
+    ) -> Self {
+        let mut ctx = Self::new(world, space, opts, cancel);
+        ctx.stats = stats;
+        ctx.started = Instant::now()
+            .checked_sub(Duration::from_secs_f64(elapsed_s))
+            .unwrap_or(ctx.started);
+        ctx
     }
 
     pub fn elapsed_s(&self) -> f64 {

@@ -57,7 +57,7 @@ fn assert_path_solves(world: &mut PointWorld, problem: &Problem, path: &Path) {
 fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
     let (problem, mut world) = wall_problem();
     for seed in 0..8 {
-        let r = plan(&problem, &mut world, &opts(), seed, &no_cancel()).unwrap();
+        let r = plan_simplified(&problem, &mut world, &opts(), seed, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "seed {seed}: {:?}", r.status);
         assert!(
             r.stats.intermediate_goal_spaces >= 1,
@@ -107,7 +107,7 @@ fn goal_space_at_time_one_and_ablations() {
         },
     ];
     for (i, o) in variants.iter().enumerate() {
-        let r = plan(&problem, &mut world, o, 3, &no_cancel()).unwrap();
+        let r = plan_simplified(&problem, &mut world, o, 3, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "variant {i}: {:?}", r.status);
         let path = r.path.unwrap();
         assert_path_solves(&mut world, &problem, &path);
@@ -133,7 +133,7 @@ fn shortcuts_must_gain_their_share() {
             },
             ..opts()
         };
-        plan(&problem, world, &o, 5, &no_cancel()).unwrap()
+        plan_simplified(&problem, world, &o, 5, &no_cancel()).unwrap()
     };
     let every = run(&mut world, 0.0);
     let default = run(
@@ -172,7 +172,7 @@ fn halving_and_random_shortcuts_each_shorten_the_path() {
             },
             ..opts()
         };
-        plan(&problem, world, &o, 5, &no_cancel()).unwrap()
+        plan_simplified(&problem, world, &o, 5, &no_cancel()).unwrap()
     };
     let halving = run(&mut world, 6, 0);
     let random = run(&mut world, 0, 128);
@@ -194,8 +194,8 @@ fn halving_and_random_shortcuts_each_shorten_the_path() {
 #[test]
 fn same_seed_same_path_different_seeds_differ() {
     let (problem, mut world) = wall_problem();
-    let a = plan(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
-    let b = plan(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
+    let a = plan_simplified(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
+    let b = plan_simplified(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
     assert_eq!(a.path, b.path);
     assert_eq!(a.stats.validity_checks, b.stats.validity_checks);
     assert_eq!(
@@ -204,7 +204,7 @@ fn same_seed_same_path_different_seeds_differ() {
     );
     let paths: Vec<_> = (1..6)
         .map(|s| {
-            plan(&problem, &mut world, &opts(), s, &no_cancel())
+            plan_simplified(&problem, &mut world, &opts(), s, &no_cancel())
                 .unwrap()
                 .path
         })
@@ -218,13 +218,13 @@ fn same_seed_same_path_different_seeds_differ() {
 #[test]
 fn cancellation_before_and_during_planning() {
     let (problem, mut world) = wall_problem();
-    let r = plan(&problem, &mut world, &opts(), 1, &AtomicBool::new(true)).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 1, &AtomicBool::new(true)).unwrap();
     assert_eq!(r.status, PlanStatus::Cancelled);
     assert!(r.path.is_none());
 
     let flag = Arc::new(AtomicBool::new(false));
     world.cancel_after = Some((world.checks + 50, flag.clone()));
-    let r = plan(&problem, &mut world, &opts(), 1, &flag).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 1, &flag).unwrap();
     assert_eq!(r.status, PlanStatus::Cancelled);
     // Polled often: few checks after the flag was set.
     assert!(
@@ -254,7 +254,7 @@ fn budget_exhaustion_reports_how_far_it_got() {
         termination: Termination::checks(30_000),
         ..opts()
     };
-    let r = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
     match r.status {
         PlanStatus::BudgetExhausted {
             best_distance_to_goal_m,
@@ -272,14 +272,14 @@ fn budget_exhaustion_reports_how_far_it_got() {
         other => panic!("expected budget exhaustion, got {other:?}"),
     }
     // Same budget, same outcome (deterministic budget).
-    let r2 = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    let r2 = plan_simplified(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
     assert_eq!(r.status, r2.status);
 
     let o = PlannerOptions {
         termination: Termination::time(std::time::Duration::from_millis(50)),
         ..opts()
     };
-    let r = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
     assert!(matches!(r.status, PlanStatus::BudgetExhausted { .. }));
     assert!(r.stats.planning_time_s < 5.0);
 }
@@ -295,7 +295,7 @@ fn invalid_start_and_goal_carry_the_worlds_reasons() {
         goal: GoalSpace::configuration(&xy(2.0, 0.0, 1.0)),
         states: states.clone(),
     };
-    let r = plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
     assert_eq!(
         r.status,
         PlanStatus::StartInvalid {
@@ -310,7 +310,7 @@ fn invalid_start_and_goal_carry_the_worlds_reasons() {
         goal: GoalSpace::configuration(&xy(1.0, 0.5, 1.0)),
         ..problem
     };
-    let r = plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
     assert!(matches!(r.status, PlanStatus::GoalInvalid { ref reasons } if reasons.len() == 2));
 }
 
@@ -319,20 +319,20 @@ fn problem_errors() {
     let (mut problem, mut world) = wall_problem();
     problem.states.clear();
     assert_eq!(
-        plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap_err(),
+        plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap_err(),
         ProblemError::NoKinematicStates
     );
     let (mut problem, _) = wall_problem();
     problem.start.pose[2] = 0.5;
     assert!(matches!(
-        plan(&problem, &mut world, &opts(), 0, &no_cancel()),
+        plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()),
         Err(ProblemError::StartContradictsValue { .. })
     ));
     let (mut problem, _) = wall_problem();
     problem.start.t = 0.5;
     problem.goal = GoalSpace::at_time(0.2);
     assert!(matches!(
-        plan(&problem, &mut world, &opts(), 0, &no_cancel()),
+        plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()),
         Err(ProblemError::GoalBeforeStart { .. })
     ));
     let (problem, _) = wall_problem();
@@ -344,7 +344,7 @@ fn problem_errors() {
         ..opts()
     };
     assert!(matches!(
-        plan(&problem, &mut world, &o, 0, &no_cancel()),
+        plan_simplified(&problem, &mut world, &o, 0, &no_cancel()),
         Err(ProblemError::InvalidOption {
             name: "d_schutz_m",
             ..
@@ -353,7 +353,7 @@ fn problem_errors() {
     let invalid = |o: PlannerOptions, name: &str, world: &mut PointWorld| {
         assert!(
             matches!(
-                plan(&problem, world, &o, 0, &no_cancel()),
+                plan_simplified(&problem, world, &o, 0, &no_cancel()),
                 Err(ProblemError::InvalidOption { name: n, .. }) if n == name
             ),
             "{name}"
@@ -448,7 +448,7 @@ fn kinematic_states_worked_quasi_parallel() {
     // State 2: start invalid (not admissible).
     let blocked_start = vec![Capsule::new([-0.1, 0.0], [0.1, 0.0], 0.05)];
     let mut world = PointWorld::per_state(vec![enclosed, open, blocked_start]);
-    let r = plan(&problem, &mut world, &opts(), 9, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 9, &no_cancel()).unwrap();
     assert_eq!(r.status, PlanStatus::Solved);
     assert_eq!(
         r.stats.admissible_states,
@@ -603,7 +603,7 @@ fn range_constraints_reject_and_repel() {
             },
             ..opts()
         };
-        let r = plan(&problem, &mut world, &o, 11, &no_cancel()).unwrap();
+        let r = plan_simplified(&problem, &mut world, &o, 11, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved);
         let path = r.path.unwrap();
         assert_path_solves(&mut world, &problem, &path);
@@ -622,7 +622,7 @@ fn time_independent_problems_are_timed_by_arc_length() {
         ..timed.clone()
     };
     for seed in 0..8 {
-        let r = plan(&timeless, &mut world, &opts(), seed, &no_cancel()).unwrap();
+        let r = plan_simplified(&timeless, &mut world, &opts(), seed, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "seed {seed}: {:?}", r.status);
         let path = r.path.unwrap();
         assert_path_ok(

@@ -7,7 +7,7 @@ mod slot;
 
 use std::sync::atomic::AtomicBool;
 
-use common::assert_path_ok;
+use common::{assert_path_ok, plan_simplified};
 use coplan_plan::*;
 use slot::*;
 
@@ -28,7 +28,8 @@ fn bar_turns_through_the_slot() {
         let problem = slot_problem(all_rotations);
         let mut world = SlotWorld::default();
         for seed in [0, 2] {
-            let r = plan(&problem, &mut world, &opts(), seed, &AtomicBool::new(false)).unwrap();
+            let r = plan_simplified(&problem, &mut world, &opts(), seed, &AtomicBool::new(false))
+                .unwrap();
             assert_eq!(
                 r.status,
                 PlanStatus::Solved,

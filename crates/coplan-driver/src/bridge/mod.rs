@@ -291,7 +291,8 @@ impl PlanningTask {
         options
     }
 
-    /// Plans with `options` (its `d_schutz_m` should be the task's).
+    /// Plans with `options` (its `d_schutz_m` should be the task's) and
+    /// simplifies the path found.
     pub fn plan(
         &self,
         options: &PlannerOptions,
@@ -302,7 +303,16 @@ impl PlanningTask {
             Ok(w) => w,
             Err(_) => return Err(ProblemError::NoKinematicStates),
         };
-        coplan_plan::plan(&self.problem, &mut world, options, seed, cancel)
+        let mut result = coplan_plan::plan(&self.problem, &mut world, options, seed, cancel)?;
+        coplan_plan::simplify(
+            &self.problem,
+            &mut world,
+            options,
+            seed,
+            cancel,
+            &mut result,
+        );
+        Ok(result)
     }
 
     /// `Puma_1 right/above/noflip × Puma_2 left/below/flip`.

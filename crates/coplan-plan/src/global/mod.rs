@@ -34,7 +34,6 @@ use crate::goal::GoalSpace;
 use crate::local::{LocalOutcome, LocalPath, LocalPlanner, TimeDirection};
 use crate::options::{GoalMode, PlannerOptions};
 use crate::result::{Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
-use crate::shortcut::shortcut;
 use crate::space::{COORDS, Config, Coordinate, Dof, KinematicStateIndex, StateSpace, TIME};
 use crate::world::{PlanningWorld, Validity};
 
@@ -184,7 +183,7 @@ pub fn plan<W: PlanningWorld>(
                     state,
                     configs: raw,
                 };
-                return Ok(solved(ctx, path, &graphs, &states, seed, end_t));
+                return Ok(solved(ctx, path, &graphs, &states, end_t));
             }
             Turn::Stopped(stop) => return Ok(stopped(ctx, problem, stop, &graphs, &states)),
             Turn::Worked => {}
@@ -492,31 +491,17 @@ fn stopped<W: PlanningWorld>(
     r
 }
 
+/// The result of a found path, not yet simplified ([`crate::simplify`]).
 fn solved<W: PlanningWorld>(
     mut ctx: Ctx<'_, W>,
     mut path: Path,
     graphs: &[Graph],
     states: &[KinematicStateIndex],
-    seed: u64,
     end_t: f64,
 ) -> PlanResult<W::Reason> {
     let space = ctx.space;
     ctx.stats.raw_path_length_m = path.length_m(space);
-    if ctx.opts.simplification.post_process {
-        let started = ctx.elapsed_s();
-        let before = ctx.stats.validity_checks + ctx.stats.motion_checks;
-        let mut rng = ChaCha8Rng::seed_from_u64(seed.rotate_left(17) ^ 0x5EED);
-        path.configs = shortcut(
-            &mut ctx,
-            path.state,
-            std::mem::take(&mut path.configs),
-            &mut rng,
-        );
-        ctx.stats.post_process_checks =
-            ctx.stats.validity_checks + ctx.stats.motion_checks - before;
-        ctx.stats.post_process_time_s = ctx.elapsed_s() - started;
-    }
-    ctx.stats.path_length_m = path.length_m(space);
+    ctx.stats.path_length_m = ctx.stats.raw_path_length_m;
     ctx.stats.path_configs = path.configs.len() as u64;
     if space.time_independent {
         retime(&mut path.configs, space, end_t);

@@ -265,3 +265,17 @@ pub fn assert_configs_ok<W: PlanningWorld>(
         }
     }
 }
+
+/// Plans and simplifies the path found, as every caller of the planner does.
+#[allow(dead_code)]
+pub fn plan_simplified<W: PlanningWorld>(
+    problem: &Problem,
+    world: &mut W,
+    options: &PlannerOptions,
+    seed: u64,
+    cancel: &AtomicBool,
+) -> Result<PlanResult<W::Reason>, ProblemError> {
+    let mut result = plan(problem, world, options, seed, cancel)?;
+    simplify(problem, world, options, seed, cancel, &mut result);
+    Ok(result)
+}
