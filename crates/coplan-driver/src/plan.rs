@@ -1,6 +1,11 @@
 //! Planning a task: the seam between the front ends (`coplan-lsp` on save,
-//! later `coplanc plan`/`build`) and the planner bridge (`coplan-world` ↔
+//! `coplanc plan` and `bench`) and the planner bridge (`coplan-world` ↔
 //! `coplan-plan`).
+//!
+//! [`plan_task`] is the one way a prepared task is planned: the
+//! [`PlannerSwitches`] of the command line become [`PlannerOptions`], the
+//! planner plans and simplifies, and a failure gets its diagnostics.
+//! [`Summary`] gives the bench's figures over seeds.
 //!
 //! [`plan_source`] checks a task text and, when it is inside the planner's
 //! class, plans it within a time budget, watching a cancellation flag: the
@@ -14,10 +19,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use coplan_diagnostics::{Code, CodeInfo, Diagnostic, Severity, Span};
+use coplan_plan::{
+    GoalMode, PlanResult, PlanStatus, PlannerOptions, ProblemError, Termination, Weighting,
+};
 use coplan_sema::ir::{Plannability, TaskIr};
-use coplan_world::CellSearchPath;
+use coplan_world::{CellSearchPath, Reason};
 
 use crate::Analysis;
+use crate::bridge::PlanningTask;
 
 /// The outcome of a planning run, reported at the object relation.
 pub const PLAN_OUTCOME: CodeInfo = CodeInfo {
@@ -42,6 +51,8 @@ pub struct PlanOptions {
     pub time_budget: Duration,
     /// The seed of the planner's random numbers (runs are reproducible).
     pub seed: u64,
+    /// Ablations and a check budget; the defaults plan as the planner does.
+    pub switches: PlannerSwitches,
 }
 
 impl Default for PlanOptions {
@@ -49,6 +60,185 @@ impl Default for PlanOptions {
         PlanOptions {
             time_budget: Duration::from_secs(10),
             seed: 0,
+            switches: PlannerSwitches::default(),
+        }
+    }
+}
+
+/// The planner switches of the command line and the bench: ablations of the
+/// seed's claims and a check budget. The defaults are the planner's defaults.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PlannerSwitches {
+    /// Intermediate goal configurations instead of goal spaces (seed 6.4, 6.7.2).
+    pub goal_configurations: bool,
+    /// Fixed instead of adaptive weighting of the attraction (seed 6.6.4).
+    pub fixed_weighting: bool,
+    /// No sliding along obstacles (seed 6.6.2).
+    pub no_sliding: bool,
+    /// Sliding without the steps that drop coordinates of a colliding step.
+    pub no_component_slides: bool,
+    /// Sliding without repeating the last sliding step first.
+    pub no_slide_continuation: bool,
+    /// No shortcut simplification of the path.
+    pub no_post_process: bool,
+    /// Runs towards a goal space also from members already joined to it.
+    pub all_reaches: bool,
+    /// No turning connection after a failed connection inside a goal space.
+    pub no_turning_connections: bool,
+    /// No turning reach after a dead end mostly a rotation away.
+    pub no_turning_reaches: bool,
+    /// No intermediate goal spaces sampled near meeting points.
+    pub no_meeting_samples: bool,
+    /// Every kinematic state's graph gets the same share of the runs.
+    pub equal_state_shares: bool,
+    /// Also stop after this many world queries (validity plus guard-layer
+    /// checks), a budget independent of the machine's speed.
+    pub max_checks: Option<u64>,
+}
+
+impl PlannerSwitches {
+    /// The planner options of `task` with these switches and the wall-clock
+    /// `budget`.
+    pub fn options(&self, task: &PlanningTask, budget: Duration) -> PlannerOptions {
+        let mut o = task.default_options();
+        o.termination = Termination::time(budget);
+        if self.goal_configurations {
+            o.global.goal_mode = GoalMode::Configurations;
+        }
+        if self.fixed_weighting {
+            o.local.weighting = Weighting::Fixed(1.0);
+        }
+        o.local.sliding = !self.no_sliding;
+        o.local.component_slides = !self.no_component_slides;
+        o.local.slide_continuation = !self.no_slide_continuation;
+        o.simplification.post_process = !self.no_post_process;
+        o.global.skip_connected_reaches = !self.all_reaches;
+        o.global.turning_connections = !self.no_turning_connections;
+        o.global.turning_reaches = !self.no_turning_reaches;
+        if self.no_meeting_samples {
+            o.global.near_meeting_share = 0.0;
+        }
+        if self.equal_state_shares {
+            o.global.state_share_exponent = 0.0;
+        }
+        o.termination.max_checks = self.max_checks;
+        o
+    }
+
+    /// The budget a run stopped at, for its diagnostic: the wall clock in
+    /// milliseconds, or `None` when the check budget ran out first (the
+    /// diagnostic's note gives the checks).
+    pub fn exhausted_budget_ms(&self, status: &PlanStatus<Reason>, budget_ms: f64) -> Option<f64> {
+        match (status, self.max_checks) {
+            (
+                PlanStatus::BudgetExhausted {
+                    validity_checks,
+                    motion_checks,
+                    ..
+                },
+                Some(max),
+            ) if validity_checks + motion_checks >= max => None,
+            _ => Some(budget_ms),
+        }
+    }
+
+    /// The switches that are on, for reports ("defaults" when none is).
+    pub fn label(&self) -> String {
+        let flags = [
+            (self.goal_configurations, "goal configurations"),
+            (self.fixed_weighting, "fixed weighting"),
+            (self.no_sliding, "no sliding"),
+            (self.no_component_slides, "no component slides"),
+            (self.no_slide_continuation, "no slide continuation"),
+            (self.no_post_process, "no post-processing"),
+            (self.all_reaches, "all reaches"),
+            (self.no_turning_connections, "no turning connections"),
+            (self.no_turning_reaches, "no turning reaches"),
+            (self.no_meeting_samples, "no meeting samples"),
+            (self.equal_state_shares, "equal state shares"),
+        ];
+        let mut v: Vec<String> = flags
+            .iter()
+            .filter(|(on, _)| *on)
+            .map(|(_, name)| (*name).to_string())
+            .collect();
+        if let Some(n) = self.max_checks {
+            v.push(format!("at most {n} checks"));
+        }
+        if v.is_empty() {
+            "defaults".into()
+        } else {
+            v.join(", ")
+        }
+    }
+}
+
+/// One planning run of a prepared task: the planner's result and the
+/// diagnostics of its failure (none when it solved the task).
+#[derive(Debug)]
+pub struct PlanRun {
+    /// What the planner returned, its path simplified.
+    pub result: PlanResult<Reason>,
+    /// The planning-phase diagnostics (`CP5xxx`) of a failure.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Plans a prepared task with `options` (budget, seed, switches) and
+/// simplifies the path found: the one way every front end plans.
+pub fn plan_task(
+    task: &PlanningTask,
+    options: &PlanOptions,
+    cancel: &AtomicBool,
+) -> Result<PlanRun, ProblemError> {
+    let planner = options.switches.options(task, options.time_budget);
+    let result = task.plan(&planner, options.seed, cancel)?;
+    let budget_ms = options.time_budget.as_millis() as f64;
+    let diagnostics = task.failure_diagnostics(
+        &result.status,
+        options
+            .switches
+            .exhausted_budget_ms(&result.status, budget_ms),
+    );
+    Ok(PlanRun {
+        result,
+        diagnostics,
+    })
+}
+
+/// Mean, median, minimum and maximum of a series of figures (NaN, +∞ and −∞
+/// for an empty one), for the bench.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    /// Arithmetic mean.
+    pub mean: f64,
+    /// Median (the mean of the two middle values of an even count).
+    pub median: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+impl Summary {
+    /// The summary of `values`.
+    pub fn of(values: &[f64]) -> Summary {
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let median = match sorted.len() {
+            0 => f64::NAN,
+            n if n % 2 == 1 => sorted[n / 2],
+            n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+        };
+        let mean = if values.is_empty() {
+            f64::NAN
+        } else {
+            values.iter().sum::<f64>() / values.len() as f64
+        };
+        Summary {
+            mean,
+            median,
+            min: values.iter().copied().fold(f64::INFINITY, f64::min),
+            max: values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         }
     }
 }
@@ -237,9 +427,7 @@ pub fn plan_analysis_at(
                 Ok(t) => t,
                 Err(diagnostics) => return PlanOutcome::Failed { diagnostics },
             };
-            let mut planner = task.default_options();
-            planner.termination = coplan_plan::Termination::time(options.time_budget);
-            let result = match task.plan(&planner, options.seed, cancel) {
+            let run = match plan_task(&task, options, cancel) {
                 Ok(r) => r,
                 Err(e) => {
                     return PlanOutcome::Failed {
@@ -251,6 +439,7 @@ pub fn plan_analysis_at(
                     };
                 }
             };
+            let result = &run.result;
             match (&result.status, &result.path) {
                 (coplan_plan::PlanStatus::Solved, Some(path)) => PlanOutcome::Planned(PlanReport {
                     planning_time: Duration::from_secs_f64(result.stats.planning_time_s),
@@ -263,11 +452,8 @@ pub fn plan_analysis_at(
                     anchor,
                 }),
                 (coplan_plan::PlanStatus::Cancelled, _) => PlanOutcome::Cancelled,
-                (status, _) => PlanOutcome::Failed {
-                    diagnostics: task.failure_diagnostics(
-                        status,
-                        Some(options.time_budget.as_secs_f64() * 1000.0),
-                    ),
+                _ => PlanOutcome::Failed {
+                    diagnostics: run.diagnostics,
                 },
             }
         }
@@ -317,6 +503,7 @@ mod tests {
         let options = PlanOptions {
             time_budget: Duration::from_secs(120),
             seed: 0,
+            ..PlanOptions::default()
         };
         let out = plan_source(
             &text,
@@ -341,6 +528,7 @@ mod tests {
         let options = PlanOptions {
             time_budget: Duration::from_millis(1),
             seed: 1,
+            ..PlanOptions::default()
         };
         let out = plan_source(
             &text,

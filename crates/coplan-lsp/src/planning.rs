@@ -126,6 +126,7 @@ impl Backend {
             let options = PlanOptions {
                 time_budget: config.plan_time_budget,
                 seed: config.plan_seed,
+                ..PlanOptions::default()
             };
             let flag = cancel.clone();
             let run = tokio::task::spawn_blocking(move || {

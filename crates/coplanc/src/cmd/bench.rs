@@ -8,6 +8,8 @@ use std::time::Duration;
 use coplan_driver::diagnostics::render::{self, Source};
 use coplan_driver::planner::PlanStatus;
 
+use coplan_driver::plan::{PlanOptions, PlanRun, Summary, plan_task};
+
 use super::plan::{Ablation, load};
 use crate::output::{Context, Status};
 
@@ -128,29 +130,19 @@ struct TaskFigures {
 }
 
 fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v.iter().sum::<f64>() / v.len() as f64
-    }
+    Summary::of(v).mean
 }
 
 fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    match s.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => s[n / 2],
-        n => 0.5 * (s[n / 2 - 1] + s[n / 2]),
-    }
+    Summary::of(v).median
 }
 
 fn min(v: &[f64]) -> f64 {
-    v.iter().copied().fold(f64::INFINITY, f64::min)
+    Summary::of(v).min
 }
 
 fn max(v: &[f64]) -> f64 {
-    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    Summary::of(v).max
 }
 
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
@@ -201,7 +193,6 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     for (shown, text, task) in &prepared {
         let name = task_name(text).unwrap_or_else(|| shown.clone());
         bar.set_prefix(name.clone());
-        let options = args.ablation.options(task, budget);
         let mut fig = TaskFigures {
             task: name,
             file: shown.clone(),
@@ -211,7 +202,15 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         let mut worst = f64::NEG_INFINITY;
         for i in 0..args.runs {
             let seed = args.first_seed + i;
-            let r = task.plan(&options, seed, &cancel)?;
+            let options = PlanOptions {
+                time_budget: budget,
+                seed,
+                switches: args.ablation.switches(),
+            };
+            let PlanRun {
+                result: r,
+                diagnostics,
+            } = plan_task(task, &options, &cancel)?;
             let ms = r.stats.planning_time_s * 1000.0;
             fig.search_ms
                 .push(ms - r.stats.post_process_time_s * 1000.0);
@@ -230,12 +229,8 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                     fig.efficiency
                         .push(ideal / r.stats.validity_checks.max(1) as f64);
                 }
-                (other, _) => {
-                    let d = task.failure_diagnostics(
-                        other,
-                        args.ablation.exhausted_budget_ms(other, args.budget_ms),
-                    );
-                    let why = d
+                _ => {
+                    let why = diagnostics
                         .first()
                         .map_or("failed".to_string(), |d| d.message.clone());
                     fig.failures.push((seed, why));
@@ -278,7 +273,7 @@ fn json(f: &TaskFigures, args: &Args) -> serde_json::Value {
     serde_json::json!({
         "task": f.task,
         "file": f.file,
-        "options": args.ablation.label(),
+        "options": args.ablation.switches().label(),
         "budget_ms": args.budget_ms,
         "runs": f.runs,
         "successes": f.successes,
@@ -314,7 +309,7 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
         args.first_seed,
         args.first_seed + args.runs.saturating_sub(1),
         args.budget_ms,
-        args.ablation.label()
+        args.ablation.switches().label()
     );
     let _ = writeln!(
         out,

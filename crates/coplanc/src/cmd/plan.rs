@@ -6,9 +6,8 @@ use coplan_driver::Io as _;
 use coplan_driver::bridge::{self, PlanningTask};
 use coplan_driver::diagnostics::Diagnostic;
 use coplan_driver::diagnostics::render::{self, Source};
-use coplan_driver::planner::{
-    GoalMode, PlanResult, PlanStatus, PlannerOptions, Termination, Weighting,
-};
+use coplan_driver::plan::{PlanOptions, PlanRun, PlannerSwitches, plan_task};
+use coplan_driver::planner::{PlanResult, PlanStatus};
 use coplan_driver::world::Reason;
 
 use crate::output::{Context, Status};
@@ -87,93 +86,21 @@ pub struct Ablation {
 }
 
 impl Ablation {
-    /// The planner options of `task` with these switches and the budget.
-    pub fn options(&self, task: &PlanningTask, budget: Duration) -> PlannerOptions {
-        let mut o = task.default_options();
-        o.termination = Termination::time(budget);
-        if self.goal_configurations {
-            o.global.goal_mode = GoalMode::Configurations;
-        }
-        if self.fixed_weighting {
-            o.local.weighting = Weighting::Fixed(1.0);
-        }
-        o.local.sliding = !self.no_sliding;
-        o.local.component_slides = !self.no_component_slides;
-        o.local.slide_continuation = !self.no_slide_continuation;
-        o.simplification.post_process = !self.no_post_process;
-        o.global.skip_connected_reaches = !self.all_reaches;
-        o.global.turning_connections = !self.no_turning_connections;
-        o.global.turning_reaches = !self.no_turning_reaches;
-        if self.no_meeting_samples {
-            o.global.near_meeting_share = 0.0;
-        }
-        if self.equal_state_shares {
-            o.global.state_share_exponent = 0.0;
-        }
-        o.termination.max_checks = self.max_checks;
-        o
-    }
-
-    /// The budget a run stopped at, for its diagnostic: the wall clock in
-    /// milliseconds, or `None` when the check budget ran out first (the
-    /// diagnostic's note gives the checks).
-    pub fn exhausted_budget_ms(&self, status: &PlanStatus<Reason>, budget_ms: u64) -> Option<f64> {
-        match (status, self.max_checks) {
-            (
-                PlanStatus::BudgetExhausted {
-                    validity_checks,
-                    motion_checks,
-                    ..
-                },
-                Some(max),
-            ) if validity_checks + motion_checks >= max => None,
-            _ => Some(budget_ms as f64),
-        }
-    }
-
-    /// The switches that are on, for reports.
-    pub fn label(&self) -> String {
-        let mut v: Vec<String> = Vec::new();
-        if self.goal_configurations {
-            v.push("goal configurations".into());
-        }
-        if self.fixed_weighting {
-            v.push("fixed weighting".into());
-        }
-        if self.no_sliding {
-            v.push("no sliding".into());
-        }
-        if self.no_component_slides {
-            v.push("no component slides".into());
-        }
-        if self.no_slide_continuation {
-            v.push("no slide continuation".into());
-        }
-        if self.no_post_process {
-            v.push("no post-processing".into());
-        }
-        if self.all_reaches {
-            v.push("all reaches".into());
-        }
-        if self.no_turning_connections {
-            v.push("no turning connections".into());
-        }
-        if self.no_turning_reaches {
-            v.push("no turning reaches".into());
-        }
-        if self.no_meeting_samples {
-            v.push("no meeting samples".into());
-        }
-        if self.equal_state_shares {
-            v.push("equal state shares".into());
-        }
-        if let Some(n) = self.max_checks {
-            v.push(format!("at most {n} checks"));
-        }
-        if v.is_empty() {
-            "defaults".into()
-        } else {
-            v.join(", ")
+    /// The switches as the driver takes them.
+    pub fn switches(&self) -> PlannerSwitches {
+        PlannerSwitches {
+            goal_configurations: self.goal_configurations,
+            fixed_weighting: self.fixed_weighting,
+            no_sliding: self.no_sliding,
+            no_component_slides: self.no_component_slides,
+            no_slide_continuation: self.no_slide_continuation,
+            no_post_process: self.no_post_process,
+            all_reaches: self.all_reaches,
+            no_turning_connections: self.no_turning_connections,
+            no_turning_reaches: self.no_turning_reaches,
+            no_meeting_samples: self.no_meeting_samples,
+            equal_state_shares: self.equal_state_shares,
+            max_checks: self.max_checks,
         }
     }
 }
@@ -205,24 +132,25 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             return Ok(Status::Errors);
         }
     };
-    let budget = Duration::from_millis(args.budget_ms);
-    let options = args.ablation.options(&task, budget);
+    let options = PlanOptions {
+        time_budget: Duration::from_millis(args.budget_ms),
+        seed: args.seed,
+        switches: args.ablation.switches(),
+    };
     let cancel = AtomicBool::new(false);
-    let result = match task.plan(&options, args.seed, &cancel) {
+    let PlanRun {
+        result,
+        diagnostics,
+    } = match plan_task(&task, &options, &cancel) {
         Ok(r) => r,
         Err(e) => anyhow::bail!("the planner refuses the problem: {e}"),
     };
-    let diagnostics = task.failure_diagnostics(
-        &result.status,
-        args.ablation
-            .exhausted_budget_ms(&result.status, args.budget_ms),
-    );
     if args.json {
         let mut v = summary_json(&task, &result);
         v["file"] = shown.clone().into();
         v["seed"] = args.seed.into();
         v["budget_ms"] = args.budget_ms.into();
-        v["options"] = args.ablation.label().into();
+        v["options"] = options.switches.label().into();
         v["diagnostics"] = diagnostics_json(source, &diagnostics);
         crate::outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
