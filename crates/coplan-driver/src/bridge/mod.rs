@@ -442,6 +442,18 @@ impl PlanningTask {
     }
 }
 
+/// `value` of pose DOF `i`; a rotation more than half a turn from the
+/// start's becomes the same orientation nearest to it, since the planner
+/// compares angles as coordinates.
+fn orientation_near(i: usize, start: &[f64; 6], value: f64) -> f64 {
+    let d = value - start[i];
+    if !Dof::ALL[i].is_rotational() || (-std::f64::consts::PI < d && d <= std::f64::consts::PI) {
+        value
+    } else {
+        start[i] + coplan_values::wrap_angle(d)
+    }
+}
+
 /// The object part of the problem: space, start, goal space, states.
 fn object_problem(
     spec: &PlanningSpec,
@@ -465,7 +477,8 @@ fn object_problem(
     let Some(start) = dofs(c.start.as_ref(), Some(spec.world_from_object_start)) else {
         return Err(vec![unsupported(rel.span, "START is not a constant pose")]);
     };
-    let goal = dofs(c.goal.as_ref(), spec.world_from_object_goal);
+    let goal = dofs(c.goal.as_ref(), spec.world_from_object_goal)
+        .map(|g| std::array::from_fn(|i| orientation_near(i, &start, g[i])));
     if c.goal.is_some() && goal.is_none() {
         errors.push(unsupported(
             c.goal.as_ref().map_or(rel.span, |g| g.span),
@@ -488,9 +501,10 @@ fn object_problem(
     } else {
         for v in &spec.value_constraints {
             let dof = Dof::ALL[v.dof.index()];
+            let value = orientation_near(dof.index(), &start, v.value_si);
             match v.at {
-                At::Always => space = space.fix(dof, v.value_si),
-                At::End => goal_space = goal_space.with(Coordinate::Pose(dof), v.value_si),
+                At::Always => space = space.fix(dof, value),
+                At::End => goal_space = goal_space.with(Coordinate::Pose(dof), value),
                 At::Start => {}
             }
         }
