@@ -3,7 +3,7 @@
 //! budget and cancellation.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use crate::options::PlannerOptions;
 use crate::result::PlanStats;
@@ -51,6 +51,24 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             stopped: None,
             last_displacement: f64::INFINITY,
         }
+    }
+
+    /// A context that continues a finished run: its counters start at
+    /// `stats` and its clock at `elapsed_s`, so that the budget covers both.
+    pub fn resume(
+        world: &'a mut W,
+        space: &'a StateSpace,
+        opts: &'a PlannerOptions,
+        cancel: &'a AtomicBool,
+        stats: PlanStats,
+        elapsed_s: f64,
+    ) -> Self {
+        let mut ctx = Self::new(world, space, opts, cancel);
+        ctx.stats = stats;
+        ctx.started = Instant::now()
+            .checked_sub(Duration::from_secs_f64(elapsed_s))
+            .unwrap_or(ctx.started);
+        ctx
     }
 
     pub fn elapsed_s(&self) -> f64 {
@@ -112,7 +130,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
 
     /// Whether the step `a → b` keeps the guard layer (`d_max < d_schutz`).
     pub fn guard_ok(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> bool {
-        self.displacement(a, b, state) < self.opts.d_schutz_m
+        self.displacement(a, b, state) < self.opts.local.d_schutz_m
     }
 
     /// Seed 6.6.2: scale the step `from → to` by `f = k · d_schutz / d_max`
@@ -128,11 +146,11 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         let mut q = *to;
         for _ in 0..24 {
             let d = self.displacement(from, &q, state);
-            if d < self.opts.d_schutz_m {
+            if d < self.opts.local.d_schutz_m {
                 return Some(q);
             }
             let f = if d.is_finite() {
-                self.opts.step_scale_k * self.opts.d_schutz_m / d
+                self.opts.local.step_scale_k * self.opts.local.d_schutz_m / d
             } else {
                 0.5
             };
@@ -176,7 +194,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         }
         grad.clear();
         grad.resize(coords.len(), 0.0);
-        let w = self.opts.repulsion_weight;
+        let w = self.opts.local.repulsion_weight;
         let mut rep = 0.0;
         for (j, &s) in self.joints.iter().enumerate() {
             if !(s > 0.0 && s < 1.0) {
@@ -191,7 +209,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             }
         }
         rep *= w;
-        if let Some(rp) = self.opts.range_potential {
+        if let Some(rp) = self.opts.local.range_potential {
             for r in &self.space.ranges {
                 let c = r.coordinate.index();
                 let v = q.coord(c);
@@ -251,8 +269,8 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             // that a centred joint contributes nothing.
             rep += 1.0 / (s * (1.0 - s)) - 4.0;
         }
-        rep *= self.opts.repulsion_weight;
-        if let Some(rp) = self.opts.range_potential {
+        rep *= self.opts.local.repulsion_weight;
+        if let Some(rp) = self.opts.local.range_potential {
             for r in &self.space.ranges {
                 let v = q.coord(r.coordinate.index());
                 for margin in [r.lower.map(|l| v - l), r.upper.map(|u| u - v)]

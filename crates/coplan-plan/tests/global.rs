@@ -14,7 +14,10 @@ const D: f64 = 0.02;
 
 fn opts() -> PlannerOptions {
     PlannerOptions {
-        d_schutz_m: D,
+        local: LocalOptions {
+            d_schutz_m: D,
+            ..LocalOptions::default()
+        },
         termination: Termination::checks(400_000),
         ..PlannerOptions::default()
     }
@@ -54,7 +57,7 @@ fn assert_path_solves(world: &mut PointWorld, problem: &Problem, path: &Path) {
 fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
     let (problem, mut world) = wall_problem();
     for seed in 0..8 {
-        let r = plan(&problem, &mut world, &opts(), seed, &no_cancel()).unwrap();
+        let r = plan_simplified(&problem, &mut world, &opts(), seed, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "seed {seed}: {:?}", r.status);
         assert!(
             r.stats.intermediate_goal_spaces >= 1,
@@ -71,32 +74,44 @@ fn intermediate_goal_spaces_solve_the_wall_with_a_valid_path() {
 #[test]
 fn goal_space_at_time_one_and_ablations() {
     let (mut problem, mut world) = wall_problem();
-    problem.goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::X), 2.0);
+    problem.goal = GoalSpace::at_time(1.0).with(Coordinate::Pose(Dof::Tx), 2.0);
     let variants = [
         opts(),
         PlannerOptions {
-            goal_mode: GoalMode::Configurations,
+            global: GlobalOptions {
+                goal_mode: GoalMode::Configurations,
+                ..opts().global
+            },
             ..opts()
         },
         PlannerOptions {
-            weighting: Weighting::Fixed(1.0),
+            local: LocalOptions {
+                weighting: Weighting::Fixed(1.0),
+                ..opts().local
+            },
             ..opts()
         },
         PlannerOptions {
-            sliding: false,
+            local: LocalOptions {
+                sliding: false,
+                ..opts().local
+            },
             ..opts()
         },
         PlannerOptions {
-            post_process: false,
+            simplification: SimplificationOptions {
+                post_process: false,
+                ..opts().simplification
+            },
             ..opts()
         },
     ];
     for (i, o) in variants.iter().enumerate() {
-        let r = plan(&problem, &mut world, o, 3, &no_cancel()).unwrap();
+        let r = plan_simplified(&problem, &mut world, o, 3, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "variant {i}: {:?}", r.status);
         let path = r.path.unwrap();
         assert_path_solves(&mut world, &problem, &path);
-        if !o.post_process {
+        if !o.simplification.post_process {
             assert_eq!(r.stats.path_length_m, r.stats.raw_path_length_m);
         }
     }
@@ -112,13 +127,19 @@ fn shortcuts_must_gain_their_share() {
     let (problem, mut world) = wall_problem();
     let run = |world: &mut _, gain: f64| {
         let o = PlannerOptions {
-            shortcut_min_gain: gain,
+            simplification: SimplificationOptions {
+                shortcut_min_gain: gain,
+                ..opts().simplification
+            },
             ..opts()
         };
-        plan(&problem, world, &o, 5, &no_cancel()).unwrap()
+        plan_simplified(&problem, world, &o, 5, &no_cancel()).unwrap()
     };
     let every = run(&mut world, 0.0);
-    let default = run(&mut world, PlannerOptions::default().shortcut_min_gain);
+    let default = run(
+        &mut world,
+        PlannerOptions::default().simplification.shortcut_min_gain,
+    );
     let none = run(&mut world, 0.99);
     for r in [&every, &default, &none] {
         assert_eq!(r.status, PlanStatus::Solved);
@@ -144,11 +165,14 @@ fn halving_and_random_shortcuts_each_shorten_the_path() {
     let (problem, mut world) = wall_problem();
     let run = |world: &mut _, depth: usize, attempts: usize| {
         let o = PlannerOptions {
-            shortcut_split_depth: depth,
-            shortcut_attempts: attempts,
+            simplification: SimplificationOptions {
+                shortcut_split_depth: depth,
+                shortcut_attempts: attempts,
+                ..opts().simplification
+            },
             ..opts()
         };
-        plan(&problem, world, &o, 5, &no_cancel()).unwrap()
+        plan_simplified(&problem, world, &o, 5, &no_cancel()).unwrap()
     };
     let halving = run(&mut world, 6, 0);
     let random = run(&mut world, 0, 128);
@@ -170,8 +194,8 @@ fn halving_and_random_shortcuts_each_shorten_the_path() {
 #[test]
 fn same_seed_same_path_different_seeds_differ() {
     let (problem, mut world) = wall_problem();
-    let a = plan(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
-    let b = plan(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
+    let a = plan_simplified(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
+    let b = plan_simplified(&problem, &mut world, &opts(), 42, &no_cancel()).unwrap();
     assert_eq!(a.path, b.path);
     assert_eq!(a.stats.validity_checks, b.stats.validity_checks);
     assert_eq!(
@@ -180,7 +204,7 @@ fn same_seed_same_path_different_seeds_differ() {
     );
     let paths: Vec<_> = (1..6)
         .map(|s| {
-            plan(&problem, &mut world, &opts(), s, &no_cancel())
+            plan_simplified(&problem, &mut world, &opts(), s, &no_cancel())
                 .unwrap()
                 .path
         })
@@ -194,13 +218,13 @@ fn same_seed_same_path_different_seeds_differ() {
 #[test]
 fn cancellation_before_and_during_planning() {
     let (problem, mut world) = wall_problem();
-    let r = plan(&problem, &mut world, &opts(), 1, &AtomicBool::new(true)).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 1, &AtomicBool::new(true)).unwrap();
     assert_eq!(r.status, PlanStatus::Cancelled);
     assert!(r.path.is_none());
 
     let flag = Arc::new(AtomicBool::new(false));
     world.cancel_after = Some((world.checks + 50, flag.clone()));
-    let r = plan(&problem, &mut world, &opts(), 1, &flag).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 1, &flag).unwrap();
     assert_eq!(r.status, PlanStatus::Cancelled);
     // Polled often: few checks after the flag was set.
     assert!(
@@ -230,7 +254,7 @@ fn budget_exhaustion_reports_how_far_it_got() {
         termination: Termination::checks(30_000),
         ..opts()
     };
-    let r = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
     match r.status {
         PlanStatus::BudgetExhausted {
             best_distance_to_goal_m,
@@ -248,14 +272,14 @@ fn budget_exhaustion_reports_how_far_it_got() {
         other => panic!("expected budget exhaustion, got {other:?}"),
     }
     // Same budget, same outcome (deterministic budget).
-    let r2 = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    let r2 = plan_simplified(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
     assert_eq!(r.status, r2.status);
 
     let o = PlannerOptions {
         termination: Termination::time(std::time::Duration::from_millis(50)),
         ..opts()
     };
-    let r = plan(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &o, 5, &no_cancel()).unwrap();
     assert!(matches!(r.status, PlanStatus::BudgetExhausted { .. }));
     assert!(r.stats.planning_time_s < 5.0);
 }
@@ -271,7 +295,7 @@ fn invalid_start_and_goal_carry_the_worlds_reasons() {
         goal: GoalSpace::configuration(&xy(2.0, 0.0, 1.0)),
         states: states.clone(),
     };
-    let r = plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
     assert_eq!(
         r.status,
         PlanStatus::StartInvalid {
@@ -286,7 +310,7 @@ fn invalid_start_and_goal_carry_the_worlds_reasons() {
         goal: GoalSpace::configuration(&xy(1.0, 0.5, 1.0)),
         ..problem
     };
-    let r = plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap();
     assert!(matches!(r.status, PlanStatus::GoalInvalid { ref reasons } if reasons.len() == 2));
 }
 
@@ -295,29 +319,32 @@ fn problem_errors() {
     let (mut problem, mut world) = wall_problem();
     problem.states.clear();
     assert_eq!(
-        plan(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap_err(),
+        plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()).unwrap_err(),
         ProblemError::NoKinematicStates
     );
     let (mut problem, _) = wall_problem();
     problem.start.pose[2] = 0.5;
     assert!(matches!(
-        plan(&problem, &mut world, &opts(), 0, &no_cancel()),
+        plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()),
         Err(ProblemError::StartContradictsValue { .. })
     ));
     let (mut problem, _) = wall_problem();
     problem.start.t = 0.5;
     problem.goal = GoalSpace::at_time(0.2);
     assert!(matches!(
-        plan(&problem, &mut world, &opts(), 0, &no_cancel()),
+        plan_simplified(&problem, &mut world, &opts(), 0, &no_cancel()),
         Err(ProblemError::GoalBeforeStart { .. })
     ));
     let (problem, _) = wall_problem();
     let o = PlannerOptions {
-        d_schutz_m: 0.0,
+        local: LocalOptions {
+            d_schutz_m: 0.0,
+            ..opts().local
+        },
         ..opts()
     };
     assert!(matches!(
-        plan(&problem, &mut world, &o, 0, &no_cancel()),
+        plan_simplified(&problem, &mut world, &o, 0, &no_cancel()),
         Err(ProblemError::InvalidOption {
             name: "d_schutz_m",
             ..
@@ -326,7 +353,7 @@ fn problem_errors() {
     let invalid = |o: PlannerOptions, name: &str, world: &mut PointWorld| {
         assert!(
             matches!(
-                plan(&problem, world, &o, 0, &no_cancel()),
+                plan_simplified(&problem, world, &o, 0, &no_cancel()),
                 Err(ProblemError::InvalidOption { name: n, .. }) if n == name
             ),
             "{name}"
@@ -334,38 +361,56 @@ fn problem_errors() {
     };
     for bad in [-0.1, 1.0, f64::NAN] {
         let o = PlannerOptions {
-            shortcut_min_gain: bad,
+            simplification: SimplificationOptions {
+                shortcut_min_gain: bad,
+                ..opts().simplification
+            },
             ..opts()
         };
         invalid(o, "shortcut_min_gain", &mut world);
     }
     for bad in [-0.01, 0.5, f64::NAN] {
         let o = PlannerOptions {
-            shortcut_joint_margin: bad,
+            simplification: SimplificationOptions {
+                shortcut_joint_margin: bad,
+                ..opts().simplification
+            },
             ..opts()
         };
         invalid(o, "shortcut_joint_margin", &mut world);
     }
     let o = PlannerOptions {
-        shortcut_split_depth: 33,
+        simplification: SimplificationOptions {
+            shortcut_split_depth: 33,
+            ..opts().simplification
+        },
         ..opts()
     };
     invalid(o, "shortcut_split_depth", &mut world);
     let o = PlannerOptions {
-        bisection_iterations: 31,
+        local: LocalOptions {
+            bisection_iterations: 31,
+            ..opts().local
+        },
         ..opts()
     };
     invalid(o, "bisection_iterations", &mut world);
     for bad in [-0.1, 1.5, f64::NAN] {
         let o = PlannerOptions {
-            near_meeting_share: bad,
+            global: GlobalOptions {
+                near_meeting_share: bad,
+                ..opts().global
+            },
             ..opts()
         };
         invalid(o, "near_meeting_share", &mut world);
     }
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
         let o = PlannerOptions {
-            state_share_exponent: bad,
+            global: GlobalOptions {
+                state_share_exponent: bad,
+                ..opts().global
+            },
             ..opts()
         };
         invalid(o, "state_share_exponent", &mut world);
@@ -390,8 +435,8 @@ fn enclosed_goal(states: usize) -> ([Vec<Capsule>; 2], Problem) {
         space: plane_space(0.1),
         start: xy(0.0, 0.0, 0.0),
         goal: GoalSpace::at_time(1.0)
-            .with(Coordinate::Pose(Dof::X), 2.0)
-            .with(Coordinate::Pose(Dof::Y), 0.0),
+            .with(Coordinate::Pose(Dof::Tx), 2.0)
+            .with(Coordinate::Pose(Dof::Ty), 0.0),
         states: (0..states).map(KinematicStateIndex).collect(),
     };
     ([enclosed, vec![wall]], problem)
@@ -403,7 +448,7 @@ fn kinematic_states_worked_quasi_parallel() {
     // State 2: start invalid (not admissible).
     let blocked_start = vec![Capsule::new([-0.1, 0.0], [0.1, 0.0], 0.05)];
     let mut world = PointWorld::per_state(vec![enclosed, open, blocked_start]);
-    let r = plan(&problem, &mut world, &opts(), 9, &no_cancel()).unwrap();
+    let r = plan_simplified(&problem, &mut world, &opts(), 9, &no_cancel()).unwrap();
     assert_eq!(r.status, PlanStatus::Solved);
     assert_eq!(
         r.stats.admissible_states,
@@ -459,7 +504,10 @@ fn plan_jointed(
         joint: joint.to_vec(),
     };
     let o = PlannerOptions {
-        state_share_exponent: exponent,
+        global: GlobalOptions {
+            state_share_exponent: exponent,
+            ..opts().global
+        },
         ..opts()
     };
     let r = plan(problem, &mut world, &o, 4, &no_cancel()).unwrap();
@@ -537,7 +585,7 @@ fn states_are_worked_by_their_start_repulsion() {
 fn range_constraints_reject_and_repel() {
     let (mut problem, mut world) = wall_problem();
     problem.space = problem.space.with_range(RangeConstraint {
-        coordinate: Coordinate::Pose(Dof::Y),
+        coordinate: Coordinate::Pose(Dof::Ty),
         lower: None,
         upper: Some(1.2),
     });
@@ -549,10 +597,13 @@ fn range_constraints_reject_and_repel() {
         }),
     ] {
         let o = PlannerOptions {
-            range_potential: rp,
+            local: LocalOptions {
+                range_potential: rp,
+                ..opts().local
+            },
             ..opts()
         };
-        let r = plan(&problem, &mut world, &o, 11, &no_cancel()).unwrap();
+        let r = plan_simplified(&problem, &mut world, &o, 11, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved);
         let path = r.path.unwrap();
         assert_path_solves(&mut world, &problem, &path);
@@ -571,7 +622,7 @@ fn time_independent_problems_are_timed_by_arc_length() {
         ..timed.clone()
     };
     for seed in 0..8 {
-        let r = plan(&timeless, &mut world, &opts(), seed, &no_cancel()).unwrap();
+        let r = plan_simplified(&timeless, &mut world, &opts(), seed, &no_cancel()).unwrap();
         assert_eq!(r.status, PlanStatus::Solved, "seed {seed}: {:?}", r.status);
         let path = r.path.unwrap();
         assert_path_ok(

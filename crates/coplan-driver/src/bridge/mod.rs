@@ -286,13 +286,13 @@ impl PlanningTask {
 
     /// Planner options for this task: the defaults with the cell's guard layer.
     pub fn default_options(&self) -> PlannerOptions {
-        PlannerOptions {
-            d_schutz_m: self.d_schutz_m,
-            ..PlannerOptions::default()
-        }
+        let mut options = PlannerOptions::default();
+        options.local.d_schutz_m = self.d_schutz_m;
+        options
     }
 
-    /// Plans with `options` (its `d_schutz_m` should be the task's).
+    /// Plans with `options` (its `d_schutz_m` should be the task's) and
+    /// simplifies the path found.
     pub fn plan(
         &self,
         options: &PlannerOptions,
@@ -303,7 +303,16 @@ impl PlanningTask {
             Ok(w) => w,
             Err(_) => return Err(ProblemError::NoKinematicStates),
         };
-        coplan_plan::plan(&self.problem, &mut world, options, seed, cancel)
+        let mut result = coplan_plan::plan(&self.problem, &mut world, options, seed, cancel)?;
+        coplan_plan::simplify(
+            &self.problem,
+            &mut world,
+            options,
+            seed,
+            cancel,
+            &mut result,
+        );
+        Ok(result)
     }
 
     /// `Puma_1 right/above/noflip × Puma_2 left/below/flip`.
@@ -433,6 +442,18 @@ impl PlanningTask {
     }
 }
 
+/// `value` of pose DOF `i`; a rotation more than half a turn from the
+/// start's becomes the same orientation nearest to it, since the planner
+/// compares angles as coordinates.
+fn orientation_near(i: usize, start: &[f64; 6], value: f64) -> f64 {
+    let d = value - start[i];
+    if !Dof::ALL[i].is_rotational() || (-std::f64::consts::PI < d && d <= std::f64::consts::PI) {
+        value
+    } else {
+        start[i] + coplan_values::wrap_angle(d)
+    }
+}
+
 /// The object part of the problem: space, start, goal space, states.
 fn object_problem(
     spec: &PlanningSpec,
@@ -456,7 +477,8 @@ fn object_problem(
     let Some(start) = dofs(c.start.as_ref(), Some(spec.world_from_object_start)) else {
         return Err(vec![unsupported(rel.span, "START is not a constant pose")]);
     };
-    let goal = dofs(c.goal.as_ref(), spec.world_from_object_goal);
+    let goal = dofs(c.goal.as_ref(), spec.world_from_object_goal)
+        .map(|g| std::array::from_fn(|i| orientation_near(i, &start, g[i])));
     if c.goal.is_some() && goal.is_none() {
         errors.push(unsupported(
             c.goal.as_ref().map_or(rel.span, |g| g.span),
@@ -479,9 +501,10 @@ fn object_problem(
     } else {
         for v in &spec.value_constraints {
             let dof = Dof::ALL[v.dof.index()];
+            let value = orientation_near(dof.index(), &start, v.value_si);
             match v.at {
-                At::Always => space = space.fix(dof, v.value_si),
-                At::End => goal_space = goal_space.with(Coordinate::Pose(dof), v.value_si),
+                At::Always => space = space.fix(dof, value),
+                At::End => goal_space = goal_space.with(Coordinate::Pose(dof), value),
                 At::Start => {}
             }
         }

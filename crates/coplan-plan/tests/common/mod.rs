@@ -104,7 +104,7 @@ pub fn plane_space(time_scale_m: f64) -> StateSpace {
         (0.0, 0.0),
         (0.0, 0.0),
     ])
-    .fix(Dof::Z, 0.0)
+    .fix(Dof::Tz, 0.0)
     .fix(Dof::Rx, 0.0)
     .fix(Dof::Ry, 0.0)
     .fix(Dof::Rz, 0.0)
@@ -264,4 +264,18 @@ pub fn assert_configs_ok<W: PlanningWorld>(
             }
         }
     }
+}
+
+/// Plans and simplifies the path found, as every caller of the planner does.
+#[allow(dead_code)]
+pub fn plan_simplified<W: PlanningWorld>(
+    problem: &Problem,
+    world: &mut W,
+    options: &PlannerOptions,
+    seed: u64,
+    cancel: &AtomicBool,
+) -> Result<PlanResult<W::Reason>, ProblemError> {
+    let mut result = plan(problem, world, options, seed, cancel)?;
+    simplify(problem, world, options, seed, cancel, &mut result);
+    Ok(result)
 }
