@@ -86,88 +86,11 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
 }
 
-/// A degree of freedom of a task frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[allow(missing_docs)]
-pub enum Dof {
-    Tx,
-    Ty,
-    Tz,
-    Rx,
-    Ry,
-    Rz,
-}
+/// A degree of freedom of a task frame (serialized by variant name, `Tx` … `Rz`).
+pub use coplan_values::Dof;
 
-impl Dof {
-    /// `TX` … `RZ`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Dof::Tx => "TX",
-            Dof::Ty => "TY",
-            Dof::Tz => "TZ",
-            Dof::Rx => "RX",
-            Dof::Ry => "RY",
-            Dof::Rz => "RZ",
-        }
-    }
-
-    /// Parses `TX` … `RZ`.
-    pub fn parse(s: &str) -> Option<Dof> {
-        Some(match s {
-            "TX" => Dof::Tx,
-            "TY" => Dof::Ty,
-            "TZ" => Dof::Tz,
-            "RX" => Dof::Rx,
-            "RY" => Dof::Ry,
-            "RZ" => Dof::Rz,
-            _ => return None,
-        })
-    }
-
-    /// True for `RX RY RZ` (torques, angles).
-    pub fn is_rotational(self) -> bool {
-        matches!(self, Dof::Rx | Dof::Ry | Dof::Rz)
-    }
-}
-
-/// A comparison operator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[allow(missing_docs)]
-pub enum CompareOp {
-    Eq,
-    Ne,
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
-
-impl CompareOp {
-    /// `=`, `<>`, `<`, `<=`, `>`, `>=`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            CompareOp::Eq => "=",
-            CompareOp::Ne => "<>",
-            CompareOp::Lt => "<",
-            CompareOp::Le => "<=",
-            CompareOp::Gt => ">",
-            CompareOp::Ge => ">=",
-        }
-    }
-
-    /// Parses the ASCII forms.
-    pub fn parse(s: &str) -> Option<CompareOp> {
-        Some(match s {
-            "=" => CompareOp::Eq,
-            "<>" => CompareOp::Ne,
-            "<" => CompareOp::Lt,
-            "<=" => CompareOp::Le,
-            ">" => CompareOp::Gt,
-            ">=" => CompareOp::Ge,
-            _ => return None,
-        })
-    }
-}
+/// A comparison operator (serialized by variant name, `Eq` … `Ge`).
+pub use coplan_values::CompareOp;
 
 /// A force (on `TX TY TZ`, N) or torque (on `RX RY RZ`, Nm) set-point or bound.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,4 +1,6 @@
+use super::object::simplify;
 use super::*;
+use coplan_world::Pose;
 
 fn stange() -> String {
     std::fs::read_to_string(concat!(

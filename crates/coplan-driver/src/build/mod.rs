@@ -1,0 +1,296 @@
+//! Building a task: check → plan → time-scale → controller program → emit.
+//!
+//! [`build_source`] runs the whole pipeline on one task text; [`build_task`]
+//! is the sequence of stages on a prepared task, one file each:
+//!
+//! 1. `set`: real variables get their values from `--set` (the number
+//!    replaces every use in the text, so it takes the unit the language
+//!    gives the place: mm for lengths, degrees for angles); a variable
+//!    without a value is an error (`CP7001`) that names it;
+//! 2. `planning`: the task is checked and prepared ([`crate::bridge::prepare`])
+//!    and planned by `coplan-plan` with a fixed seed and a budget of world
+//!    queries (runs are reproducible; the wall-clock budget only guards);
+//! 3. `smoothing`, `path`: the planner's path is smoothed within the guard
+//!    layer, and every configuration is solved in the path's composite
+//!    kinematic state ([`coplan_world::TwoArmScene::check_with_grasps`] with
+//!    the grasps at the configuration's formal time), which gives the
+//!    joint path (both arms' joint vectors, each revolute joint continuous);
+//! 4. `chain`, `limits`: samples are inserted where the motion between
+//!    samples would leave the closed chain, the motion is turned by whole
+//!    turns into the joint limits, and the rate limits and the task's
+//!    real-time constraints are collected;
+//! 5. `timing`: `coplan-time` scales the joint path (one monotone law for
+//!    both arms under both robots' joint velocity and acceleration limits and
+//!    the task's `SPEED`/`ACCELERATION` of the object and `DURATION`), the
+//!    grid refined while the law needs a certification stretch;
+//! 6. `program`, `result`, `object`: the [`coplan_codegen::ControllerProgram`]
+//!    gets the samples, compliance settings from the force/torque set-points
+//!    and `TRACK` DOF (in the relation's source frame), monitors from the
+//!    single termination conditions, the overall conditions, the result
+//!    record (the object relation first), planning statistics, the cell's
+//!    obstacles and the object with its grasps;
+//! 7. `emit`: the requested formats are emitted in memory; the front end
+//!    writes them all-or-nothing.
+//!
+//! `codes` holds the diagnostics of the build (`CP6xxx`, `CP7xxx`).
+//! Nothing here reads a clock into the output: the same inputs and seed give
+//! the same bytes.
+
+mod chain;
+mod codes;
+mod emit;
+mod limits;
+mod object;
+mod path;
+mod planning;
+mod program;
+mod result;
+mod set;
+mod smoothing;
+mod timing;
+mod write;
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+use coplan_codegen as cg;
+use coplan_diagnostics::{Diagnostic, Severity, Span};
+use coplan_sema::ir::TaskIr;
+use coplan_time::ScalingProblem;
+use coplan_world::CellSearchPath;
+
+use crate::bridge::{self, PlanningTask};
+
+pub use codes::{
+    CODES, MISSING_LIMIT, OUTPUT_NOT_WRITABLE, PROGRAM_NOT_EMITTED, SCALING_FAILED,
+    UNKNOWN_VARIABLE, UNSET_VARIABLE, UNSUPPORTED_REAL_TIME,
+};
+pub use emit::emit;
+pub use program::cg_pose;
+pub use set::apply_set;
+use set::first_span;
+pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
+pub use timing::{CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX};
+pub use write::{WriteError, write_all};
+
+/// The task's two robots, in the task's order.
+pub(crate) type Arms<'a> = [&'a coplan_world::CellRobot; 2];
+
+/// How to build.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BuildOptions {
+    /// The planner's seed.
+    pub seed: u64,
+    /// Controller rate (Hz).
+    pub rate_hz: f64,
+    /// Wall-clock guard of the planner (a run that hits it fails).
+    pub time_budget: Duration,
+    /// Budget of world queries of the planner (deterministic).
+    pub max_checks: u64,
+    /// Values of real variables, in the language's units.
+    pub set: Vec<(String, f64)>,
+    /// The formats to emit.
+    pub formats: Vec<cg::Format>,
+    /// CSV columns in degrees.
+    pub degrees: bool,
+    /// An SVG plot per robot.
+    pub plot: bool,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions {
+            seed: 0,
+            rate_hz: coplan_time::DEFAULT_RATE_HZ,
+            time_budget: Duration::from_secs(60),
+            max_checks: 200_000_000,
+            set: Vec::new(),
+            formats: cg::Format::ALL.to_vec(),
+            degrees: false,
+            plot: false,
+        }
+    }
+}
+
+/// One emitted file (name only; the caller picks the directory).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputFile {
+    /// File name, e.g. `transport.rail`, `transport.Puma_1.svg`.
+    pub name: String,
+    /// Its contents.
+    pub contents: String,
+}
+
+/// A successful build.
+#[derive(Clone, Debug)]
+pub struct Built {
+    /// The program.
+    pub program: cg::ControllerProgram,
+    /// The emitted files, in format order, then the plots.
+    pub files: Vec<OutputFile>,
+    /// The scaling problem (for `--export-scaling`).
+    pub scaling: ScalingProblem,
+    /// The scaled motion's fastest duration (s), before `DURATION` stretching.
+    pub fastest_duration_s: f64,
+    /// The duration (s).
+    pub duration_s: f64,
+    /// Certification stretch of the time law.
+    pub certification_stretch: f64,
+    /// `Puma_1 left/above/flip × Puma_2 …`.
+    pub kinematic_state: String,
+    /// Wall-clock planning time (s); not part of any program file.
+    pub planning_time_s: f64,
+    /// Wall-clock time of the time scaling (ms); not part of any program file.
+    pub scaling_ms: f64,
+    /// Path configurations of the planner.
+    pub path_configs: usize,
+}
+
+/// A failed build: the diagnostics, against `text` (the task with the
+/// `--set` values filled in).
+#[derive(Clone, Debug)]
+pub struct BuildFailure {
+    /// The text the spans refer to.
+    pub text: String,
+    /// The diagnostics (errors first).
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+fn errors_of(analysis: &crate::Analysis) -> Vec<Diagnostic> {
+    analysis
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .cloned()
+        .collect()
+}
+
+/// The stem output files are named after (`tasks/transport.coplan` → `transport`).
+pub fn output_stem(task_path: Option<&Path>, ir: Option<&TaskIr>) -> String {
+    task_path
+        .and_then(|p| p.file_stem())
+        .map(|s| s.to_string_lossy().into_owned())
+        .or_else(|| ir.and_then(|i| i.name.clone()))
+        .unwrap_or_else(|| "task".into())
+}
+
+/// Builds one task text (see the module documentation).
+pub fn build_source(
+    text: &str,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+    options: &BuildOptions,
+    cancel: &AtomicBool,
+) -> Result<Built, BuildFailure> {
+    let fail = |text: &str, diagnostics: Vec<Diagnostic>| BuildFailure {
+        text: text.to_string(),
+        diagnostics,
+    };
+    let analysis = crate::check_source_at(text, task_path, search);
+    let errors = errors_of(&analysis);
+    if !errors.is_empty() {
+        return Err(fail(text, errors));
+    }
+    let (text, analysis) = match apply_set(text, &analysis, &options.set) {
+        Err(d) => return Err(fail(text, d)),
+        Ok(None) => (text.to_string(), analysis),
+        Ok(Some(t)) => {
+            let a = crate::check_source_at(&t, task_path, search);
+            (t, a)
+        }
+    };
+    let errors = errors_of(&analysis);
+    if !errors.is_empty() {
+        return Err(fail(&text, errors));
+    }
+    let task = bridge::prepare(&analysis, task_path, search).map_err(|d| fail(&text, d))?;
+    let Some(ir) = analysis.ir.as_ref() else {
+        return Err(fail(&text, analysis.diagnostics.clone()));
+    };
+    let anchor = crate::plan::anchor(ir).unwrap_or_else(|| first_span(&analysis));
+    let stem = output_stem(task_path, Some(ir));
+    build_task(&task, ir, &text, &stem, options, cancel, anchor).map_err(|d| fail(&text, d))
+}
+
+/// Plans, scales and emits a prepared task.
+pub fn build_task(
+    task: &PlanningTask,
+    ir: &TaskIr,
+    text: &str,
+    stem: &str,
+    options: &BuildOptions,
+    cancel: &AtomicBool,
+    anchor: Span,
+) -> Result<Built, Vec<Diagnostic>> {
+    let planned = planning::plan(task, options, cancel, anchor)?;
+    let arms = planning::arms(task, anchor)?;
+    let states = planned.states;
+    let configs = smoothing::densify(
+        &smoothing::smooth_path(task, states, &planned.path.configs, SMOOTHING_ITERATIONS),
+        DENSIFY,
+    );
+    let mut path = path::solve_joint_path(task, &arms, states, &configs, anchor)?;
+    chain::refine_onto_chain(task, &arms, states, &mut path);
+    limits::turn_into_limits(&arms, &mut path, anchor)?;
+    chain::refine_spline_onto_chain(task, &arms, states, &mut path);
+    let rate_limits = limits::rate_limits(task, &arms, anchor)?;
+    let (constraints, duration_span) = limits::real_time_constraints(ir, anchor)?;
+    let mut timed = timing::scale(timing::TimingInput {
+        name: ir.name.clone().unwrap_or_else(|| stem.to_string()),
+        limits: rate_limits,
+        constraints,
+        rate_hz: options.rate_hz,
+        anchor,
+        duration_span,
+        path: &path,
+        dof: arms.map(|a| a.robot.dof()),
+    })?;
+    let samples = std::mem::take(&mut timed.samples);
+    let duration_s = samples.last().map_or(0.0, |s| s.time_s);
+    let program = program::assemble(
+        program::ProgramInput {
+            task,
+            ir,
+            text,
+            stem,
+            options,
+            arms: &arms,
+            states,
+            stats: &planned.stats,
+            path_configs: planned.path.configs.len(),
+            path: &path,
+            timed: &timed,
+        },
+        samples,
+    );
+    let files = emit(&program, stem, options).map_err(|e| {
+        vec![Diagnostic::error(
+            PROGRAM_NOT_EMITTED.code,
+            anchor,
+            format!("the program cannot be emitted: {e}"),
+        )]
+    })?;
+    Ok(Built {
+        program,
+        files,
+        scaling: timed.scaling,
+        fastest_duration_s: timed.fastest_s,
+        duration_s,
+        certification_stretch: timed.certification,
+        kinematic_state: task.state_name(planned.path.state),
+        planning_time_s: planned.stats.planning_time_s,
+        scaling_ms: timed.scaling_ms,
+        path_configs: planned.path.configs.len(),
+    })
+}
+
+#[cfg(test)]
+mod tests;
+
+/// The default controller rate (Hz), for front ends.
+pub const fn default_rate_hz() -> f64 {
+    coplan_time::DEFAULT_RATE_HZ
+}
+
+pub use coplan_codegen::Format;
