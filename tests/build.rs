@@ -466,6 +466,53 @@ fn unwritable_output_is_an_error_and_leaves_nothing() {
     assert_eq!(entries.len(), 1, "only the blocking file");
 }
 
+/// The id of a process that has finished.
+fn finished_pid() -> u32 {
+    let mut child = Command::new("true").spawn().unwrap();
+    let pid = child.id();
+    child.wait().unwrap();
+    pid
+}
+
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// An output that is a directory fails the build before any output changed
+/// (the old RAIL stays, no temporary is left), and the temporaries a killed
+/// build left behind are removed.
+#[test]
+fn an_output_that_is_a_directory_changes_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path();
+    std::fs::create_dir(out.join("stange_tisch.csv")).unwrap();
+    std::fs::write(out.join("stange_tisch.rail"), "old").unwrap();
+    let stale = format!(".stange_tisch.rail.{}.tmp", finished_pid());
+    std::fs::write(out.join(&stale), "half a program").unwrap();
+    let o = coplanc(&[
+        "build",
+        "tasks/stange_tisch.coplan",
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "50",
+    ]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("CP7003") && text.contains("stange_tisch.csv"),
+        "{text}"
+    );
+    assert!(text.contains("no output file was changed"), "{text}");
+    assert_eq!(read(out, "stange_tisch.rail"), "old");
+    assert_eq!(names_in(out), ["stange_tisch.csv", "stange_tisch.rail"]);
+}
+
 #[test]
 fn unplannable_task_is_an_error() {
     let dir = tempfile::tempdir().unwrap();

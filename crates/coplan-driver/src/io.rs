@@ -2,6 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
+mod commit;
+
 /// A file could not be read or written.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -32,11 +34,50 @@ pub enum IoError {
     },
 }
 
+/// A set of files could not be written. Every file of the set was restored
+/// to its previous content or removed again, except those in `changed`.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write `{}`: {source}", path.display())]
+pub struct WriteFailure {
+    /// The file (or directory) that could not be written.
+    pub path: PathBuf,
+    /// Why.
+    #[source]
+    pub source: std::io::Error,
+    /// Destinations left changed because restoring them failed too (normally none).
+    pub changed: Vec<PathBuf>,
+}
+
+impl WriteFailure {
+    /// What the failure changed, in a sentence: `no output file was changed`
+    /// or the files it left changed.
+    pub fn changed_note(&self) -> String {
+        if self.changed.is_empty() {
+            "no output file was changed".into()
+        } else {
+            let names: Vec<String> = self
+                .changed
+                .iter()
+                .map(|p| format!("`{}`", p.display()))
+                .collect();
+            format!(
+                "these files were changed and could not be restored: {}",
+                names.join(", ")
+            )
+        }
+    }
+}
+
 /// Reading and writing files.
 pub trait Io {
     /// Reads a UTF-8 text file.
     fn read_text(&self, path: &Path) -> Result<String, IoError>;
-    /// Writes a file atomically: after a failure the old content is untouched.
+    /// Writes a set of files as one transaction, creating missing
+    /// directories: either every file has its new content or every file
+    /// (and directory) is as before, except those the failure names.
+    fn write_all(&self, files: &[(PathBuf, &[u8])]) -> Result<(), WriteFailure>;
+    /// Writes one file atomically into an existing directory: after a
+    /// failure the old content is untouched.
     fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), IoError>;
 }
 
@@ -66,46 +107,14 @@ impl Io for FsIo {
         })
     }
 
+    fn write_all(&self, files: &[(PathBuf, &[u8])]) -> Result<(), WriteFailure> {
+        commit::write_files(files, true)
+    }
+
     fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), IoError> {
-        use std::io::Write as _;
-        let err = |source| IoError::Write {
-            path: path.to_path_buf(),
-            source,
-        };
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = path
-            .file_name()
-            .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-        let mut attempt = 0u32;
-        let (tmp, mut file) = loop {
-            let tmp = dir.join(format!(".{name}.{}.{attempt}.tmp", std::process::id()));
-            match std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&tmp)
-            {
-                Ok(file) => break (tmp, file),
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
-                    attempt += 1
-                }
-                Err(e) => return Err(err(e)),
-            }
-        };
-        let result = file.write_all(bytes).and_then(|()| file.sync_all());
-        drop(file);
-        if let Err(e) = result {
-            let _ = std::fs::remove_file(&tmp);
-            return Err(err(e));
-        }
-        if let Ok(meta) = std::fs::metadata(path) {
-            let _ = std::fs::set_permissions(&tmp, meta.permissions());
-        }
-        std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            err(e)
+        commit::write_files(&[(path.to_path_buf(), bytes)], false).map_err(|f| IoError::Write {
+            path: f.path,
+            source: f.source,
         })
     }
 }

@@ -25,7 +25,7 @@ pub use coplan_syntax as syntax;
 /// The world crate, for the cell search path.
 pub use coplan_world as world;
 
-pub use io::{FsIo, Io, IoError, cell_search_path};
+pub use io::{FsIo, Io, IoError, WriteFailure, cell_search_path};
 
 pub use check::{Analysis, CELL_ERROR, catalogue, check_source, check_source_at};
 

@@ -30,7 +30,7 @@
 //!    record (the object relation first), planning statistics, the cell's
 //!    obstacles and the object with its grasps;
 //! 7. `emit`: the requested formats are emitted in memory; the front end
-//!    writes them all-or-nothing.
+//!    writes them as one transaction ([`crate::Io::write_all`]).
 //!
 //! `codes` holds the diagnostics of the build (`CP6xxx`, `CP7xxx`).
 //! Nothing here reads a clock into the output: the same inputs and seed give
@@ -48,7 +48,6 @@ mod result;
 mod set;
 mod smoothing;
 mod timing;
-mod write;
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -72,7 +71,6 @@ pub use set::apply_set;
 use set::first_span;
 pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
 pub use timing::{CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX};
-pub use write::{WriteError, write_all};
 
 /// The task's two robots, in the task's order.
 pub(crate) type Arms<'a> = [&'a coplan_world::CellRobot; 2];

@@ -38,26 +38,6 @@ fn set_values_replace_every_use_and_unknown_or_missing_names_are_errors() {
 }
 
 #[test]
-fn write_all_is_all_or_nothing() {
-    let dir = tempfile::tempdir().unwrap();
-    let a = dir.path().join("out/a.txt");
-    let b = dir.path().join("out/b.txt");
-    write_all(&[(a.clone(), b"1"), (b.clone(), b"2")]).unwrap();
-    assert_eq!(std::fs::read(&a).unwrap(), b"1");
-    // The second destination is below a file: nothing may change.
-    let blocked = dir.path().join("out/a.txt/c.txt");
-    let err = write_all(&[(b.clone(), b"new"), (blocked, b"3")]).unwrap_err();
-    assert!(err.path.starts_with(dir.path()));
-    assert_eq!(std::fs::read(&b).unwrap(), b"2");
-    let mut names: Vec<String> = std::fs::read_dir(dir.path().join("out"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["a.txt", "b.txt"], "no temporaries left");
-}
-
-#[test]
 fn grasp_entries_keep_ends_and_corners_only() {
     let p = |x: f64, rz: f64| {
         Pose::from_parts(

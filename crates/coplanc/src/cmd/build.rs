@@ -7,7 +7,6 @@ use std::time::Duration;
 use coplan_driver::Io as _;
 use coplan_driver::build::{self, BuildOptions};
 use coplan_driver::diagnostics::render::{self, Source};
-use coplan_driver::diagnostics::{Diagnostic, Span};
 
 use crate::output::{Context, Status};
 
@@ -155,21 +154,14 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         .iter()
         .map(|(p, s)| (p.clone(), s.as_bytes()))
         .collect();
-    if let Err(e) = build::write_all(&files) {
-        let d = Diagnostic::error(
-            build::OUTPUT_NOT_WRITABLE.code,
-            Span::empty(0),
-            format!("cannot write `{}`: {}", e.path.display(), e.source),
-        )
-        .with_note("no output file was changed");
-        let shown = args.files[0].display().to_string();
-        let source = Source {
-            path: &shown,
-            text: "",
-        };
-        crate::out!(
-            "{}",
-            render::human::render_all(source, &[d], render_options)
+    if let Err(e) = ctx.io.write_all(&files) {
+        // About the output files, not a place in the task: no source snippet.
+        crate::outln!(
+            "error[{}]: cannot write `{}`: {}\n  = note: {}",
+            build::OUTPUT_NOT_WRITABLE.code.code,
+            e.path.display(),
+            e.source,
+            e.changed_note()
         );
         return Ok(Status::Failure);
     }
