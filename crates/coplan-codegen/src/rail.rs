@@ -207,7 +207,12 @@ pub fn emit_rail(program: &ControllerProgram) -> Result<String, CodegenError> {
             .map(|s| format!("{} = {} {}", s.name, fmt_number(s.value), s.unit))
             .collect(),
     };
-    view.render().map_err(render_error("RAIL"))
+    let mut text = view.render().map_err(render_error("RAIL"))?;
+    // The grammar ends every line, `END RES` included, with a line end.
+    if !text.ends_with('\n') {
+        text.push('\n');
+    }
+    Ok(text)
 }
 
 mod parse;

@@ -90,6 +90,25 @@ fn same_input_same_bytes() {
     }
 }
 
+/// Every line of every format ends with a line end, the last one included.
+#[test]
+fn every_format_ends_with_a_line_end() {
+    for p in programs() {
+        let rail = emit_rail(&p).unwrap();
+        assert!(
+            rail.ends_with("END RES\n"),
+            "{:?}",
+            &rail[rail.len() - 20..]
+        );
+        assert!(!rail.ends_with("\n\n"));
+        assert!(
+            emit_csv(&p, &CsvOptions::default())
+                .unwrap()
+                .ends_with('\n')
+        );
+    }
+}
+
 #[test]
 fn snapshots() {
     for p in programs() {
