@@ -513,6 +513,69 @@ fn an_output_that_is_a_directory_changes_no_file() {
     assert_eq!(names_in(out), ["stange_tisch.csv", "stange_tisch.rail"]);
 }
 
+/// Builds TRANSPORT with `extra` constraints on its object relation and
+/// `args`, in a temporary directory; the output and whether anything was written.
+fn build_transport_with(extra: &str, args: &[&str]) -> (Output, bool) {
+    let dir = tempfile::tempdir().unwrap();
+    let goal = "GOAL : (94, 900, 1027, 0, 0, 0) AND";
+    let text = std::fs::read_to_string(root().join("tasks/transport.coplan")).unwrap();
+    assert!(text.contains(goal));
+    let task = dir.path().join("transport.coplan");
+    std::fs::write(&task, text.replace(goal, &format!("{goal} {extra}"))).unwrap();
+    let out = dir.path().join("out");
+    let mut all = vec!["build", task.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let o = coplanc(&all);
+    (o, out.exists())
+}
+
+/// A motion of weeks at the controller rate is refused with the numbers,
+/// not sampled for minutes.
+#[test]
+fn a_tiny_speed_with_a_short_duration_is_refused_at_once() {
+    let started = std::time::Instant::now();
+    let (o, written) = build_transport_with("SPEED < 0.001 mm/s AND DURATION < 2 s AND", &[]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("CP6001") && text.contains("DURATION 2 s"),
+        "{text}"
+    );
+    assert!(text.contains("a build writes at most 100000"), "{text}");
+    assert!(!written);
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+}
+
+#[test]
+fn a_tiny_acceleration_is_refused_for_its_sample_count() {
+    let (o, written) = build_transport_with("ACCELERATION < 0.0001 mm/s^2 AND", &[]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("CP6004") && text.contains("at 250 Hz"),
+        "{text}"
+    );
+    assert!(text.contains("more than the bound of 100000"), "{text}");
+    assert!(!written);
+}
+
+#[test]
+fn rates_that_sample_too_finely_or_too_coarsely_are_refused() {
+    let (o, written) = build_transport_with("", &["--rate", "1e9"]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("CP6004") && text.contains("at 1000000000 Hz"),
+        "{text}"
+    );
+    assert!(!written);
+    let (o, written) = build_transport_with("", &["--rate", "1e-9"]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("CP6005") && text.contains("1 Hz"), "{text}");
+    assert!(!written);
+}
+
 #[test]
 fn unplannable_task_is_an_error() {
     let dir = tempfile::tempdir().unwrap();

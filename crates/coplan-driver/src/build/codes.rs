@@ -93,11 +93,53 @@ pub const UNSUPPORTED_REAL_TIME: CodeInfo = CodeInfo {
     fix: "Put `SPEED`/`ACCELERATION` on the object–world relation, with `<=`, `<` (or `>=`, `=` without a DOF).",
 };
 
+/// The program would have more samples than a build writes.
+pub const TOO_MANY_SAMPLES: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP6004",
+        name: "too-many-samples",
+    },
+    severity: Severity::Error,
+    summary: "The program would have more controller samples (rate × duration) than a build writes.",
+    why: "A program holds one sample per controller period; a very slow motion (a tiny `SPEED` or `ACCELERATION` bound) or a very high `--rate` makes millions of them, which takes minutes and gigabytes to compute and write. The build refuses beyond a fixed bound (docs/security.md) before sampling.",
+    example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND GOAL : (94, 900, 1027, 0, 0, 0) AND ACCELERATION < 0.0001 mm/s^2",
+    fix: "Relax the `SPEED`/`ACCELERATION` bound or lower `--rate`; the message gives the duration, the rate and the bound.",
+};
+
+/// The controller rate is too coarse for a program.
+pub const RATE_TOO_COARSE: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP6005",
+        name: "rate-too-coarse",
+    },
+    severity: Severity::Error,
+    summary: "The controller rate (`--rate`) is below the lowest rate a build samples at.",
+    why: "A controller follows its samples and interpolates nothing in between: at a fraction of a hertz a motion of seconds is two or three samples, far apart, which `verify` then rightly rejects. The build refuses rates below 1 Hz.",
+    example: "coplanc build tasks/transport.coplan --rate 0.000000001",
+    fix: "Pass a rate of at least 1 Hz (the default is 250 Hz).",
+};
+
+/// The time-scaling grid would be too large.
+pub const GRID_TOO_LARGE: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP6006",
+        name: "time-grid-too-large",
+    },
+    severity: Severity::Error,
+    summary: "The planned path has so many samples that the time-scaling grid would exceed its bound.",
+    why: "The time scaling splits every interval between path samples into grid segments; its work grows with the grid. A path of hundreds of thousands of samples (a huge planning budget on a long task) is refused rather than scaled for minutes.",
+    example: "coplanc build tasks/platte.coplan   # with a path of a million samples",
+    fix: "Plan with a smaller budget or split the task into shorter motions.",
+};
+
 /// The codes of `coplanc build`.
 pub const CODES: &[CodeInfo] = &[
     SCALING_FAILED,
     MISSING_LIMIT,
     UNSUPPORTED_REAL_TIME,
+    TOO_MANY_SAMPLES,
+    RATE_TOO_COARSE,
+    GRID_TOO_LARGE,
     UNSET_VARIABLE,
     UNKNOWN_VARIABLE,
     OUTPUT_NOT_WRITABLE,

@@ -62,15 +62,19 @@ use coplan_world::CellSearchPath;
 use crate::bridge::{self, PlanningTask};
 
 pub use codes::{
-    CODES, MISSING_LIMIT, OUTPUT_NOT_WRITABLE, PROGRAM_NOT_EMITTED, SCALING_FAILED,
-    UNKNOWN_VARIABLE, UNSET_VARIABLE, UNSUPPORTED_REAL_TIME,
+    CODES, GRID_TOO_LARGE, MISSING_LIMIT, OUTPUT_NOT_WRITABLE, PROGRAM_NOT_EMITTED,
+    RATE_TOO_COARSE, SCALING_FAILED, TOO_MANY_SAMPLES, UNKNOWN_VARIABLE, UNSET_VARIABLE,
+    UNSUPPORTED_REAL_TIME,
 };
 pub use emit::emit;
 pub use program::cg_pose;
 pub use set::apply_set;
 use set::first_span;
 pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
-pub use timing::{CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX};
+pub use timing::{
+    CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX, MAX_GRID_SEGMENTS, MAX_SAMPLES,
+    MIN_RATE_HZ,
+};
 
 /// The task's two robots, in the task's order.
 pub(crate) type Arms<'a> = [&'a coplan_world::CellRobot; 2];
@@ -221,6 +225,7 @@ pub fn build_task(
     cancel: &AtomicBool,
     anchor: Span,
 ) -> Result<Built, Vec<Diagnostic>> {
+    timing::check_rate(options.rate_hz, anchor)?;
     let planned = planning::plan(task, options, cancel, anchor)?;
     let arms = planning::arms(task, anchor)?;
     let states = planned.states;

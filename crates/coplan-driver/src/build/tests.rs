@@ -87,3 +87,19 @@ fn codes_are_in_their_bands() {
         assert!(c.code.code.starts_with("CP6") || c.code.code.starts_with("CP7"));
     }
 }
+
+#[test]
+fn a_time_scaling_grid_beyond_its_bound_is_refused() {
+    let mut problem = ScalingProblem {
+        name: "x".into(),
+        path: Vec::new(),
+        limits: Default::default(),
+        constraints: Default::default(),
+        options: Default::default(),
+    };
+    problem.options.min_grid_segments = MAX_GRID_SEGMENTS;
+    assert!(timing::check_grid(&problem, Span::empty(0)).is_ok());
+    problem.options.min_grid_segments = MAX_GRID_SEGMENTS + 1;
+    let d = timing::check_grid(&problem, Span::empty(0)).unwrap_err();
+    assert_eq!(d[0].code.code, "CP6006");
+}

@@ -10,7 +10,7 @@ use coplan_time::{
 };
 use coplan_world::Pose;
 
-use super::codes::SCALING_FAILED;
+use super::codes::{GRID_TOO_LARGE, RATE_TOO_COARSE, SCALING_FAILED, TOO_MANY_SAMPLES};
 use super::path::JointPath;
 
 /// Grid segments of the time scaling per interval between path samples.
@@ -20,6 +20,35 @@ pub const GRID_PER_INTERVAL: usize = 4;
 pub const CERTIFICATION_TARGET: f64 = 1.005;
 /// Finest grid of the time scaling, segments per path interval.
 pub const GRID_PER_INTERVAL_MAX: usize = 16;
+
+/// Most controller samples a program may have (400 s of motion at the
+/// default 250 Hz); a longer program is refused before it is sampled.
+pub const MAX_SAMPLES: usize = 100_000;
+/// The lowest controller rate (Hz) a build samples at.
+pub const MIN_RATE_HZ: f64 = 1.0;
+/// Most grid segments of the time scaling: a coarser path is refused, and
+/// the grid is not refined beyond it.
+pub const MAX_GRID_SEGMENTS: usize = 2_000_000;
+/// The rate of the probe that times the motion before it is sampled: two
+/// samples whatever its duration.
+const PROBE_RATE_HZ: f64 = 1e-300;
+
+/// A rate below [`MIN_RATE_HZ`] (or not a number) as a diagnostic.
+pub(crate) fn check_rate(rate_hz: f64, anchor: Span) -> Result<(), Vec<Diagnostic>> {
+    if rate_hz >= MIN_RATE_HZ {
+        return Ok(());
+    }
+    Err(vec![
+        Diagnostic::error(
+            RATE_TOO_COARSE.code,
+            anchor,
+            format!(
+                "the controller rate {rate_hz} Hz is below the lowest rate a build samples at, {MIN_RATE_HZ} Hz"
+            ),
+        )
+        .with_help(format!("pass `--rate` of at least {MIN_RATE_HZ} Hz")),
+    ])
+}
 
 /// The timed motion.
 pub(crate) struct Timed {
@@ -65,6 +94,8 @@ pub(crate) fn scale(input: TimingInput<'_>) -> Result<Timed, Vec<Diagnostic>> {
         return Ok(at_rest(scaling, path, input.dof));
     }
     let started = std::time::Instant::now();
+    check_grid(&scaling, input.anchor)?;
+    probe_sample_count(&scaling, &input)?;
     let solved = solve_refining_grid(&mut scaling, path.len());
     let scaling_ms = started.elapsed().as_secs_f64() * 1000.0;
     let t = solved.map_err(|e| vec![scaling_failed(&e, &input)])?;
@@ -107,6 +138,70 @@ fn scaling_failed(e: &TimeScalingError, input: &TimingInput<'_>) -> Diagnostic {
         span,
         format!("the path cannot be timed: {e}"),
     )
+}
+
+/// Controller samples of a motion of `duration_s` at `rate_hz`.
+fn sample_count(duration_s: f64, rate_hz: f64) -> f64 {
+    (duration_s * rate_hz).floor() + 2.0
+}
+
+/// Refuses a path whose coarsest time-scaling grid exceeds [`MAX_GRID_SEGMENTS`].
+pub(crate) fn check_grid(scaling: &ScalingProblem, anchor: Span) -> Result<(), Vec<Diagnostic>> {
+    let segments = scaling.options.min_grid_segments;
+    if segments <= MAX_GRID_SEGMENTS {
+        return Ok(());
+    }
+    Err(vec![Diagnostic::error(
+        GRID_TOO_LARGE.code,
+        anchor,
+        format!(
+            "the path has {} samples: its time-scaling grid of {segments} segments exceeds the bound of {MAX_GRID_SEGMENTS}",
+            scaling.path.len()
+        ),
+    )])
+}
+
+/// Times the motion with a probe of two samples and refuses it when the
+/// program at the build's rate would have more than [`MAX_SAMPLES`]
+/// samples: the scaling samples at the rate before it checks `DURATION`,
+/// so a motion of days is refused here rather than sampled for minutes.
+/// A probe that fails for another reason is the build's error, except a
+/// `DURATION` too short for a motion of bounded length, whose message the
+/// full scaling gives.
+fn probe_sample_count(
+    scaling: &ScalingProblem,
+    input: &TimingInput<'_>,
+) -> Result<(), Vec<Diagnostic>> {
+    let mut probe = scaling.clone();
+    probe.options.rate_hz = PROBE_RATE_HZ;
+    let rate = input.rate_hz;
+    let too_many = |duration_s: f64| sample_count(duration_s, rate) > MAX_SAMPLES as f64;
+    let count_note = |duration_s: f64| {
+        format!(
+            "{duration_s:.3} s at {rate} Hz would be {:.0} samples; a build writes at most {MAX_SAMPLES}",
+            sample_count(duration_s, rate)
+        )
+    };
+    match probe.solve() {
+        Ok(t) if too_many(t.duration_s) => Err(vec![
+            Diagnostic::error(
+                TOO_MANY_SAMPLES.code,
+                input.anchor,
+                format!(
+                    "the program would have {:.0} samples ({:.3} s at {rate} Hz), more than the bound of {MAX_SAMPLES}",
+                    sample_count(t.duration_s, rate),
+                    t.duration_s
+                ),
+            )
+            .with_help("relax the task's `SPEED`/`ACCELERATION` bounds or lower `--rate`"),
+        ]),
+        Ok(_) => Ok(()),
+        Err(TimeScalingError::DurationTooShort { fastest_s, .. }) if !too_many(fastest_s) => Ok(()),
+        Err(e @ TimeScalingError::DurationTooShort { fastest_s, .. }) => {
+            Err(vec![scaling_failed(&e, input).with_note(count_note(fastest_s))])
+        }
+        Err(e) => Err(vec![scaling_failed(&e, input)]),
+    }
 }
 
 /// The scaling problem of the joint path at the coarsest grid.
@@ -162,7 +257,10 @@ fn solve_refining_grid(
     let mut grid = GRID_PER_INTERVAL;
     let mut solved = scaling.solve();
     while let Ok(t) = &solved {
-        if t.certification_stretch <= CERTIFICATION_TARGET || grid >= GRID_PER_INTERVAL_MAX {
+        if t.certification_stretch <= CERTIFICATION_TARGET
+            || grid >= GRID_PER_INTERVAL_MAX
+            || grid_segments(grid * 2, samples) > MAX_GRID_SEGMENTS
+        {
             break;
         }
         scaling.options.min_grid_segments = grid_segments(grid * 2, samples);
