@@ -576,6 +576,27 @@ fn rates_that_sample_too_finely_or_too_coarsely_are_refused() {
     assert!(!written);
 }
 
+/// Every program reports the smallest clearance of its samples, the summary
+/// prints it, and a clearance inside the guard layer is a warning.
+#[test]
+fn programs_report_the_clearance_they_deliver() {
+    for task in ["transport", "transport_aus_kiste"] {
+        let dir = built(task);
+        let program = verify::read_program_json(&read(dir, &format!("{task}.json"))).unwrap();
+        let c = program.clearance.expect("the build measures the clearance");
+        assert!(c.min_distance_m > 0.0, "{c:?}");
+        assert!((c.guard_layer_m - 0.01).abs() < 1e-12, "{c:?}");
+        let (_, o) = fixture().results.iter().find(|(t, _)| t == task).unwrap();
+        let text = stdout(o);
+        assert!(text.contains(", clearance "), "{text}");
+        assert_eq!(
+            text.contains("warning[CP6007]"),
+            c.min_distance_m < c.guard_layer_m,
+            "{text}"
+        );
+    }
+}
+
 #[test]
 fn unplannable_task_is_an_error() {
     let dir = tempfile::tempdir().unwrap();

@@ -295,6 +295,24 @@ pub struct ControllerProgram {
     pub obstacles: Vec<Obstacle>,
     /// Objects with geometry and grasps.
     pub objects: Vec<ObjectGeometry>,
+    /// The smallest clearance over the samples, when the build measured it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<DeliveredClearance>,
+}
+
+/// The smallest distance between any two bodies the planner keeps apart
+/// (robot links, tools, the object, obstacles), over the program's samples.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeliveredClearance {
+    /// The smallest distance between the real shapes (m).
+    pub min_distance_m: f64,
+    /// The guard layer the planner keeps between that pair (m); a smaller
+    /// distance means the samples come closer than planned.
+    pub guard_layer_m: f64,
+    /// The two bodies.
+    pub between: [String; 2],
+    /// The time of the sample (s).
+    pub time_s: f64,
 }
 
 /// True for an identifier of the task language: a letter or `_`, then

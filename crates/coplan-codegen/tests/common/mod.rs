@@ -154,6 +154,7 @@ pub fn transport() -> ControllerProgram {
                 },
             ],
         }],
+        clearance: None,
     }
 }
 
@@ -243,6 +244,7 @@ pub fn bolzen_einsetzen() -> ControllerProgram {
         },
         obstacles: vec![],
         objects: vec![],
+        clearance: None,
     }
 }
 

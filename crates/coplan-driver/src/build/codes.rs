@@ -132,6 +132,19 @@ pub const GRID_TOO_LARGE: CodeInfo = CodeInfo {
     fix: "Plan with a smaller budget or split the task into shorter motions.",
 };
 
+/// The samples come closer than the guard layer.
+pub const GUARD_LAYER_NOT_KEPT: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP6007",
+        name: "guard-layer-not-kept",
+    },
+    severity: Severity::Warning,
+    summary: "Some samples of the program bring two bodies closer than the guard layer the planner keeps.",
+    why: "The planner keeps every configuration of its path a guard layer (`d_schutz`) away from everything; the samples in between come from smoothing and time scaling and can cut into it by a fraction of a millimetre. The build measures the smallest clearance of its samples (the JSON's `clearance`) and warns when it is below the guard layer.",
+    example: "coplanc build tasks/transport.coplan   # the block 9.6 mm from the cube, guard layer 10 mm",
+    fix: "Usually nothing: the bodies do not touch. Where the full guard layer matters, plan with a larger guard layer in the cell.",
+};
+
 /// The codes of `coplanc build`.
 pub const CODES: &[CodeInfo] = &[
     SCALING_FAILED,
@@ -140,6 +153,7 @@ pub const CODES: &[CodeInfo] = &[
     TOO_MANY_SAMPLES,
     RATE_TOO_COARSE,
     GRID_TOO_LARGE,
+    GUARD_LAYER_NOT_KEPT,
     UNSET_VARIABLE,
     UNKNOWN_VARIABLE,
     OUTPUT_NOT_WRITABLE,

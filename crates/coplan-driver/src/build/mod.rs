@@ -37,6 +37,7 @@
 //! the same bytes.
 
 mod chain;
+mod clearance;
 mod codes;
 mod emit;
 mod limits;
@@ -62,9 +63,9 @@ use coplan_world::CellSearchPath;
 use crate::bridge::{self, PlanningTask};
 
 pub use codes::{
-    CODES, GRID_TOO_LARGE, MISSING_LIMIT, OUTPUT_NOT_WRITABLE, PROGRAM_NOT_EMITTED,
-    RATE_TOO_COARSE, SCALING_FAILED, TOO_MANY_SAMPLES, UNKNOWN_VARIABLE, UNSET_VARIABLE,
-    UNSUPPORTED_REAL_TIME,
+    CODES, GRID_TOO_LARGE, GUARD_LAYER_NOT_KEPT, MISSING_LIMIT, OUTPUT_NOT_WRITABLE,
+    PROGRAM_NOT_EMITTED, RATE_TOO_COARSE, SCALING_FAILED, TOO_MANY_SAMPLES, UNKNOWN_VARIABLE,
+    UNSET_VARIABLE, UNSUPPORTED_REAL_TIME,
 };
 pub use emit::emit;
 pub use program::cg_pose;
@@ -147,6 +148,10 @@ pub struct Built {
     pub scaling_ms: f64,
     /// Path configurations of the planner.
     pub path_configs: usize,
+    /// Warnings about the program (the guard layer not kept), against `text`.
+    pub warnings: Vec<Diagnostic>,
+    /// The text the warnings' spans refer to (the task with the `--set` values).
+    pub text: String,
 }
 
 /// A failed build: the diagnostics, against `text` (the task with the
@@ -251,7 +256,12 @@ pub fn build_task(
     })?;
     let samples = std::mem::take(&mut timed.samples);
     let duration_s = samples.last().map_or(0.0, |s| s.time_s);
-    let program = program::assemble(
+    let delivered = clearance::delivered_clearance(task, &arms, &samples, &timed.sample_formal);
+    let warnings: Vec<Diagnostic> = delivered
+        .iter()
+        .filter_map(|c| clearance::guard_layer_warning(c, anchor))
+        .collect();
+    let mut program = program::assemble(
         program::ProgramInput {
             task,
             ir,
@@ -267,6 +277,7 @@ pub fn build_task(
         },
         samples,
     );
+    program.clearance = delivered;
     let files = emit(&program, stem, options).map_err(|e| {
         vec![Diagnostic::error(
             PROGRAM_NOT_EMITTED.code,
@@ -285,6 +296,8 @@ pub fn build_task(
         planning_time_s: planned.stats.planning_time_s,
         scaling_ms: timed.scaling_ms,
         path_configs: planned.path.configs.len(),
+        warnings,
+        text: text.to_string(),
     })
 }
 

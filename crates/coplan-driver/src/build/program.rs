@@ -104,6 +104,7 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
             })
             .collect(),
         objects: vec![object_geometry(task, &start_pose, &formal)],
+        clearance: None,
     }
 }
 

@@ -99,13 +99,36 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         let search = ctx.search(file)?;
         match build::build_source(&text, Some(file), &search, &options, &cancel) {
             Ok(built) => {
+                if !built.warnings.is_empty() {
+                    let source = Source {
+                        path: &shown,
+                        text: &built.text,
+                    };
+                    crate::out!(
+                        "{}",
+                        render::human::render_all(source, &built.warnings, render_options)
+                    );
+                }
+                let clearance = built
+                    .program
+                    .clearance
+                    .as_ref()
+                    .map_or_else(String::new, |c| {
+                        format!(
+                            ", clearance {:.2} mm (`{}`–`{}`, guard layer {:.2} mm)",
+                            c.min_distance_m * 1000.0,
+                            c.between[0],
+                            c.between[1],
+                            c.guard_layer_m * 1000.0
+                        )
+                    });
                 let names: Vec<String> = built
                     .files
                     .iter()
                     .map(|f| args.out.join(&f.name).display().to_string())
                     .collect();
                 reports.push(format!(
-                    "{shown}: {} samples at {} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}; planned in {:.2} s\n  wrote {}",
+                    "{shown}: {} samples at {} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}{clearance}; planned in {:.2} s\n  wrote {}",
                     built.program.trajectory.samples.len(),
                     options.rate_hz,
                     built.duration_s,
