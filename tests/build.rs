@@ -466,6 +466,137 @@ fn unwritable_output_is_an_error_and_leaves_nothing() {
     assert_eq!(entries.len(), 1, "only the blocking file");
 }
 
+/// The id of a process that has finished.
+fn finished_pid() -> u32 {
+    let mut child = Command::new("true").spawn().unwrap();
+    let pid = child.id();
+    child.wait().unwrap();
+    pid
+}
+
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// An output that is a directory fails the build before any output changed
+/// (the old RAIL stays, no temporary is left), and the temporaries a killed
+/// build left behind are removed.
+#[test]
+fn an_output_that_is_a_directory_changes_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path();
+    std::fs::create_dir(out.join("stange_tisch.csv")).unwrap();
+    std::fs::write(out.join("stange_tisch.rail"), "old").unwrap();
+    let stale = format!(".stange_tisch.rail.{}.tmp", finished_pid());
+    std::fs::write(out.join(&stale), "half a program").unwrap();
+    let o = coplanc(&[
+        "build",
+        "tasks/stange_tisch.coplan",
+        "-o",
+        out.to_str().unwrap(),
+        "--rate",
+        "50",
+    ]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("CP7003") && text.contains("stange_tisch.csv"),
+        "{text}"
+    );
+    assert!(text.contains("no output file was changed"), "{text}");
+    assert_eq!(read(out, "stange_tisch.rail"), "old");
+    assert_eq!(names_in(out), ["stange_tisch.csv", "stange_tisch.rail"]);
+}
+
+/// Builds TRANSPORT with `extra` constraints on its object relation and
+/// `args`, in a temporary directory; the output and whether anything was written.
+fn build_transport_with(extra: &str, args: &[&str]) -> (Output, bool) {
+    let dir = tempfile::tempdir().unwrap();
+    let goal = "GOAL : (94, 900, 1027, 0, 0, 0) AND";
+    let text = std::fs::read_to_string(root().join("tasks/transport.coplan")).unwrap();
+    assert!(text.contains(goal));
+    let task = dir.path().join("transport.coplan");
+    std::fs::write(&task, text.replace(goal, &format!("{goal} {extra}"))).unwrap();
+    let out = dir.path().join("out");
+    let mut all = vec!["build", task.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let o = coplanc(&all);
+    (o, out.exists())
+}
+
+/// A motion of weeks at the controller rate is refused with the numbers,
+/// not sampled for minutes.
+#[test]
+fn a_tiny_speed_with_a_short_duration_is_refused_at_once() {
+    let started = std::time::Instant::now();
+    let (o, written) = build_transport_with("SPEED < 0.001 mm/s AND DURATION < 2 s AND", &[]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("CP6001") && text.contains("DURATION 2 s"),
+        "{text}"
+    );
+    assert!(text.contains("a build writes at most 100000"), "{text}");
+    assert!(!written);
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+}
+
+#[test]
+fn a_tiny_acceleration_is_refused_for_its_sample_count() {
+    let (o, written) = build_transport_with("ACCELERATION < 0.0001 mm/s^2 AND", &[]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("CP6004") && text.contains("at 250 Hz"),
+        "{text}"
+    );
+    assert!(text.contains("more than the bound of 100000"), "{text}");
+    assert!(!written);
+}
+
+#[test]
+fn rates_that_sample_too_finely_or_too_coarsely_are_refused() {
+    let (o, written) = build_transport_with("", &["--rate", "1e9"]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("CP6004") && text.contains("at 1000000000 Hz"),
+        "{text}"
+    );
+    assert!(!written);
+    let (o, written) = build_transport_with("", &["--rate", "1e-9"]);
+    let text = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("CP6005") && text.contains("1 Hz"), "{text}");
+    assert!(!written);
+}
+
+/// Every program reports the smallest clearance of its samples, the summary
+/// prints it, and a clearance inside the guard layer is a warning.
+#[test]
+fn programs_report_the_clearance_they_deliver() {
+    for task in ["transport", "transport_aus_kiste"] {
+        let dir = built(task);
+        let program = verify::read_program_json(&read(dir, &format!("{task}.json"))).unwrap();
+        let c = program.clearance.expect("the build measures the clearance");
+        assert!(c.min_distance_m > 0.0, "{c:?}");
+        assert!((c.guard_layer_m - 0.01).abs() < 1e-12, "{c:?}");
+        let (_, o) = fixture().results.iter().find(|(t, _)| t == task).unwrap();
+        let text = stdout(o);
+        assert!(text.contains(", clearance "), "{text}");
+        assert_eq!(
+            text.contains("warning[CP6007]"),
+            c.min_distance_m < c.guard_layer_m,
+            "{text}"
+        );
+    }
+}
+
 #[test]
 fn unplannable_task_is_an_error() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,4 +1,6 @@
+use super::object::simplify;
 use super::*;
+use coplan_world::Pose;
 
 fn stange() -> String {
     std::fs::read_to_string(concat!(
@@ -33,26 +35,6 @@ fn set_values_replace_every_use_and_unknown_or_missing_names_are_errors() {
         apply_set(&stange(), &crate::check_source(&stange()), &[]).unwrap(),
         None
     );
-}
-
-#[test]
-fn write_all_is_all_or_nothing() {
-    let dir = tempfile::tempdir().unwrap();
-    let a = dir.path().join("out/a.txt");
-    let b = dir.path().join("out/b.txt");
-    write_all(&[(a.clone(), b"1"), (b.clone(), b"2")]).unwrap();
-    assert_eq!(std::fs::read(&a).unwrap(), b"1");
-    // The second destination is below a file: nothing may change.
-    let blocked = dir.path().join("out/a.txt/c.txt");
-    let err = write_all(&[(b.clone(), b"new"), (blocked, b"3")]).unwrap_err();
-    assert!(err.path.starts_with(dir.path()));
-    assert_eq!(std::fs::read(&b).unwrap(), b"2");
-    let mut names: Vec<String> = std::fs::read_dir(dir.path().join("out"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["a.txt", "b.txt"], "no temporaries left");
 }
 
 #[test]
@@ -104,4 +86,20 @@ fn codes_are_in_their_bands() {
     for c in CODES {
         assert!(c.code.code.starts_with("CP6") || c.code.code.starts_with("CP7"));
     }
+}
+
+#[test]
+fn a_time_scaling_grid_beyond_its_bound_is_refused() {
+    let mut problem = ScalingProblem {
+        name: "x".into(),
+        path: Vec::new(),
+        limits: Default::default(),
+        constraints: Default::default(),
+        options: Default::default(),
+    };
+    problem.options.min_grid_segments = MAX_GRID_SEGMENTS;
+    assert!(timing::check_grid(&problem, Span::empty(0)).is_ok());
+    problem.options.min_grid_segments = MAX_GRID_SEGMENTS + 1;
+    let d = timing::check_grid(&problem, Span::empty(0)).unwrap_err();
+    assert_eq!(d[0].code.code, "CP6006");
 }

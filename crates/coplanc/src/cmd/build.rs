@@ -7,7 +7,6 @@ use std::time::Duration;
 use coplan_driver::Io as _;
 use coplan_driver::build::{self, BuildOptions};
 use coplan_driver::diagnostics::render::{self, Source};
-use coplan_driver::diagnostics::{Diagnostic, Span};
 
 use crate::output::{Context, Status};
 
@@ -100,13 +99,36 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         let search = ctx.search(file)?;
         match build::build_source(&text, Some(file), &search, &options, &cancel) {
             Ok(built) => {
+                if !built.warnings.is_empty() {
+                    let source = Source {
+                        path: &shown,
+                        text: &built.text,
+                    };
+                    crate::out!(
+                        "{}",
+                        render::human::render_all(source, &built.warnings, render_options)
+                    );
+                }
+                let clearance = built
+                    .program
+                    .clearance
+                    .as_ref()
+                    .map_or_else(String::new, |c| {
+                        format!(
+                            ", clearance {:.2} mm (`{}`–`{}`, guard layer {:.2} mm)",
+                            c.min_distance_m * 1000.0,
+                            c.between[0],
+                            c.between[1],
+                            c.guard_layer_m * 1000.0
+                        )
+                    });
                 let names: Vec<String> = built
                     .files
                     .iter()
                     .map(|f| args.out.join(&f.name).display().to_string())
                     .collect();
                 reports.push(format!(
-                    "{shown}: {} samples at {} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}; planned in {:.2} s\n  wrote {}",
+                    "{shown}: {} samples at {} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}{clearance}; planned in {:.2} s\n  wrote {}",
                     built.program.trajectory.samples.len(),
                     options.rate_hz,
                     built.duration_s,
@@ -155,21 +177,14 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         .iter()
         .map(|(p, s)| (p.clone(), s.as_bytes()))
         .collect();
-    if let Err(e) = build::write_all(&files) {
-        let d = Diagnostic::error(
-            build::OUTPUT_NOT_WRITABLE.code,
-            Span::empty(0),
-            format!("cannot write `{}`: {}", e.path.display(), e.source),
-        )
-        .with_note("no output file was changed");
-        let shown = args.files[0].display().to_string();
-        let source = Source {
-            path: &shown,
-            text: "",
-        };
-        crate::out!(
-            "{}",
-            render::human::render_all(source, &[d], render_options)
+    if let Err(e) = ctx.io.write_all(&files) {
+        // About the output files, not a place in the task: no source snippet.
+        crate::outln!(
+            "error[{}]: cannot write `{}`: {}\n  = note: {}",
+            build::OUTPUT_NOT_WRITABLE.code.code,
+            e.path.display(),
+            e.source,
+            e.changed_note()
         );
         return Ok(Status::Failure);
     }
