@@ -8,6 +8,8 @@
 //!   (`docs/cells.md` describes the file format).
 //! - [`SceneBuilder`] / [`CollisionScene`]: named bodies, guard layer
 //!   `d_schutz`, allowed pairs, collision and clearance (parry, in one module).
+//! - [`CellRobot::world_from_tcp`] and [`closed_chain_error`]: a placed
+//!   robot's tool pose and the closed chain of two arms holding one object.
 //! - [`TwoArmScene`]: the closed-chain validity check of a two-arm task
 //!   (both IKs in given kinematic states, joint limits, every collision pair).
 //! - [`TwoArmWorld`]: the planner's validity checker, motion validator and
@@ -16,6 +18,7 @@
 //! - [`free_space_fraction`]: the seed's free-space measurement (6.8).
 
 mod cell;
+mod chain;
 mod collide;
 mod cspace;
 mod curve;
@@ -31,6 +34,7 @@ pub use cell::{
     Cell, CellError, CellErrorKind, CellObject, CellRobot, DEFAULT_GUARD_LAYER_M, Obstacle,
     WorkspaceBox,
 };
+pub use chain::{PoseError, closed_chain_error, joint_vector, second_tcp_from_object};
 pub use cspace::{
     FreeSpaceFraction, FreeSpaceParams, OrientationSampling, free_space_fraction,
     interpolate_grasps, random_rotation, sample_pose,

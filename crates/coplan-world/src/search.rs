@@ -42,6 +42,14 @@ pub trait CellIo: Send + Sync {
         let _ = dir;
         self.read(path)
     }
+
+    /// The files directly in `dir`, for listing the cells of a search
+    /// directory; empty when `dir` does not exist. An IO that cannot list
+    /// (the default) lists nothing, so only cells named explicitly are found.
+    fn list(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+        let _ = dir;
+        Ok(Vec::new())
+    }
 }
 
 /// [`CellIo`] on the real file system.
@@ -66,6 +74,14 @@ impl CellIo for StdIo {
     fn read_in(&self, dir: &Path, path: &Path) -> std::io::Result<Option<String>> {
         crate::files::check_inside(dir, path)?;
         self.read(path)
+    }
+
+    fn list(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+        match std::fs::read_dir(dir) {
+            Ok(entries) => entries.map(|e| e.map(|e| e.path())).collect(),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
+            Err(e) => Err(e),
+        }
     }
 }
 
@@ -272,6 +288,44 @@ impl CellSearchPath {
             first_dir: usize::MAX,
         };
         load_cell(name, file, text, &r)
+    }
+
+    /// The names of every cell on the path, in search order: each user
+    /// directory's `*.toml` and `cells/*.toml` (sorted by name), then the
+    /// shipped cells. A name appears once, where [`load`](Self::load) finds it;
+    /// a directory that cannot be listed contributes nothing.
+    pub fn cell_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for d in &self.dirs {
+            for dir in [d.clone(), d.join("cells")] {
+                let mut found: Vec<String> = self
+                    .io
+                    .list(&dir)
+                    .unwrap_or_default()
+                    .iter()
+                    .filter(|p| p.extension().and_then(|x| x.to_str()) == Some("toml"))
+                    .filter_map(|p| p.file_stem().and_then(|s| s.to_str()).map(str::to_owned))
+                    .filter(|n| n != "coplan")
+                    .collect();
+                found.sort();
+                names.extend(found);
+            }
+        }
+        if self.embedded {
+            names.extend(Self::builtin_cells().into_iter().map(str::to_owned));
+        }
+        let mut seen = std::collections::HashSet::new();
+        names.retain(|n| seen.insert(n.clone()));
+        names
+    }
+
+    /// The first cell of [`cell_names`](Self::cell_names) that loads and
+    /// satisfies `wanted` (cells that do not load are passed over).
+    pub fn find_cell(&self, mut wanted: impl FnMut(&Cell) -> bool) -> Option<Cell> {
+        self.cell_names()
+            .iter()
+            .filter_map(|name| self.load(name).ok())
+            .find(|cell| wanted(cell))
     }
 
     /// Names of the shipped cells.
