@@ -1,5 +1,9 @@
 use std::sync::atomic::AtomicBool;
 
+use coplan_world::{CellSearchPath, Pose};
+use nalgebra::{Translation3, UnitQuaternion};
+
+use super::grasp_path::nearest_on_path;
 use super::*;
 use crate::build::{BuildOptions, build_source};
 
