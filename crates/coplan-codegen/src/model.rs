@@ -354,6 +354,11 @@ pub struct ObjectGeometry {
 pub struct ControllerProgram {
     /// The task's name.
     pub task: String,
+    /// Hex SHA-256 of the task text the program was built from, so that
+    /// `coplanc verify --task` can tell the program belongs to that task;
+    /// empty in programs written before it was recorded.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub task_sha256: String,
     /// The robots; robot `i` moves in group `i + 1` along path `p{i+1}`.
     pub robots: Vec<RobotSetup>,
     /// The timed samples of all robots.

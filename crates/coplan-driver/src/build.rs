@@ -704,6 +704,7 @@ pub fn build_task(
     let end_pose = poses.last().copied().unwrap_or(start_pose);
     let program = cg::ControllerProgram {
         task: ir.name.clone().unwrap_or_else(|| stem.to_string()),
+        task_sha256: crate::verify::task_sha256(text),
         robots,
         trajectory: cg::Trajectory {
             rate_hz: options.rate_hz,

@@ -59,6 +59,7 @@ pub fn transport() -> ControllerProgram {
         .collect();
     ControllerProgram {
         task: "Transport".to_string(),
+        task_sha256: String::new(),
         robots: vec![
             robot("Puma_1", 0.5, "lefty_up_noflip", 3),
             robot("Puma_2", -0.5, "righty_up_noflip", 3),
@@ -175,6 +176,7 @@ pub fn bolzen_einsetzen() -> ControllerProgram {
         .collect();
     ControllerProgram {
         task: "Bolzen_einsetzen".to_string(),
+        task_sha256: String::new(),
         robots: vec![
             robot("Puma_1", 0.5, "lefty_up_noflip", 2),
             robot("Puma_2", -0.5, "righty_down \"flip\"", 2),

@@ -26,15 +26,8 @@ pub fn verify_samples(
     position_eps: f64,
     time_eps: f64,
 ) -> VerifyReport {
-    let mut report = VerifyReport {
-        task: program.task.clone(),
-        cell: replay.cell.name.clone(),
-        samples: samples.len(),
-        duration_s: samples.last().map_or(0.0, |s| s.time_s),
-        collision_checks: 0,
-        max_chain_error_mm: 0.0,
-        violation: None,
-    };
+    let mut report = VerifyReport::new(program, &replay.cell, samples.len());
+    report.duration_s = samples.last().map_or(0.0, |s| s.time_s);
     let mut checker = Checker {
         program,
         replay,
@@ -66,15 +59,17 @@ type Checked = Result<(), Violation>;
 impl Checker<'_> {
     /// Every check on every sample, in time order, up to the first violation.
     fn run(&mut self, samples: &[PositionSample], report: &mut VerifyReport) -> Checked {
+        times(samples)?;
         for (k, s) in samples.iter().enumerate() {
             self.positions(s)?;
             if k >= 1 {
-                self.steps(k, &samples[k - 1], s)?;
+                self.steps(&samples[k - 1], s)?;
             }
             if k >= 2 {
                 self.accelerations(&samples[k - 2], &samples[k - 1], s)?;
             }
             self.chain(s, report)?;
+            self.clearance(s, report);
             self.collisions(k.checked_sub(1).map(|p| &samples[p]), s, report)?;
             if k == 0 {
                 self.start(s)?;
@@ -86,15 +81,41 @@ impl Checker<'_> {
         }
     }
 
+    /// Each robot's name and its joints with the cell's limits.
+    fn joints(&self) -> impl Iterator<Item = (&str, &[cg::JointSetup])> {
+        let replay = self.replay;
+        replay
+            .robots
+            .iter()
+            .map(String::as_str)
+            .zip(replay.limits.iter().map(Vec::as_slice))
+    }
+
+    /// The clearance at `s`, for the report (guard layer 0 is the collision
+    /// check's; a sample inside the cell's guard layer is counted).
+    fn clearance(&mut self, s: &PositionSample, report: &mut VerifyReport) {
+        let Some(d) = self.replay.clearance_m(&mut self.scratch, &s.positions_rad) else {
+            return;
+        };
+        let mm = d * 1000.0;
+        if mm < report.min_clearance_mm {
+            report.min_clearance_mm = mm;
+            report.min_clearance_at_s = s.time_s;
+        }
+        if mm < report.guard_layer_mm {
+            report.samples_inside_guard_layer += 1;
+        }
+    }
+
     /// Check 1: joint positions within their limits.
     fn positions(&self, s: &PositionSample) -> Checked {
         let tol = 1e-9 + self.eps;
-        for (r, q) in self.program.robots.iter().zip(&s.positions_rad) {
-            for (j, v) in r.joints.iter().zip(q) {
+        for ((robot, joints), q) in self.joints().zip(&s.positions_rad) {
+            for (j, v) in joints.iter().zip(q) {
                 if *v < j.lower_rad - tol || *v > j.upper_rad + tol {
                     return Err(Violation::PositionLimit {
                         time_s: s.time_s,
-                        robot: r.name.clone(),
+                        robot: robot.to_string(),
                         joint: j.name.clone(),
                         value: *v,
                         limit: if *v < j.lower_rad {
@@ -111,23 +132,17 @@ impl Checker<'_> {
 
     /// Checks 2 and 3: no jump, and velocities within their limits, from
     /// sample `k − 1` (`p`) to `k` (`s`).
-    fn steps(&self, k: usize, p: &PositionSample, s: &PositionSample) -> Checked {
+    fn steps(&self, p: &PositionSample, s: &PositionSample) -> Checked {
         let (t, eps) = (s.time_s, self.eps);
         let h = t - p.time_s;
-        if h <= 0.0 {
-            return Err(Violation::TimeNotIncreasing {
-                index: k,
-                time_s: t,
-            });
-        }
-        for (ri, r) in self.program.robots.iter().enumerate() {
-            for (ji, j) in r.joints.iter().enumerate() {
+        for (ri, (robot, joints)) in self.joints().enumerate() {
+            for (ji, j) in joints.iter().enumerate() {
                 let d = s.positions_rad[ri][ji] - p.positions_rad[ri][ji];
                 let allowed = j.velocity_rad_s * h;
                 if d.abs() > 2.0 * allowed + 2.0 * eps + 1e-6 {
                     return Err(Violation::Jump {
                         time_s: t,
-                        robot: r.name.clone(),
+                        robot: robot.to_string(),
                         joint: j.name.clone(),
                         delta_rad: d.abs(),
                         dt_s: h,
@@ -140,7 +155,7 @@ impl Checker<'_> {
                 if v > j.velocity_rad_s + tol {
                     return Err(Violation::VelocityLimit {
                         time_s: t,
-                        robot: r.name.clone(),
+                        robot: robot.to_string(),
                         joint: j.name.clone(),
                         value: v,
                         limit: j.velocity_rad_s,
@@ -161,8 +176,8 @@ impl Checker<'_> {
     ) -> Checked {
         let (eps, time_eps) = (self.eps, self.time_eps);
         let (h1, h2) = (a1.time_s - a0.time_s, s.time_s - a1.time_s);
-        for (ri, r) in self.program.robots.iter().enumerate() {
-            for (ji, j) in r.joints.iter().enumerate() {
+        for (ri, (robot, joints)) in self.joints().enumerate() {
+            for (ji, j) in joints.iter().enumerate() {
                 let v1 = (a1.positions_rad[ri][ji] - a0.positions_rad[ri][ji]) / h1;
                 let v2 = (s.positions_rad[ri][ji] - a1.positions_rad[ri][ji]) / h2;
                 let a = 2.0 * (v2 - v1) / (h1 + h2);
@@ -173,7 +188,7 @@ impl Checker<'_> {
                 if a.abs() > j.acceleration_rad_s2 + tol {
                     return Err(Violation::AccelerationLimit {
                         time_s: s.time_s,
-                        robot: r.name.clone(),
+                        robot: robot.to_string(),
                         joint: j.name.clone(),
                         value: a.abs(),
                         limit: j.acceleration_rad_s2,
@@ -263,6 +278,28 @@ impl Checker<'_> {
             _ => Ok(()),
         }
     }
+}
+
+/// Check 0, before all others: the times increase (a sample earlier than the
+/// one before is named as such, not as the acceleration it would imply).
+fn times(samples: &[PositionSample]) -> Checked {
+    for (k, pair) in samples.windows(2).enumerate() {
+        let (previous_s, time_s) = (pair[0].time_s, pair[1].time_s);
+        if time_s == previous_s {
+            return Err(Violation::TimeNotIncreasing {
+                index: k + 1,
+                time_s,
+            });
+        }
+        if time_s < previous_s || time_s.is_nan() || previous_s.is_nan() {
+            return Err(Violation::TimeBackwards {
+                index: k + 1,
+                previous_s,
+                time_s,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn endpoint(which: &'static str, time_s: f64, reached: &Pose, wanted: &Pose) -> Checked {

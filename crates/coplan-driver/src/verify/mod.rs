@@ -26,10 +26,13 @@
 
 mod cell;
 mod checks;
+mod formats;
 mod grasp_path;
 mod read;
 mod replay;
 mod report;
+mod shape;
+mod task;
 
 use std::path::Path;
 
@@ -37,9 +40,12 @@ use coplan_world::CellSearchPath;
 
 pub use cell::{find_cell, iso};
 pub use checks::verify_samples;
+pub use formats::{PRINTED_ROUNDING, csv_row_count, rail_samples, same_samples};
 pub use read::{PositionSample, program_samples, rail_matches_csv, read_csv, read_program_json};
 pub use replay::{Replay, ReplayScratch};
 pub use report::{VerifyError, VerifyReport, Violation};
+pub use shape::{check_program_shape, check_samples_shape};
+pub use task::{TaskIdentity, check_belongs, task_sha256};
 
 /// Position tolerance of the closed chain and START/GOAL (m).
 pub const CHAIN_POSITION_TOLERANCE_M: f64 = 1e-4;
@@ -48,45 +54,83 @@ pub const CHAIN_ANGLE_TOLERANCE_RAD: f64 = 0.01 * std::f64::consts::PI / 180.0;
 /// Collision-check resolution: no point moves more than this between checks (m).
 pub const COLLISION_RESOLUTION_M: f64 = 1e-3;
 
-/// What `coplanc verify` is given: a JSON program (its samples), or a CSV
-/// with the JSON next to it (same stem).
+/// Where the samples under test come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SampleSource {
+    /// The JSON program's own samples.
+    Json,
+    /// A CSV joint stream of the JSON program (its text).
+    Csv(String),
+    /// A RAIL program of the JSON program (its text).
+    Rail(String),
+}
+
+/// What `coplanc verify` is given: a JSON program, the file whose samples
+/// are checked (the JSON itself, or a CSV or RAIL file with the JSON next to
+/// it), and optionally the task the program must belong to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VerifyInput {
     /// The JSON file's text.
     pub json: String,
-    /// The CSV's text, when a CSV was given.
-    pub csv: Option<String>,
+    /// The samples under test.
+    pub source: SampleSource,
+    /// The task the program must have been built from, when one is given.
+    pub task: Option<TaskIdentity>,
 }
 
-/// Verifies one input: the JSON's samples or the CSV's.
+/// Verifies one input: the program must be well formed (and belong to the
+/// task, when one is given); a CSV must have a row per sample, a RAIL
+/// program the JSON's samples; then the samples under test are checked
+/// against the limits of the URDF and cell.
 pub fn verify_input(
     input: &VerifyInput,
     search: &CellSearchPath,
     degrees: bool,
 ) -> Result<VerifyReport, VerifyError> {
     let program = read_program_json(&input.json)?;
-    let replay = Replay::new(&program, search)?;
-    match &input.csv {
-        Some(csv) => {
-            let samples = read_csv(csv, &program, degrees)?;
-            let eps = if degrees {
-                5e-10f64.to_radians()
-            } else {
-                5e-10
-            };
-            Ok(verify_samples(&program, &samples, &replay, eps, 5e-10))
-        }
-        None => Ok(verify_samples(
-            &program,
-            &program_samples(&program),
-            &replay,
-            1e-12,
-            1e-15,
-        )),
+    check_program_shape(&program)?;
+    if let Some(task) = &input.task {
+        check_belongs(&program, task)?;
     }
+    let replay = Replay::new(&program, search)?;
+    let (samples, eps, time_eps, mismatch) = match &input.source {
+        SampleSource::Json => (program_samples(&program), 1e-12, 1e-15, None),
+        SampleSource::Csv(csv) => {
+            let rows = read_csv(csv, &program, degrees)?;
+            let eps = if degrees {
+                PRINTED_ROUNDING.to_radians()
+            } else {
+                PRINTED_ROUNDING
+            };
+            let mismatch = csv_row_count(&program, &rows);
+            (rows, eps, PRINTED_ROUNDING, mismatch)
+        }
+        SampleSource::Rail(rail) => {
+            let points = rail_samples(rail, &program)?;
+            let mismatch = same_samples(&program, &points, "RAIL program");
+            (points, PRINTED_ROUNDING, PRINTED_ROUNDING, mismatch)
+        }
+    };
+    let mut report = match mismatch {
+        Some(v) => VerifyReport::refused(&program, &replay.cell, samples.len(), v),
+        None => {
+            check_samples_shape(&program, &samples, "the file")?;
+            verify_samples(&program, &samples, &replay, eps, time_eps)
+        }
+    };
+    report.task_checked = input.task.is_some();
+    Ok(report)
 }
 
-/// The JSON file that belongs to a CSV (`x.csv` → `x.json`).
+/// True when `text` is a coplan program (JSON whose `format` is
+/// `coplan-program`), false for other JSON; an error when it is not JSON.
+pub fn is_program_json(text: &str) -> Result<bool, VerifyError> {
+    let v: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| VerifyError::Json(e.to_string()))?;
+    Ok(v.get("format").and_then(|f| f.as_str()) == Some(coplan_codegen::JSON_FORMAT))
+}
+
+/// The JSON file that belongs to a CSV or RAIL file (`x.csv` → `x.json`).
 pub fn json_next_to(csv: &Path) -> std::path::PathBuf {
     csv.with_extension("json")
 }

@@ -59,6 +59,13 @@ pub fn read_csv(
     } else {
         1.0
     };
+    if !text.ends_with('\n') {
+        return Err(VerifyError::Csv {
+            line: text.lines().count(),
+            message: "the file ends inside a row (every row ends with a line end): it is cut short"
+                .into(),
+        });
+    }
     let mut out = Vec::new();
     for (k, l) in lines.enumerate() {
         if l.trim().is_empty() {

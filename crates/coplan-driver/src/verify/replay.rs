@@ -31,6 +31,9 @@ pub struct Replay {
     pub carrier: usize,
     /// Kinematic states.
     pub states: [coplan_world::KinematicState; 2],
+    /// Per robot: its joints with the limits of its URDF and cell (never the
+    /// program's own, which are only what the program says of itself).
+    pub limits: [Vec<cg::JointSetup>; 2],
     radii: [[f64; 6]; 2],
     /// Per robot: (link index, body) of its moving links, and its tool body.
     bodies: [ArmBodies; 2],
@@ -142,7 +145,12 @@ impl Replay {
             bodies[i].1 = cs.body(&format!("{}/tool", robots[i]));
         }
         let object_body = cs.body(&object.name);
+        let limits = [
+            cell_limits(&cell, &robots[0])?,
+            cell_limits(&cell, &robots[1])?,
+        ];
         Ok(Replay {
+            limits,
             bodies,
             object_body,
             cell,
@@ -230,13 +238,9 @@ impl Replay {
         }
     }
 
-    /// The first colliding pair at joint vectors `q` (links and tools by
+    /// Places every moving body at joint vectors `q` (links and tools by
     /// forward kinematics, the object carried by the carrying robot).
-    pub fn collision(
-        &self,
-        scratch: &mut ReplayScratch,
-        q: &[Vec<f64>],
-    ) -> Option<(String, String)> {
+    fn place(&self, scratch: &mut ReplayScratch, q: &[Vec<f64>]) {
         for i in 0..2 {
             let Some(c) = self.cell.robot(&self.robots[i]) else {
                 continue;
@@ -257,10 +261,29 @@ impl Replay {
         if let Some(o) = self.object_body {
             scratch.placement.set(o, self.world_from_object(q));
         }
+    }
+
+    /// The first colliding pair at joint vectors `q`.
+    pub fn collision(
+        &self,
+        scratch: &mut ReplayScratch,
+        q: &[Vec<f64>],
+    ) -> Option<(String, String)> {
+        self.place(scratch, q);
         self.scene
             .collision_scene()
             .first_collision_named(&mut scratch.placement)
             .map(|p| (p.a.to_string(), p.b.to_string()))
+    }
+
+    /// The smallest distance between any tested pair at joint vectors `q`
+    /// (m), `None` when the scene tests no pairs.
+    pub fn clearance_m(&self, scratch: &mut ReplayScratch, q: &[Vec<f64>]) -> Option<f64> {
+        self.place(scratch, q);
+        self.scene
+            .collision_scene()
+            .clearance(&mut scratch.placement)
+            .map(|c| c.distance_m)
     }
 
     /// Joint vectors of both robots holding the object at `world_from_object`
@@ -277,4 +300,32 @@ impl Replay {
         }
         Some(out)
     }
+}
+
+/// The joints of `robot` with the limits of the cell (the URDF's, then the
+/// cell's overrides); an acceleration limit is needed, as the build needs it.
+fn cell_limits(cell: &Cell, robot: &str) -> Result<Vec<cg::JointSetup>, VerifyError> {
+    let c = cell
+        .robot(robot)
+        .ok_or_else(|| VerifyError::Unsupported(format!("no robot `{robot}` in the cell")))?;
+    c.robot
+        .joints()
+        .iter()
+        .zip(&c.limits)
+        .map(|(j, l)| {
+            let a = l.acceleration_rad_s2.ok_or_else(|| {
+                VerifyError::Unsupported(format!(
+                    "joint `{}` of `{robot}` has no acceleration limit in the cell `{}`",
+                    j.name, cell.name
+                ))
+            })?;
+            Ok(cg::JointSetup {
+                name: j.name.clone(),
+                lower_rad: l.lower_rad,
+                upper_rad: l.upper_rad,
+                velocity_rad_s: l.velocity_rad_s,
+                acceleration_rad_s2: a,
+            })
+        })
+        .collect()
 }

@@ -112,13 +112,29 @@ pub enum Violation {
         /// Angle error (°).
         angle_deg: f64,
     },
-    /// Times do not increase.
+    /// A sample repeats the time of the one before.
     #[error("sample {index}: time {time_s} s does not increase")]
     TimeNotIncreasing {
         /// Sample index.
         index: usize,
         /// Its time.
         time_s: f64,
+    },
+    /// A sample is earlier than the one before.
+    #[error("sample {index}: time goes backwards, from {previous_s} s to {time_s} s")]
+    TimeBackwards {
+        /// Sample index.
+        index: usize,
+        /// The time of the sample before (s).
+        previous_s: f64,
+        /// Its time (s).
+        time_s: f64,
+    },
+    /// A CSV or RAIL file is not the JSON program's (rows, samples, values).
+    #[error("{message}")]
+    FormatMismatch {
+        /// What differs.
+        message: String,
     },
 }
 
@@ -146,9 +162,19 @@ pub enum VerifyError {
     /// The program is not a two-arm program with one held object.
     #[error("unsupported program: {0}")]
     Unsupported(String),
+    /// The program has no motion to verify (no rate, fewer than two samples,
+    /// missing joints, numbers that are not finite).
+    #[error("degenerate program: {0}")]
+    Degenerate(String),
+    /// The program does not belong to the task it is checked against.
+    #[error("not this task's program: {0}")]
+    OtherTask(String),
+    /// The RAIL program does not parse or is not the JSON program's.
+    #[error("RAIL program: {0}")]
+    Rail(String),
 }
 
-/// What [`verify_input`] checked.
+/// What [`verify_input`](super::verify_input) checked.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VerifyReport {
     /// The task.
@@ -163,6 +189,54 @@ pub struct VerifyReport {
     pub collision_checks: usize,
     /// Largest closed-chain error (mm).
     pub max_chain_error_mm: f64,
+    /// Smallest distance between any tested pair of bodies over the samples
+    /// (mm; infinite when the scene tests no pairs).
+    pub min_clearance_mm: f64,
+    /// When the smallest distance occurs (s).
+    pub min_clearance_at_s: f64,
+    /// The cell's guard layer `d_schutz` (mm), which the planner keeps.
+    pub guard_layer_mm: f64,
+    /// Samples whose clearance is below the guard layer (no contact).
+    pub samples_inside_guard_layer: usize,
+    /// Whether the program was checked against its task (name and hash).
+    pub task_checked: bool,
     /// The first violation, if any.
     pub violation: Option<Violation>,
+}
+
+impl VerifyReport {
+    /// An empty report of `samples` samples of `program` in the cell of `cell`.
+    pub fn new(
+        program: &coplan_codegen::ControllerProgram,
+        cell: &coplan_world::Cell,
+        samples: usize,
+    ) -> VerifyReport {
+        VerifyReport {
+            task: program.task.clone(),
+            cell: cell.name.clone(),
+            samples,
+            duration_s: 0.0,
+            collision_checks: 0,
+            max_chain_error_mm: 0.0,
+            min_clearance_mm: f64::INFINITY,
+            min_clearance_at_s: 0.0,
+            guard_layer_mm: cell.guard_layer_m * 1000.0,
+            samples_inside_guard_layer: 0,
+            task_checked: false,
+            violation: None,
+        }
+    }
+
+    /// The report of samples refused before any check: `violation` says why.
+    pub fn refused(
+        program: &coplan_codegen::ControllerProgram,
+        cell: &coplan_world::Cell,
+        samples: usize,
+        violation: Violation,
+    ) -> VerifyReport {
+        VerifyReport {
+            violation: Some(violation),
+            ..VerifyReport::new(program, cell, samples)
+        }
+    }
 }

@@ -1,0 +1,133 @@
+//! Comparing the other formats of a program with its JSON: a CSV must have a
+//! row per sample, and a RAIL program must carry the JSON's robots and
+//! samples (to its printed decimals). Each file's samples are then checked
+//! on their own.
+
+use coplan_codegen as cg;
+
+use super::read::PositionSample;
+use super::{VerifyError, Violation};
+
+/// What the 9 printed decimals of the CSV and RAIL round by (rad, s), with
+/// room for the last bit.
+pub const PRINTED_ROUNDING: f64 = 5e-10 + 1e-12;
+
+/// A violation unless the CSV's `rows` are as many as the program's samples.
+pub fn csv_row_count(
+    program: &cg::ControllerProgram,
+    rows: &[PositionSample],
+) -> Option<Violation> {
+    let n = program.trajectory.samples.len();
+    (rows.len() != n).then(|| Violation::FormatMismatch {
+        message: format!(
+            "the CSV has {} of {} rows (one per sample of the JSON)",
+            rows.len(),
+            n
+        ),
+    })
+}
+
+/// The samples of a RAIL program written for `program`: its header (task,
+/// robots, their groups and joints) must be the program's; the paths give
+/// the samples, robot `i` in group `i + 1`.
+pub fn rail_samples(
+    rail: &str,
+    program: &cg::ControllerProgram,
+) -> Result<Vec<PositionSample>, VerifyError> {
+    let parsed = cg::rail::parse(rail).map_err(|e| VerifyError::Rail(e.to_string()))?;
+    if parsed.task != program.task {
+        return Err(VerifyError::Rail(format!(
+            "the RAIL program is `{}`, the JSON's task `{}`",
+            parsed.task, program.task
+        )));
+    }
+    let mut paths = Vec::new();
+    for (i, r) in program.robots.iter().enumerate() {
+        let group = i + 1;
+        let robot = parsed.robots.iter().find(|x| x.group == group);
+        let joints: Vec<&str> = r.joints.iter().map(|j| j.name.as_str()).collect();
+        if robot.is_none_or(|x| x.name != r.name || x.joints != joints) {
+            return Err(VerifyError::Rail(format!(
+                "group {group} is not the JSON's robot `{}` with its joints",
+                r.name
+            )));
+        }
+        let path = parsed
+            .paths
+            .iter()
+            .find(|p| p.group == group)
+            .ok_or_else(|| VerifyError::Rail(format!("no path in group {group}")))?;
+        paths.push(path);
+    }
+    let n = paths.iter().map(|p| p.points.len()).max().unwrap_or(0);
+    let mut samples = Vec::with_capacity(n);
+    for k in 0..n {
+        let mut positions = Vec::new();
+        let mut time_s = None;
+        for p in &paths {
+            let Some(point) = p.points.get(k) else {
+                return Err(VerifyError::Rail(format!(
+                    "the path `{}` has {} points, another {n}",
+                    p.name,
+                    p.points.len()
+                )));
+            };
+            if time_s.is_some_and(|t| t != point.time_s) {
+                return Err(VerifyError::Rail(format!(
+                    "point {k} of the path `{}` is at another time than the other paths'",
+                    p.name
+                )));
+            }
+            time_s = Some(point.time_s);
+            positions.push(point.positions_rad.clone());
+        }
+        samples.push(PositionSample {
+            time_s: time_s.unwrap_or_default(),
+            positions_rad: positions,
+        });
+    }
+    Ok(samples)
+}
+
+/// A violation unless `samples` (read from `what`) are the program's own,
+/// sample by sample, to the printed decimals.
+pub fn same_samples(
+    program: &cg::ControllerProgram,
+    samples: &[PositionSample],
+    what: &str,
+) -> Option<Violation> {
+    let own = &program.trajectory.samples;
+    if samples.len() != own.len() {
+        return Some(Violation::FormatMismatch {
+            message: format!("the {what} has {} of {} samples", samples.len(), own.len()),
+        });
+    }
+    for (k, (s, o)) in samples.iter().zip(own).enumerate() {
+        if (s.time_s - o.time_s).abs() > PRINTED_ROUNDING {
+            return Some(Violation::FormatMismatch {
+                message: format!(
+                    "the {what}'s sample {k} is at {:.9} s, the JSON's at {:.9} s",
+                    s.time_s, o.time_s
+                ),
+            });
+        }
+        for ((r, q), oq) in program
+            .robots
+            .iter()
+            .zip(&s.positions_rad)
+            .zip(&o.positions_rad)
+        {
+            for ((j, v), ov) in r.joints.iter().zip(q).zip(oq) {
+                if (v - ov).abs() > PRINTED_ROUNDING {
+                    return Some(Violation::FormatMismatch {
+                        message: format!(
+                            "t = {:.4} s: the {what}'s `{}` joint `{}` is at {v:.9} rad, the JSON's at {ov:.9} rad",
+                            o.time_s, r.name, j.name
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    None
+}
