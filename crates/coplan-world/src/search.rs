@@ -414,3 +414,35 @@ impl Resolve for Resolver<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod listing_tests {
+    use super::*;
+
+    #[test]
+    fn cell_names_lists_each_directory_then_the_shipped_cells_once() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("cells")).unwrap();
+        for f in [
+            "Zelle.toml",
+            "cells/Andere.toml",
+            "coplan.toml",
+            "notes.txt",
+        ] {
+            std::fs::write(dir.path().join(f), "").unwrap();
+        }
+        let shipped = CellSearchPath::builtin_cells();
+        std::fs::write(dir.path().join(format!("{}.toml", shipped[0])), "").unwrap();
+        let names = CellSearchPath::new().with_dir(dir.path()).cell_names();
+        let mut expected = vec![shipped[0].to_owned(), "Zelle".to_owned()];
+        expected.sort();
+        expected.push("Andere".to_owned());
+        assert_eq!(names[..3], expected[..], "{names:?}");
+        assert_eq!(names.len(), 3 + shipped.len() - 1, "{names:?}");
+        let without = CellSearchPath::new()
+            .without_builtin()
+            .with_dir(dir.path())
+            .cell_names();
+        assert_eq!(without, expected);
+    }
+}
