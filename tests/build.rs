@@ -308,7 +308,6 @@ fn corrupted_csv_colliding_sample_is_rejected() {
     }
     let q = colliding.expect("a reachable colliding pose below the start");
     let out = verify_corrupted("stange_tisch", |rows| {
-        rows.truncate(20);
         for r in rows.iter_mut() {
             let mut k = 1;
             for arm in &q {

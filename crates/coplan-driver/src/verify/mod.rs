@@ -2,10 +2,16 @@
 //!
 //! The JSON replay file names the robots (with base poses and tool
 //! transforms), the obstacles, the object with its grasps and the timed
-//! samples. [`verify_input`] finds the cell on the search path whose robots
-//! and obstacles are the program's (for the robots' URDF models and tool
-//! shapes), and checks, sample by sample in time order:
+//! samples. [`verify_input`] refuses a degenerate program (no rate, fewer
+//! than two samples, missing joints, numbers that are not finite) and, when
+//! a task is given, one not built from it (task name and `task_sha256`).
+//! It finds the cell on the search path whose robots and obstacles are the
+//! program's (for the robots' URDF models, joint limits and tool shapes: the
+//! program's own limits are never used). A CSV must have a row per sample, a
+//! RAIL program the JSON's samples. Then it checks the samples under test
+//! in time order:
 //!
+//! 0. the times increase;
 //! 1. joint positions within their limits;
 //! 2. no sample "teleports" (a joint moving more than twice what its
 //!    velocity limit allows in the interval);
@@ -17,12 +23,14 @@
 //!    along the object: the nearest point of that path counts);
 //! 5. no collision (guard layer 0), checked between samples at a resolution
 //!    where no point moves more than 1 mm (joint-space interpolation,
-//!    bounded with the robots' radii of action);
+//!    bounded with the robots' radii of action); the minimum clearance over
+//!    the samples is reported, with the samples inside the cell's guard layer;
 //! 6. START: the first sample holds the object at the program's start pose;
 //!    GOAL: the last one at the first transform of the result record (the
 //!    object relation's).
 //!
 //! The first violation is reported with its time, robot and joint or pair.
+//! `docs/security.md` says what this guarantees and what not.
 
 mod cell;
 mod checks;
