@@ -76,6 +76,7 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
     let duration = samples.last().map_or(0.0, |s| s.time_s);
     cg::ControllerProgram {
         task: ir.name.clone().unwrap_or_else(|| stem.to_string()),
+        task_sha256: crate::verify::task_sha256(text),
         robots: robots(arms, input.states, &timed.scaling.limits),
         trajectory: cg::Trajectory {
             rate_hz: options.rate_hz,
