@@ -24,7 +24,7 @@
 //! | 6.7.1–6.7.2 | start→goal, goal→start, random intermediate goal spaces (rotations freed), `N` nearest, components inside goal spaces (Abb. 39/40), time monotonicity | [`global`] |
 //! | 6.7.3 | one graph per admissible composite kinematic state, worked quasi-parallel | [`global`] |
 //! | 6.8 | the figures: time, intermediate goal spaces, checks | [`PlanStats`] |
-//! | — | shortcut post-processing (halving, then random shortcuts by arc length) keeping guard layer, joint margins and time monotonicity | [`simplify`], after [`plan`] ([`SimplificationOptions`]) |
+//! | — | shortcut post-processing (halving, then random shortcuts by arc length) keeping guard layer, joint margins and time monotonicity | [`simplify()`], after [`plan()`] ([`SimplificationOptions`]) |
 //! | — | component slides: the colliding step with coordinate groups dropped when no side step is free | [`local`] ([`LocalOptions::component_slides`]) |
 //! | — | intermediate goal spaces near dead ends and meeting points, state shares by START's repulsion | [`global`] ([`GlobalOptions::near_dead_end_m`], [`GlobalOptions::near_meeting_share`], [`GlobalOptions::state_share_exponent`]) |
 //!
