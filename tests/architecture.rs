@@ -40,7 +40,16 @@ const ALLOWED: &[(&str, &[&str])] = &[
         ],
     ),
     ("coplan-lsp", &["coplan-values", "coplan-driver"]),
-    ("coplanc", &["coplan-values", "coplan-driver", "coplan-lsp"]),
+    ("coplan-view", &["coplan-driver", "coplan-robot"]),
+    (
+        "coplanc",
+        &[
+            "coplan-values",
+            "coplan-driver",
+            "coplan-lsp",
+            "coplan-view",
+        ],
+    ),
 ];
 
 /// External crates that only some crates may use.

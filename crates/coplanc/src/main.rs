@@ -53,6 +53,8 @@ enum Command {
     Build(cmd::build::Args),
     /// Verify emitted programs without the planner: limits, closed chain, collisions, START/GOAL.
     Verify(cmd::verify::Args),
+    /// Write one self-contained HTML page: the cell in 3D and the planned motion.
+    View(cmd::view::Args),
     /// Plan tasks many times and report the seed's figures (6.8) side by side.
     Bench(cmd::bench::Args),
     /// Run the language server (LSP over stdio), as `coplan-lsp` does.
@@ -85,6 +87,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => cmd::bench::run(&ctx, args),
         Command::Build(args) => cmd::build::run(&ctx, args),
         Command::Verify(args) => cmd::verify::run(&ctx, args),
+        Command::View(args) => cmd::view::run(&ctx, args),
     };
     match result {
         Ok(status) => ExitCode::from(status as u8),

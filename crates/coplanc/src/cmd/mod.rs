@@ -11,3 +11,4 @@ pub mod lsp;
 pub mod parse;
 pub mod plan;
 pub mod verify;
+pub mod view;
