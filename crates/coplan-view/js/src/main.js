@@ -209,7 +209,10 @@ function updateReadout() {
   const c = clearanceAt(motion, time);
   const states = data.robots.map((r) => `${text(r.name)}${r.state ? ` <i>${text(r.state)}</i>` : ''}`).join(' · ');
   const samples = motion.samples ? `, ${motion.samples} samples shown as ${frameCount} frames` : '';
+  const ghosts = [data.start && '<span style="color:#22aa44">START</span>', data.goal && '<span style="color:#dd3344">GOAL</span>']
+    .filter(Boolean).join(' ');
   hud.innerHTML = `<b>${text(data.task)}</b> in <b>${text(data.cell)}</b>${samples}<br>${states}` +
+    (ghosts ? `<br>${ghosts}` : '') +
     (c ? `<br>clearance ${c.distanceMm.toFixed(1)} mm: ${text(c.a)} – ${text(c.b)}` : '');
   if (motion.clearance) drawClearance(plot, motion, time);
 }

@@ -81,7 +81,8 @@ export function drawClearance(canvas, motion, t) {
   g.textBaseline = 'top';
   const dt = niceStep(s.duration, 8);
   for (let v = 0; v <= s.duration + 1e-9; v += dt) {
-    g.fillText(`${+v.toFixed(3)}`, s.x(v), s.y(s.bottom) + 3);
+    // (no tick label under the axis name)
+    if (s.x(v) < s.w - 44) g.fillText(`${+v.toFixed(3)}`, s.x(v), s.y(s.bottom) + 3);
   }
   g.textAlign = 'right';
   g.fillText('t (s)', s.w - 2, s.y(s.bottom) + 3);
