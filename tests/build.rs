@@ -1,5 +1,5 @@
 //! End-to-end tests of `coplanc build` and `coplanc verify` on the five
-//! planning tasks of the seed: every format, verification of every output,
+//! planning tasks of the thesis: every format, verification of every output,
 //! corrupted joint streams, RAIL against CSV, determinism, snapshots, plots,
 //! and the build errors (real variables, unwritable output, unplannable task).
 
@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 
 use coplan_driver::verify;
 
-/// The five planning tasks of seed 6.8, built once for the tests below.
+/// The five planning tasks of thesis 6.8, built once for the tests below.
 const TASKS: [&str; 5] = [
     "stange",
     "stange_tisch",

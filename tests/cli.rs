@@ -335,7 +335,7 @@ fn cspace_measures_the_free_fraction() {
 }
 
 /// `coplanc bench --json`: one object per task with the fields,
-/// the search time not above the whole planning time, the seed's figures
+/// the search time not above the whole planning time, the thesis's figures
 /// beside them; the table has a row per task; an ablation names itself; a
 /// run that fails (budget too small) makes the exit status 1.
 #[test]

@@ -1,5 +1,5 @@
 //! Controller programs from a plain [`ControllerProgram`]: RAIL-style text
-//! with the group move `MOVE ALONG p1, ALONG p2, SIMULTANEOUS` (seed 3.2.2),
+//! with the group move `MOVE ALONG p1, ALONG p2, SIMULTANEOUS` (thesis 3.2.2),
 //! CSV joint streams, JSON replay files and SVG plots.
 //!
 //! Templates live under `templates/<target>/` (askama, compiled in); the

@@ -157,7 +157,7 @@ pub struct SensorValue {
     pub unit: String,
 }
 
-/// The result record `RES = (tb, T, si)` of seed 4.5, as planned: the
+/// The result record `RES = (tb, T, si)` of thesis 4.5, as planned: the
 /// condition name (`OK` when `T = 1` ends the task), the final transform of
 /// every relation, the final sensor values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

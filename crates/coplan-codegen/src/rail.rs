@@ -4,7 +4,7 @@
 //! program"): line-oriented, one statement per line, `--` comments. Paths are
 //! named `p1`, `p2`, … after their motion group (robot `i` moves in group
 //! `i + 1`); the group move `MOVE ALONG p1, ALONG p2, SIMULTANEOUS` starts
-//! and ends all robots together (seed 3.2.2, Tsai's RAIL extension).
+//! and ends all robots together (thesis 3.2.2, Tsai's RAIL extension).
 
 use askama::Template;
 

@@ -12,7 +12,7 @@
 
 use std::path::Path;
 
-use coplan_diagnostics::{Code, CodeInfo, Diagnostic, Severity};
+use coplan_diagnostics::{Code, CodeInfo, Diagnostic, Severity, Span};
 use coplan_sema::{EnvObject, Environment, NamedFrame, TaskIr};
 use coplan_syntax::Parse;
 use coplan_world::{Cell, CellError, CellSearchPath};
@@ -47,6 +47,16 @@ pub struct Analysis {
 }
 
 impl Analysis {
+    /// The place of a diagnostic about the whole task: its name, or the
+    /// start of the file when it has none.
+    pub fn task_span(&self) -> Span {
+        self.parse
+            .ast
+            .name
+            .as_ref()
+            .map_or(Span::empty(0), |n| n.span)
+    }
+
     /// True when any diagnostic is an error.
     pub fn has_errors(&self) -> bool {
         coplan_diagnostics::has_errors(&self.diagnostics)

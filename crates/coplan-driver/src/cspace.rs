@@ -1,4 +1,4 @@
-//! The seed's free-space measurement (6.8) for a plannable task: which
+//! The thesis's free-space measurement (6.8) for a plannable task: which
 //! fraction of the configuration space is free (`coplanc cspace`).
 //!
 //! Object poses are sampled uniformly in the cell's workspace box with
@@ -21,9 +21,9 @@ use crate::bridge;
 /// How many samples.
 #[derive(Debug, Clone, Copy)]
 pub struct CspaceOptions {
-    /// Sets of samples (the seed: 10).
+    /// Sets of samples (the thesis: 10).
     pub sets: usize,
-    /// Samples per set (the seed: 50 000).
+    /// Samples per set (the thesis: 50 000).
     pub samples_per_set: usize,
     /// Seed of the random numbers.
     pub seed: u64,
@@ -46,9 +46,9 @@ pub struct CspaceReport {
     pub task: String,
     /// The cell.
     pub environment: String,
-    /// Percentage of configurations (pose × time × composite state) that are free: the seed's measure.
+    /// Percentage of configurations (pose × time × composite state) that are free: the thesis's measure.
     pub free_configurations_percent: f64,
-    /// Variance over the sets of the free percentage (in %², the seed's
+    /// Variance over the sets of the free percentage (in %², the thesis's
     /// "Varianz" of 6.8).
     pub free_configurations_variance_percent2: f64,
     /// Percentage of object poses free in at least one composite state.

@@ -69,11 +69,11 @@ impl Default for PlanOptions {
 /// seed's claims and a check budget. The defaults are the planner's defaults.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PlannerSwitches {
-    /// Intermediate goal configurations instead of goal spaces (seed 6.4, 6.7.2).
+    /// Intermediate goal configurations instead of goal spaces (thesis 6.4, 6.7.2).
     pub goal_configurations: bool,
-    /// Fixed instead of adaptive weighting of the attraction (seed 6.6.4).
+    /// Fixed instead of adaptive weighting of the attraction (thesis 6.6.4).
     pub fixed_weighting: bool,
-    /// No sliding along obstacles (seed 6.6.2).
+    /// No sliding along obstacles (thesis 6.6.2).
     pub no_sliding: bool,
     /// Sliding without the steps that drop coordinates of a colliding step.
     pub no_component_slides: bool,
@@ -387,10 +387,10 @@ pub fn plan_analysis_at(
     let Some(ir) = &analysis.ir else {
         return PlanOutcome::NotPlanned {
             reason: "the task has syntax errors".into(),
-            anchor: first_line(analysis),
+            anchor: analysis.task_span(),
         };
     };
-    let anchor = anchor(ir).unwrap_or_else(|| first_line(analysis));
+    let anchor = anchor(ir).unwrap_or_else(|| analysis.task_span());
     if analysis.has_errors() {
         return PlanOutcome::NotPlanned {
             reason: "the task has errors".into(),
@@ -472,15 +472,6 @@ pub fn anchor(ir: &TaskIr) -> Option<Span> {
             .map(|(_, s)| *s)
             .or_else(|| ir.relations.first().map(|r| r.edge_span)),
     }
-}
-
-fn first_line(analysis: &Analysis) -> Span {
-    analysis
-        .parse
-        .ast
-        .name
-        .as_ref()
-        .map_or(Span::empty(0), |n| n.span)
 }
 
 #[cfg(test)]

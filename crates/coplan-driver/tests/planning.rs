@@ -1,8 +1,8 @@
-//! The planner bridge on the five planning tasks of seed 6.8: problems built
+//! The planner bridge on the five planning tasks of thesis 6.8: problems built
 //! from the task IR, diagnostics of failures, determinism, and every returned
 //! path re-validated by the independent walk (`bridge::walk`).
 //!
-//! The 40-seed runs with the seed's figures are `coplanc bench` (release);
+//! The 40-seed runs with the thesis's figures are `coplanc bench` (release);
 //! here a few seeds per task with a budget a debug build can afford.
 
 use std::sync::atomic::AtomicBool;
@@ -100,7 +100,7 @@ fn every_seed_task_becomes_a_planning_problem() {
         }
     }
     let t = task_of(&text("transport")).unwrap();
-    // TZ = 1027, RX = 0, RY = 0 fix their DOF (seed 6.6.6)
+    // TZ = 1027, RX = 0, RY = 0 fix their DOF (thesis 6.6.6)
     assert_eq!(t.problem.space.fixed[Dof::Tz.index()], Some(1.027));
     assert_eq!(t.problem.space.fixed[Dof::Rx.index()], Some(0.0));
     assert_eq!(t.problem.space.fixed[Dof::Ry.index()], Some(0.0));

@@ -21,7 +21,7 @@ pub struct Hover {
 /// The hover at `offset`: a selector (type, unit, meaning), a frame (kind,
 /// declaration), a relation (reference frame, transform at t = 0 / t = 1,
 /// closed chains), a termination condition, a real variable, or a keyword
-/// (a line of documentation with the seed section).
+/// (a line of documentation with the thesis section).
 pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
     let offset = doc.clamp(offset);
     if let Some(occ) = doc.index.at(offset) {

@@ -1,5 +1,5 @@
 //! Planning the synthetic 3-D slot problem (a bar turned through a slot in a
-//! wall, 4 DOF + time and 6 DOF + time) with the seed's strategy, and the
+//! wall, 4 DOF + time and 6 DOF + time) with the thesis's strategy, and the
 //! ablations.
 
 #[path = "../tests/common/slot.rs"]

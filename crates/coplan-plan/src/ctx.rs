@@ -1,5 +1,5 @@
 //! The planner's view of the world during one run: counted queries, the
-//! potential (seed 6.6.3, 6.9), the guard-layer step scaling (seed 6.6.2),
+//! potential (thesis 6.6.3, 6.9), the guard-layer step scaling (thesis 6.6.2),
 //! budget and cancellation.
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -105,7 +105,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         self.world.is_valid(q, state)
     }
 
-    /// Range constraints first (seed 6.6.6: rejected like a collision, no
+    /// Range constraints first (thesis 6.6.6: rejected like a collision, no
     /// world query), then the validity check.
     pub fn admissible(&mut self, q: &Config, state: KinematicStateIndex) -> bool {
         if !self.space.in_ranges(q) {
@@ -133,7 +133,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         self.displacement(a, b, state) < self.opts.local.d_schutz_m
     }
 
-    /// Seed 6.6.2: scale the step `from → to` by `f = k · d_schutz / d_max`
+    /// Thesis 6.6.2: scale the step `from → to` by `f = k · d_schutz / d_max`
     /// until `d_max < d_schutz` (usually 2–3 iterations). `None` when the
     /// step degenerates.
     pub fn scale_to_guard(
@@ -252,7 +252,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         true
     }
 
-    /// `POT_abstoßend` (joint limits, seed 6.6.3) plus `POT_BerConstr` (seed
+    /// `POT_abstoßend` (joint limits, thesis 6.6.3) plus `POT_BerConstr` (seed
     /// 6.9, when enabled); infinite outside limits or ranges.
     pub fn repulsion(&mut self, q: &Config, state: KinematicStateIndex) -> f64 {
         self.stats.potential_evaluations += 1;

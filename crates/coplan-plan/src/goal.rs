@@ -1,9 +1,9 @@
-//! Goal spaces (seed 6.4).
+//! Goal spaces (thesis 6.4).
 //!
 //! A goal space `ZR(sel, q_zr)` fixes some coordinates to given values and
 //! leaves the others free. A goal configuration is a goal space of dimension
 //! 0; "any configuration at t = 1" fixes only the time. The attractive
-//! potential of seed 6.6.3 is the weighted distance in the selected
+//! potential of thesis 6.6.3 is the weighted distance in the selected
 //! coordinates only, so side moves in free coordinates do not increase it
 //! (the reason goal spaces help sliding, Abb. 32).
 
@@ -69,7 +69,7 @@ impl GoalSpace {
         self.dimension(space) == 0
     }
 
-    /// `POT_anziehend` of seed 6.6.3: weighted distance of `q` to the goal
+    /// `POT_anziehend` of thesis 6.6.3: weighted distance of `q` to the goal
     /// space over the selected coordinates, metres.
     pub fn distance(&self, space: &StateSpace, q: &Config) -> f64 {
         self.squared_distance(space, q).sqrt()

@@ -1,4 +1,4 @@
-//! The planner of the seed dissertation's chapter 6: synchronous,
+//! The planner of the thesis's chapter 6: synchronous,
 //! collision-free motion of two cooperating arms that hold one object,
 //! planned in the object's pose space over abstract traits.
 //!
@@ -62,7 +62,7 @@
 //!     /// IK of arm `i` in kinematic state `k`: joint angles of world_from_tcp.
 //!     ik: fn(usize, usize, &Isometry3<f64>) -> Option<[f64; 6]>,
 //!     limits: [[(f64, f64); 6]; 2],
-//!     /// Radii of action `l_i` per joint (seed 6.6.1, S2), metres.
+//!     /// Radii of action `l_i` per joint (thesis 6.6.1, S2), metres.
 //!     radii_m: [[f64; 6]; 2],
 //!     /// Corners of the object's bounding box (object frame), for S1.
 //!     corners: Vec<Point3<f64>>,

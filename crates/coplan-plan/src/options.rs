@@ -1,4 +1,4 @@
-//! Planner parameters, the seed's values as defaults, and the ablation
+//! Planner parameters, the thesis's values as defaults, and the ablation
 //! switches, grouped by the part of the planner they steer: the local
 //! strategy ([`LocalOptions`]), the global strategy ([`GlobalOptions`]), the
 //! path simplification ([`SimplificationOptions`]) and when planning stops
@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::result::ProblemError;
 
-/// How the attractive potential is weighted (seed 6.6.4).
+/// How the attractive potential is weighted (thesis 6.6.4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[non_exhaustive]
 pub enum Weighting {
@@ -35,7 +35,7 @@ pub enum Weighting {
 }
 
 impl Weighting {
-    /// The seed's adaptive weighting: `u = 0.6`, `o = 0.9`, `n = 2`, start at 1,
+    /// The thesis's adaptive weighting: `u = 0.6`, `o = 0.9`, `n = 2`, start at 1,
     /// maximum 2^20.
     pub fn seed_adaptive() -> Self {
         Weighting::Adaptive {
@@ -48,12 +48,12 @@ impl Weighting {
     }
 }
 
-/// What the global strategy uses as intermediate goals (seed 6.7.2).
+/// What the global strategy uses as intermediate goals (thesis 6.7.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[non_exhaustive]
 pub enum GoalMode {
     /// Intermediate goal *spaces*: a random free configuration with its
-    /// rotational DOF freed (the seed's prototype).
+    /// rotational DOF freed (the thesis's prototype).
     Spaces,
     /// Ablation: intermediate goal *configurations* (Glavina's random
     /// subgoals). The task's own goal is used as given.
@@ -101,11 +101,11 @@ impl Termination {
 /// All planner parameters, by the part of the planner they steer.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlannerOptions {
-    /// The local strategy: steps, potential, sliding (seed 6.6).
+    /// The local strategy: steps, potential, sliding (thesis 6.6).
     pub local: LocalOptions,
-    /// The global strategy: graphs and intermediate goal spaces (seed 6.7).
+    /// The global strategy: graphs and intermediate goal spaces (thesis 6.7).
     pub global: GlobalOptions,
-    /// The shortcut simplification of a found path (beyond the seed).
+    /// The shortcut simplification of a found path (beyond the thesis).
     pub simplification: SimplificationOptions,
     /// The budget.
     pub termination: Termination,
@@ -121,49 +121,49 @@ impl PlannerOptions {
     }
 }
 
-/// The local strategy's parameters (seed 6.6).
+/// The local strategy's parameters (thesis 6.6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LocalOptions {
-    /// Guard-layer thickness `d_schutz` (seed 6.6.1): no point of the arms
+    /// Guard-layer thickness `d_schutz` (thesis 6.6.1): no point of the arms
     /// or the object moves farther on one step. Metres, `> 0`, finite;
     /// default 0.01.
     pub d_schutz_m: f64,
     /// Step scaling factor `k`, iterated until `d_max < d_schutz` (seed
     /// 6.6.1). Unitless, in `(0, 1)`; default 0.9.
     pub step_scale_k: f64,
-    /// Weighting of the attractive potential (seed 6.6.4); default the
+    /// Weighting of the attractive potential (thesis 6.6.4); default the
     /// seed's adaptive weighting.
     pub weighting: Weighting,
-    /// Factor on the joint-limit repulsion `Σ 1/(s(1−s))` (seed 6.6.3).
+    /// Factor on the joint-limit repulsion `Σ 1/(s(1−s))` (thesis 6.6.3).
     /// Unitless, `≥ 0`, finite; default 1.
     pub repulsion_weight: f64,
-    /// Range constraints as potentials `weight / margin^k` (seed 6.9);
-    /// `None` (default) only rejects steps (seed 6.6.6).
+    /// Range constraints as potentials `weight / margin^k` (thesis 6.9);
+    /// `None` (default) only rejects steps (thesis 6.6.6).
     pub range_potential: Option<RangePotential>,
-    /// Sliding along obstacles (seed 6.6.2, appendix D); `false` is an
+    /// Sliding along obstacles (thesis 6.6.2, appendix D); `false` is an
     /// ablation. Default `true`.
     pub sliding: bool,
-    /// Beyond the seed: when no side step of the seed's sliding is free, the
+    /// Beyond the thesis: when no side step of the thesis's sliding is free, the
     /// colliding step with some of its coordinate groups (x, y, z, rotation)
     /// dropped, its time kept and at least a quarter of its pose part kept
     /// (a channel's free direction, such as straight up out of a box);
-    /// `false` keeps the seed's sliding alone. Default `true`.
+    /// `false` keeps the thesis's sliding alone. Default `true`.
     pub component_slides: bool,
-    /// Beyond the seed: after a sliding step, a step that collides is first
-    /// answered by the same sliding step again (one check), the seed's
+    /// Beyond the thesis: after a sliding step, a step that collides is first
+    /// answered by the same sliding step again (one check), the thesis's
     /// sliding only when that is not free or does not come closer. Default
     /// `true`.
     pub slide_continuation: bool,
-    /// Boundary heuristic scale `n` (seed 6.6.5). Unitless, in `(0, 1)`;
+    /// Boundary heuristic scale `n` (thesis 6.6.5). Unitless, in `(0, 1)`;
     /// default 0.8.
     pub boundary_scale: f64,
-    /// Incremental gradient steps per guard-layer radius (seed 6.6.5).
+    /// Incremental gradient steps per guard-layer radius (thesis 6.6.5).
     /// Count, `≥ 1`; default 4.
     pub gradient_increments: usize,
     /// Bisection iterations that locate `q_m` before a sliding step (seed
     /// 6.6.2). Count, at most 30; default 6.
     pub bisection_iterations: usize,
-    /// Largest number of re-weightings of `AG` for one step (seed 6.6.4)
+    /// Largest number of re-weightings of `AG` for one step (thesis 6.6.4)
     /// before the step counts as a dead end. Count; default 12.
     pub max_weighting_retries: usize,
     /// Largest number of steps of one local-planner run. Count; default 4000.
@@ -227,29 +227,29 @@ impl LocalOptions {
     }
 }
 
-/// The global strategy's parameters (seed 6.7).
+/// The global strategy's parameters (thesis 6.7).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GlobalOptions {
-    /// Intermediate goal spaces (default) or configurations (seed 6.7.2).
+    /// Intermediate goal spaces (default) or configurations (thesis 6.7.2).
     pub goal_mode: GoalMode,
     /// Number `N` of nearest goal spaces a new intermediate goal space is
     /// connected to (seed: 5–10). Count; default 6.
     pub nearest_n: usize,
-    /// Beyond the seed: a run towards a goal space starts only from a
+    /// Beyond the thesis: a run towards a goal space starts only from a
     /// member of the other space that no time-monotone path of the graph
     /// already joins to a member of the target space (the run would add a
     /// node to a component the space already has); a job with no such
     /// member is dropped. `false` runs from the nearest untried member, as
-    /// the seed's connection to the `N` nearest spaces does. Default `true`.
+    /// the thesis's connection to the `N` nearest spaces does. Default `true`.
     pub skip_connected_reaches: bool,
-    /// Beyond the seed: when the run that connects two components inside a
+    /// Beyond the thesis: when the run that connects two components inside a
     /// goal space ends in a dead end, a *turning connection* is tried: a
     /// run into the target's values of the coordinates the space leaves
     /// open (an intermediate goal space's rotations) with the others free,
     /// so that the object may move aside to turn, then a run from there to
     /// the target. Default `true`.
     pub turning_connections: bool,
-    /// Beyond the seed: when a run towards a goal space that selects
+    /// Beyond the thesis: when a run towards a goal space that selects
     /// rotational DOF (the start, the task's goal) ends in a dead end whose
     /// rotation makes up at least 60 % of its distance from the space, a
     /// *turning reach* continues it: a run into the space's rotation with
@@ -257,14 +257,14 @@ pub struct GlobalOptions {
     pub turning_reaches: bool,
     /// Half of the intermediate goal spaces are sampled within this
     /// translational distance (per coordinate) of an earlier run's dead
-    /// end; 0 samples all of them uniformly (the seed's 6.7.2). Metres,
+    /// end; 0 samples all of them uniformly (the thesis's 6.7.2). Metres,
     /// `≥ 0`, finite; default 0.25.
     pub near_dead_end_m: f64,
     /// Once two components of one goal space failed to connect (a *meeting
     /// point*: both reach the space, but no local run joins them inside
     /// it), this share of the intermediate goal spaces is sampled within
     /// `near_dead_end_m` (per translational coordinate) of such a point
-    /// instead; 0 switches it off (beyond the seed). Share, in `[0, 1]`;
+    /// instead; 0 switches it off (beyond the thesis). Share, in `[0, 1]`;
     /// default 0.5.
     pub near_meeting_share: f64,
     /// The graphs of the admissible planner states get local-planner runs
@@ -393,7 +393,7 @@ impl SimplificationOptions {
     }
 }
 
-/// Range constraints as potentials (seed 6.9).
+/// Range constraints as potentials (thesis 6.9).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RangePotential {
     /// Weight of each `1/margin^k` term.

@@ -17,7 +17,7 @@ pub struct Problem {
     /// The goal space (a configuration, or e.g. "any configuration at t = 1").
     pub goal: GoalSpace,
     /// Candidate composite kinematic states; the admissible ones are those in
-    /// which the start (and a goal configuration) is valid (seed 6.7.3).
+    /// which the start (and a goal configuration) is valid (thesis 6.7.3).
     pub states: Vec<KinematicStateIndex>,
 }
 
@@ -93,7 +93,7 @@ pub enum ProblemError {
 }
 
 /// A found path: configurations with their formal time, one composite
-/// kinematic state for the whole path (no state changes, seed 6.7.3).
+/// kinematic state for the whole path (no state changes, thesis 6.7.3).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Path {
     /// The composite kinematic state of the path.
@@ -147,7 +147,7 @@ pub enum PlanStatus<R> {
     Cancelled,
 }
 
-/// Planner statistics (the seed's figures of 6.8 and more).
+/// Planner statistics (the thesis's figures of 6.8 and more).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct PlanStats {
     /// Wall-clock planning time, seconds.
@@ -172,7 +172,7 @@ pub struct PlanStats {
     /// Of the sliding steps, those that repeated the last sliding step
     /// ([`crate::LocalOptions::slide_continuation`]).
     pub continued_slides: u64,
-    /// Chains of continued slides given up because the seed's sliding had
+    /// Chains of continued slides given up because the thesis's sliding had
     /// no free side step where they ended (the run went back to where the
     /// chain began).
     pub slide_backtracks: u64,
@@ -215,7 +215,7 @@ pub struct PlanStats {
     /// Checks spent by post-processing (included in the totals).
     pub post_process_checks: u64,
     /// Wall-clock time of post-processing, seconds (included in
-    /// `planning_time_s`; the search alone, the seed's planner, took the
+    /// `planning_time_s`; the search alone, the thesis's planner, took the
     /// difference).
     pub post_process_time_s: f64,
 }

@@ -1,10 +1,10 @@
-//! The configuration space 2b of seed 6.3: object pose × formal time ×
+//! The configuration space 2b of thesis 6.3: object pose × formal time ×
 //! composite kinematic state.
 //!
 //! A [`Config`] always carries the *full* object pose (`x, y, z` in metres,
 //! `rx, ry, rz` in radians) and the formal time `t ∈ [0, 1]`; the
 //! [`StateSpace`] says which of the pose DOF are free. DOF fixed by value
-//! constraints (seed 6.6.6, `TZ = 1027`, `RX = 0`) keep their value in every
+//! constraints (thesis 6.6.6, `TZ = 1027`, `RX = 0`) keep their value in every
 //! configuration the planner produces, so a world can read the pose without
 //! knowing which DOF were free.
 //!
@@ -14,7 +14,7 @@
 //! is `R = Rz(rz) · Ry(ry) · Rx(rx)`, the Paul convention of the language's
 //! pose literals, converted by [`coplan_values::pose`] alone. The planner treats the
 //! three angles as coordinates (straight interpolation, component
-//! distances as in seed 6.6.3) and leaves them unwrapped; only the rotational
+//! distances as in thesis 6.6.3) and leaves them unwrapped; only the rotational
 //! sliding step of appendix D composes rotations on SO(3) and converts back to
 //! the angle triple nearest to the previous one.
 //!
@@ -64,7 +64,7 @@ impl Coordinate {
     }
 }
 
-/// Index of an admissible composite kinematic state `k1 × k2` (seed 6.1.1);
+/// Index of an admissible composite kinematic state `k1 × k2` (thesis 6.1.1);
 /// the world defines what the index means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct KinematicStateIndex(pub usize);
@@ -115,7 +115,7 @@ impl Config {
 
     /// The object rotation `Rz(rz) · Ry(ry) · Rx(rx)`.
     pub fn rotation(&self) -> Rotation3<f64> {
-        Rotation3::from_euler_angles(self.pose[3], self.pose[4], self.pose[5])
+        coplan_values::rotation_matrix_from_rpy(self.pose[3], self.pose[4], self.pose[5])
     }
 
     /// The object pose as world_from_object.
@@ -139,12 +139,12 @@ impl Config {
     }
 }
 
-/// A range constraint on one coordinate (seed 6.6.6: `DOF < c`, `DOF > c`).
+/// A range constraint on one coordinate (thesis 6.6.6: `DOF < c`, `DOF > c`).
 ///
 /// Steps into configurations outside the range are rejected before the
 /// validity check, as if they collided; with
 /// [`crate::LocalOptions::range_potential`] the constraint also enters the
-/// repulsive potential (seed 6.9).
+/// repulsive potential (thesis 6.9).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RangeConstraint {
     /// The constrained coordinate.
@@ -166,12 +166,12 @@ impl RangeConstraint {
 /// The configuration space of one planning problem.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StateSpace {
-    /// Value constraints: a DOF with `Some(v)` is fixed to `v` (seed 6.6.6).
+    /// Value constraints: a DOF with `Some(v)` is fixed to `v` (thesis 6.6.6).
     pub fixed: [Option<f64>; POSE_DOF],
     /// Sampling box for the free DOF (random intermediate goal spaces), lower
     /// and upper bound per DOF (m or rad).
     pub bounds: [(f64, f64); POSE_DOF],
-    /// Range constraints (seed 6.6.6, 6.9).
+    /// Range constraints (thesis 6.6.6, 6.9).
     pub ranges: Vec<RangeConstraint>,
     /// Metres per radian in the configuration metric (a characteristic object
     /// radius; default 0.3 m).

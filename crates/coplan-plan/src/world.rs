@@ -10,10 +10,10 @@
 //!   data that the planner only passes back.
 //! * [`MotionValidator::max_displacement_m`]: how far did any point of the
 //!   object and of both arms move on the straight step between two
-//!   configurations (seed 6.6.1: S1 from the object's bounding-box corners,
+//!   configurations (thesis 6.6.1: S1 from the object's bounding-box corners,
 //!   S2 from the joints' radii of action times the joint deltas)?
 //! * [`JointLimits::normalized_joints`]: where are the joints of both arms
-//!   inside their limits (for the repulsive potential of seed 6.6.3)?
+//!   inside their limits (for the repulsive potential of thesis 6.6.3)?
 //!
 //! Methods take `&mut self` so that a world can keep scratch buffers (IK
 //! solutions, collision caches) without interior mutability; the planner is
@@ -49,7 +49,7 @@ pub trait ValidityChecker {
     fn is_valid(&mut self, q: &Config, state: KinematicStateIndex) -> Validity<Self::Reason>;
 }
 
-/// Measures steps for the guard layer (OMPL's `MotionValidator`, seed 6.6.1).
+/// Measures steps for the guard layer (OMPL's `MotionValidator`, thesis 6.6.1).
 pub trait MotionValidator {
     /// `d_max = max(d_obj, d_mp1, d_mp2)` for the straight step `from → to` in
     /// `state`, metres: the largest distance any point of the object (S1,
@@ -59,7 +59,7 @@ pub trait MotionValidator {
     -> f64;
 }
 
-/// Joint positions for the repulsive potential (seed 6.6.3).
+/// Joint positions for the repulsive potential (thesis 6.6.3).
 pub trait JointLimits {
     /// Pushes, for every joint of both arms, the normalised position
     /// `s = (J − lower) / (upper − lower)` at `q` in `state` onto `out`

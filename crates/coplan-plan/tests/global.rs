@@ -1,4 +1,4 @@
-//! The global strategy (seed 6.7) on synthetic worlds: intermediate goal
+//! The global strategy (thesis 6.7) on synthetic worlds: intermediate goal
 //! spaces, time monotonicity, guard layer, kinematic states, determinism,
 //! cancellation, budgets and invalid starts or goals.
 
@@ -491,7 +491,7 @@ impl JointLimits for Jointed {
     }
 }
 
-/// Plans `problem` (seed 4) among `obstacles` (per state) with the state
+/// Plans `problem` (thesis 4) among `obstacles` (per state) with the state
 /// joints at `joint` and the given `state_share_exponent`; it must solve.
 fn plan_jointed(
     problem: &Problem,
@@ -529,7 +529,7 @@ fn the_first_turn_goes_to_the_largest_share() {
     };
     assert_eq!(run([0.05, 0.5], 4.0), (KinematicStateIndex(1), vec![0, 1]));
     assert_eq!(run([0.5, 0.05], 4.0), (KinematicStateIndex(0), vec![1, 0]));
-    // Equal shares: the seed's round robin starts with the first state.
+    // Equal shares: the thesis's round robin starts with the first state.
     assert_eq!(run([0.05, 0.5], 0.0), (KinematicStateIndex(0), vec![1, 0]));
 }
 
@@ -570,7 +570,7 @@ fn states_are_worked_by_their_start_repulsion() {
         "turns {:?}",
         m.state_turns
     );
-    // Exponent 0: the seed's round robin, turns differ by at most one.
+    // Exponent 0: the thesis's round robin, turns differ by at most one.
     let e = run([0.05, 0.5], 0.0);
     assert_eq!(e.state_shares, vec![0.5, 0.5]);
     assert!(
@@ -580,7 +580,7 @@ fn states_are_worked_by_their_start_repulsion() {
     );
 }
 
-/// A range constraint (seed 6.6.6) that the straight way would leave.
+/// A range constraint (thesis 6.6.6) that the straight way would leave.
 #[test]
 fn range_constraints_reject_and_repel() {
     let (mut problem, mut world) = wall_problem();

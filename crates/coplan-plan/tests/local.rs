@@ -1,4 +1,4 @@
-//! The local planner on the seed's small examples (6.6.2–6.6.4, Abb. 32–37).
+//! The local planner on the thesis's small examples (6.6.2–6.6.4, Abb. 32–37).
 
 mod common;
 
@@ -124,8 +124,8 @@ fn sliding_gets_around_an_oblique_wall() {
     let (p, stats) = run_with_stats(&mut world, &space, &opts(0.01), start, goal);
     assert_eq!(p.outcome, LocalOutcome::Arrived);
     assert!(stats.sliding_steps > 0, "no sliding step taken");
-    // Continued slides run into the wall here until the seed's sliding has
-    // no side step; the run backs out of them and arrives as the seed's.
+    // Continued slides run into the wall here until the thesis's sliding has
+    // no side step; the run backs out of them and arrives as the thesis's.
     assert!(
         stats.slide_backtracks > 0,
         "no chain of continued slides undone"
@@ -133,7 +133,7 @@ fn sliding_gets_around_an_oblique_wall() {
     assert_configs_ok(&mut world, &p.configs, K0, &start, &goal, &space, 0.01);
 }
 
-/// Beyond the seed: along a long wall oblique to the way to the goal space
+/// Beyond the thesis: along a long wall oblique to the way to the goal space
 /// `y = 2` a colliding step is answered by the last sliding step again.
 /// Both ways arrive on a valid path; the continued slides spend fewer
 /// validity checks, and switched off none is taken.
@@ -219,7 +219,7 @@ fn abb32_goal_space_reached_by_sliding_where_goal_configuration_is_not() {
     );
 }
 
-/// Beyond the seed: a slot 1 mm wide between walls thicker than the guard
+/// Beyond the thesis: a slot 1 mm wide between walls thicker than the guard
 /// layer, narrower than a step. The step
 /// towards the goal up and to the right runs into the slot's side, and both
 /// side steps orthogonal to it leave the slot; without the component slides
@@ -261,7 +261,7 @@ fn component_slides_climb_out_of_a_slot_narrower_than_a_step() {
 /// A component slide keeps at least a quarter of the step's pose part: at a
 /// wall across the way, towards a goal configuration just beside the
 /// straight line, the step's x part is a tenth of it, so the run ends at the
-/// wall as with the seed's sliding alone instead of creeping along it.
+/// wall as with the thesis's sliding alone instead of creeping along it.
 #[test]
 fn component_slides_do_not_creep_along_a_wall_across_the_way() {
     let space = plane_space(0.01);

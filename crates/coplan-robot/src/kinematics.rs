@@ -87,7 +87,7 @@ impl Robot {
         jac
     }
 
-    /// Radii of action at `q` (seed 6.6.1): entry `i` bounds how far any point
+    /// Radii of action at `q` (thesis 6.6.1): entry `i` bounds how far any point
     /// of the links moved by joint `i` — their collision shapes, their origins,
     /// and a ball of radius `tool_extent_m` about the flange (tool, grasped
     /// object) — moves per radian of joint `i` while the other joints stand

@@ -6,12 +6,12 @@
 //!
 //! - forward kinematics ([`Robot::forward`], [`Robot::link_poses`]),
 //! - inverse kinematics that returns *every* solution labelled with its
-//!   [`KinematicState`] (seed 2.3.3: the PUMA 560's triple arm/elbow/wrist),
+//!   [`KinematicState`] (thesis 2.3.3: the PUMA 560's triple arm/elbow/wrist),
 //!   in closed form for PUMA-type geometry (two parallel shoulder/elbow axes
 //!   perpendicular to the first axis, spherical wrist) and by damped least
 //!   squares from several starts for every other chain,
 //! - the geometric Jacobian in the base frame ([`Robot::jacobian`]),
-//! - per-joint radii of action (seed 6.6.1, "maximaler Wirkungsradius"):
+//! - per-joint radii of action (thesis 6.6.1, "maximaler Wirkungsradius"):
 //!   [`Robot::radii_of_action`] at a configuration and
 //!   [`Robot::max_radii_of_action`] for all configurations.
 //!

@@ -1,4 +1,4 @@
-//! Kinematic states (seed 2.3.3) and the geometric state function.
+//! Kinematic states (thesis 2.3.3) and the geometric state function.
 
 use std::fmt;
 use std::str::FromStr;
@@ -37,7 +37,7 @@ pub enum Wrist {
     Flip,
 }
 
-/// The kinematic state of a configuration: the seed's triple
+/// The kinematic state of a configuration: the thesis's triple
 /// (arm, elbow, wrist), shown as `right/above/noflip`. Robots with fewer than
 /// three (five) joints only use the default arm and elbow (wrist) terms.
 #[derive(Copy, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug, Default)]

@@ -376,7 +376,7 @@ fn radii_of_action_bound_point_motion() {
                 );
             }
         }
-        // the seed's sum formula with the configuration-independent radii, big steps
+        // the thesis's sum formula with the configuration-independent radii, big steps
         let step = strategy.new_tree(&mut runner).unwrap().current();
         let mut q2 = q;
         let mut bound = 0.0;

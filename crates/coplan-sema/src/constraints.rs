@@ -23,7 +23,7 @@ use coplan_syntax::ast::{self, CompareOp, ConstraintKind};
 use crate::codes::{self, diag};
 use crate::ir::{
     Bound, Condition, ConditionKind, Dim, Dof, Expr, InterpolationIr, PoseConstraint, PoseKind,
-    RelationConstraints, SingleTermination, Type, pose_from_dofs_si,
+    RelationConstraints, SingleTermination, Type,
 };
 use crate::types::{describe_dim, unify_dims};
 use crate::{Checker, Place};
@@ -295,7 +295,7 @@ impl Checker<'_> {
             }
         }
         PoseConstraint {
-            target_from_source: constant.then(|| pose_from_dofs_si(&values)),
+            target_from_source: constant.then(|| coplan_values::pose_from_dofs(&values)),
             dofs_si: constant.then_some(values),
             span: p.span,
         }

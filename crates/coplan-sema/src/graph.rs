@@ -6,7 +6,7 @@
 //! the edges that the cell contributes:
 //! - the *arm* of every effector, `effector -> Welt`: the manipulator's base is
 //!   fixed in the world (LANGUAGE.md §3), so two arms holding one object that
-//!   is itself related to the world close chains through `Welt` (seed 4.2,
+//!   is itself related to the world close chains through `Welt` (thesis 4.2,
 //!   Abb. 17);
 //! - for a named frame of a cell object: `frame -> object` with the cell's
 //!   fixed transform when the object is a frame of the task, otherwise

@@ -1,4 +1,4 @@
-//! The checked task IR: `A = (F, B, C, TB)` of seed chapter 4 with every
+//! The checked task IR: `A = (F, B, C, TB)` of thesis chapter 4 with every
 //! constraint typed and every quantity in SI units (m, rad, s, N, Nm).
 //!
 //! Conventions:
@@ -16,7 +16,6 @@ pub use coplan_syntax::ast::{CompareOp, FrameKind, InterpolationKind};
 pub use coplan_syntax::builtins::{Component, Function, RealTimeKind, SetPointKind};
 pub use coplan_values::Dof;
 /// The SI pose conversion under its former name.
-pub use coplan_values::pose_from_dofs as pose_from_dofs_si;
 use nalgebra::Isometry3;
 use serde::Serialize;
 
@@ -424,7 +423,7 @@ pub enum Overall {
     Invalid,
 }
 
-/// A free real parameter (seed 5.2.1).
+/// A free real parameter (thesis 5.2.1).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RealVariable {
     /// Its name.
@@ -564,7 +563,7 @@ pub enum Requirement {
     DeterminedEffectorChain,
     /// Without GOAL, one effector relation depends on t.
     GoalOrTimeDependence,
-    /// No global constraint (seed 6.9 would be needed).
+    /// No global constraint (thesis 6.9 would be needed).
     NoGlobalConstraint,
 }
 

@@ -1,5 +1,5 @@
 //! Plannability (CP5001): the task against the planner's class of
-//! LANGUAGE.md §3 (seed 6.2).
+//! LANGUAGE.md §3 (thesis 6.2).
 //!
 //! The requirements, in the order they are checked (every failing one is a
 //! reason):
@@ -12,7 +12,7 @@
 //!    world) each fully determined for every t: FIXED, interpolated, or a
 //!    value or function of t for all six DOF;
 //! 5. without a GOAL, one relation of the effector chains depends on t;
-//! 6. no global constraint (that is seed 6.9's generalisation).
+//! 6. no global constraint (that is thesis 6.9's generalisation).
 //!
 //! Sensor constraints (force/torque, termination conditions) are ignored, as
 //! the planner ignores them.

@@ -1,4 +1,4 @@
-//! Overall termination conditions (seed 4.4, LANGUAGE.md §2.4): names,
+//! Overall termination conditions (thesis 4.4, LANGUAGE.md §2.4): names,
 //! duplicates, tautologies and contradictions, unused single conditions.
 //!
 //! **Decision.** `T = 1` always ends the task (LANGUAGE.md §1). When no

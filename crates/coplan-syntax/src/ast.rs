@@ -72,7 +72,7 @@ pub enum GraphItem {
     Edge(Edge),
 }
 
-/// The three kinds of frames (the seed's three drawing styles).
+/// The three kinds of frames (the thesis's three drawing styles).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub enum FrameKind {
     /// An effector (tool centre point) frame of a manipulator: thick rounded.
@@ -277,7 +277,7 @@ pub struct Pose {
     pub span: Span,
 }
 
-/// The four interpolation types of seed 5.3.3.
+/// The four interpolation types of thesis 5.3.3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum InterpolationKind {
     /// `LINEAR_INTERPOLATED`.

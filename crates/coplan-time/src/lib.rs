@@ -1,4 +1,4 @@
-//! Time scaling (`skal`, seed 4.3): one monotone, continuous time law shared
+//! Time scaling (`skal`, thesis 4.3): one monotone, continuous time law shared
 //! by both arms of a cooperating pair, as fast as the joint limits of both
 //! robots and the task's real-time constraints allow.
 //!
@@ -7,7 +7,7 @@
 //! constraints, the pose of the moving frame in its reference frame). The
 //! output is a time law `t(s)` and the motion sampled at a controller rate:
 //! both arms move along their paths with the same `s(t)`, which is the
-//! synchronous-trajectory execution interface of the seed (3.2.1, \[DKHM87\]).
+//! synchronous-trajectory execution interface of the thesis (3.2.1, \[DKHM87\]).
 //!
 //! # Method
 //!
@@ -204,11 +204,11 @@ pub struct DurationConstraint {
     pub min_s: Option<f64>,
     /// Upper bound (`DURATION <= d`).
     pub max_s: Option<f64>,
-    /// Exact duration (`DURATION = d`, the seed's "after exactly 20 s").
+    /// Exact duration (`DURATION = d`, the thesis's "after exactly 20 s").
     pub exact_s: Option<f64>,
 }
 
-/// The task's real-time constraints (seed 5.4), in SI units.
+/// The task's real-time constraints (thesis 5.4), in SI units.
 ///
 /// Speeds and accelerations concern the moving frame (its origin for the
 /// magnitudes, its DOF along/about the reference frame's axes for

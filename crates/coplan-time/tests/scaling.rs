@@ -212,7 +212,7 @@ fn exact_duration_is_met_exactly() {
     assert_eq!(tr.samples.last().unwrap().time_s, exact);
     assert!((tr.duration_stretch - exact / fastest.duration_s).abs() < 1e-12);
     check_trajectory(&tr, &limits);
-    // The seed's "after exactly 20 s".
+    // The thesis's "after exactly 20 s".
     let tc = TaskConstraints {
         duration: DurationConstraint {
             exact_s: Some(20.0),

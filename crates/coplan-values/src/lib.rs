@@ -16,5 +16,5 @@ pub use compare::CompareOp;
 pub use dof::Dof;
 pub use pose::{
     Pose, dofs_from_pose, pose_from_dofs, pose_from_language, pose_to_language, rotation_from_rpy,
-    rpy_from_rotation, wrap_angle,
+    rotation_matrix_from_rpy, rpy_from_matrix, rpy_from_rotation, wrap_angle,
 };

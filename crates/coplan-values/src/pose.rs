@@ -6,7 +6,7 @@
 //! and degrees; inside coplan every transform is an [`Isometry3<f64>`] in
 //! metres and radians. Every conversion between the two goes through this module.
 
-use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// A rigid transform in SI units, named by its frames (`world_from_object`).
@@ -20,13 +20,28 @@ pub fn rotation_from_rpy(rx: f64, ry: f64, rz: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_euler_angles(rx, ry, rz)
 }
 
+/// [`rotation_from_rpy`] as a rotation matrix.
+pub fn rotation_matrix_from_rpy(rx: f64, ry: f64, rz: f64) -> Rotation3<f64> {
+    Rotation3::from_euler_angles(rx, ry, rz)
+}
+
 /// The Paul angles `(rx, ry, rz)` (radians) of a rotation, with
 /// `ry ∈ [-π/2, π/2]` and `rx, rz ∈ (-π, π]`. At `ry = ±π/2` (gimbal lock)
 /// `rz` is 0 and the whole rotation about the vertical goes to `rx`.
 pub fn rpy_from_rotation(rotation: &UnitQuaternion<f64>) -> (f64, f64, f64) {
-    let m: Matrix3<f64> = *rotation.to_rotation_matrix().matrix();
-    // ry from atan2 rather than asin: well conditioned near the lock.
+    rpy_from_matrix(&rotation.to_rotation_matrix())
+}
+
+/// [`rpy_from_rotation`] of a rotation matrix.
+pub fn rpy_from_matrix(rotation: &Rotation3<f64>) -> (f64, f64, f64) {
+    let m: Matrix3<f64> = *rotation.matrix();
     let cos_ry = m[(0, 0)].hypot(m[(1, 0)]);
+    if cos_ry > 1e-6 {
+        // Away from the lock nalgebra's formula, bit for bit (the planner's
+        // reproducible runs rest on it).
+        return rotation.euler_angles();
+    }
+    // Near the lock asin loses digits: ry from atan2.
     let ry = (-m[(2, 0)]).atan2(cos_ry);
     if cos_ry > 1e-9 {
         let rz = m[(1, 0)].atan2(m[(0, 0)]);
@@ -146,6 +161,19 @@ mod tests {
     }
 
     #[test]
+    fn matrix_and_quaternion_forms_agree() {
+        for c in CASES {
+            let (a, b, g) = (c[3].to_radians(), c[4].to_radians(), c[5].to_radians());
+            let q = rotation_from_rpy(a, b, g).to_rotation_matrix();
+            assert_relative_eq!(
+                *q.matrix(),
+                *rotation_matrix_from_rpy(a, b, g).matrix(),
+                epsilon = 1e-12
+            );
+        }
+    }
+
+    #[test]
     fn single_axis_rotations_follow_the_right_hand_rule() {
         let rx = pose_from_language(&[0.0, 0.0, 0.0, 90.0, 0.0, 0.0]);
         assert_relative_eq!(rx.rotation * Vector3::y(), Vector3::z(), epsilon = 1e-12);
@@ -170,6 +198,16 @@ mod tests {
         let back = pose_to_language(&pose_from_language(&regular));
         for i in 0..6 {
             assert_relative_eq!(back[i], regular[i], epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn near_the_lock_the_angles_keep_their_digits() {
+        for ry in [89.9999, 89.99999999, 90.0, -89.99999999] {
+            let back = pose_to_language(&pose_from_language(&[0.0, 0.0, 0.0, 10.0, ry, 0.0]));
+            assert_relative_eq!(back[4], ry, epsilon = 1e-7);
+            let c = [0.0, 0.0, 0.0, 10.0, ry, 0.0];
+            assert_relative_eq!(paul_matrix(&back), paul_matrix(&c), epsilon = 1e-9);
         }
     }
 

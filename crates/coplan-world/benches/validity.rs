@@ -1,4 +1,4 @@
-//! One full two-arm validity check on the TRANSPORT cell (seed 6.8.4): both
+//! One full two-arm validity check on the TRANSPORT cell (thesis 6.8.4): both
 //! IKs, joint limits and every collision pair; and the collision test alone.
 //!
 //! `cargo bench -p coplan-world --bench validity`

@@ -1,4 +1,4 @@
-//! Cells (the seed's ENVIRONMENTs, 5.1): robots at their bases, obstacles and
+//! Cells (the thesis's ENVIRONMENTs, 5.1): robots at their bases, obstacles and
 //! manipulated objects with named frames, loaded from TOML (`docs/cells.md`).
 //!
 //! Every length in a cell file is millimetres and every angle degrees, as in
@@ -37,9 +37,9 @@ pub struct Cell {
     /// Where the cell came from, as used in messages (`robots/cells/Zwei_Pumas.toml`).
     pub file: String,
     pub description: String,
-    /// The guard layer `d_schutz` (seed 6.6.1) planners use by default, metres.
+    /// The guard layer `d_schutz` (thesis 6.6.1) planners use by default, metres.
     pub guard_layer_m: f64,
-    /// The cube both arms reach, for free-space measurements (seed 6.8).
+    /// The cube both arms reach, for free-space measurements (thesis 6.8).
     pub workspace: Option<WorkspaceBox>,
     pub robots: Vec<CellRobot>,
     pub obstacles: Vec<Obstacle>,

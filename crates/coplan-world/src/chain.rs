@@ -76,18 +76,18 @@ pub fn closed_chain_error(world_from_tcp: [&Pose; 2], tcp_from_object: [&Pose; 2
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Translation3, UnitQuaternion};
+    use nalgebra::Translation3;
 
     #[test]
     fn a_closed_chain_has_no_error_and_an_offset_is_measured_in_the_second_tool_frame() {
         let object = Pose::from_parts(
             Translation3::new(0.5, 0.1, 0.3),
-            UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+            coplan_values::rotation_from_rpy(0.1, 0.2, 0.3),
         );
         let g1 = Pose::translation(0.0, 0.0, 0.1);
         let g2 = Pose::from_parts(
             Translation3::new(0.0, 0.2, 0.0),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, 1.0),
+            coplan_values::rotation_from_rpy(0.0, 0.0, 1.0),
         );
         let tcp1 = object * g1.inverse();
         let tcp2 = object * g2.inverse();

@@ -1,4 +1,4 @@
-//! The seed's free-space measurement (6.8): the fraction of random object
+//! The thesis's free-space measurement (6.8): the fraction of random object
 //! poses (uniform in a box both arms reach, uniform orientations) that are
 //! valid in at least one composite kinematic state.
 
@@ -13,7 +13,7 @@ use crate::two_arm::TwoArmScene;
 /// Which degrees of freedom of the object pose are sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum OrientationSampling {
-    /// Uniform over SO(3) (the seed's free 6-DOF object pose).
+    /// Uniform over SO(3) (the thesis's free 6-DOF object pose).
     Uniform,
     /// Fixed orientation (value constraints such as TRANSPORT's `RX = 0 AND RY = 0`
     /// would fix some; this fixes all three).
@@ -26,9 +26,9 @@ pub enum OrientationSampling {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FreeSpaceParams {
     pub workspace: WorkspaceBox,
-    /// Number of sets (the seed: 10).
+    /// Number of sets (the thesis: 10).
     pub sets: usize,
-    /// Samples per set (the seed: 50 000).
+    /// Samples per set (the thesis: 50 000).
     pub samples_per_set: usize,
     pub orientation: OrientationSampling,
     /// Fixed height of the object origin (TRANSPORT's `TZ = 1027`), metres.
@@ -41,7 +41,7 @@ pub struct FreeSpaceParams {
 }
 
 impl FreeSpaceParams {
-    /// The seed's protocol (10 sets of 50 000 samples, 6.8) over `workspace`.
+    /// The thesis's protocol (10 sets of 50 000 samples, 6.8) over `workspace`.
     pub fn seed_protocol(workspace: WorkspaceBox) -> Self {
         FreeSpaceParams {
             workspace,
@@ -81,7 +81,7 @@ pub struct FreeSpaceFraction {
     pub mean: f64,
     pub variance: f64,
     /// Fraction of sampled configurations (pose × time × k1 × k2) that are
-    /// free, the seed's measure (6.3: the composite state is a dimension).
+    /// free, the thesis's measure (6.3: the composite state is a dimension).
     pub per_set_configurations: Vec<f64>,
     pub mean_configurations: f64,
     pub variance_configurations: f64,

@@ -1,4 +1,4 @@
-//! coplan-world: the cells (the seed's ENVIRONMENTs, 5.1) and the collision
+//! coplan-world: the cells (the thesis's ENVIRONMENTs, 5.1) and the collision
 //! world the planner stands on.
 //!
 //! - [`pose_from_language`] / [`pose_to_language`]: the language's
@@ -15,7 +15,7 @@
 //! - [`TwoArmWorld`]: the planner's validity checker, motion validator and
 //!   joint limits for a two-arm task, with grasps as [`PoseCurve`]s of the
 //!   formal time.
-//! - [`free_space_fraction`]: the seed's free-space measurement (6.8).
+//! - [`free_space_fraction`]: the thesis's free-space measurement (6.8).
 
 mod cell;
 mod chain;

@@ -1,7 +1,7 @@
 //! A collision scene of named rigid bodies with the guard layer `d_schutz`.
 //!
 //! Bodies are either *inflated* (robot links, tools, the manipulated object)
-//! or not (obstacles), following seed 6.6.1: a pair collides when its
+//! or not (obstacles), following thesis 6.6.1: a pair collides when its
 //! distance is below `d_schutz` times the number of inflated bodies in the
 //! pair. Pairs of two fixed bodies, pairs inside one body and allowed pairs
 //! are never tested. Each shape carries a bounding sphere, so most pairs

@@ -1,10 +1,10 @@
-//! The two-arm closed-chain validity check (seed 6.1.1, 6.3 method 2b).
+//! The two-arm closed-chain validity check (thesis 6.1.1, 6.3 method 2b).
 //!
 //! A configuration is the object pose `world_from_object` plus one kinematic
 //! state per arm. It is valid when both inverse kinematics exist in their
 //! states, every joint lies inside its limits, and no pair of bodies (links
 //! of both arms, their tools, the grasped object, the obstacles) comes closer
-//! than the guard layer allows (seed 6.6.1: arms and object inflated by
+//! than the guard layer allows (thesis 6.6.1: arms and object inflated by
 //! `d_schutz`, obstacles not).
 
 use std::fmt;

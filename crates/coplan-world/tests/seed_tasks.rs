@@ -1,6 +1,6 @@
-//! For each planning task of seed 6.8, START (and GOAL where given) is valid
+//! For each planning task of thesis 6.8, START (and GOAL where given) is valid
 //! in at least one composite kinematic state of the shipped cells; the test
-//! lists which. Numbers: seed 6.8.1-6.8.5 (= tasks/*.coplan).
+//! lists which. Numbers: thesis 6.8.1-6.8.5 (= tasks/*.coplan).
 //!
 //! Robot roles: Puma_1 is the +x robot (it holds Greifpunkt_1 at x = +320 in
 //! TRANSPORT/KISTE); in STANGE and PLATTE the holding grip (Greifpunkt) is
@@ -21,7 +21,7 @@ struct Fixture {
     goal: Option<[f64; 6]>,
 }
 
-// seed 6.8.1 / 6.8.2: Greifpunkt (-26, 0, 0, 90, 0, 90); Bearbeitung at t = 0 (26, 0, -1000, -90, 0, 90)
+// thesis 6.8.1 / 6.8.2: Greifpunkt (-26, 0, 0, 90, 0, 90); Bearbeitung at t = 0 (26, 0, -1000, -90, 0, 90)
 const STANGE_GRASPS: [[f64; 6]; 2] = [
     [-26.0, 0.0, 0.0, 90.0, 0.0, 90.0],
     [26.0, 0.0, -1000.0, -90.0, 0.0, 90.0],

@@ -47,7 +47,7 @@ enum Command {
     Explain(cmd::explain::Args),
     /// Plan a task: a synchronous, collision-free path for both arms.
     Plan(cmd::plan::Args),
-    /// Measure the free fraction of a task's configuration space (seed 6.8).
+    /// Measure the free fraction of a task's configuration space (thesis 6.8).
     Cspace(cmd::cspace::Args),
     /// Build tasks: plan, time-scale and write controller programs (RAIL, CSV, JSON).
     Build(cmd::build::Args),
@@ -55,7 +55,7 @@ enum Command {
     Verify(cmd::verify::Args),
     /// Write one self-contained HTML page: the cell in 3D and the planned motion.
     View(cmd::view::Args),
-    /// Plan tasks many times and report the seed's figures (6.8) side by side.
+    /// Plan tasks many times and report the thesis's figures (6.8) side by side.
     Bench(cmd::bench::Args),
     /// Run the language server (LSP over stdio), as `coplan-lsp` does.
     Lsp(cmd::lsp::Args),

@@ -39,8 +39,8 @@ use coplan_plan::{
     PlannerOptions, Problem, ProblemError, RangeConstraint, StateSpace,
 };
 use coplan_sema::ir::{
-    At, BinOp, Expr, ExprKind, FrameRole, Function, InterpolationKind, Plannability, PlanningSpec,
-    Qualifier, Relation, RelationId, TaskIr,
+    At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Qualifier,
+    Relation, RelationId, TaskIr,
 };
 use coplan_world::{
     Cell, CellError, CellSearchPath, Interpolation, KinematicState, PlanningState, Pose, PoseCurve,
@@ -707,17 +707,7 @@ fn eval(e: &Expr, t: f64) -> f64 {
         }),
         ExprKind::Function { function, arg } => {
             let x = eval(arg, t);
-            match function {
-                Function::Exp => x.exp(),
-                Function::Sqrt => x.sqrt(),
-                Function::Sin => x.sin(),
-                Function::Cos => x.cos(),
-                Function::Tan => x.tan(),
-                Function::Acos => x.acos(),
-                Function::Asin => x.asin(),
-                Function::Atan => x.atan(),
-                Function::Log => x.ln(),
-            }
+            function.apply(x)
         }
         _ => f64::NAN,
     }

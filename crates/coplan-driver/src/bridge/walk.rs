@@ -21,7 +21,7 @@
 //!
 //! and between neighbouring configurations it checks `substeps − 1`
 //! interpolated configurations in a scene without guard layer (the guard layer
-//! argument of seed 6.6.1 promises that they are free).
+//! argument of thesis 6.6.1 promises that they are free).
 
 use coplan_plan::{Config, Path};
 use coplan_world::{JointVector, Pose, Reason, TwoArmScene, Validity};
@@ -129,7 +129,6 @@ pub fn validate_path(
     path: &Path,
     substeps: usize,
 ) -> Result<WalkReport, WalkError> {
-    let d_schutz = task.d_schutz_m;
     let unguarded = TwoArmScene::new(
         &task.cell,
         &task.object,
@@ -141,92 +140,23 @@ pub fn validate_path(
     let states = task
         .kinematic_states(path.state)
         .ok_or(WalkError::UnknownState(path.state.0))?;
-    let space = &task.problem.space;
-    let first = path.configs.first().ok_or(WalkError::BadStart)?;
-    if space.distance(first, &task.problem.start) > 1e-9 {
-        return Err(WalkError::BadStart);
-    }
-    let last = path.configs.last().ok_or(WalkError::BadStart)?;
-    let distance_m = task.problem.goal.distance(space, last);
-    if distance_m > 1e-6 {
-        return Err(WalkError::BadEnd { distance_m });
-    }
-    // Per arm and link: radius of its collision shapes about the link origin.
-    let robots = task.scene.robots();
-    let link_radius: Vec<Vec<f64>> = robots
-        .iter()
-        .map(|r| {
-            r.links()
-                .iter()
-                .map(|l| l.radius_about_origin_m(0.5))
-                .collect()
-        })
-        .collect();
-    let cell_robots = [
-        task.cell.robot(&task.robots[0]),
-        task.cell.robot(&task.robots[1]),
-    ];
-    let tool_extent: Vec<f64> = cell_robots
-        .iter()
-        .map(|r| {
-            r.map_or(0.3, |r| {
-                r.tool
-                    .iter()
-                    .map(|s| {
-                        s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m()
-                    })
-                    .fold(r.flange_from_tcp.translation.vector.norm(), f64::max)
-            })
-        })
-        .collect();
-    let object_corners = task
-        .cell
-        .object(&task.object)
-        .map(|o| coplan_world::bounding_corners(&o.solids))
-        .unwrap_or_default();
-
+    check_ends(task, path)?;
+    let arms = [0, 1].map(|i| task.cell.robot(&task.robots[i]));
+    let [Some(first_arm), Some(second_arm)] = arms else {
+        return Err(WalkError::UnknownState(path.state.0));
+    };
+    let arms = [first_arm, second_arm];
+    let extents = Extents::new(task, &arms);
     let mut scratch = task.scene.scratch();
     let mut scratch0 = unguarded.scratch();
     let mut samples = 0;
     let mut max_disp: f64 = 0.0;
-    let mut prev: Option<(Config, [JointVector; 2], [Vec<Pose>; 2])> = None;
-    let mut unwrapped: [JointVector; 2] = [[0.0; 6]; 2];
-    // Per joint: the range of the continuous angle so far, and the turn of
-    // the start that keeps it inside the limits.
-    let mut span: [[(f64, f64); 6]; 2] = [[(0.0, 0.0); 6]; 2];
-    let mut turns = [[0i64; 6]; 2];
+    let mut prev: Option<(Config, [Vec<Pose>; 2])> = None;
+    let mut joints_so_far = ContinuousJoints::default();
     for (index, q) in path.configs.iter().enumerate() {
         let pose = q.isometry();
         let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
-        // Both IKs in the chosen states, the closed chain by FK.
-        let mut joints = [[0.0; 6]; 2];
-        let mut links: [Vec<Pose>; 2] = [Vec::new(), Vec::new()];
-        for arm in 0..2 {
-            let r = cell_robots[arm].ok_or(WalkError::UnknownState(path.state.0))?;
-            let world_from_tcp = pose * grasps[arm];
-            let base_from_flange =
-                r.world_from_base.inverse() * world_from_tcp * r.flange_from_tcp.inverse();
-            let sol = r
-                .robot
-                .solve_in_state(&base_from_flange, states[arm])
-                .ok_or_else(|| WalkError::NoIk {
-                    index,
-                    robot: task.robots[arm].clone(),
-                })?;
-            let reached = r.world_from_base * r.robot.forward(&sol.q) * r.flange_from_tcp;
-            let error_m = (reached.translation.vector - world_from_tcp.translation.vector).norm()
-                + rotation_angle(&reached, &world_from_tcp);
-            if error_m > 1e-6 || r.robot.kinematic_state(&sol.q) != states[arm] {
-                return Err(WalkError::ClosedChainBroken {
-                    index,
-                    robot: task.robots[arm].clone(),
-                    error_m,
-                });
-            }
-            joints[arm] = sol.q;
-            r.robot.link_poses(&sol.q, &mut links[arm]);
-            links[arm].push(r.robot.forward(&sol.q));
-        }
+        let (joints, links) = solve_arms(task, &arms, states, index, &pose, &grasps)?;
         samples += 1;
         if let Validity::Invalid(reason) =
             task.scene
@@ -234,65 +164,22 @@ pub fn validate_path(
         {
             return Err(invalid(index, 0.0, &reason));
         }
-        // Every joint followed continuously (the nearest turn of each new
-        // angle to the previous continuous one) stays inside its limits for
-        // one choice of the start's turn.
         for arm in 0..2 {
-            let r = cell_robots[arm].ok_or(WalkError::UnknownState(path.state.0))?;
-            let (lower, upper) = (r.lower_rad(), r.upper_rad());
-            for (i, joint) in r.robot.joints().iter().enumerate().take(6) {
-                if joint.kind == coplan_world::JointKind::Prismatic {
-                    continue;
-                }
-                let v = match &prev {
-                    Some(_) => continuous_angle(unwrapped[arm][i], joints[arm][i]),
-                    None => joints[arm][i],
-                };
-                let (lo, hi) = match &prev {
-                    Some(_) => (span[arm][i].0.min(v), span[arm][i].1.max(v)),
-                    None => (v, v),
-                };
-                let Some(turn) = turn_into_limits(lo, hi, lower[i], upper[i]) else {
-                    let shift = turns[arm][i] as f64 * std::f64::consts::TAU;
-                    return Err(WalkError::JointTurnsBeyondLimit {
-                        index,
-                        robot: task.robots[arm].clone(),
-                        joint: i + 1,
-                        value_deg: (v + shift).to_degrees(),
-                    });
-                };
-                turns[arm][i] = turn;
-                span[arm][i] = (lo, hi);
-                unwrapped[arm][i] = v;
-            }
+            joints_so_far.follow(arm, arms[arm], &joints[arm], prev.is_none(), || {
+                (index, task.robots[arm].clone())
+            })?;
         }
-        if let Some((p, _, plinks)) = &prev {
+        if let Some((p, plinks)) = &prev {
             if q.t < p.t {
                 return Err(WalkError::TimeBackwards { index: index - 1 });
             }
-            let mut d: f64 = object_corners
-                .iter()
-                .map(|c| (pose * c - p.isometry() * c).norm())
-                .fold(0.0, f64::max);
-            for arm in 0..2 {
-                let n = links[arm].len();
-                for (k, (a, b)) in plinks[arm].iter().zip(&links[arm]).enumerate() {
-                    let r = if k + 1 == n {
-                        tool_extent[arm]
-                    } else {
-                        link_radius[arm].get(k).copied().unwrap_or(0.0)
-                    };
-                    let dk = (b.translation.vector - a.translation.vector).norm()
-                        + rotation_angle(a, b) * r;
-                    d = d.max(dk);
-                }
-            }
+            let d = extents.displacement(&p.isometry(), &pose, plinks, &links);
             max_disp = max_disp.max(d);
-            if d >= d_schutz {
+            if d >= task.d_schutz_m {
                 return Err(WalkError::StepTooLong {
                     index: index - 1,
                     displacement_m: d,
-                    d_schutz_m: d_schutz,
+                    d_schutz_m: task.d_schutz_m,
                 });
             }
             for s in 1..substeps {
@@ -307,12 +194,194 @@ pub fn validate_path(
                 }
             }
         }
-        prev = Some((*q, joints, links));
+        prev = Some((*q, links));
     }
     Ok(WalkReport {
         samples,
         max_displacement_m: max_disp,
     })
+}
+
+/// The path starts at the problem's start and ends in its goal space.
+fn check_ends(task: &PlanningTask, path: &Path) -> Result<(), WalkError> {
+    let space = &task.problem.space;
+    let first = path.configs.first().ok_or(WalkError::BadStart)?;
+    if space.distance(first, &task.problem.start) > 1e-9 {
+        return Err(WalkError::BadStart);
+    }
+    let last = path.configs.last().ok_or(WalkError::BadStart)?;
+    let distance_m = task.problem.goal.distance(space, last);
+    if distance_m > 1e-6 {
+        return Err(WalkError::BadEnd { distance_m });
+    }
+    Ok(())
+}
+
+/// Both arms' joints at object pose `pose` (IK in the chosen states, the
+/// closed chain checked by FK) and their link poses, the flange last.
+fn solve_arms(
+    task: &PlanningTask,
+    arms: &[&coplan_world::CellRobot; 2],
+    states: [coplan_world::KinematicState; 2],
+    index: usize,
+    pose: &Pose,
+    grasps: &[Pose; 2],
+) -> Result<([JointVector; 2], [Vec<Pose>; 2]), WalkError> {
+    let mut joints = [[0.0; 6]; 2];
+    let mut links: [Vec<Pose>; 2] = [Vec::new(), Vec::new()];
+    for arm in 0..2 {
+        let r = arms[arm];
+        let world_from_tcp = pose * grasps[arm];
+        let sol = r
+            .robot
+            .solve_in_state(&r.base_from_flange(&world_from_tcp), states[arm])
+            .ok_or_else(|| WalkError::NoIk {
+                index,
+                robot: task.robots[arm].clone(),
+            })?;
+        let reached = r.world_from_tcp(&sol.q);
+        let error_m = (reached.translation.vector - world_from_tcp.translation.vector).norm()
+            + rotation_angle(&reached, &world_from_tcp);
+        if error_m > 1e-6 || r.robot.kinematic_state(&sol.q) != states[arm] {
+            return Err(WalkError::ClosedChainBroken {
+                index,
+                robot: task.robots[arm].clone(),
+                error_m,
+            });
+        }
+        joints[arm] = sol.q;
+        r.robot.link_poses(&sol.q, &mut links[arm]);
+        links[arm].push(r.robot.forward(&sol.q));
+    }
+    Ok((joints, links))
+}
+
+/// How far the points of each moving body reach from their origins: what
+/// bounds a step's displacement by rigid-body geometry.
+struct Extents {
+    /// Per arm and link: radius of its collision shapes about the link origin.
+    link_radius: Vec<Vec<f64>>,
+    /// Per arm: the tool's extent about the flange.
+    tool_extent: Vec<f64>,
+    /// The object's bounding-box corners.
+    object_corners: Vec<nalgebra::Point3<f64>>,
+}
+
+impl Extents {
+    fn new(task: &PlanningTask, arms: &[&coplan_world::CellRobot; 2]) -> Extents {
+        let link_radius = task
+            .scene
+            .robots()
+            .iter()
+            .map(|r| {
+                r.links()
+                    .iter()
+                    .map(|l| l.radius_about_origin_m(0.5))
+                    .collect()
+            })
+            .collect();
+        let tool_extent = arms
+            .iter()
+            .map(|r| {
+                r.tool
+                    .iter()
+                    .map(|s| {
+                        s.body_from_shape.translation.vector.norm() + s.geometry.bounding_radius_m()
+                    })
+                    .fold(r.flange_from_tcp.translation.vector.norm(), f64::max)
+            })
+            .collect();
+        let object_corners = task
+            .cell
+            .object(&task.object)
+            .map(|o| coplan_world::bounding_corners(&o.solids))
+            .unwrap_or_default();
+        Extents {
+            link_radius,
+            tool_extent,
+            object_corners,
+        }
+    }
+
+    /// The largest displacement of any point of the object, a link or a tool
+    /// from one configuration (`before`, its link poses) to the next.
+    fn displacement(
+        &self,
+        before: &Pose,
+        after: &Pose,
+        links_before: &[Vec<Pose>; 2],
+        links_after: &[Vec<Pose>; 2],
+    ) -> f64 {
+        let mut d: f64 = self
+            .object_corners
+            .iter()
+            .map(|c| (after * c - before * c).norm())
+            .fold(0.0, f64::max);
+        for arm in 0..2 {
+            let n = links_after[arm].len();
+            for (k, (a, b)) in links_before[arm].iter().zip(&links_after[arm]).enumerate() {
+                let r = if k + 1 == n {
+                    self.tool_extent[arm]
+                } else {
+                    self.link_radius[arm].get(k).copied().unwrap_or(0.0)
+                };
+                let dk =
+                    (b.translation.vector - a.translation.vector).norm() + rotation_angle(a, b) * r;
+                d = d.max(dk);
+            }
+        }
+        d
+    }
+}
+
+/// Every revolute joint followed continuously from the start (the nearest
+/// turn of each new angle to the previous continuous one), with the range
+/// it has covered and the turn of the start that keeps it inside the limits.
+#[derive(Default)]
+struct ContinuousJoints {
+    unwrapped: [JointVector; 2],
+    span: [[(f64, f64); 6]; 2],
+    turns: [[i64; 6]; 2],
+}
+
+impl ContinuousJoints {
+    /// Takes `arm`'s next joint angles `joints`; an error (at the place
+    /// `at` names) when no turn of the start keeps the motion in the limits.
+    fn follow(
+        &mut self,
+        arm: usize,
+        r: &coplan_world::CellRobot,
+        joints: &JointVector,
+        first: bool,
+        at: impl Fn() -> (usize, String),
+    ) -> Result<(), WalkError> {
+        let (lower, upper) = (r.lower_rad(), r.upper_rad());
+        for (i, joint) in r.robot.joints().iter().enumerate().take(6) {
+            if joint.kind == coplan_world::JointKind::Prismatic {
+                continue;
+            }
+            let (v, lo, hi) = if first {
+                (joints[i], joints[i], joints[i])
+            } else {
+                let v = continuous_angle(self.unwrapped[arm][i], joints[i]);
+                (v, self.span[arm][i].0.min(v), self.span[arm][i].1.max(v))
+            };
+            let Some(turn) = turn_into_limits(lo, hi, lower[i], upper[i]) else {
+                let shift = self.turns[arm][i] as f64 * std::f64::consts::TAU;
+                let (index, robot) = at();
+                return Err(WalkError::JointTurnsBeyondLimit {
+                    index,
+                    robot,
+                    joint: i + 1,
+                    value_deg: (v + shift).to_degrees(),
+                });
+            };
+            self.turns[arm][i] = turn;
+            self.span[arm][i] = (lo, hi);
+            self.unwrapped[arm][i] = v;
+        }
+        Ok(())
+    }
 }
 
 /// The number of full turns `m` (nearest to zero) that moves a joint motion

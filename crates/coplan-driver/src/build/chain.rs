@@ -9,15 +9,6 @@ use super::Arms;
 use super::path::{JointPath, PathPoint, distance, is_revolute, joints_midpoint, pose_between};
 use crate::bridge::{self, PlanningTask};
 
-/// The tool pose of `robot` at joint vector `q` (its first six joints).
-pub(crate) fn world_from_tcp(robot: &coplan_world::CellRobot, q: &[f64]) -> Pose {
-    let mut padded = [0.0; 6];
-    for (p, v) in padded.iter_mut().zip(q) {
-        *p = *v;
-    }
-    robot.world_from_base * robot.robot.forward(&padded) * robot.flange_from_tcp
-}
-
 /// Where joint-space interpolation between two neighbouring path samples
 /// would leave the closed chain by more than this (m, and the same in rad
 /// times 1 m), the interval is halved: the verifier allows 0.1 mm and
@@ -33,7 +24,7 @@ const CHAIN_REFINE_DEPTH: usize = 8;
 /// turns the object fast about an axis far from the wrists (PLATTE) bends
 /// sharply in joint space; the time scaling's spline through too few samples
 /// cut those bends by 0.1 mm. The inserted samples lie on the planned steps,
-/// which the guard layer keeps free (seed 6.6.1).
+/// which the guard layer keeps free (thesis 6.6.1).
 pub(crate) fn refine_onto_chain(
     task: &PlanningTask,
     cells: &Arms<'_>,
@@ -87,10 +78,7 @@ fn solve_on_chain(
     let mut out = near.clone();
     for arm in 0..2 {
         let r = cells[arm];
-        let base_from_flange = r.world_from_base.inverse()
-            * pose
-            * task.grasps[arm].at(t)
-            * r.flange_from_tcp.inverse();
+        let base_from_flange = r.base_from_flange(&(pose * task.grasps[arm].at(t)));
         let sol = r.robot.solve_in_state(&base_from_flange, states[arm])?;
         for (j, v) in out[arm].iter_mut().enumerate() {
             *v = if is_revolute(r, j) {
@@ -115,7 +103,7 @@ fn chain_error_m(
 ) -> f64 {
     (0..2)
         .map(|arm| {
-            let reached = world_from_tcp(cells[arm], &q[arm]);
+            let reached = cells[arm].world_from_tcp(&q[arm]);
             let wanted = pose * task.grasps[arm].at(t);
             (reached.translation.vector - wanted.translation.vector)
                 .norm()
@@ -129,7 +117,7 @@ fn chain_error_m(
 /// grasps at formal time `t`): the closed chain itself, whatever object pose
 /// both arms reached (m, or rad at 1 m), as `coplanc verify` measures it.
 fn relative_chain_error_m(task: &PlanningTask, cells: &Arms<'_>, t: f64, q: &[Vec<f64>; 2]) -> f64 {
-    let tcp = |arm: usize| world_from_tcp(cells[arm], &q[arm]);
+    let tcp = |arm: usize| cells[arm].world_from_tcp(&q[arm]);
     let object = tcp(0) * task.grasps[0].at(t).inverse();
     let wanted = object * task.grasps[1].at(t);
     let reached = tcp(1);

@@ -6,7 +6,6 @@ use coplan_codegen as cg;
 use coplan_diagnostics::{Diagnostic, Span};
 
 use super::Arms;
-use super::chain::world_from_tcp;
 use super::codes::GUARD_LAYER_NOT_KEPT;
 use crate::bridge::PlanningTask;
 
@@ -26,7 +25,7 @@ pub(crate) fn delivered_clearance(
     for (k, sample) in samples.iter().enumerate() {
         let q = [0, 1].map(|arm| joint_vector(sample.positions_rad.get(arm)));
         let t = formal.get(k).copied().unwrap_or(0.0);
-        let world_from_object = world_from_tcp(arms[0], &q[0]) * task.grasps[0].at(t).inverse();
+        let world_from_object = arms[0].world_from_tcp(&q[0]) * task.grasps[0].at(t).inverse();
         let Some(c) = task.scene.clearance(&mut scratch, &q, &world_from_object) else {
             continue;
         };

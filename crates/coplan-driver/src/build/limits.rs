@@ -163,10 +163,7 @@ pub(crate) fn real_time_constraints(
                                 ));
                                 continue;
                             }
-                            let limit = coplan_time::DofLimit {
-                                dof: time_dof(dof),
-                                max: v,
-                            };
+                            let limit = coplan_time::DofLimit { dof, max: v };
                             if speed {
                                 c.dof_speed.push(limit);
                             } else {
@@ -183,16 +180,4 @@ pub(crate) fn real_time_constraints(
     }
     c.duration = d;
     Ok((c, duration_span))
-}
-
-fn time_dof(d: coplan_sema::ir::Dof) -> coplan_time::Dof {
-    use coplan_sema::ir::Dof as S;
-    match d {
-        S::Tx => coplan_time::Dof::Tx,
-        S::Ty => coplan_time::Dof::Ty,
-        S::Tz => coplan_time::Dof::Tz,
-        S::Rx => coplan_time::Dof::Rx,
-        S::Ry => coplan_time::Dof::Ry,
-        S::Rz => coplan_time::Dof::Rz,
-    }
 }

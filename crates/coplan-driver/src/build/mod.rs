@@ -70,7 +70,6 @@ pub use codes::{
 pub use emit::emit;
 pub use program::cg_pose;
 pub use set::apply_set;
-use set::first_span;
 pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
 pub use timing::{
     CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX, MAX_GRID_SEGMENTS, MAX_SAMPLES,
@@ -215,7 +214,7 @@ pub fn build_source(
     let Some(ir) = analysis.ir.as_ref() else {
         return Err(fail(&text, analysis.diagnostics.clone()));
     };
-    let anchor = crate::plan::anchor(ir).unwrap_or_else(|| first_span(&analysis));
+    let anchor = crate::plan::anchor(ir).unwrap_or_else(|| analysis.task_span());
     let stem = output_stem(task_path, Some(ir));
     build_task(&task, ir, &text, &stem, options, cancel, anchor).map_err(|d| fail(&text, d))
 }

@@ -4,10 +4,9 @@
 
 use coplan_codegen as cg;
 use coplan_diagnostics::Span;
-use coplan_sema::ir::{CompareOp, Overall, TaskIr};
+use coplan_sema::ir::{Overall, TaskIr};
 use coplan_world::{Geometry, KinematicState, Pose};
 
-use super::chain::world_from_tcp;
 use super::object::object_geometry;
 use super::path::JointPath;
 use super::result::result_record;
@@ -56,7 +55,7 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
     } = input;
     let world_from_tcp_end = [0, 1].map(|i| {
         let q = samples.last().and_then(|s| s.positions_rad.get(i));
-        world_from_tcp(arms[i], q.map_or(&[][..], Vec::as_slice))
+        arms[i].world_from_tcp(q.map_or(&[][..], Vec::as_slice))
     });
     // START as the task gives it (verify checks the first sample against it).
     let start_pose = match &ir.plannability {
@@ -146,10 +145,9 @@ fn robots(
 
 /// A pose as the program's `(TX, TY, TZ, RX, RY, RZ)`.
 pub fn cg_pose(p: &Pose) -> cg::Pose {
-    let t = p.translation.vector;
-    let (rx, ry, rz) = p.rotation.euler_angles();
+    let [x, y, z, rx, ry, rz] = coplan_values::dofs_from_pose(p);
     cg::Pose {
-        translation_m: [clean(t.x), clean(t.y), clean(t.z)],
+        translation_m: [clean(x), clean(y), clean(z)],
         rpy_rad: [clean(rx), clean(ry), clean(rz)],
     }
 }
@@ -184,31 +182,6 @@ pub(crate) fn shape(s: &coplan_world::Solid) -> cg::Shape {
     }
 }
 
-/// A DOF of the task as the program's.
-fn cg_dof(d: coplan_sema::ir::Dof) -> cg::Dof {
-    use coplan_sema::ir::Dof as S;
-    match d {
-        S::Tx => cg::Dof::Tx,
-        S::Ty => cg::Dof::Ty,
-        S::Tz => cg::Dof::Tz,
-        S::Rx => cg::Dof::Rx,
-        S::Ry => cg::Dof::Ry,
-        S::Rz => cg::Dof::Rz,
-    }
-}
-
-/// A comparison of the task as the program's.
-fn cg_op(op: CompareOp) -> cg::CompareOp {
-    match op {
-        CompareOp::Eq => cg::CompareOp::Eq,
-        CompareOp::Ne => cg::CompareOp::Ne,
-        CompareOp::Lt => cg::CompareOp::Lt,
-        CompareOp::Le => cg::CompareOp::Le,
-        CompareOp::Gt => cg::CompareOp::Gt,
-        CompareOp::Ge => cg::CompareOp::Ge,
-    }
-}
-
 /// The compliance settings of every relation with set-points or `TRACK`.
 fn compliance(ir: &TaskIr) -> Vec<cg::Compliance> {
     ir.relations
@@ -223,13 +196,13 @@ fn compliance(ir: &TaskIr) -> Vec<cg::Compliance> {
                 .iter()
                 .filter_map(|p| {
                     Some(cg::SetPoint {
-                        dof: cg_dof(p.dof),
-                        op: cg_op(p.op),
+                        dof: p.dof,
+                        op: p.op,
                         value: p.value_si?,
                     })
                 })
                 .collect(),
-            track: r.constraints.track.iter().map(|t| cg_dof(t.dof)).collect(),
+            track: r.constraints.track.iter().map(|t| t.dof).collect(),
         })
         .collect()
 }

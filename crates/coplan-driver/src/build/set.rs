@@ -4,16 +4,6 @@ use coplan_diagnostics::{Diagnostic, Span};
 
 use super::codes::{UNKNOWN_VARIABLE, UNSET_VARIABLE};
 
-/// The place of a diagnostic about the whole task: its name.
-pub(crate) fn first_span(analysis: &crate::Analysis) -> Span {
-    analysis
-        .parse
-        .ast
-        .name
-        .as_ref()
-        .map_or(Span::empty(0), |n| n.span)
-}
-
 /// The task text with the `--set` values in place of the real variables'
 /// uses, or the diagnostics for variables without a value and unknown names.
 pub fn apply_set(
@@ -34,7 +24,7 @@ pub fn apply_set(
                 .collect();
             let mut d = Diagnostic::error(
                 UNKNOWN_VARIABLE.code,
-                first_span(analysis),
+                analysis.task_span(),
                 format!("`--set {name}=…` names no real variable of the task"),
             );
             d = if known.is_empty() {
@@ -63,7 +53,7 @@ pub fn apply_set(
                     .uses
                     .first()
                     .copied()
-                    .unwrap_or_else(|| first_span(analysis));
+                    .unwrap_or_else(|| analysis.task_span());
                 let mut d = Diagnostic::error(
                     UNSET_VARIABLE.code,
                     span,

@@ -42,7 +42,7 @@ fn grasp_entries_keep_ends_and_corners_only() {
     let p = |x: f64, rz: f64| {
         Pose::from_parts(
             nalgebra::Translation3::new(x, 0.0, 0.0),
-            nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, rz),
+            coplan_values::rotation_from_rpy(0.0, 0.0, rz),
         )
     };
     assert_eq!(simplify(&[p(0.0, 0.0); 5]), vec![0]);

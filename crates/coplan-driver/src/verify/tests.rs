@@ -1,7 +1,7 @@
 use std::sync::atomic::AtomicBool;
 
 use coplan_world::{CellSearchPath, Pose};
-use nalgebra::{Translation3, UnitQuaternion};
+use nalgebra::Translation3;
 
 use super::grasp_path::nearest_on_path;
 use super::*;
@@ -89,7 +89,7 @@ fn the_nearest_point_of_a_grasp_path_may_be_on_a_far_entrys_segment() {
     let at = |x: f64, yaw_deg: f64| {
         Pose::from_parts(
             Translation3::new(x, 0.0, 0.0),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_deg.to_radians()),
+            coplan_values::rotation_from_rpy(0.0, 0.0, yaw_deg.to_radians()),
         )
     };
     // Entries 0 → 1 run along x; entry 2 is 10 mm from the measured pose and

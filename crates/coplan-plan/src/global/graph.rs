@@ -1,6 +1,6 @@
 //! One kinematic state's graph: goal spaces, their member configurations,
 //! local-planner edges, the job queue, and the time-monotone search for a
-//! solution (seed 6.7.1–6.7.3).
+//! solution (thesis 6.7.1–6.7.3).
 
 use super::*;
 

@@ -1,9 +1,9 @@
-//! Random intermediate goal spaces (seed 6.7.2), also near dead ends and
+//! Random intermediate goal spaces (thesis 6.7.2), also near dead ends and
 //! meeting points, and the jobs that join them to the graph.
 
 use super::*;
 
-/// Seed 6.7.2: a random free configuration, its rotational DOF freed (or, in
+/// Thesis 6.7.2: a random free configuration, its rotational DOF freed (or, in
 /// [`GoalMode::Configurations`], the configuration itself), connected to the
 /// `N` nearest goal spaces in both directions.
 pub(super) fn new_intermediate<W: PlanningWorld>(

@@ -1,4 +1,4 @@
-//! The global strategy (seed 6.7).
+//! The global strategy (thesis 6.7).
 //!
 //! Per admissible composite kinematic state one graph (6.7.3). Its nodes are
 //! configurations, each belonging to one goal space: the start (a space of
@@ -116,7 +116,7 @@ const START: usize = 0;
 const GOAL: usize = 1;
 
 /// Plans a synchronous, collision-free, time-monotone path for `problem` in
-/// `world` (seed chapter 6).
+/// `world` (thesis chapter 6).
 ///
 /// Deterministic: the same problem, world answers, options and `seed` give
 /// the same path, unless the wall-clock budget of
@@ -160,7 +160,7 @@ pub fn plan<W: PlanningWorld>(
             return Ok(stopped(ctx, problem, stop, &graphs, &states));
         }
         // The graph whose next turn is due first, `(turns + 1) / share`
-        // (ties: the first); with equal shares the seed's round robin. (With
+        // (ties: the first); with equal shares the thesis's round robin. (With
         // `turns / share` every graph had its first turn before the best
         // one its second: TRANSPORT_AUS_KISTE's four states each ran
         // start→goal first, 2 844 checks in every seed.)
@@ -192,7 +192,7 @@ pub fn plan<W: PlanningWorld>(
 }
 
 /// Runs the local planner once outside a global search (for tests and for
-/// callers that want only the local strategy of seed 6.6).
+/// callers that want only the local strategy of thesis 6.6).
 #[allow(clippy::too_many_arguments)]
 pub fn local_plan<W: PlanningWorld>(
     space: &StateSpace,

@@ -1,4 +1,4 @@
-//! The admissible composite kinematic states (seed 6.7.3) and the share of
+//! The admissible composite kinematic states (thesis 6.7.3) and the share of
 //! the local-planner runs each state's graph gets.
 
 use super::*;

@@ -1,10 +1,10 @@
 //! Turning runs: a connection or reach that first turns into the target's
 //! open coordinates (or its rotation) with the rest free, after a plain run
-//! failed; beyond the seed.
+//! failed; beyond the thesis.
 
 use super::*;
 
-/// The space a turning connection first runs into (beyond the seed): the
+/// The space a turning connection first runs into (beyond the thesis): the
 /// target's values in the coordinates its goal space leaves open (for an
 /// intermediate goal space its rotations) and its time, every other
 /// coordinate free. `None` when the goal space leaves no coordinate of the

@@ -1,4 +1,4 @@
-//! The local planner (seed 6.6, flow chart Abb. 29).
+//! The local planner (thesis 6.6, flow chart Abb. 29).
 //!
 //! From a configuration towards a goal space, one step at a time:
 //!
@@ -20,10 +20,10 @@
 //!    step that does not increase the distance to the goal space
 //!    (translational: `x = √(2dh − h²)` generalised to goal spaces;
 //!    rotational: the two bounds of appendix D on SO(3)), each scaled to the
-//!    guard layer with `k`; the first free one is taken. Beyond the seed,
+//!    guard layer with `k`; the first free one is taken. Beyond the thesis,
 //!    when none is free, the colliding step with some of its coordinate
 //!    groups dropped (a component slide: straight up out of a box whose
-//!    side and end walls the step touches). Also beyond the seed: after a
+//!    side and end walls the step touches). Also beyond the thesis: after a
 //!    sliding step, a colliding step is first answered by the same sliding
 //!    step again (a *continued slide*, one check instead of the bisection
 //!    and the side steps), and the bisection starts next to where the last
@@ -58,7 +58,7 @@ pub enum TimeDirection {
 pub enum LocalOutcome {
     /// The last configuration lies in the goal space.
     Arrived,
-    /// No admissible step comes closer (a dead end, seed 6.7.1).
+    /// No admissible step comes closer (a dead end, thesis 6.7.1).
     DeadEnd,
     /// The budget ran out.
     BudgetExhausted,
@@ -261,7 +261,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                                 n
                             }
                             None => {
-                                // Continued slides can end where the seed's
+                                // Continued slides can end where the thesis's
                                 // sliding has no side step (at the obstacle,
                                 // q_m = q): back to where they began, and the
                                 // seed's sliding from there until a free step.
@@ -316,7 +316,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         }
     }
 
-    /// Seed 6.6.4: adaptive weighting around the bounded gradient step.
+    /// Thesis 6.6.4: adaptive weighting around the bounded gradient step.
     ///
     /// The gradient of both potential terms is computed once per
     /// configuration ([`Gradient`]); a change of `AG` only re-weights it, so
@@ -469,7 +469,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
         Some(dir)
     }
 
-    /// Seed 6.6.5: the gradient step bounded by the guard layer.
+    /// Thesis 6.6.5: the gradient step bounded by the guard layer.
     ///
     /// The step is sized by the guard layer from the start: its metric length
     /// is predicted from the ratio `d_max / |s|` of the previous step (seed

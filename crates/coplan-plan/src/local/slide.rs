@@ -1,13 +1,13 @@
-//! Sliding along obstacles (seed 6.6.2, appendix D): the bisection on a
+//! Sliding along obstacles (thesis 6.6.2, appendix D): the bisection on a
 //! colliding step, the translational and rotational side steps, component
 //! slides and slide continuation, and the geometry they rest on.
 
-use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Rotation3, Unit, Vector3};
 
 use super::*;
 
 impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
-    /// Beyond the seed: the last sliding step's displacement `v` again from
+    /// Beyond the thesis: the last sliding step's displacement `v` again from
     /// `q` (its time kept inside the run's time interval), scaled to the
     /// guard layer, when it keeps the time direction, comes closer to the
     /// goal space than `d` and is admissible.
@@ -26,7 +26,7 @@ impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
         }
     }
 
-    /// Seed 6.6.2 and appendix D: a sliding step after the step `q → bad`
+    /// Thesis 6.6.2 and appendix D: a sliding step after the step `q → bad`
     /// was found not free.
     pub(super) fn slide(&mut self, q: &Config, bad: &Config) -> Option<Config> {
         let opts = self.ctx.opts;
@@ -84,7 +84,7 @@ impl<W: PlanningWorld> LocalPlanner<'_, '_, W> {
         None
     }
 
-    /// Beyond the seed: the colliding step with some of its coordinate
+    /// Beyond the thesis: the colliding step with some of its coordinate
     /// groups (x, y, z, the rotation) dropped, closest to the goal space
     /// first; the first free one that comes closer to the goal space is
     /// taken. In a channel (the block in its box, touching a side and an end
@@ -361,7 +361,7 @@ pub fn gamma_goal(delta: f64, beta: f64) -> f64 {
 /// (both equivalent triples are considered).
 pub fn nearest_rpy(r: &Rotation3<f64>, reference: [f64; 3]) -> [f64; 3] {
     use std::f64::consts::{PI, TAU};
-    let (a, b, c) = coplan_values::rpy_from_rotation(&UnitQuaternion::from_rotation_matrix(r));
+    let (a, b, c) = coplan_values::rpy_from_matrix(r);
     let unwrap = |v: f64, refv: f64| v + TAU * ((refv - v) / TAU).round();
     let cands = [[a, b, c], [a + PI, PI - b, c + PI]];
     let mut best = [0.0; 3];

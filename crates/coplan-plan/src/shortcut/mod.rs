@@ -1,9 +1,9 @@
-//! Path post-processing (beyond the seed): shortcuts by halving, then
+//! Path post-processing (beyond the thesis): shortcuts by halving, then
 //! random shortcuts.
 //!
 //! A *shortcut* joins two configurations `q_i`, `q_j` (`i < j`) of the path
 //! by the straight line between them, sampled so that every step keeps the
-//! guard layer (step scaling with `k`, seed 6.6.2) and every sample is
+//! guard layer (step scaling with `k`, thesis 6.6.2) and every sample is
 //! admissible. Because `t(q_i) ≤ t(q_j)` and the line is straight, time
 //! stays monotone. A shortcut is taken only when it is shorter than the
 //! stretch it replaces by at least

@@ -115,7 +115,7 @@ pub fn xy(x: f64, y: f64, t: f64) -> Config {
     Config::new([x, y, 0.0, 0.0, 0.0, 0.0], t)
 }
 
-/// The two line robots of seed Abb. 33: each a revolute joint at its base and
+/// The two line robots of thesis Abb. 33: each a revolute joint at its base and
 /// a telescopic link whose tip is the common TCP (the configuration).
 #[derive(Debug, Clone)]
 pub struct LineRobots {

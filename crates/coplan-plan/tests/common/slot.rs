@@ -1,6 +1,6 @@
 //! A synthetic 3-D problem: a bar held by two telescopic "arms" must pass a
 //! slot in a wall, which it fits through only after turning (like the narrow
-//! passage of the seed's TRANSPORT task).
+//! passage of the thesis's TRANSPORT task).
 #![allow(dead_code)]
 
 use coplan_plan::*;

@@ -1,6 +1,6 @@
 //! Pictures of the task graph: DOT, mermaid, JSON and SVG (`coplanc graph`).
 //!
-//! Nodes keep the seed's three styles (effector: thick rounded box, object:
+//! Nodes keep the thesis's three styles (effector: thick rounded box, object:
 //! thin rounded box, auxiliary frame: rectangle); edges are labelled with the
 //! relation's name and point at the reference frame; the implicit edges of
 //! the cell (arms, named frames) are dashed; every closed chain has its own

@@ -358,7 +358,7 @@ fn write_edge_labels(out: &mut String, ir: &TaskIr, geometry: &[Curve]) {
     }
 }
 
-/// The frames as boxes in the seed's three styles.
+/// The frames as boxes in the thesis's three styles.
 fn write_nodes(out: &mut String, ir: &TaskIr, xy: &[(f64, f64)]) {
     for (f, frame) in ir.frames.iter().enumerate() {
         let w = node_width(&frame.name);

@@ -103,17 +103,7 @@ impl Expr {
             }
             ExprKind::Function { function, arg } => {
                 let x = arg.eval(t)?;
-                match function {
-                    Function::Exp => x.exp(),
-                    Function::Sqrt => x.sqrt(),
-                    Function::Sin => x.sin(),
-                    Function::Cos => x.cos(),
-                    Function::Tan => x.tan(),
-                    Function::Acos => x.acos(),
-                    Function::Asin => x.asin(),
-                    Function::Atan => x.atan(),
-                    Function::Log => x.ln(),
-                }
+                function.apply(x)
             }
             _ => return None,
         })

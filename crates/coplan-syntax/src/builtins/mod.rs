@@ -132,6 +132,23 @@ pub enum Function {
     Log,
 }
 
+impl Function {
+    /// The function's value at `x` (angles in rad).
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Function::Exp => x.exp(),
+            Function::Sqrt => x.sqrt(),
+            Function::Sin => x.sin(),
+            Function::Cos => x.cos(),
+            Function::Tan => x.tan(),
+            Function::Acos => x.acos(),
+            Function::Asin => x.asin(),
+            Function::Atan => x.atan(),
+            Function::Log => x.ln(),
+        }
+    }
+}
+
 /// What a built-in is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BuiltinKind {

@@ -8,12 +8,12 @@
 //!
 //! - validity: the scene's check ([`TwoArmScene::check_with_grasps`]) with
 //!   both grasps `object_from_tcp(t)` evaluated at the configuration's time;
-//! - the step measure of seed 6.6.1: S1, the largest displacement of a corner
+//! - the step measure of thesis 6.6.1: S1, the largest displacement of a corner
 //!   of the object's bounding boxes (a rigid motion moves no point of a convex
 //!   hull farther than its farthest vertex), and S2 per arm: by default
 //!   ([`RadiiOfAction::LinkPoses`]) the largest `|Δorigin| + θ · r` of its
 //!   links between the step's ends (the independent walk's bound), never
-//!   more than the seed's `Σ l_i |Δj_i|` with the configuration-independent
+//!   more than the thesis's `Σ l_i |Δj_i|` with the configuration-independent
 //!   radii of action ([`coplan_robot::Robot::max_radii_of_action`], tool
 //!   included; [`RadiiOfAction::Maximal`]), revolute joint differences taken
 //!   modulo 2π (the same pose of the arm);
@@ -21,7 +21,7 @@
 //!   the joint limits narrowed to each arm's kinematic state
 //!   ([`Robot::limits_in_state`]: the wrist and elbow singularities bound
 //!   joints 5 and 3), so that the potential keeps a path, which never
-//!   changes state (seed 6.7.3), away from the singular configurations that
+//!   changes state (thesis 6.7.3), away from the singular configurations that
 //!   bound its state as well as from the joint limits.
 //!
 //! Inverse kinematics results are cached for the last few configurations
@@ -90,7 +90,7 @@ pub enum TurnWindows {
     AroundStart,
     /// Two windows per such joint, the lowest `[lower, lower + 2π)` and the
     /// highest `(upper − 2π, upper]` of its range, each combination of them
-    /// a planner state of its own (seed 6.7.3 plans one graph per state):
+    /// a planner state of its own (thesis 6.7.3 plans one graph per state):
     /// the joint may turn through nearly its whole range (the PUMA's joint
     /// 6: 352° of 532°), at the price of more graphs.
     BothEnds,
@@ -104,7 +104,7 @@ pub enum TurnWindows {
 /// window the angle is a function of the configuration, so a path in one
 /// planner state is continuous in joint space, and a joint can leave its
 /// window only by a 2π jump, which no step under the guard layer makes (the
-/// windows are sheets of the covering of the circle, like the seed's
+/// windows are sheets of the covering of the circle, like the thesis's
 /// kinematic states are branches of the inverse kinematics).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanningState {
@@ -138,12 +138,12 @@ impl PlanningState {
     }
 }
 
-/// Which radii of action S2 uses (seed 6.6.1).
+/// Which radii of action S2 uses (thesis 6.6.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum RadiiOfAction {
     /// The radii at both ends of the step, the larger per joint
-    /// ([`coplan_robot::Robot::radii_of_action`]; the seed's `l_i`), widened
+    /// ([`coplan_robot::Robot::radii_of_action`]; the thesis's `l_i`), widened
     /// by how much a radius can change along the step (see
     /// [`TwoArmWorld::arm_displacement_m`]), so the bound holds exactly, not
     /// only to first order. Not the default: on KISTE the independent walk

@@ -18,7 +18,7 @@ fn testzelle_world_parts() -> (Cell, [Pose; 2]) {
 
 /// [`RadiiOfAction::LinkPoses`] bounds the displacement of every point
 /// within a link's radius between the step's ends, and never exceeds
-/// the seed's configuration-independent bound; a windowed joint that
+/// the thesis's configuration-independent bound; a windowed joint that
 /// moves by more than half a turn falls back to that bound.
 #[test]
 fn link_pose_bound_covers_the_links_and_stays_below_the_radii_bound() {

@@ -1,5 +1,5 @@
-//! `coplanc bench`: the figures of seed 6.8 for the planning tasks, measured
-//! over many seeds, next to the seed's own.
+//! `coplanc bench`: the figures of thesis 6.8 for the planning tasks, measured
+//! over many seeds, next to the thesis's own.
 
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -13,13 +13,13 @@ use coplan_driver::plan::{PlanOptions, PlanRun, Summary, plan_task};
 use super::plan::{Ablation, load};
 use crate::output::{Context, Status};
 
-/// The seed's figures (dissertation 6.8: 40 runs per task; times in seconds
+/// The thesis's figures (dissertation 6.8: 40 runs per task; times in seconds
 /// on the prototype, whose collision tests took 10–50 ms each).
 #[derive(Debug, Clone, Copy)]
 pub struct SeedFigures {
     /// The TASK name of the shipped task file.
     pub task: &'static str,
-    /// The seed's section.
+    /// The thesis's section.
     pub section: &'static str,
     /// Mean planning time, s.
     pub mean_s: f64,
@@ -33,7 +33,7 @@ pub struct SeedFigures {
     pub free_percent: (f64, f64),
 }
 
-/// Seed 6.8.1–6.8.5.
+/// Thesis 6.8.1–6.8.5.
 pub const SEED_FIGURES: [SeedFigures; 5] = [
     SeedFigures {
         task: "Stange",
@@ -82,7 +82,7 @@ pub const SEED_FIGURES: [SeedFigures; 5] = [
     },
 ];
 
-/// The five planning tasks of seed 6.8, as shipped.
+/// The five planning tasks of thesis 6.8, as shipped.
 const DEFAULT_TASKS: [&str; 5] = [
     "tasks/stange.coplan",
     "tasks/stange_tisch.coplan",
@@ -94,7 +94,7 @@ const DEFAULT_TASKS: [&str; 5] = [
 /// `coplanc bench`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Task files (default: the five planning tasks of seed 6.8 in `tasks/`).
+    /// Task files (default: the five planning tasks of thesis 6.8 in `tasks/`).
     files: Vec<PathBuf>,
     /// Runs per task; run `i` uses seed `first_seed + i`.
     #[arg(long, default_value_t = 40)]

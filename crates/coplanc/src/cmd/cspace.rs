@@ -12,10 +12,10 @@ pub struct Args {
     /// Plannable task files.
     #[arg(required = true)]
     files: Vec<PathBuf>,
-    /// Sets of samples (the seed: 10).
+    /// Sets of samples (the thesis: 10).
     #[arg(long, default_value_t = 10)]
     sets: usize,
-    /// Object poses per set (the seed: 50 000).
+    /// Object poses per set (the thesis: 50 000).
     #[arg(long, default_value_t = 50_000)]
     samples: usize,
     /// Seed of the random numbers.
@@ -26,7 +26,7 @@ pub struct Args {
     json: bool,
 }
 
-/// The seed's free-space figures (6.8, from 10 sets of 50 000 samples): the
+/// The thesis's free-space figures (6.8, from 10 sets of 50 000 samples): the
 /// free percentage of the configuration space and its variance.
 const SEED_PERCENT: &[(&str, f64, f64)] = &[
     ("Stange", 0.17, 0.03),               // 6.8.1

@@ -33,48 +33,48 @@ pub struct Args {
 /// The ablation switches of the planner (seed claims under test).
 #[derive(Debug, Clone, Copy, Default, clap::Args)]
 pub struct Ablation {
-    /// Intermediate goal configurations instead of goal spaces (seed 6.4, 6.7.2).
+    /// Intermediate goal configurations instead of goal spaces (thesis 6.4, 6.7.2).
     #[arg(long)]
     pub goal_configurations: bool,
-    /// Fixed instead of adaptive weighting of the attraction (seed 6.6.4).
+    /// Fixed instead of adaptive weighting of the attraction (thesis 6.6.4).
     #[arg(long)]
     pub fixed_weighting: bool,
-    /// No sliding along obstacles (seed 6.6.2).
+    /// No sliding along obstacles (thesis 6.6.2).
     #[arg(long)]
     pub no_sliding: bool,
     /// Sliding without the steps that drop coordinates of a colliding step
-    /// (the seed's side steps alone); beyond the seed.
+    /// (the thesis's side steps alone); beyond the thesis.
     #[arg(long)]
     pub no_component_slides: bool,
     /// Sliding without repeating the last sliding step first (every
-    /// colliding step slides by the seed's bisection and side steps);
-    /// beyond the seed.
+    /// colliding step slides by the thesis's bisection and side steps);
+    /// beyond the thesis.
     #[arg(long)]
     pub no_slide_continuation: bool,
     /// No shortcut post-processing of the path.
     #[arg(long)]
     pub no_post_process: bool,
     /// A run towards a goal space also from members that a path of the
-    /// graph already joins to it (the seed's connection to the N nearest
-    /// spaces); beyond the seed, such runs are skipped.
+    /// graph already joins to it (the thesis's connection to the N nearest
+    /// spaces); beyond the thesis, such runs are skipped.
     #[arg(long)]
     pub all_reaches: bool,
     /// No turning connection after a failed connection inside a goal space
     /// (a run that first turns into the target's open coordinates with the
-    /// others free); beyond the seed.
+    /// others free); beyond the thesis.
     #[arg(long)]
     pub no_turning_connections: bool,
     /// No turning reach after a dead end mostly a rotation away from the
     /// start or goal (a run that first turns into its rotation with the
-    /// translation free); beyond the seed.
+    /// translation free); beyond the thesis.
     #[arg(long)]
     pub no_turning_reaches: bool,
     /// No intermediate goal spaces sampled near meeting points (where two
-    /// components of one goal space failed to connect); beyond the seed.
+    /// components of one goal space failed to connect); beyond the thesis.
     #[arg(long)]
     pub no_meeting_samples: bool,
     /// Every admissible kinematic state's graph gets the same share of the
-    /// local-planner runs (the seed's round robin, 6.7.3) instead of one
+    /// local-planner runs (the thesis's round robin, 6.7.3) instead of one
     /// that falls with the joint-limit repulsion at START.
     #[arg(long)]
     pub equal_state_shares: bool,
