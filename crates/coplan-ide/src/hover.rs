@@ -32,10 +32,10 @@ pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
             NameKind::Relation => relation(doc, name),
             NameKind::SingleTermination => single_termination(doc, name),
             NameKind::OverallTermination => format!(
-                "**{name}** — overall termination condition\n\nThe result name reported when it fires (seed 4.5)."
+                "**{name}** — overall termination condition\n\nThe result name reported when it fires (thesis 4.5)."
             ),
             NameKind::Variable => variable(doc, name),
-            NameKind::Time => "**t** — formal time, `t ∈ [0, 1]`: 0 at the task's start, 1 at its end; real time comes from time scaling after planning (seed 4.3)".to_string(),
+            NameKind::Time => "**t** — formal time, `t ∈ [0, 1]`: 0 at the task's start, 1 at its end; real time comes from time scaling after planning (thesis 4.3)".to_string(),
             NameKind::Task => format!("**TASK {name}**\n\n{}", docs::keyword_doc("TASK").map_or("", |d| d.summary)),
             NameKind::Environment => environment(doc, name),
         };
@@ -49,14 +49,14 @@ pub fn hover(doc: &Document, offset: usize) -> Option<Hover> {
     let d = docs::keyword_doc(word).or_else(|| docs::selector_doc(word))?;
     Some(Hover {
         span,
-        markdown: format!("**{}** — {} (seed {})", word, d.summary, d.thesis),
+        markdown: format!("**{}** — {} (thesis {})", word, d.summary, d.thesis),
     })
 }
 
 fn selector(doc: &Document, name: &str, offset: usize) -> Option<String> {
     let d = docs::selector_doc(name)?;
     let mut s = format!(
-        "**{}** `{}`\n\n{} (seed {})",
+        "**{}** `{}`\n\n{} (thesis {})",
         d.keyword, d.signature, d.summary, d.thesis
     );
     if let (Some(ir), Some(rel)) = (&doc.analysis.ir, enclosing_relation(doc, offset)) {
@@ -261,7 +261,7 @@ fn single_termination(doc: &Document, name: &str) -> String {
         .map(|o| format!("`{}`", o.result))
         .collect();
     let mut s = format!(
-        "**{name}** — single termination condition of relation `{rel}` (seed 5.5.1)\n\nDeclared on line {}.",
+        "**{name}** — single termination condition of relation `{rel}` (thesis 5.5.1)\n\nDeclared on line {}.",
         line_of(doc, t.span)
     );
     if used.is_empty() {
@@ -288,7 +288,7 @@ fn variable(doc: &Document, name: &str) -> String {
         .ir
         .as_ref()
         .and_then(|ir| ir.real_variables.iter().find(|v| v.name == name));
-    let mut s = format!("**{name}** — real variable: a fixed but unspecified value (seed 5.2.1)");
+    let mut s = format!("**{name}** — real variable: a fixed but unspecified value (thesis 5.2.1)");
     if let Some(v) = v {
         if let Some(d) = v.dimension {
             let _ = write!(s, "\n\nDimension: {}", describe_dim(d));

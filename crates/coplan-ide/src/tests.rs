@@ -43,7 +43,7 @@ fn hover_on_selector_frame_relation_and_keyword() {
     );
     assert!(h.markdown.contains("Closed chains"), "{}", h.markdown);
     let h = hover(&d, at(&text, "GOAL", 0)).unwrap();
-    assert!(h.markdown.contains("seed 5.3.2"), "{}", h.markdown);
+    assert!(h.markdown.contains("thesis 5.3.2"), "{}", h.markdown);
 }
 
 #[test]

@@ -108,7 +108,7 @@ fn hover_on_selector_frame_and_relation() {
     );
     assert!(h.contains("Closed chains"), "{h}");
     let h = hover(&mut c, pos(&text, "FIXED", 0));
-    assert!(h.contains("seed 5.3.1"), "{h}");
+    assert!(h.contains("thesis 5.3.1"), "{h}");
 }
 
 #[test]

@@ -177,7 +177,7 @@ fn continued_slides_follow_a_wall_with_fewer_checks() {
     }
     assert!(
         2 * checks[1] < checks[0],
-        "continued slides {} checks, the seed's sliding {}",
+        "continued slides {} checks, the thesis's sliding {}",
         checks[1],
         checks[0]
     );

@@ -57,7 +57,7 @@ code!(EDGE_NOT_DESCRIBED, "CP1005", "edge-not-described", Error,
     fix: "Describe the relation, or write `Transport :` to leave it unconstrained.");
 code!(UNDEFINED_TERMINATION, "CP1006", "undefined-termination", Error,
     "An overall termination condition names a single condition that no relation defines.",
-    why: "Overall conditions combine the single conditions of the relations' `TERMINATION:` lists (seed 4.4); an unknown name can never fire.",
+    why: "Overall conditions combine the single conditions of the relations' `TERMINATION:` lists (thesis 4.4); an unknown name can never fire.",
     example: "TERMINATION_CONDITIONS:\n  FERTIG : STEHT_AM",
     fix: "Correct the name (the `help:` line suggests the closest single condition) or define it in a relation.");
 code!(DUPLICATE_TERMINATION, "CP1007", "duplicate-termination", Error,
@@ -67,7 +67,7 @@ code!(DUPLICATE_TERMINATION, "CP1007", "duplicate-termination", Error,
     fix: "Give each single condition its own name (`Blockiert_1`, `Blockiert_2`).");
 code!(DUPLICATE_OVERALL, "CP1008", "duplicate-overall-termination", Error,
     "Two overall termination conditions have the same result name.",
-    why: "The result name is what the program reports when the task ends (seed 4.5: `RES = (tb, T, si)`); two conditions with one name cannot be told apart.",
+    why: "The result name is what the program reports when the task ends (thesis 4.5: `RES = (tb, T, si)`); two conditions with one name cannot be told apart.",
     example: "TERMINATION_CONDITIONS:\n  FERTIG : T = 1\n  FERTIG : STEHT_AN",
     fix: "Rename one, or combine them with `OR`.");
 code!(REAL_VARIABLE, "CP1009", "real-variable", Info,
@@ -87,7 +87,7 @@ code!(UNKNOWN_MANIPULATOR, "CP1011", "unknown-manipulator", Error,
     fix: "Use a manipulator of the cell (the `help:` line lists them).");
 code!(UNKNOWN_OBJECT, "CP1012", "unknown-object", Error,
     "An `OBJECT` is not an object of the environment.",
-    why: "A manipulated object needs its geometry and origin frame from the cell (seed 5.1).",
+    why: "A manipulated object needs its geometry and origin frame from the cell (thesis 5.1).",
     example: "ENVIRONMENT: Zwei_Pumas\nGRAPH:\n  OBJECT Glasscheibe",
     fix: "Use an object of the cell, or add the object to the cell.");
 code!(UNKNOWN_NAMED_FRAME, "CP1013", "unknown-named-frame", Error,
@@ -120,7 +120,7 @@ code!(FRAME_NOT_CONNECTED, "CP1103", "frame-not-connected", Error,
     fix: "Connect the frames to the world or to an object by a relation.");
 code!(CLOSED_CHAIN, "CP1104", "closed-chain", Info,
     "The graph has a cycle: a closed kinematic chain.",
-    why: "Cycles are legal and expected in cooperation (seed 4.2, Abb. 17): the transforms around a cycle must compose to the identity at every t, which is what the planner keeps true. The world-fixed base of each manipulator closes chains through `Welt` (the arm is an implicit edge `Welt -> effector`).",
+    why: "Cycles are legal and expected in cooperation (thesis 4.2, Abb. 17): the transforms around a cycle must compose to the identity at every t, which is what the planner keeps true. The world-fixed base of each manipulator closes chains through `Welt` (the arm is an implicit edge `Welt -> effector`).",
     example: "GRAPH:\n  EFFECTOR Puma_1, Puma_2\n  OBJECT Glasplatte\n  Greifpunkt_1 : Puma_1 -> Glasplatte\n  Greifpunkt_2 : Puma_2 -> Glasplatte\n  Transport : Glasplatte -> Welt",
     fix: "Nothing to fix; `coplanc graph` draws each chain in its own colour.");
 code!(UNUSED_FRAME, "CP1105", "unused-frame", Warning,
@@ -158,12 +158,12 @@ code!(DIMENSION_MISMATCH, "CP2005", "dimension-mismatch", Error,
     fix: "Compare like with like, or convert explicitly.");
 code!(VECTOR_COMPARED_WITH_REAL, "CP2006", "vector-compared-with-real", Error,
     "A vector is compared with a real number.",
-    why: "Comparisons relate reals (LANGUAGE.md §2.3); a vector has three components. The seed's vector constraints compare dot products (`A.Z_VECTOR · B.Z_VECTOR = -1`).",
+    why: "Comparisons relate reals (LANGUAGE.md §2.3); a vector has three components. The thesis's vector constraints compare dot products (`A.Z_VECTOR · B.Z_VECTOR = -1`).",
     example: "Lage : Z_VECTOR = 1",
     fix: "Compare a component or a dot product (`Z_VECTOR * (0, 0, 1) = 1`).");
 code!(BAD_TIME_ARGUMENT, "CP2007", "bad-time-argument", Error,
     "A DOF selector has a time argument other than `t`, `0` or `1`.",
-    why: "Formal time is only named as `t` (all times), `0` (start) and `1` (end); other moments are not part of the language (seed 5.2.1).",
+    why: "Formal time is only named as `t` (all times), `0` (start) and `1` (end); other moments are not part of the language (thesis 5.2.1).",
     example: "Transport : TZ(0.5) = 100",
     fix: "Write `TZ(t)`, `TZ(0)` or `TZ(1)`.");
 code!(UNQUALIFIED_IN_GLOBAL, "CP2008", "unqualified-selector-in-global", Error,
@@ -178,12 +178,12 @@ code!(QUALIFIED_IN_RELATION, "CP2009", "qualified-selector-where-meaningless", E
     fix: "Drop the qualifier, or move the constraint to `GLOBAL_CONSTRAINT`.");
 code!(UNKNOWN_SELECTOR, "CP2010", "unknown-selector", Error,
     "A selector, member or function name is not part of the language.",
-    why: "Only the selectors and functions of LANGUAGE.md §2.3 exist (`TX … RZ`, `ORIGIN`, `X_AXIS`, `XY_PLANE`, `DIST`, `ANGLE`, `SQRT`, …); the seed's print `Kamera.Z_KOORD` is an example.",
+    why: "Only the selectors and functions of LANGUAGE.md §2.3 exist (`TX … RZ`, `ORIGIN`, `X_AXIS`, `XY_PLANE`, `DIST`, `ANGLE`, `SQRT`, …); the thesis's print `Kamera.Z_KOORD` is an example.",
     example: "Kameraposition : Kamera.Z_KOORD > 0",
     fix: "Use the suggested selector.");
 code!(TRACK_WITHOUT_MODEL, "CP2011", "track-without-model", Error,
     "`TRACK` is used in a relation that is not attached to a model path.",
-    why: "`TRACK(dof)` makes a DOF follow the geometric model (seed 5.5.2): the relation's reference (or its positioned frame) must be a model frame, i.e. the frame of an interpolated or time-dependent relation.",
+    why: "`TRACK(dof)` makes a DOF follow the geometric model (thesis 5.5.2): the relation's reference (or its positioned frame) must be a model frame, i.e. the frame of an interpolated or time-dependent relation.",
     example: "GRAPH:\n  Entgraten : Taskframe -> Werkstück\nRELATIONS:\n  Entgraten : TRACK(TY)",
     fix: "Add a model frame with its path (`Entgratbahn : Modellframe -> Werkstück` interpolated) and relate the task frame to it.");
 code!(TYPE_MISMATCH, "CP2012", "type-mismatch", Error,
@@ -231,7 +231,7 @@ code!(EMPTY_RANGE, "CP3004", "empty-range", Error,
     fix: "Correct the bounds.");
 code!(CONFLICTING_CONTROL, "CP3005", "conflicting-control", Error,
     "One DOF is both force-controlled and velocity-controlled, or also tracked.",
-    why: "In De Schutter's compliance frame (seed 3.3, 5.5.2) each DOF is controlled in one way: by a force/torque set-point, by a speed, or by following the model (`TRACK`).",
+    why: "In De Schutter's compliance frame (thesis 3.3, 5.5.2) each DOF is controlled in one way: by a force/torque set-point, by a speed, or by following the model (`TRACK`).",
     example: "Einsetzen : FORCE(TZ) = 2 N AND SPEED(TZ) = v mm/s",
     fix: "Choose one control mode per DOF.");
 code!(DUPLICATE_START, "CP3006", "duplicate-start", Error,
@@ -246,7 +246,7 @@ code!(DUPLICATE_GOAL, "CP3007", "duplicate-goal", Error,
     fix: "Remove one.");
 code!(FIXED_WITH_START_OR_GOAL, "CP3008", "fixed-with-start-or-goal", Error,
     "A FIXED transform is combined with START, GOAL, an interpolation or a second FIXED.",
-    why: "FIXED already gives the transform for every t (seed 5.3.1); a START or GOAL is either redundant or contradicts it.",
+    why: "FIXED already gives the transform for every t (thesis 5.3.1); a START or GOAL is either redundant or contradicts it.",
     example: "Greifpunkt : FIXED : (0, 0, 0, 0, 0, 0) AND START : (0, 0, 0, 0, 0, 0)",
     fix: "Keep FIXED alone, or replace it by START/GOAL.");
 code!(INTERPOLATION_START_MISMATCH, "CP3009", "interpolation-start-mismatch", Error,
@@ -284,7 +284,7 @@ code!(VALUE_CONTRADICTS_FIXED, "CP3014", "value-contradicts-fixed", Error,
 
 code!(NOT_PLANNABLE, "CP5001", "not-plannable", Info,
     "The task is outside the class the planner plans (LANGUAGE.md §3).",
-    why: "The planner of seed chapter 6 needs two manipulators, one object with exactly one START relative to the world, and effector chains that are fully determined for every t. The task is still valid (it can be executed as a program); this becomes an error only when a plan is asked for (`coplanc build`).",
+    why: "The planner of thesis chapter 6 needs two manipulators, one object with exactly one START relative to the world, and effector chains that are fully determined for every t. The task is still valid (it can be executed as a program); this becomes an error only when a plan is asked for (`coplanc build`).",
     example: "GRAPH:\n  EFFECTOR Puma_1\n  OBJECT Objekt\n  Kante : Puma_1 -> Objekt",
     fix: "Nothing to fix for checking. To plan the task, meet the requirement named in the message.");
 

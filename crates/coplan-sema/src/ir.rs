@@ -588,7 +588,7 @@ impl Requirement {
                 "without a GOAL, one effector relation must depend on t"
             }
             Requirement::NoGlobalConstraint => {
-                "a global constraint is outside the planner's class (seed 6.9)"
+                "a global constraint is outside the planner's class (thesis 6.9)"
             }
         }
     }

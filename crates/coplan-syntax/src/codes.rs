@@ -42,7 +42,7 @@ code!(UNCLOSED_DELIMITER, "CP0004", "unclosed-delimiter",
     fix: "Close it with `)` or `]`.");
 code!(HYPHEN_IN_NAME, "CP0005", "hyphen-in-name",
     "A name contains a hyphen (`Greif-punkt`).",
-    why: "The seed's grammar allows `-` in names, but then `a-b` in an expression would be ambiguous; coplan names are Unicode identifiers with `_` (LANGUAGE.md §2).",
+    why: "The thesis's grammar allows `-` in names, but then `a-b` in an expression would be ambiguous; coplan names are Unicode identifiers with `_` (LANGUAGE.md §2).",
     example: "GRAPH:\n  Greif-punkt : Puma_1 -> Platte",
     fix: "Write `Greif_punkt`; put spaces around `-` for a subtraction.");
 code!(UNKNOWN_SECTION, "CP0006", "unknown-section",
@@ -72,7 +72,7 @@ code!(POSE_ARITY, "CP0010", "pose-arity",
     fix: "Give all six values.");
 code!(VECTOR_ARITY, "CP0011", "vector-arity",
     "A vector constant does not have exactly three components.",
-    why: "Vectors are three-dimensional (seed 5.2.2).",
+    why: "Vectors are three-dimensional (thesis 5.2.2).",
     example: "(1, 0) * Z_VECTOR > 0",
     fix: "Write `(x, y, z)`.");
 code!(INTERPOLATION_END_MISMATCH, "CP0012", "interpolation-end-mismatch",
@@ -97,7 +97,7 @@ code!(EMPTY_TERMINATION, "CP0015", "empty-termination",
     fix: "Indent the entries further than the relation's name, or remove `TERMINATION:`.");
 code!(END_CONDITION_NOT_ONE, "CP0016", "end-condition-not-one",
     "An overall termination condition compares `T` with something other than 1.",
-    why: "`T = 1` is the implicit end of formal time (seed 4.4); formal time has no other named moments in overall conditions.",
+    why: "`T = 1` is the implicit end of formal time (thesis 4.4); formal time has no other named moments in overall conditions.",
     example: "TERMINATION_CONDITIONS:\n  HALB : T = 0.5",
     fix: "Write `T = 1`, or give a single condition in a relation's TERMINATION list.");
 code!(KEYWORD_AS_NAME, "CP0017", "keyword-as-name",

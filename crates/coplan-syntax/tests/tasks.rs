@@ -13,7 +13,7 @@ fn task_files() -> Vec<PathBuf> {
     files.sort();
     assert!(
         files.len() >= 15,
-        "expected the seed's tasks in {}",
+        "expected the thesis's tasks in {}",
         dir.display()
     );
     files

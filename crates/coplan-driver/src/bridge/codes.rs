@@ -23,7 +23,7 @@ pub const GOAL_INVALID: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "The object's GOAL pose is not a free configuration in any composite kinematic state in which START is free.",
-    why: "A path never changes the kinematic states of the arms (seed 6.7.3), so GOAL must be free in one of the states START is free in. The diagnostic lists, per such state, why GOAL is not.",
+    why: "A path never changes the kinematic states of the arms (thesis 6.7.3), so GOAL must be free in one of the states START is free in. The diagnostic lists, per such state, why GOAL is not.",
     example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND GOAL : (94, 900, 300, 0, 0, 0)",
     fix: "Move GOAL, or the grasps named in the labels.",
 };

@@ -62,7 +62,7 @@ pub const SCALING_FAILED: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "The planned path cannot be timed under the joint limits and the task's real-time constraints.",
-    why: "Time scaling (seed 4.3, `skal`) gives both arms one time law, as fast as the joint velocity and acceleration limits and `SPEED`, `ACCELERATION` and `DURATION` allow. It fails when the constraints contradict each other (a `DURATION` shorter than the fastest motion, a minimum `SPEED` the path cannot keep).",
+    why: "Time scaling (thesis 4.3, `skal`) gives both arms one time law, as fast as the joint velocity and acceleration limits and `SPEED`, `ACCELERATION` and `DURATION` allow. It fails when the constraints contradict each other (a `DURATION` shorter than the fastest motion, a minimum `SPEED` the path cannot keep).",
     example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND GOAL : (94, 900, 1027, 0, 0, 0) AND DURATION <= 0.1 s",
     fix: "Relax the constraint the message names; the note gives the fastest duration and what limits it.",
 };

@@ -353,7 +353,7 @@ impl Checker<'_> {
                 self.emit(
                     diag(p.code, r.span, format!("{word} of `{name}` has {} = {shown}, outside this range", dof.as_str()))
                         .with_label(p.span, format!("{word} is here"))
-                        .with_note("seed 6.6.6: the constraints of a relation hold for every t, including the start and the goal"),
+                        .with_note("thesis 6.6.6: the constraints of a relation hold for every t, including the start and the goal"),
                 );
             }
         }
@@ -432,7 +432,7 @@ impl Checker<'_> {
         )
         .with_label(p.span, format!("{word} is here"))
         .with_note(
-            "seed 6.6.6: a value constraint holds for every t, so START and GOAL must satisfy it",
+            "thesis 6.6.6: a value constraint holds for every t, so START and GOAL must satisfy it",
         )
     }
 
@@ -455,7 +455,7 @@ impl Checker<'_> {
                 self.emit(
                     diag(&codes::TRACK_WITHOUT_MODEL, span, format!("`TRACK` in `{name}`, which is attached to no model path"))
                         .with_help("relate the task frame to a model frame whose path is interpolated (`Bahn : Modellframe -> Werkstück`)")
-                        .with_note("seed 5.5.2: a tracked DOF follows the geometric model"),
+                        .with_note("thesis 5.5.2: a tracked DOF follows the geometric model"),
                 );
             }
         }

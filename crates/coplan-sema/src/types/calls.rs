@@ -250,7 +250,7 @@ impl Checker<'_> {
                             "`ANGLE` with a point has no meaning",
                         )
                         .with_help("use an axis (`Z_AXIS`) or a plane (`XY_PLANE`); for a point use `DIST`")
-                        .with_note("seed 5.2.2 and appendix B define angles between axes and planes only"),
+                        .with_note("thesis 5.2.2 and appendix B define angles between axes and planes only"),
                     );
                     ok = false;
                 }

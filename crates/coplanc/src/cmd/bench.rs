@@ -313,7 +313,7 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
     );
     let _ = writeln!(
         out,
-        "| task | ok | median ms | search median ms | mean ms | min ms | max ms (seed) | subgoals mean (min–max) | median checks | check eff. | seed (6.8): mean s (min–max) | seed subgoals |"
+        "| task | ok | median ms | search median ms | mean ms | min ms | max ms (seed) | subgoals mean (min–max) | median checks | check eff. | thesis (6.8): mean s (min–max) | thesis subgoals |"
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for f in all {

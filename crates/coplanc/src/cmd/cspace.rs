@@ -83,7 +83,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             "task",
             "free %",
             "variance",
-            "seed %",
+            "thesis %",
             "variance",
             "poses %",
             "states"
@@ -107,7 +107,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             );
         }
         crate::outln!(
-            "({} object poses per task; free % counts pose × formal time × composite kinematic state as the seed does; variance over the sets in %²; poses %: object poses free in at least one state)",
+            "({} object poses per task; free % counts pose × formal time × composite kinematic state as the thesis does; variance over the sets in %²; poses %: object poses free in at least one state)",
             reports[0].samples
         );
     }
