@@ -54,7 +54,8 @@ pub struct JointSetup {
 pub struct RobotSetup {
     /// Robot name (an identifier of the task).
     pub name: String,
-    /// URDF path as given by the cell (relative to the cell file or absolute).
+    /// Where the cell search path found the URDF: the file as it resolved it
+    /// (a shipped robot as `robots/…`, relative to the repository root).
     pub urdf_path: String,
     /// Base pose in the world.
     pub world_from_base: Pose,

@@ -53,7 +53,8 @@ pub(crate) fn object_geometry(
 
 /// The entries of a pose sequence that a polyline (translation lerp,
 /// rotation slerp) needs to pass every entry within 1 µm and 1 µrad: a
-/// fixed grasp keeps one entry, a linear one its two ends and its corners.
+/// fixed grasp keeps one entry, a polyline its ends and corners, a curved
+/// path as many entries as the tolerance needs.
 pub(crate) fn simplify(poses: &[Pose]) -> Vec<usize> {
     let same = |a: &Pose, b: &Pose| {
         (a.translation.vector - b.translation.vector).norm() < 1e-6
