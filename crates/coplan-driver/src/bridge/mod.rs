@@ -214,12 +214,8 @@ impl PlanningTask {
         let turn_rad = grasps.iter().map(total_turn_rad).fold(0.0, f64::max);
         // A grasp that turns with the formal time: the object has to turn
         // along, driven only by the descent towards the goal's time and the
-        // joint-limit repulsion (a time goal space has no rotational
-        // attraction). The turn, measured in the metric, is kept to at most
-        // half the formal-time axis; the default weight of rotation (0.3
-        // m/rad) made PLATTE's 270° weigh 1.4 m against 1 m of time, and the
-        // plate's turn lagged behind the rim until a wrist ran into its
-        // limit (docs/benchmarks.md, "PLATTE").
+        // joint-limit repulsion, so the turn, measured in the metric, is kept
+        // to at most half the formal-time axis (decision 0004).
         let space = &mut problem.space;
         if turn_rad * space.rotation_scale_m_per_rad > 0.5 * space.time_scale_m {
             space.rotation_scale_m_per_rad = 0.5 * space.time_scale_m / turn_rad;
