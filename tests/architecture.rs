@@ -52,7 +52,12 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     (
         "coplan-lsp",
-        &["coplan-values", "coplan-driver", "coplan-ide"],
+        &[
+            "coplan-values",
+            "coplan-driver",
+            "coplan-ide",
+            "coplan-view",
+        ],
     ),
     ("coplan-view", &["coplan-driver", "coplan-robot"]),
     (

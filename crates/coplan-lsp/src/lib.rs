@@ -26,6 +26,7 @@ mod documents;
 mod frames;
 mod framing;
 mod planning;
+mod view;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -43,6 +44,7 @@ use documents::DocState;
 
 pub use config::Config;
 use convert::Encoding;
+pub use view::{VIEW_METHOD, ViewParams, ViewResult};
 
 /// The custom request `coplan/graph`.
 pub const GRAPH_METHOD: &str = "coplan/graph";
@@ -409,7 +411,9 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
             commands: commands::COMMANDS.iter().map(|c| c.to_string()).collect(),
             work_done_progress_options: Default::default(),
         }),
-        experimental: Some(serde_json::json!({ "coplanGraph": GRAPH_METHOD })),
+        experimental: Some(
+            serde_json::json!({ "coplanGraph": GRAPH_METHOD, "coplanView": VIEW_METHOD }),
+        ),
         ..Default::default()
     }
 }
@@ -849,6 +853,7 @@ where
 {
     let (service, socket) = LspService::build(Backend::new)
         .custom_method(GRAPH_METHOD, Backend::graph)
+        .custom_method(VIEW_METHOD, Backend::view)
         .custom_method(framing::PARSE_ERROR, Backend::parse_error)
         .custom_method(framing::INVALID_REQUEST, Backend::invalid_request)
         .custom_method(framing::INVALID_UTF8, Backend::invalid_utf8)

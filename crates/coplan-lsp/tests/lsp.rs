@@ -47,6 +47,7 @@ fn initialize_announces_every_capability() {
     }
     assert_eq!(caps["textDocumentSync"]["change"], 1, "full sync");
     assert_eq!(caps["experimental"]["coplanGraph"], "coplan/graph");
+    assert_eq!(caps["experimental"]["coplanView"], "coplan/view");
     assert_eq!(r["serverInfo"]["name"], "coplan-lsp");
     assert!(c.shutdown().success());
 
@@ -197,6 +198,42 @@ fn formatting_equals_the_fmt_engine() {
     );
     let expected = coplan_driver::format_source(&text).unwrap();
     assert_eq!(edits[0]["newText"], expected);
+}
+
+#[test]
+fn view_request_returns_the_task_page_with_the_cell() {
+    let mut c = started();
+    let uri = task_uri("transport");
+    c.open(&uri, 1, &task("transport"));
+    let r = c.call("coplan/view", json!({"textDocument": {"uri": uri}}));
+    assert_eq!(r["version"], 1);
+    let html = r["html"].as_str().unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"), "{html:.200}");
+    let data = coplan_view::embedded_data(html).expect("the page holds its data");
+    assert_eq!(data["kind"], "task");
+    assert_eq!(data["cell"], "Zwei_Pumas_mit_Tisch");
+    let names = |v: &Value| -> Vec<String> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|b| b["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(names(&data["robots"]), ["Puma_1", "Puma_2"]);
+    let obstacles = names(&data["obstacles"]);
+    assert!(obstacles.iter().any(|o| o == "Tisch"), "{obstacles:?}");
+    assert_eq!(data["object"]["name"], "Block");
+    assert!(
+        data["start"].is_array(),
+        "START is shown: {}",
+        data["start"]
+    );
+
+    let unopened = c.request(
+        "coplan/view",
+        json!({"textDocument": {"uri": "file:///tmp/not-open.coplan"}}),
+    );
+    assert!(unopened.get("error").is_some(), "{unopened}");
 }
 
 #[test]
