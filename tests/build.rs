@@ -123,6 +123,20 @@ fn planned_tasks_build_in_every_format_and_verify() {
     all_formats_verify(fixture(), &TASKS);
 }
 
+/// Piped, `coplanc build` draws no progress spinner: no carriage returns,
+/// escape sequences or spinner glyphs (braille) on stderr.
+#[test]
+fn a_piped_build_shows_no_spinner() {
+    for (task, o) in &fixture().results {
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !err.contains(['\r', '\u{1b}'])
+                && !err.contains(|c| ('\u{2800}'..='\u{28ff}').contains(&c)),
+            "{task}: a spinner on piped stderr: {err:?}"
+        );
+    }
+}
+
 /// PLATTE turns the plate through most of a turn (joint 6 of the holding
 /// arm planned in one of its end windows): the plot draws its joint 6 over
 /// more than 180°, inside the ±266° limits.

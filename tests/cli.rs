@@ -462,8 +462,20 @@ fn plan_json(
     ];
     args.extend_from_slice(extra);
     let out = coplanc(&args);
+    assert_no_spinner(&out);
     let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
     (out.status.code(), v)
+}
+
+/// A piped run draws no progress spinner: no carriage returns, escape
+/// sequences or spinner glyphs (braille) on stderr.
+fn assert_no_spinner(out: &Output) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !err.contains(['\r', '\u{1b}'])
+            && !err.contains(|c| ('\u{2800}'..='\u{28ff}').contains(&c)),
+        "a spinner on piped stderr: {err:?}"
+    );
 }
 
 /// `plan --json` reports the share of post-processing: its checks within

@@ -32,6 +32,9 @@
 //! 7. `emit`: the requested formats are emitted in memory; the front end
 //!    writes them as one transaction ([`crate::Io::write_all`]).
 //!
+//! The caller hears of each stage as it begins ([`Phase`], through
+//! [`RunControl`]), to show progress.
+//!
 //! `codes` holds the diagnostics of the build (`CP6xxx`, `CP7xxx`).
 //! Nothing here reads a clock into the output: the same inputs and seed give
 //! the same bytes.
@@ -45,6 +48,7 @@ mod object;
 mod path;
 mod planning;
 mod program;
+mod progress;
 mod result;
 mod set;
 mod smoothing;
@@ -69,6 +73,7 @@ pub use codes::{
 };
 pub use emit::emit;
 pub use program::cg_pose;
+pub use progress::{Phase, RunControl};
 pub use set::apply_set;
 pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
 pub use timing::{
@@ -189,6 +194,17 @@ pub fn build_source(
     options: &BuildOptions,
     cancel: &AtomicBool,
 ) -> Result<Built, BuildFailure> {
+    build_source_with(text, task_path, search, options, RunControl::quiet(cancel))
+}
+
+/// [`build_source`], reporting each [`Phase`] to `control.progress`.
+pub fn build_source_with(
+    text: &str,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+    options: &BuildOptions,
+    control: RunControl<'_>,
+) -> Result<Built, BuildFailure> {
     let fail = |text: &str, diagnostics: Vec<Diagnostic>| BuildFailure {
         text: text.to_string(),
         diagnostics,
@@ -216,7 +232,7 @@ pub fn build_source(
     };
     let anchor = crate::plan::anchor(ir).unwrap_or_else(|| analysis.task_span());
     let stem = output_stem(task_path, Some(ir));
-    build_task(&task, ir, &text, &stem, options, cancel, anchor).map_err(|d| fail(&text, d))
+    build_task(&task, ir, &text, &stem, options, control, anchor).map_err(|d| fail(&text, d))
 }
 
 /// Plans, scales and emits a prepared task.
@@ -226,11 +242,14 @@ pub fn build_task(
     text: &str,
     stem: &str,
     options: &BuildOptions,
-    cancel: &AtomicBool,
+    control: RunControl<'_>,
     anchor: Span,
 ) -> Result<Built, Vec<Diagnostic>> {
+    let progress = control.progress;
     timing::check_rate(options.rate_hz, anchor)?;
-    let planned = planning::plan(task, options, cancel, anchor)?;
+    progress(Phase::Planning);
+    let planned = planning::plan(task, options, control.cancel, anchor)?;
+    progress(Phase::SolvingJoints);
     let arms = planning::arms(task, anchor)?;
     let states = planned.states;
     let configs = smoothing::densify(
@@ -243,6 +262,7 @@ pub fn build_task(
     chain::refine_spline_onto_chain(task, &arms, states, &mut path);
     let rate_limits = limits::rate_limits(task, &arms, anchor)?;
     let (constraints, duration_span) = limits::real_time_constraints(ir, anchor)?;
+    progress(Phase::TimeScaling);
     let mut timed = timing::scale(timing::TimingInput {
         name: ir.name.clone().unwrap_or_else(|| stem.to_string()),
         limits: rate_limits,
@@ -260,6 +280,7 @@ pub fn build_task(
         .iter()
         .filter_map(|c| clearance::guard_layer_warning(c, anchor))
         .collect();
+    progress(Phase::Writing);
     let mut program = program::assemble(
         program::ProgramInput {
             task,

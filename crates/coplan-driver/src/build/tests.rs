@@ -103,3 +103,28 @@ fn a_time_scaling_grid_beyond_its_bound_is_refused() {
     let d = timing::check_grid(&problem, Span::empty(0)).unwrap_err();
     assert_eq!(d[0].code.code, "CP6006");
 }
+
+#[test]
+fn the_progress_callback_sees_the_phases_in_order() {
+    let seen = std::cell::RefCell::new(Vec::new());
+    let cancel = AtomicBool::new(false);
+    let control = RunControl {
+        cancel: &cancel,
+        progress: &|p| seen.borrow_mut().push(p),
+    };
+    let options = BuildOptions {
+        rate_hz: 50.0,
+        ..BuildOptions::default()
+    };
+    build_source_with(&stange(), None, &CellSearchPath::new(), &options, control)
+        .unwrap_or_else(|f| panic!("{:?}", f.diagnostics));
+    assert_eq!(
+        seen.into_inner(),
+        [
+            Phase::Planning,
+            Phase::SolvingJoints,
+            Phase::TimeScaling,
+            Phase::Writing
+        ]
+    );
+}

@@ -5,10 +5,11 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use coplan_driver::Io as _;
-use coplan_driver::build::{self, BuildOptions};
+use coplan_driver::build::{self, BuildOptions, RunControl};
 use coplan_driver::diagnostics::render::{self, Source};
 
 use crate::output::{Context, Status};
+use crate::progress::Spinner;
 
 /// `coplanc build`.
 #[derive(Debug, clap::Args)]
@@ -44,6 +45,9 @@ pub struct Args {
     /// result as JSON, for `tests/toppra_compare.py`.
     #[arg(long, value_name = "FILE")]
     export_scaling: Option<PathBuf>,
+    /// No progress spinner on stderr (it is drawn only on a terminal anyway).
+    #[arg(long, short = 'q')]
+    quiet: bool,
 }
 
 fn parse_set(s: &str) -> Result<(String, f64), String> {
@@ -60,7 +64,7 @@ fn parse_set(s: &str) -> Result<(String, f64), String> {
     Ok((name.trim().to_string(), v))
 }
 
-pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
+fn options_of(args: &Args) -> anyhow::Result<BuildOptions> {
     let mut formats = Vec::new();
     for f in &args.format {
         match build::Format::parse(f.trim()) {
@@ -77,7 +81,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         .map(|s| parse_set(s))
         .collect::<Result<Vec<_>, _>>()
         .map_err(anyhow::Error::msg)?;
-    let options = BuildOptions {
+    Ok(BuildOptions {
         seed: args.seed,
         rate_hz: args.rate,
         time_budget: Duration::from_millis(args.budget_ms),
@@ -86,18 +90,30 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         degrees: args.degrees,
         plot: args.plot,
         ..BuildOptions::default()
-    };
+    })
+}
+
+pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
+    let options = options_of(&args)?;
     let cancel = AtomicBool::new(false);
     let render_options = render::human::Options { color: ctx.color };
     let mut outputs: Vec<(PathBuf, String)> = Vec::new();
     let mut exports = Vec::new();
     let mut status = Status::Clean;
     let mut reports = Vec::new();
+    let spinner = Spinner::new(args.quiet);
     for file in &args.files {
         let text = ctx.io.read_text(file)?;
         let shown = file.display().to_string();
         let search = ctx.search(file)?;
-        match build::build_source(&text, Some(file), &search, &options, &cancel) {
+        spinner.phase(&shown, "checking");
+        let control = RunControl {
+            cancel: &cancel,
+            progress: &|p| spinner.phase(&shown, p.as_str()),
+        };
+        let outcome = build::build_source_with(&text, Some(file), &search, &options, control);
+        // The results go to stdout; the spinner stays out of their lines.
+        spinner.suspend(|| match outcome {
             Ok(built) => {
                 if !built.warnings.is_empty() {
                     let source = Source {
@@ -162,8 +178,9 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                 crate::outln!("{shown}: not built");
                 status = Status::Errors;
             }
-        }
+        });
     }
+    spinner.finish();
     if status != Status::Clean {
         crate::outln!("nothing written");
         return Ok(status);

@@ -4,6 +4,7 @@ use std::time::Duration;
 
 use coplan_driver::Io as _;
 use coplan_driver::bridge::{self, PlanningTask};
+use coplan_driver::build::Phase;
 use coplan_driver::diagnostics::Diagnostic;
 use coplan_driver::diagnostics::render::{self, Source};
 use coplan_driver::plan::{PlanOptions, PlanRun, PlannerSwitches, plan_task};
@@ -11,6 +12,7 @@ use coplan_driver::planner::{PlanResult, PlanStatus};
 use coplan_driver::world::Reason;
 
 use crate::output::{Context, Status};
+use crate::progress::Spinner;
 
 /// `coplanc plan`.
 #[derive(Debug, clap::Args)]
@@ -26,6 +28,9 @@ pub struct Args {
     /// Print one JSON object instead of the human-readable report.
     #[arg(long)]
     json: bool,
+    /// No progress spinner on stderr (it is drawn only on a terminal anyway).
+    #[arg(long, short = 'q')]
+    quiet: bool,
     #[command(flatten)]
     ablation: Ablation,
 }
@@ -138,10 +143,14 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         switches: args.ablation.switches(),
     };
     let cancel = AtomicBool::new(false);
+    let spinner = Spinner::new(args.quiet);
+    spinner.phase(&shown, Phase::Planning.as_str());
+    let planned = plan_task(&task, &options, &cancel);
+    spinner.finish();
     let PlanRun {
         result,
         diagnostics,
-    } = match plan_task(&task, &options, &cancel) {
+    } = match planned {
         Ok(r) => r,
         Err(e) => anyhow::bail!("the planner refuses the problem: {e}"),
     };
