@@ -137,6 +137,46 @@ fn a_piped_build_shows_no_spinner() {
     }
 }
 
+/// `--report` writes `report.html` next to STANGE's programs: the relation
+/// graph, the replay page with the program's data, the joint plots, the
+/// planning statistics, the verification and the thesis's figures.
+#[test]
+fn build_report_holds_graph_replay_statistics_and_verification() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = coplanc(&["build", "tasks/stange.coplan", "-o", out, "--report"]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    let page = read(dir.path(), "report.html");
+    assert!(stdout(&o).contains("report.html"), "{}", stdout(&o));
+    assert!(page.contains("closed chain 1: Welt"), "the graph SVG");
+    assert_eq!(page.matches("<svg").count(), 3, "the graph and two plots");
+    let start = page.find("srcdoc=\"").unwrap() + "srcdoc=\"".len();
+    let end = start + page[start..].find('"').unwrap();
+    let replay = page[start..end]
+        .replace("&quot;", "\"")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&");
+    let data = coplan_view::embedded_data(&replay).expect("the replay's data");
+    assert_eq!(data["kind"], "program");
+    assert_eq!(data["robots"][0]["name"], "Puma_1");
+    assert_eq!(data["object"]["name"], "Stange");
+    assert!(page.contains("<table id=\"statistics\">"));
+    assert!(page.contains("<td>validity_checks</td>"));
+    assert!(page.contains("<p class=\"ok\" id=\"verification\">ok: "));
+    assert!(page.contains("<td>6.8.1</td>"), "the thesis's figures");
+
+    let two = coplanc(&[
+        "build",
+        "tasks/stange.coplan",
+        "tasks/platte.coplan",
+        "-o",
+        out,
+        "--report",
+    ]);
+    assert_eq!(two.status.code(), Some(2), "--report takes one task");
+}
+
 /// PLATTE turns the plate through most of a turn (joint 6 of the holding
 /// arm planned in one of its end windows): the plot draws its joint 6 over
 /// more than 180°, inside the ±266° limits.

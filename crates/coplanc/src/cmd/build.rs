@@ -5,9 +5,10 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use coplan_driver::Io as _;
-use coplan_driver::build::{self, BuildOptions, RunControl};
+use coplan_driver::build::{self, BuildOptions, Built, RunControl};
 use coplan_driver::diagnostics::render::{self, Source};
 
+use super::report::{REPORT_NAME, report_page};
 use crate::output::{Context, Status};
 use crate::progress::Spinner;
 
@@ -45,6 +46,11 @@ pub struct Args {
     /// result as JSON, for `tests/toppra_compare.py`.
     #[arg(long, value_name = "FILE")]
     export_scaling: Option<PathBuf>,
+    /// Also write `report.html` next to the programs: the relation graph, the
+    /// 3D replay, the joint plots, the planning statistics, the verification
+    /// and the thesis's figures (one task file only).
+    #[arg(long)]
+    report: bool,
     /// No progress spinner on stderr (it is drawn only on a terminal anyway).
     #[arg(long, short = 'q')]
     quiet: bool,
@@ -93,8 +99,40 @@ fn options_of(args: &Args) -> anyhow::Result<BuildOptions> {
     })
 }
 
+/// The line `build` prints for a built task, naming the files written.
+fn summary_line(shown: &str, built: &Built, rate_hz: f64, names: &[String]) -> String {
+    let clearance = built
+        .program
+        .clearance
+        .as_ref()
+        .map_or_else(String::new, |c| {
+            format!(
+                ", clearance {:.2} mm (`{}`–`{}`, guard layer {:.2} mm)",
+                c.min_distance_m * 1000.0,
+                c.between[0],
+                c.between[1],
+                c.guard_layer_m * 1000.0
+            )
+        });
+    format!(
+        "{shown}: {} samples at {rate_hz} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}{clearance}; planned in {:.2} s\n  wrote {}",
+        built.program.trajectory.samples.len(),
+        built.duration_s,
+        built.fastest_duration_s,
+        built.path_configs,
+        built.kinematic_state,
+        built.planning_time_s,
+        names.join(", ")
+    )
+}
+
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let options = options_of(&args)?;
+    if args.report && args.files.len() != 1 {
+        anyhow::bail!(
+            "--report takes one task file (the report is `{REPORT_NAME}` next to its programs)"
+        );
+    }
     let cancel = AtomicBool::new(false);
     let render_options = render::human::Options { color: ctx.color };
     let mut outputs: Vec<(PathBuf, String)> = Vec::new();
@@ -112,6 +150,14 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             progress: &|p| spinner.phase(&shown, p.as_str()),
         };
         let outcome = build::build_source_with(&text, Some(file), &search, &options, control);
+        let report = match &outcome {
+            Ok(built) if args.report => {
+                spinner.phase(&shown, "report");
+                let stem = build::output_stem(Some(file), None);
+                Some(report_page(built, file, &search, &stem)?)
+            }
+            _ => None,
+        };
         // The results go to stdout; the spinner stays out of their lines.
         spinner.suspend(|| match outcome {
             Ok(built) => {
@@ -125,35 +171,17 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                         render::human::render_all(source, &built.warnings, render_options)
                     );
                 }
-                let clearance = built
-                    .program
-                    .clearance
-                    .as_ref()
-                    .map_or_else(String::new, |c| {
-                        format!(
-                            ", clearance {:.2} mm (`{}`–`{}`, guard layer {:.2} mm)",
-                            c.min_distance_m * 1000.0,
-                            c.between[0],
-                            c.between[1],
-                            c.guard_layer_m * 1000.0
-                        )
-                    });
-                let names: Vec<String> = built
+                let mut names: Vec<String> = built
                     .files
                     .iter()
                     .map(|f| args.out.join(&f.name).display().to_string())
                     .collect();
-                reports.push(format!(
-                    "{shown}: {} samples at {} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}{clearance}; planned in {:.2} s\n  wrote {}",
-                    built.program.trajectory.samples.len(),
-                    options.rate_hz,
-                    built.duration_s,
-                    built.fastest_duration_s,
-                    built.path_configs,
-                    built.kinematic_state,
-                    built.planning_time_s,
-                    names.join(", ")
-                ));
+                if let Some(page) = report {
+                    let path = args.out.join(REPORT_NAME);
+                    names.push(path.display().to_string());
+                    outputs.push((path, page));
+                }
+                reports.push(summary_line(&shown, &built, options.rate_hz, &names));
                 for f in built.files {
                     outputs.push((args.out.join(&f.name), f.contents));
                 }

@@ -10,5 +10,6 @@ pub mod graph;
 pub mod lsp;
 pub mod parse;
 pub mod plan;
+mod report;
 pub mod verify;
 pub mod view;
