@@ -254,6 +254,15 @@ pub struct ScalingOptions {
     /// Every interval between path samples is split into the same number of
     /// equal segments, so the grid contains every sample.
     pub min_grid_segments: usize,
+    /// Most samples the trajectory may have ([`sample_count`]); a longer
+    /// motion is refused before it is sampled. `None`: no bound.
+    #[serde(default)]
+    pub max_samples: Option<usize>,
+}
+
+/// Samples of a trajectory of `duration_s` at `rate_hz` (the ends included).
+pub fn sample_count(duration_s: f64, rate_hz: f64) -> f64 {
+    (duration_s * rate_hz).floor() + 2.0
 }
 
 impl Default for ScalingOptions {
@@ -261,6 +270,7 @@ impl Default for ScalingOptions {
         ScalingOptions {
             rate_hz: DEFAULT_RATE_HZ,
             min_grid_segments: DEFAULT_MIN_GRID_SEGMENTS,
+            max_samples: None,
         }
     }
 }
@@ -356,6 +366,18 @@ impl std::fmt::Display for Quantity {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum TimeScalingError {
+    /// The trajectory would have more samples than `ScalingOptions::max_samples`.
+    #[error("{duration_s:.3} s at {rate_hz} Hz would be {samples:.0} samples, more than {max}")]
+    TooManySamples {
+        /// The motion's duration (s).
+        duration_s: f64,
+        /// The controller rate (Hz).
+        rate_hz: f64,
+        /// The samples it would have.
+        samples: f64,
+        /// The bound.
+        max: usize,
+    },
     /// Fewer than two samples.
     #[error("the path has {count} samples; at least 2 are needed")]
     TooFewSamples {

@@ -644,6 +644,37 @@ fn limiting_of(
         })
 }
 
+/// The duration `DURATION` asks of a motion whose fastest is `fastest`, or
+/// the requested duration it cannot meet.
+fn duration_for(constraints: &TaskConstraints, fastest: f64) -> Result<f64, f64> {
+    let dur = constraints.duration;
+    if let Some(max) = dur.max_s {
+        if fastest > max * (1.0 + 1e-12) {
+            return Err(max);
+        }
+    }
+    Ok(match (dur.exact_s, dur.min_s) {
+        (Some(e), _) if fastest > e * (1.0 + 1e-12) => return Err(e),
+        (Some(e), _) => e,
+        (None, Some(m)) if m > fastest => m,
+        _ => fastest,
+    })
+}
+
+/// Refuses a motion of `duration_s` with more samples than `options.max_samples`.
+fn within_sample_bound(duration_s: f64, options: &ScalingOptions) -> Result<(), TimeScalingError> {
+    let samples = crate::sample_count(duration_s, options.rate_hz);
+    match options.max_samples {
+        Some(max) if samples > max as f64 => Err(TimeScalingError::TooManySamples {
+            duration_s,
+            rate_hz: options.rate_hz,
+            samples,
+            max,
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Scales a two-arm path: the fastest synchronous time law under the joint
 /// limits of both arms and the task's real-time constraints, stretched to
 /// meet `DURATION`, sampled at `options.rate_hz`.
@@ -684,6 +715,19 @@ pub fn scale(
         })
     });
     let mut cert = max_ratio(&model, limits, constraints, checks, &mut buf).max(1.0);
+    // Counted before the samples below are drawn; a DURATION the motion
+    // cannot meet is the error to report first.
+    if let Err(e) = within_sample_bound(topp_duration * cert, options) {
+        let fastest = topp_duration * cert;
+        return Err(match duration_for(constraints, fastest) {
+            Err(requested_s) => TimeScalingError::DurationTooShort {
+                requested_s,
+                fastest_s: fastest,
+                limiting: limiting_of(&model, limits, constraints, &law),
+            },
+            Ok(_) => e,
+        });
+    }
     // The samples themselves, at the final rate (a few refinements at most).
     let mut fastest = topp_duration * cert;
     for _ in 0..4 {
@@ -699,24 +743,13 @@ pub fn scale(
         fastest = topp_duration * cert;
     }
 
-    // DURATION.
-    let dur = constraints.duration;
-    let too_short = |requested_s: f64| TimeScalingError::DurationTooShort {
-        requested_s,
-        fastest_s: fastest,
-        limiting: limiting_of(&model, limits, constraints, &law),
-    };
-    if let Some(max) = dur.max_s {
-        if fastest > max * (1.0 + 1e-12) {
-            return Err(too_short(max));
+    let duration_s = duration_for(constraints, fastest).map_err(|requested_s| {
+        TimeScalingError::DurationTooShort {
+            requested_s,
+            fastest_s: fastest,
+            limiting: limiting_of(&model, limits, constraints, &law),
         }
-    }
-    let duration_s = match (dur.exact_s, dur.min_s) {
-        (Some(e), _) if fastest > e * (1.0 + 1e-12) => return Err(too_short(e)),
-        (Some(e), _) => e,
-        (None, Some(m)) if m > fastest => m,
-        _ => fastest,
-    };
+    })?;
     let duration_stretch = if fastest > 0.0 {
         duration_s / fastest
     } else {
@@ -764,6 +797,7 @@ pub fn scale(
         }
     }
 
+    within_sample_bound(duration_s, options)?;
     let samples = samples_of(&model, &law, stretch, duration_s, options.rate_hz);
     let time_law = TimeLaw {
         s: law.grid.clone(),

@@ -426,6 +426,49 @@ fn rate_and_sample_count() {
     assert_eq!(tr.samples.len(), 302);
     assert!((tr.samples[300].time_s - 3.0).abs() < 1e-12);
     assert_eq!(tr.samples[301].time_s, 3.005);
+    assert_eq!(coplan_time::sample_count(3.005, 100.0), 302.0);
+}
+
+#[test]
+fn a_motion_over_the_sample_bound_is_refused_before_it_is_sampled() {
+    let limits = [one_joint(1.0, 2.0), one_joint(1.0, 2.0)];
+    let path = straight_single_joint(2.0, 3);
+    let bounded = |max| ScalingOptions {
+        rate_hz: 100.0,
+        max_samples: Some(max),
+        ..Default::default()
+    };
+    let long = TaskConstraints {
+        duration: DurationConstraint {
+            exact_s: Some(3.005),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    // 302 samples: within a bound of 302, refused by one of 301.
+    assert_eq!(
+        scale(&path, &limits, &long, &bounded(302))
+            .unwrap()
+            .samples
+            .len(),
+        302
+    );
+    assert!(matches!(
+        scale(&path, &limits, &long, &bounded(301)),
+        Err(TimeScalingError::TooManySamples { max: 301, samples, .. }) if samples == 302.0
+    ));
+    // A DURATION the motion cannot meet is reported first, whatever the count.
+    let short = TaskConstraints {
+        duration: DurationConstraint {
+            max_s: Some(0.01),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    assert!(matches!(
+        scale(&path, &limits, &short, &bounded(2)),
+        Err(TimeScalingError::DurationTooShort { .. })
+    ));
 }
 
 #[test]

@@ -6,7 +6,7 @@ use coplan_codegen as cg;
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_time::{
     ArmLimits, FramePose, PathSample, ScalingOptions, ScalingProblem, TaskConstraints,
-    TimeScalingError, TimedTrajectory,
+    TimeScalingError, TimedTrajectory, sample_count,
 };
 use coplan_world::Pose;
 
@@ -29,9 +29,6 @@ pub const MIN_RATE_HZ: f64 = 1.0;
 /// Most grid segments of the time scaling: a coarser path is refused, and
 /// the grid is not refined beyond it.
 pub const MAX_GRID_SEGMENTS: usize = 2_000_000;
-/// The rate of the probe that times the motion before it is sampled: two
-/// samples whatever its duration.
-const PROBE_RATE_HZ: f64 = 1e-300;
 
 /// A rate below [`MIN_RATE_HZ`] (or not a number) as a diagnostic.
 pub(crate) fn check_rate(rate_hz: f64, anchor: Span) -> Result<(), Vec<Diagnostic>> {
@@ -95,7 +92,6 @@ pub(crate) fn scale(input: TimingInput<'_>) -> Result<Timed, Vec<Diagnostic>> {
     }
     let started = std::time::Instant::now();
     check_grid(&scaling, input.anchor)?;
-    probe_sample_count(&scaling, &input)?;
     let solved = solve_refining_grid(&mut scaling, path.len());
     let scaling_ms = started.elapsed().as_secs_f64() * 1000.0;
     let t = solved.map_err(|e| vec![scaling_failed(&e, &input)])?;
@@ -124,8 +120,41 @@ pub(crate) fn scale(input: TimingInput<'_>) -> Result<Timed, Vec<Diagnostic>> {
     })
 }
 
-/// A failed time scaling as a diagnostic, a `DURATION` that cannot be met at its place.
+/// A failed time scaling as a diagnostic: a program over [`MAX_SAMPLES`]
+/// samples as such, a `DURATION` that cannot be met at its place (with the
+/// samples the motion would need when they are over the bound).
 fn scaling_failed(e: &TimeScalingError, input: &TimingInput<'_>) -> Diagnostic {
+    let rate = input.rate_hz;
+    match *e {
+        TimeScalingError::TooManySamples {
+            duration_s,
+            samples,
+            ..
+        } => {
+            return Diagnostic::error(
+                TOO_MANY_SAMPLES.code,
+                input.anchor,
+                format!(
+                    "the program would have {samples:.0} samples ({duration_s:.3} s at {rate} Hz), more than the bound of {MAX_SAMPLES}"
+                ),
+            )
+            .with_help("relax the task's `SPEED`/`ACCELERATION` bounds or lower `--rate`");
+        }
+        TimeScalingError::DurationTooShort { fastest_s, .. }
+            if sample_count(fastest_s, rate) > MAX_SAMPLES as f64 =>
+        {
+            return scaling_failed_at(e, input).with_note(format!(
+                "{fastest_s:.3} s at {rate} Hz would be {:.0} samples; a build writes at most {MAX_SAMPLES}",
+                sample_count(fastest_s, rate)
+            ));
+        }
+        _ => {}
+    }
+    scaling_failed_at(e, input)
+}
+
+/// A failed time scaling as a diagnostic at the `DURATION` or the task.
+fn scaling_failed_at(e: &TimeScalingError, input: &TimingInput<'_>) -> Diagnostic {
     let span = match e {
         TimeScalingError::DurationTooShort { .. }
         | TimeScalingError::DurationBoundsContradict { .. } => {
@@ -138,11 +167,6 @@ fn scaling_failed(e: &TimeScalingError, input: &TimingInput<'_>) -> Diagnostic {
         span,
         format!("the path cannot be timed: {e}"),
     )
-}
-
-/// Controller samples of a motion of `duration_s` at `rate_hz`.
-fn sample_count(duration_s: f64, rate_hz: f64) -> f64 {
-    (duration_s * rate_hz).floor() + 2.0
 }
 
 /// Refuses a path whose coarsest time-scaling grid exceeds [`MAX_GRID_SEGMENTS`].
@@ -159,49 +183,6 @@ pub(crate) fn check_grid(scaling: &ScalingProblem, anchor: Span) -> Result<(), V
             scaling.path.len()
         ),
     )])
-}
-
-/// Times the motion with a probe of two samples and refuses it when the
-/// program at the build's rate would have more than [`MAX_SAMPLES`]
-/// samples: the scaling samples at the rate before it checks `DURATION`,
-/// so a motion of days is refused here rather than sampled for minutes.
-/// A probe that fails for another reason is the build's error, except a
-/// `DURATION` too short for a motion of bounded length, whose message the
-/// full scaling gives.
-fn probe_sample_count(
-    scaling: &ScalingProblem,
-    input: &TimingInput<'_>,
-) -> Result<(), Vec<Diagnostic>> {
-    let mut probe = scaling.clone();
-    probe.options.rate_hz = PROBE_RATE_HZ;
-    let rate = input.rate_hz;
-    let too_many = |duration_s: f64| sample_count(duration_s, rate) > MAX_SAMPLES as f64;
-    let count_note = |duration_s: f64| {
-        format!(
-            "{duration_s:.3} s at {rate} Hz would be {:.0} samples; a build writes at most {MAX_SAMPLES}",
-            sample_count(duration_s, rate)
-        )
-    };
-    match probe.solve() {
-        Ok(t) if too_many(t.duration_s) => Err(vec![
-            Diagnostic::error(
-                TOO_MANY_SAMPLES.code,
-                input.anchor,
-                format!(
-                    "the program would have {:.0} samples ({:.3} s at {rate} Hz), more than the bound of {MAX_SAMPLES}",
-                    sample_count(t.duration_s, rate),
-                    t.duration_s
-                ),
-            )
-            .with_help("relax the task's `SPEED`/`ACCELERATION` bounds or lower `--rate`"),
-        ]),
-        Ok(_) => Ok(()),
-        Err(TimeScalingError::DurationTooShort { fastest_s, .. }) if !too_many(fastest_s) => Ok(()),
-        Err(e @ TimeScalingError::DurationTooShort { fastest_s, .. }) => {
-            Err(vec![scaling_failed(&e, input).with_note(count_note(fastest_s))])
-        }
-        Err(e) => Err(vec![scaling_failed(&e, input)]),
-    }
 }
 
 /// The scaling problem of the joint path at the coarsest grid.
@@ -236,6 +217,7 @@ fn scaling_problem(input: &TimingInput<'_>) -> ScalingProblem {
             // Every sample interval split into at least GRID_PER_INTERVAL
             // segments: the collocation then needs (almost) no certification stretch.
             min_grid_segments: grid_segments(GRID_PER_INTERVAL, path.len()),
+            max_samples: Some(MAX_SAMPLES),
         },
     }
 }
