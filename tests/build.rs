@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
+mod support;
+use support::{coplanc, root, stdout};
+
 use coplan_driver::verify;
 
 /// The five planning tasks of thesis 6.8, built once for the tests below.
@@ -17,23 +20,6 @@ const TASKS: [&str; 5] = [
     "transport",
     "transport_aus_kiste",
 ];
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn coplanc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_coplanc"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("coplanc runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 /// Every task built once (all formats and plots), shared by the tests.
 struct Fixture {

@@ -2,30 +2,15 @@
 //! test takes one STANGE_TISCH build (at a low rate, so the checks are quick)
 //! and changes one thing a careless or hostile hand could change.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 use std::sync::OnceLock;
+
+mod support;
+use support::{coplanc, root, stdout};
 
 use serde_json::Value;
 
 const TASK: &str = "stange_tisch";
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn coplanc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_coplanc"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("coplanc runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 /// The task built once at 50 Hz into a directory kept for the test run.
 fn built() -> &'static Path {
