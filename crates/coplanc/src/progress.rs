@@ -16,8 +16,7 @@ pub struct Spinner {
 impl Spinner {
     /// A spinner on stderr, unless `quiet` or stderr is no terminal.
     pub fn new(quiet: bool) -> Spinner {
-        let shown = !quiet && std::io::stderr().is_terminal();
-        let bar = shown.then(|| {
+        let bar = shown(quiet, std::io::stderr().is_terminal()).then(|| {
             let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
             bar.set_style(
                 ProgressStyle::with_template("{spinner} {prefix} {msg} {elapsed}")
@@ -53,8 +52,28 @@ impl Spinner {
     }
 }
 
+/// Whether a spinner is drawn: on a terminal, unless `--quiet`.
+fn shown(quiet: bool, stderr_is_terminal: bool) -> bool {
+    !quiet && stderr_is_terminal
+}
+
 impl Drop for Spinner {
     fn drop(&mut self) {
         self.finish();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drawn_on_a_terminal_only_and_never_when_quiet() {
+        assert!(shown(false, true));
+        assert!(!shown(true, true));
+        assert!(!shown(false, false));
+        assert!(!shown(true, false));
+        // A spinner that is not shown has no bar and draws nothing.
+        assert!(Spinner::new(true).bar.is_none());
     }
 }
