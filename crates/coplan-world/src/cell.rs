@@ -14,6 +14,7 @@ mod load;
 mod raw;
 mod robot;
 mod shape;
+mod spans;
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -25,6 +26,7 @@ use crate::geometry::Solid;
 use crate::pose::Pose;
 
 pub(crate) use load::load_cell;
+pub use spans::{CellEntryKind, CellEntrySpan, cell_entry_spans};
 
 /// Guard layer used when a cell does not set `guard_layer_mm` (metres).
 pub const DEFAULT_GUARD_LAYER_M: f64 = 0.010;

@@ -31,8 +31,8 @@ mod search;
 mod two_arm;
 
 pub use cell::{
-    Cell, CellError, CellErrorKind, CellObject, CellRobot, DEFAULT_GUARD_LAYER_M, Obstacle,
-    WorkspaceBox,
+    Cell, CellEntryKind, CellEntrySpan, CellError, CellErrorKind, CellObject, CellRobot,
+    DEFAULT_GUARD_LAYER_M, Obstacle, WorkspaceBox, cell_entry_spans,
 };
 pub use chain::{PoseError, closed_chain_error, joint_vector, second_tcp_from_object};
 pub use cspace::{
@@ -51,7 +51,7 @@ pub use pose::{
 pub use scene::{
     BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,
 };
-pub use search::{CellIo, CellSearchPath, PROJECT_FILE, StdIo};
+pub use search::{CellIo, CellSearchPath, CellText, PROJECT_FILE, StdIo};
 pub use two_arm::{Reason, TwoArmScene, TwoArmScratch, Validity};
 
 pub use coplan_robot::{Arm, Elbow, JointKind, JointVector, KinematicState, Wrist};

@@ -235,29 +235,24 @@ impl CellSearchPath {
             });
         }
         let mut searched = Vec::new();
-        for (i, d) in self.dirs.iter().enumerate() {
-            for candidate in [
-                d.join(format!("{name}.toml")),
-                d.join("cells").join(format!("{name}.toml")),
-            ] {
-                let label = candidate.display().to_string();
-                searched.push(label.clone());
-                let text = self.io.read_in(d, &candidate).map_err(|e| CellError::Io {
-                    file: label.clone(),
-                    message: e.to_string(),
-                })?;
-                if let Some(text) = text {
-                    let cell_dir = candidate
-                        .parent()
-                        .map(Path::to_path_buf)
-                        .unwrap_or_default();
-                    let r = Resolver {
-                        path: self,
-                        cell_dir: Some(cell_dir),
-                        first_dir: i,
-                    };
-                    return load_cell(name, &label, &text, &r);
-                }
+        for (i, d, candidate) in self.candidates(name) {
+            let label = candidate.display().to_string();
+            searched.push(label.clone());
+            let text = self.io.read_in(d, &candidate).map_err(|e| CellError::Io {
+                file: label.clone(),
+                message: e.to_string(),
+            })?;
+            if let Some(text) = text {
+                let cell_dir = candidate
+                    .parent()
+                    .map(Path::to_path_buf)
+                    .unwrap_or_default();
+                let r = Resolver {
+                    path: self,
+                    cell_dir: Some(cell_dir),
+                    first_dir: i,
+                };
+                return load_cell(name, &label, &text, &r);
             }
         }
         if self.embedded {
@@ -276,6 +271,46 @@ impl CellSearchPath {
             name: name.to_owned(),
             searched,
         })
+    }
+
+    /// The files a cell named `name` is looked for in, in search order, with
+    /// the index of the directory each belongs to.
+    fn candidates<'s>(
+        &'s self,
+        name: &'s str,
+    ) -> impl Iterator<Item = (usize, &'s PathBuf, PathBuf)> + 's {
+        self.dirs.iter().enumerate().flat_map(move |(i, d)| {
+            [
+                d.join(format!("{name}.toml")),
+                d.join("cells").join(format!("{name}.toml")),
+            ]
+            .map(|c| (i, d, c))
+        })
+    }
+
+    /// The text of the cell an ENVIRONMENT names, from where
+    /// [`load`](Self::load) would read it (without checking it); `None`
+    /// when no file has that name or the name cannot name a cell.
+    pub fn locate(&self, name: &str) -> Option<CellText> {
+        if check_reference(name).is_err() || name.contains('/') || name.contains('\\') {
+            return None;
+        }
+        for (_, d, candidate) in self.candidates(name) {
+            if let Ok(Some(text)) = self.io.read_in(d, &candidate) {
+                return Some(CellText {
+                    path: Some(candidate),
+                    text,
+                });
+            }
+        }
+        let key = format!("cells/{name}.toml");
+        self.embedded
+            .then(|| embedded_file(&key))
+            .flatten()
+            .map(|text| CellText {
+                path: None,
+                text: text.to_owned(),
+            })
     }
 
     /// Loads a cell from text, resolving its robots on this search path
@@ -343,6 +378,15 @@ impl CellSearchPath {
     pub fn builtin_urdf(reference: &str) -> Option<&'static str> {
         embedded_file(&format!("{reference}/{reference}.urdf"))
     }
+}
+
+/// A cell file's text and where it lies ([`CellSearchPath::locate`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CellText {
+    /// The file; `None` for a cell shipped inside the library.
+    pub path: Option<PathBuf>,
+    /// Its text.
+    pub text: String,
 }
 
 fn embedded_file(rel: &str) -> Option<&'static str> {
