@@ -231,7 +231,7 @@ fn pose_text(p: Option<&PoseConstraint>) -> String {
     }
 }
 
-fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     let r = (x * 1000.0).round() / 1000.0;
     let r = if r == 0.0 { 0.0 } else { r };
     let s = format!("{r:.3}");

@@ -16,14 +16,22 @@
 //! come from the vocabulary table [`coplan_syntax::builtins`].
 
 mod actions;
+mod cell_file;
 mod complete;
 mod docs;
+mod goto;
 mod graph_view;
+mod highlight;
 mod hover;
+mod inlay;
+mod links;
 mod navigate;
 mod outline;
+mod selection;
+mod signature;
 mod symbols;
 mod tokens;
+mod workspace;
 
 use std::path::Path;
 
@@ -33,16 +41,27 @@ use coplan_world::CellSearchPath;
 use coplan_driver::Analysis;
 
 pub use actions::{CodeAction, CodeLens, LensCommand, code_actions, code_lenses};
+pub use cell_file::{CellFile, cell_file};
 pub use complete::{CompletionItem, CompletionKind, completions};
 pub use docs::{KeywordDoc, keyword_doc, selector_doc};
+pub use goto::{Target, goto_definition};
 pub use graph_view::{GraphView, graph_view};
+pub use highlight::{Highlight, HighlightKind, document_highlights};
 pub use hover::{Hover, hover};
+pub use inlay::{InlayHint, InlayKind, inlay_hints};
+pub use links::{DocumentLink, document_links};
 pub use navigate::{RenameError, definition, prepare_rename, references, rename};
 pub use outline::{
     DocumentSymbol, FoldKind, FoldingRange, SymbolKind, document_symbols, folding_ranges,
 };
+pub use selection::selection_ranges;
+pub use signature::{Parameter, SignatureHelp, signature_help};
 pub use symbols::{NameKind, Occurrence};
 pub use tokens::{SemanticToken, TokenKind, TokenModifier, semantic_tokens};
+pub use workspace::{
+    SymbolFile, WorkspaceLimits, WorkspaceSymbol, document_workspace_symbols, matches_query,
+    workspace_symbols,
+};
 
 /// The stack for a thread that analyses documents or answers requests on
 /// them. Every tree walk is bounded by the parser's nesting limit
@@ -69,6 +88,8 @@ pub struct Document {
     analysis: Analysis,
     index: symbols::Index,
     tokens: Vec<tokens::Lexeme>,
+    /// The cell search path the ENVIRONMENT was looked up in.
+    search: CellSearchPath,
 }
 
 impl Document {
@@ -87,6 +108,7 @@ impl Document {
             analysis,
             index,
             tokens,
+            search: cell_file::task_search_path(path, search),
         }
     }
 
@@ -139,5 +161,7 @@ pub fn format(doc: &Document) -> Result<Vec<TextEdit>, coplan_syntax::format::Fo
     }])
 }
 
+#[cfg(test)]
+mod navigation_tests;
 #[cfg(test)]
 mod tests;

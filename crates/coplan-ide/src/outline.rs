@@ -57,7 +57,11 @@ fn leaf(
 /// The outline: the sections with their frames, edges, relations and
 /// termination conditions.
 pub fn document_symbols(doc: &Document) -> Vec<DocumentSymbol> {
-    let task = &doc.analysis.parse.ast;
+    task_symbols(&doc.analysis.parse.ast)
+}
+
+/// The outline of a parsed task (also of files that are not open).
+pub(crate) fn task_symbols(task: &coplan_syntax::ast::Task) -> Vec<DocumentSymbol> {
     let mut out = Vec::new();
     if let Some(n) = &task.name {
         out.push(leaf(

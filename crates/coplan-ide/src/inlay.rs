@@ -1,0 +1,167 @@
+//! Inlay hints: the unit a bare number of a pose is read in (`mm` for
+//! TX TY TZ, `°` for RX RY RZ, LANGUAGE.md §2.2), the transform of each
+//! relation that is not FIXED at t = 0 and t = 1 where the task gives it
+//! (from the checked IR), and the kinematic state the last plan chose at
+//! START, after the START pose of the object's relation.
+
+use coplan_diagnostics::Span;
+use coplan_sema::ir::{Plannability, PoseConstraint, RelationConstraints};
+use coplan_syntax::ast::{Constraint, ConstraintKind, Expr, ExprKind, Pose, UnaryOp};
+
+use super::Document;
+
+/// What a hint shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InlayKind {
+    /// The unit a bare number is read in.
+    Unit,
+    /// A relation's transform at t = 0 and t = 1.
+    Transform,
+    /// The kinematic state of the last plan at START.
+    KinematicState,
+}
+
+/// One hint, shown at a byte offset.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InlayHint {
+    /// Where (after the text it is about).
+    pub offset: usize,
+    /// The text.
+    pub label: String,
+    /// What it shows.
+    pub kind: InlayKind,
+}
+
+/// The hints whose offset lies in `range`. `plan_start` is the kinematic
+/// state of the last plan at START (`Puma_1: right/up/noflip, …`), when the
+/// document's newest version was planned.
+pub fn inlay_hints(doc: &Document, range: Span, plan_start: Option<&str>) -> Vec<InlayHint> {
+    let mut out = Vec::new();
+    if let Some(rels) = &doc.analysis.parse.ast.relations {
+        for r in &rels.items {
+            if let Some(body) = &r.body {
+                units_in_constraint(body, &mut out);
+            }
+        }
+    }
+    transforms(doc, &mut out);
+    if let Some(state) = plan_start {
+        out.extend(start_state(doc, state));
+    }
+    out.retain(|h| range.start <= h.offset && h.offset <= range.end);
+    out.sort_by_key(|h| h.offset);
+    out
+}
+
+fn units_in_constraint(c: &Constraint, out: &mut Vec<InlayHint>) {
+    match &c.kind {
+        ConstraintKind::And(cs) | ConstraintKind::Or(cs) => {
+            for c in cs {
+                units_in_constraint(c, out);
+            }
+        }
+        ConstraintKind::Not(c) | ConstraintKind::Paren(c) => units_in_constraint(c, out),
+        ConstraintKind::Fixed(p) | ConstraintKind::Start(p) | ConstraintKind::Goal(p) => {
+            units_in_pose(p, out)
+        }
+        ConstraintKind::Interpolated(i) => {
+            for p in &i.poses {
+                units_in_pose(p, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+fn units_in_pose(p: &Pose, out: &mut Vec<InlayHint>) {
+    for (i, e) in p.elements.iter().enumerate().take(6) {
+        if is_bare_number(e) {
+            out.push(InlayHint {
+                offset: e.span.end,
+                label: if i < 3 { "mm" } else { "°" }.into(),
+                kind: InlayKind::Unit,
+            });
+        }
+    }
+}
+
+fn is_bare_number(e: &Expr) -> bool {
+    match &e.kind {
+        ExprKind::Number { unit, .. } => unit.is_none(),
+        ExprKind::Unary { op, operand } => {
+            matches!(op, UnaryOp::Neg | UnaryOp::Plus) && is_bare_number(operand)
+        }
+        _ => false,
+    }
+}
+
+/// `t = 0: (…) · t = 1: (…)` after the name of each described relation that
+/// moves (not FIXED) and whose pose at t = 0 or t = 1 is a constant.
+fn transforms(doc: &Document, out: &mut Vec<InlayHint>) {
+    let (Some(ir), Some(rels)) = (&doc.analysis.ir, &doc.analysis.parse.ast.relations) else {
+        return;
+    };
+    for entry in &rels.items {
+        let Some(r) = ir.relation_id(&entry.name.text).map(|id| &ir.relations[id]) else {
+            continue;
+        };
+        if let Some(label) = transform_label(&r.constraints) {
+            out.push(InlayHint {
+                offset: entry.name.span.end,
+                label,
+                kind: InlayKind::Transform,
+            });
+        }
+    }
+}
+
+fn transform_label(c: &RelationConstraints) -> Option<String> {
+    if c.fixed.is_some() {
+        return None;
+    }
+    let (t0, t1) = match &c.interpolation {
+        Some(i) => (i.poses.first(), i.poses.last()),
+        None => (c.start.as_ref(), c.goal.as_ref()),
+    };
+    let (a, b) = (pose_mm_deg(t0), pose_mm_deg(t1));
+    if a.is_none() && b.is_none() {
+        return None;
+    }
+    let known = |p: Option<String>| p.unwrap_or_else(|| "?".into());
+    Some(format!("t = 0: {} · t = 1: {}", known(a), known(b)))
+}
+
+fn pose_mm_deg(p: Option<&PoseConstraint>) -> Option<String> {
+    let d = p?.dofs_si?;
+    let deg = 180.0 / std::f64::consts::PI;
+    let scaled = [
+        d[0] * 1e3,
+        d[1] * 1e3,
+        d[2] * 1e3,
+        d[3] * deg,
+        d[4] * deg,
+        d[5] * deg,
+    ];
+    let parts: Vec<String> = scaled.iter().map(|x| super::hover::number(*x)).collect();
+    Some(format!("({})", parts.join(", ")))
+}
+
+/// The planned kinematic state after the START pose (or the first
+/// interpolation pose) of the object's relation to the world.
+fn start_state(doc: &Document, state: &str) -> Option<InlayHint> {
+    let ir = doc.analysis.ir.as_ref()?;
+    let Plannability::Plannable(spec) = &ir.plannability else {
+        return None;
+    };
+    let r = ir.relations.get(spec.object_relation)?;
+    let c = &r.constraints;
+    let pose = c
+        .start
+        .as_ref()
+        .or_else(|| c.interpolation.as_ref().and_then(|i| i.poses.first()))?;
+    Some(InlayHint {
+        offset: pose.span.end,
+        label: format!("planned START: {state}"),
+        kind: InlayKind::KinematicState,
+    })
+}
