@@ -205,6 +205,18 @@ pub fn completion_kind(kind: ide::CompletionKind) -> lsp::CompletionItemKind {
     }
 }
 
+/// The LSP kind of an outline or workspace symbol.
+pub fn symbol_kind(kind: ide::SymbolKind) -> lsp::SymbolKind {
+    use ide::SymbolKind as K;
+    match kind {
+        K::Section => lsp::SymbolKind::NAMESPACE,
+        K::Frame => lsp::SymbolKind::CLASS,
+        K::Relation => lsp::SymbolKind::INTERFACE,
+        K::Termination => lsp::SymbolKind::EVENT,
+        K::Module => lsp::SymbolKind::MODULE,
+    }
+}
+
 /// An outline entry.
 #[allow(deprecated)] // `DocumentSymbol::deprecated` must be filled in.
 pub fn document_symbol(
@@ -212,7 +224,6 @@ pub fn document_symbol(
     enc: Encoding,
     s: &ide::DocumentSymbol,
 ) -> lsp::DocumentSymbol {
-    use ide::SymbolKind as K;
     lsp::DocumentSymbol {
         name: if s.name.is_empty() {
             "?".into()
@@ -220,13 +231,7 @@ pub fn document_symbol(
             s.name.clone()
         },
         detail: s.detail.clone(),
-        kind: match s.kind {
-            K::Section => lsp::SymbolKind::NAMESPACE,
-            K::Frame => lsp::SymbolKind::CLASS,
-            K::Relation => lsp::SymbolKind::INTERFACE,
-            K::Termination => lsp::SymbolKind::EVENT,
-            K::Module => lsp::SymbolKind::MODULE,
-        },
+        kind: symbol_kind(s.kind),
         tags: None,
         deprecated: None,
         range: range(doc, enc, s.span),

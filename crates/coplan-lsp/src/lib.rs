@@ -25,6 +25,8 @@ mod convert;
 mod documents;
 mod frames;
 mod framing;
+mod graph;
+mod methods;
 mod planning;
 mod view;
 
@@ -35,7 +37,6 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use coplan_driver::world::CellSearchPath;
 use coplan_ide::{self as ide, Document};
-use serde::{Deserialize, Serialize};
 use tower_lsp::jsonrpc::{Error, ErrorCode, Result};
 use tower_lsp::lsp_types as lsp;
 use tower_lsp::{Client, LanguageServer, LspService, Server};
@@ -44,36 +45,8 @@ use documents::DocState;
 
 pub use config::Config;
 use convert::Encoding;
+pub use graph::{GRAPH_METHOD, GraphParams, GraphResult};
 pub use view::{VIEW_METHOD, ViewParams, ViewResult};
-
-/// The custom request `coplan/graph`.
-pub const GRAPH_METHOD: &str = "coplan/graph";
-
-/// Parameters of `coplan/graph`.
-#[derive(Debug, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct GraphParams {
-    /// The document.
-    pub text_document: lsp::TextDocumentIdentifier,
-}
-
-/// The result of `coplan/graph`: the forms of `coplanc graph` with the cycles.
-#[derive(Debug, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct GraphResult {
-    /// The task's name.
-    pub task: String,
-    /// Graphviz DOT.
-    pub dot: String,
-    /// SVG.
-    pub svg: String,
-    /// Nodes, edges and closed chains (the JSON of `coplanc graph --format json`).
-    pub json: serde_json::Value,
-    /// The closed chains as `A → B → … → A`.
-    pub cycles: Vec<String>,
-    /// The document version the graph is of.
-    pub version: i32,
-}
 
 #[derive(Debug, Default)]
 struct State {
@@ -92,6 +65,8 @@ struct State {
     /// A ranged change was logged already (once per session).
     ranged_change_logged: AtomicBool,
     next_token: AtomicU64,
+    /// The workspace folders of `initialize`, searched by `workspace/symbol`.
+    workspace_roots: Mutex<Vec<PathBuf>>,
 }
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -300,26 +275,6 @@ impl Backend {
     async fn invalid_request(&self) -> Result<()> {
         Err(Error::invalid_request())
     }
-
-    /// `coplan/graph`.
-    pub async fn graph(&self, params: GraphParams) -> Result<GraphResult> {
-        let uri = params.text_document.uri;
-        let doc = self.document(&uri).await.ok_or_else(|| not_open(&uri))?;
-        let version = lock(&self.state.docs).get(&uri).map_or(0, |d| d.version);
-        let view = ide::graph_view(&doc).ok_or_else(|| Error {
-            code: ErrorCode::InvalidParams,
-            message: "the document has syntax errors: no graph".into(),
-            data: None,
-        })?;
-        Ok(GraphResult {
-            task: view.task,
-            dot: view.dot,
-            svg: view.svg,
-            json: serde_json::from_str(&view.json).unwrap_or(serde_json::Value::Null),
-            cycles: view.cycles,
-            version,
-        })
-    }
 }
 
 /// The same cell search path as the CLI: `coplan.toml` files from the
@@ -414,6 +369,15 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         experimental: Some(
             serde_json::json!({ "coplanGraph": GRAPH_METHOD, "coplanView": VIEW_METHOD }),
         ),
+        document_link_provider: Some(lsp::DocumentLinkOptions {
+            resolve_provider: Some(false),
+            work_done_progress_options: Default::default(),
+        }),
+        workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
+        document_highlight_provider: Some(lsp::OneOf::Left(true)),
+        signature_help_provider: Some(methods::signature_help_options()),
+        inlay_hint_provider: Some(lsp::OneOf::Left(true)),
+        selection_range_provider: Some(lsp::SelectionRangeProviderCapability::Simple(true)),
         ..Default::default()
     }
 }
@@ -467,6 +431,7 @@ impl LanguageServer for Backend {
         if let Some(options) = &params.initialization_options {
             lock(&self.state.config).update(options);
         }
+        *lock(&self.state.workspace_roots) = methods::symbols::workspace_roots(&params);
         Ok(lsp::InitializeResult {
             capabilities: capabilities(encoding),
             server_info: Some(lsp::ServerInfo {
@@ -593,19 +558,46 @@ impl LanguageServer for Backend {
         &self,
         params: lsp::GotoDefinitionParams,
     ) -> Result<Option<lsp::GotoDefinitionResponse>> {
-        let p = params.text_document_position_params;
-        let uri = p.text_document.uri;
-        let Some(doc) = self.document(&uri).await else {
-            return Ok(None);
-        };
-        let enc = self.encoding();
-        let offset = convert::offset(&doc, enc, p.position);
-        Ok(ide::definition(&doc, offset).map(|span| {
-            lsp::GotoDefinitionResponse::Scalar(lsp::Location::new(
-                uri.clone(),
-                convert::range(&doc, enc, span),
-            ))
-        }))
+        self.definition(params).await
+    }
+
+    async fn document_link(
+        &self,
+        p: lsp::DocumentLinkParams,
+    ) -> Result<Option<Vec<lsp::DocumentLink>>> {
+        self.links(p).await
+    }
+
+    async fn symbol(
+        &self,
+        p: lsp::WorkspaceSymbolParams,
+    ) -> Result<Option<Vec<lsp::SymbolInformation>>> {
+        self.workspace_symbols(p).await
+    }
+
+    async fn document_highlight(
+        &self,
+        p: lsp::DocumentHighlightParams,
+    ) -> Result<Option<Vec<lsp::DocumentHighlight>>> {
+        self.highlights(p).await
+    }
+
+    async fn signature_help(
+        &self,
+        p: lsp::SignatureHelpParams,
+    ) -> Result<Option<lsp::SignatureHelp>> {
+        self.signature(p).await
+    }
+
+    async fn inlay_hint(&self, p: lsp::InlayHintParams) -> Result<Option<Vec<lsp::InlayHint>>> {
+        self.inlays(p).await
+    }
+
+    async fn selection_range(
+        &self,
+        p: lsp::SelectionRangeParams,
+    ) -> Result<Option<Vec<lsp::SelectionRange>>> {
+        self.selections(p).await
     }
 
     async fn references(&self, params: lsp::ReferenceParams) -> Result<Option<Vec<lsp::Location>>> {

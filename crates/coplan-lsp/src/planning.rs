@@ -43,6 +43,8 @@ pub struct PlanRecord {
     /// True: a path was found; false: the planner failed; `None`: the task
     /// was not planned (errors, outside the planner's class) or cancelled.
     pub ok: Option<bool>,
+    /// The kinematic state a found path starts in (for inlay hints).
+    pub start_state: Option<String>,
 }
 
 /// The params of `coplan/planStatus`, and the result of the commands
@@ -74,6 +76,10 @@ impl PlanRecord {
             ok: match outcome {
                 PlanOutcome::Planned(_) => Some(true),
                 PlanOutcome::Failed { .. } => Some(false),
+                _ => None,
+            },
+            start_state: match outcome {
+                PlanOutcome::Planned(r) => r.kinematic_states.first().cloned(),
                 _ => None,
             },
         }
