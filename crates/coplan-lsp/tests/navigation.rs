@@ -196,6 +196,16 @@ fn workspace_symbols_cover_the_folder_and_the_open_documents() {
     assert_eq!(found[0]["containerName"], "Transport");
     assert_eq!(found[0]["kind"], 11, "interface: a relation");
 
+    // The file of the open document is not read: its old relation is gone.
+    let found = c.call("workspace/symbol", json!({"query": "Transport"}));
+    let names: Vec<&str> = found
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["Transport", "Transport_neu"], "{found}");
+
     let found = c.call("workspace/symbol", json!({"query": "Griff"}));
     let f = found.as_array().unwrap();
     assert_eq!(f.len(), 1, "{found}");

@@ -34,12 +34,12 @@ fn position_in(text: &str, index: &LineIndex, enc: Encoding, offset: usize) -> l
     lsp::Position::new(lc.line as u32, character as u32)
 }
 
-/// The LSP range of `span` in a text other than an open document's.
-fn range_in(text: &str, enc: Encoding, span: Span) -> lsp::Range {
-    let index = LineIndex::new(text);
+/// The LSP range of `span` in a text (indexed by `index`) other than an
+/// open document's.
+fn range_in(text: &str, index: &LineIndex, enc: Encoding, span: Span) -> lsp::Range {
     lsp::Range::new(
-        position_in(text, &index, enc, span.start),
-        position_in(text, &index, enc, span.end),
+        position_in(text, index, enc, span.start),
+        position_in(text, index, enc, span.end),
     )
 }
 
@@ -72,7 +72,7 @@ fn shipped_copy(cell: &CellFile) -> Option<PathBuf> {
 fn cell_location(cell: &CellFile, enc: Encoding, span: Span) -> Option<lsp::Location> {
     Some(lsp::Location::new(
         cell_uri(cell)?,
-        range_in(&cell.text, enc, span),
+        range_in(&cell.text, &LineIndex::new(&cell.text), enc, span),
     ))
 }
 

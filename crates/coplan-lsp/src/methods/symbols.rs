@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use coplan_driver::diagnostics::LineIndex;
 use coplan_ide::{self as ide, WorkspaceLimits};
 use tower_lsp::lsp_types as lsp;
 
@@ -84,8 +85,9 @@ impl Backend {
             let Ok(uri) = lsp::Url::from_file_path(absolute(&f.path)) else {
                 continue;
             };
+            let index = LineIndex::new(&f.text);
             for s in f.symbols {
-                let range = range_in(&f.text, enc, s.span);
+                let range = range_in(&f.text, &index, enc, s.span);
                 out.push(information(s, uri.clone(), range));
             }
         }
