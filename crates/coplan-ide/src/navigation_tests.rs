@@ -189,6 +189,35 @@ fn inlay_hints_show_units_transforms_and_the_planned_state() {
 }
 
 #[test]
+fn inlay_hints_show_the_units_of_bare_numbers_outside_poses() {
+    let labels = |text: &str, needle: &str| -> Vec<String> {
+        let d = doc(text);
+        let o = at(text, needle, 0) + needle.len();
+        inlay_hints(&d, Span::new(0, text.len()), None)
+            .into_iter()
+            .filter(|h| h.offset == o && h.kind == InlayKind::Unit)
+            .map(|h| h.label)
+            .collect()
+    };
+    let text = task("transport");
+    assert_eq!(labels(&text, "TZ = 1027"), ["mm"]);
+    assert_eq!(labels(&text, "RX = 0"), ["°"]);
+    let text = task("stab_tischkante");
+    assert_eq!(labels(&text, "TZ(t) = -10"), ["mm"]);
+    assert!(
+        labels(&text, "FORCE(TZ) = 2").is_empty(),
+        "the unit is written"
+    );
+    assert!(
+        labels(&text, "SPEED(TX) = 0").is_empty(),
+        "the unit is written"
+    );
+    let text = task("transport").replace("RY = 0", "RY = 0 AND SPEED(TZ) < 5 AND DURATION < 30");
+    assert_eq!(labels(&text, "SPEED(TZ) < 5"), ["mm/s"]);
+    assert_eq!(labels(&text, "DURATION < 30"), ["s"]);
+}
+
+#[test]
 fn selection_grows_from_the_token_to_the_file() {
     let text = task("transport");
     let d = doc(&text);

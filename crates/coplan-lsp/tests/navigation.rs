@@ -362,6 +362,14 @@ fn inlay_hints_show_units_transforms_and_the_planned_start_state() {
             .any(|h| h["label"].as_str().unwrap().starts_with("planned"))
     );
 
+    // A bare number compared with a selector: the selector's unit.
+    let transport = task("transport");
+    let t_uri = task_uri("transport");
+    c.open(&t_uri, 1, &transport);
+    let t_hints = hints(&mut c, &t_uri, whole);
+    assert_eq!(labels_at(&t_hints, end_of(&transport, "TZ = 1027")), ["mm"]);
+    assert_eq!(labels_at(&t_hints, end_of(&transport, "RX = 0")), ["°"]);
+
     // After a plan: the kinematic state it chose at START.
     let planned = c.call(
         "workspace/executeCommand",
