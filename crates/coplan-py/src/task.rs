@@ -5,7 +5,9 @@
 //! pose DOF no value constraint fixes, in the order `TX TY TZ RX RY RZ`, in
 //! metres and radians, then the formal time `t` unless the problem is
 //! time-independent); the other coordinates are START's. `k` indexes
-//! [`Task::kinematic_states`], the planner's states.
+//! [`Task::kinematic_states`], the planner's states. A task may be called
+//! from OMPL's threads (PRM grows its roadmap in one): the interpreter's lock
+//! serialises the calls.
 
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -43,7 +45,7 @@ self_cell::self_cell!(
 );
 
 /// A coplan task as a planning problem: load it with `Task.load(path)`.
-#[pyclass(unsendable, module = "coplan")]
+#[pyclass(module = "coplan")]
 #[derive(Debug)]
 pub struct Task {
     loaded: Loaded,
