@@ -33,7 +33,10 @@ fi
 key=$(git ls-files -z -co --exclude-standard -- crates tree-sitter-coplan robots Cargo.lock |
   xargs -0 sha256sum | sha256sum | cut -c1-16)
 wheels="$cache/py-wheels"
-wheel=$(find "$wheels/$key" -name 'coplan-*.whl' 2>/dev/null | head -n 1)
+wheel=
+if [ -d "$wheels/$key" ]; then
+  wheel=$(find "$wheels/$key" -name 'coplan-*.whl' | head -n 1)
+fi
 if [ -z "$wheel" ]; then
   say "building the module (sources $key)"
   rm -rf "$wheels/$key.tmp"
