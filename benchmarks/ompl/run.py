@@ -27,7 +27,8 @@ How each task is posed in OMPL (decision record docs/decisions/0011-ompl-on-copl
 Per task and planner it prints the solved runs, the median validity checks,
 guard-layer checks, wall-clock time and path length (coplan's
 `path_length_m`: the metric length of the returned path) over the solved
-runs, and the ratio of OMPL's best median validity checks to coplan's.
+runs, the validity checks of all runs per solved run, and that figure's
+ratio to coplan's.
 """
 
 from __future__ import annotations
