@@ -133,34 +133,17 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         self.displacement(a, b, state) < self.opts.local.d_schutz_m
     }
 
-    /// Thesis 6.6.2: scale the step `from → to` by `f = k · d_schutz / d_max`
-    /// until `d_max < d_schutz` (usually 2–3 iterations). `None` when the
-    /// step degenerates.
+    /// Thesis 6.6.2: the step `from → to` scaled by the guard layer's step
+    /// rule ([`crate::StepRule::scale`]); `None` when the step degenerates.
     pub fn scale_to_guard(
         &mut self,
         from: &Config,
         to: &Config,
         state: KinematicStateIndex,
     ) -> Option<Config> {
-        let mut lambda = 1.0;
-        let mut q = *to;
-        for _ in 0..24 {
-            let d = self.displacement(from, &q, state);
-            if d < self.opts.local.d_schutz_m {
-                return Some(q);
-            }
-            let f = if d.is_finite() {
-                self.opts.local.step_scale_k * self.opts.local.d_schutz_m / d
-            } else {
-                0.5
-            };
-            lambda *= f.min(0.95);
-            if lambda < 1e-9 {
-                return None;
-            }
-            q = from.lerp(to, lambda);
-        }
-        None
+        let rule = self.opts.local.step_rule();
+        rule.scale(from, to, |q| self.displacement(from, q, state))
+            .map(|(q, _)| q)
     }
 
     /// [`Ctx::repulsion`] at `q` and its partial derivatives with respect to

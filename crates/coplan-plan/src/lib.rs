@@ -14,7 +14,7 @@
 //! |---|---|---|
 //! | 6.1.1, 6.3 (2b) | configuration = object pose (free DOF) × formal time × composite kinematic state | [`space`]: [`Config`], [`StateSpace`], [`KinematicStateIndex`] |
 //! | 6.4 | goal spaces of any dimension, distance, projection | [`goal`]: [`GoalSpace`] |
-//! | 6.6.1 | stepwise construction under the guard layer, S1/S2, `d_max < d_schutz`, step scaling `k ≈ 0.9` | [`MotionValidator`], `ctx::scale_to_guard` |
+//! | 6.6.1 | stepwise construction under the guard layer, S1/S2, `d_max < d_schutz`, step scaling `k ≈ 0.9` | [`MotionValidator`], [`StepRule`] |
 //! | 6.6.2, App. D | sliding along obstacles, translational `x = √(2dh − h²)` and rotational (SO(3)) | [`local`] (`slide`, [`local::gamma_bound`], [`local::gamma_goal`]) |
 //! | 6.6.3 | potential: attraction to the goal space + joint-limit repulsion `Σ 1/((og − J)(J − ug))` | [`JointLimits`], `ctx::potential` |
 //! | 6.6.4 | adaptive weighting `AG` (`u ≈ 0.6`, `o ≈ 0.9`, `n ≈ 2`) | [`local`], [`Weighting`] |
@@ -144,6 +144,7 @@
 mod ctx;
 pub mod global;
 pub mod goal;
+mod guard;
 pub mod local;
 pub mod options;
 pub mod result;
@@ -154,6 +155,7 @@ pub mod world;
 
 pub use global::{local_plan, plan};
 pub use goal::GoalSpace;
+pub use guard::StepRule;
 pub use local::{LocalOutcome, LocalPath, TimeDirection};
 pub use options::{
     GlobalOptions, GoalMode, LocalOptions, MAX_SPLIT_DEPTH, PlannerOptions, RangePotential,

@@ -202,6 +202,14 @@ impl Default for LocalOptions {
 }
 
 impl LocalOptions {
+    /// The guard layer and step factor as the step rule the planner walks by.
+    pub fn step_rule(&self) -> crate::StepRule {
+        crate::StepRule {
+            d_schutz_m: self.d_schutz_m,
+            step_scale_k: self.step_scale_k,
+        }
+    }
+
     /// Checks the documented ranges.
     pub fn validate(&self) -> Result<(), ProblemError> {
         positive("d_schutz_m", self.d_schutz_m)?;

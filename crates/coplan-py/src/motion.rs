@@ -1,16 +1,16 @@
 //! The planner's motion check, for callers outside the planner: a straight
 //! motion is walked in the steps the planner takes under the guard layer.
 //!
-//! Each step is scaled as `coplan-plan`'s `ctx::scale_to_guard` scales a
-//! step (thesis 6.6.2): from the last valid configuration towards the end,
-//! by `f = k · d_schutz / d_max` (at most 0.95) until the world's step
-//! measure `d_max` (every point of the object and both arms) is below the
-//! guard layer `d_schutz`; the step's end must then be valid. A motion whose
+//! Each step is scaled by the planner's own step rule
+//! (`coplan_plan::StepRule`, thesis 6.6.2) from the last valid configuration
+//! towards the end, until the world's step measure `d_max` (every point of
+//! the object and both arms) is below the guard layer `d_schutz`; the step's
+//! end must then be valid. A motion whose
 //! ends are valid and whose steps all stay under the guard layer is free:
 //! no point moves more than the layer the collision check inflates by.
 
 use coplan_driver::planner::{
-    Config, KinematicStateIndex, MotionValidator, StateSpace, ValidityChecker,
+    Config, KinematicStateIndex, MotionValidator, StateSpace, StepRule, ValidityChecker,
 };
 use coplan_driver::world::TwoArmWorld;
 
@@ -22,18 +22,6 @@ pub struct Counts {
     /// Guard-layer checks (step measures `d_max`).
     pub motion: u64,
 }
-
-/// The guard layer and the planner's step factor `k`.
-#[derive(Debug, Clone, Copy)]
-pub struct StepRule {
-    /// `d_schutz`, metres.
-    pub d_schutz_m: f64,
-    /// The step scaling factor `k` (`LocalOptions::step_scale_k`).
-    pub step_scale_k: f64,
-}
-
-/// The planner's attempts at scaling one step before it gives up.
-const SCALINGS: usize = 24;
 
 /// Steps of one motion before it counts as blocked (a step that shrinks to
 /// nothing near a singularity would otherwise never end).
@@ -55,8 +43,8 @@ pub fn admissible(
     world.is_valid(q, k).is_valid()
 }
 
-/// The next step from `from` towards `to` whose `d_max` is below the guard
-/// layer, or `None` when scaling degenerates.
+/// The next step from `from` towards `to` under the planner's step rule,
+/// and whether it reaches `to`; `None` when scaling degenerates.
 fn guarded_step(
     world: &mut TwoArmWorld<'_>,
     rule: StepRule,
@@ -65,26 +53,10 @@ fn guarded_step(
     k: KinematicStateIndex,
     counts: &mut Counts,
 ) -> Option<(Config, bool)> {
-    let mut lambda = 1.0;
-    let mut q = *to;
-    for _ in 0..SCALINGS {
+    rule.scale(from, to, |q| {
         counts.motion += 1;
-        let d = world.max_displacement_m(from, &q, k);
-        if d < rule.d_schutz_m {
-            return Some((q, lambda == 1.0));
-        }
-        let f = if d.is_finite() {
-            rule.step_scale_k * rule.d_schutz_m / d
-        } else {
-            0.5
-        };
-        lambda *= f.min(0.95);
-        if lambda < 1e-9 {
-            return None;
-        }
-        q = from.lerp(to, lambda);
-    }
-    None
+        world.max_displacement_m(from, q, k)
+    })
 }
 
 /// Whether the straight motion `from → to` (with `from` valid, as OMPL's

@@ -29,7 +29,8 @@ use crate::convert::{
     all_of, config_from_free, coordinate_name, diagnostics_error, free_coords, free_of, matrix,
     vector,
 };
-use crate::motion::{self, Counts, StepRule};
+use crate::motion::{self, Counts};
+use coplan_driver::planner::StepRule;
 
 /// The planner's world borrows its task.
 type World<'a> = TwoArmWorld<'a>;
