@@ -226,7 +226,7 @@ code!(CONTRADICTORY_VALUES, "CP3003", "contradictory-values", Error,
     fix: "Remove one of them.");
 code!(EMPTY_RANGE, "CP3004", "empty-range", Error,
     "The constraints on a quantity leave no value (an empty interval).",
-    why: "Interval reasoning across `AND`: `DIST(…) > 30 AND DIST(…) < 20`, `TX IN [5, 3]`, a distance below 0 or an `ANGLE` beyond its range (0°–180° between axes, 0°–90° with a plane) can never hold, so the relation has no admissible transform (or the termination condition never fires).",
+    why: "Interval reasoning across `AND`: `DIST(…) > 30 AND DIST(…) < 20`, `TX IN [5, 3]` can never hold, so the relation has no admissible transform (or the termination condition never fires). Bounds that only a quantity's domain (a distance ≥ 0, an `ANGLE` in 0°–180°) makes empty are CP3015.",
     example: "Kameraposition : DIST(Kamera.ORIGIN, Blickpunkt.ORIGIN) > 30 cm AND DIST(Kamera.ORIGIN, Blickpunkt.ORIGIN) < 20 cm",
     fix: "Correct the bounds.");
 code!(CONFLICTING_CONTROL, "CP3005", "conflicting-control", Error,
@@ -279,6 +279,40 @@ code!(VALUE_CONTRADICTS_FIXED, "CP3014", "value-contradicts-fixed", Error,
     why: "FIXED gives the transform for every t; a value constraint on the same DOF must agree with it.",
     example: "Greifpunkt : FIXED : (0, 0, 0, 0, 0, 0) AND TZ = 5",
     fix: "Remove the value constraint or correct the transform.");
+
+// CP3015–CP3021: domains of magnitudes, poses against the constraints at
+// their time, one transform defined twice.
+
+code!(OUTSIDE_DOMAIN, "CP3015", "outside-domain", Error,
+    "A magnitude is compared with values outside its domain.",
+    why: "Some quantities cannot take every real value: `DURATION` is positive; `SPEED` and `ACCELERATION` without a DOF are magnitudes (≥ 0; with a DOF they are signed); `DIST` and `SQRT` are ≥ 0; `ANGLE` lies in 0°–180° between two axes and in 0°–90° when a plane is involved (appendix B). A constraint that only the domain makes empty can never hold.",
+    example: "Transport : START : (0, 0, 0, 0, 0, 0) AND DURATION < 0 s",
+    fix: "Correct the bound (the message names the domain), or compare the signed quantity (`SPEED(TX)`) instead of the magnitude.");
+code!(SPEED_ZERO_BUT_MOVING, "CP3016", "speed-zero-but-moving", Error,
+    "The speed of a relation's origin is held at 0 although its poses put the origin at different places.",
+    why: "`SPEED` without a DOF is the magnitude of the origin's velocity; `SPEED = 0` (or `<= 0`) keeps the origin still for every t, so it cannot get from the START position to the GOAL (or through the support poses).",
+    example: "Transport :\n    START : (0, 0, 0, 0, 0, 0) AND\n    GOAL : (500, 0, 0, 0, 0, 0) AND\n    SPEED = 0 mm/s",
+    fix: "Give a positive speed, or make the poses share their position.");
+code!(CONSTRAINT_CONTRADICTS_SUPPORT, "CP3017", "constraint-contradicts-support-pose", Error,
+    "A support pose of an interpolation violates a constraint of its relation at its time.",
+    why: "The support poses of an interpolation are reached at t = i / (n − 1); a constraint of the relation holds at every t (a function of t evaluated at that t), so each support pose must satisfy it.",
+    example: "Bahn :\n    LINEAR_INTERPOLATED (0, 0, 0, 0, 0, 0), (100, 0, 50, 0, 0, 0) END_INTERPOLATED AND\n    TZ(t) = 0",
+    fix: "Move the support pose onto the constraint, or relax the constraint.");
+code!(GLOBAL_CONTRADICTS_POSE, "CP3018", "global-contradicts-pose", Error,
+    "A pose that the task fixes at some t violates the global constraint at that t.",
+    why: "The global constraint holds at every t. START (t = 0), GOAL (t = 1), FIXED (every t) and the support poses of an interpolation (t = i / (n − 1)) fix the selectors `R.TZ(t)` of their relation, and a chain of such transforms from the world fixes `F.TX`–`F.TZ` of a frame; evaluated there the constraint must hold.",
+    example: "Transport : START : (0, 0, 100, 0, 0, 0)\nGLOBAL_CONSTRAINT:\n  Transport.TZ(t) >= 200",
+    fix: "Change the pose or the global constraint so that they agree at that t.");
+code!(TRANSFORM_DEFINED_TWICE, "CP3019", "transform-defined-twice", Error,
+    "Two relations, or two paths through the graph, fix the same transform at t = 0 or t = 1 with different values.",
+    why: "Parallel relations and closed chains of determined transforms (FIXED, START at t = 0, GOAL at t = 1, support poses, six value constraints) each give the pose of one frame in another; around a cycle they must compose to the identity. Beyond 0.01 mm / 0.001° the two definitions contradict each other (cycles of FIXED transforms alone are CP3010).",
+    example: "GRAPH:\n  Transport : Glasplatte -> Welt\n  Ablage : Glasplatte -> Welt\nRELATIONS:\n  Transport : START : (0, 0, 100, 0, 0, 0)\n  Ablage : START : (0, 0, 150, 0, 0, 0)",
+    fix: "Make the definitions agree (the message gives the difference), or drop one of them.");
+code!(INTERPOLATION_GOAL_MISMATCH, "CP3020", "interpolation-goal-mismatch", Error,
+    "The last pose of an interpolation differs from the relation's GOAL.",
+    why: "The interpolation reaches its last support pose at t = 1, where GOAL also gives the transform; two different values contradict each other.",
+    example: "Bahn :\n    GOAL : (20, 0, 0, 0, 0, 0) AND\n    LINEAR_INTERPOLATED (0, 0, 0, 0, 0, 0), (10, 0, 0, 0, 0, 0) END_INTERPOLATED",
+    fix: "End the interpolation at the GOAL pose, or drop GOAL.");
 
 // ---- CP5001 plannability ------------------------------------------------------
 
@@ -338,6 +372,12 @@ pub const ALL: &[CodeInfo] = &[
     OVERALL_ALWAYS_TRUE,
     UNUSED_TERMINATION,
     VALUE_CONTRADICTS_FIXED,
+    OUTSIDE_DOMAIN,
+    SPEED_ZERO_BUT_MOVING,
+    CONSTRAINT_CONTRADICTS_SUPPORT,
+    GLOBAL_CONTRADICTS_POSE,
+    TRANSFORM_DEFINED_TWICE,
+    INTERPOLATION_GOAL_MISMATCH,
     NOT_PLANNABLE,
 ];
 

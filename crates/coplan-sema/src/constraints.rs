@@ -12,9 +12,14 @@
 //!
 //! This file lowers the constraints of the syntax tree; `relation` sorts a
 //! relation's conjuncts and checks them against each other, `intervals`
-//! does the interval reasoning.
+//! does the interval reasoning, `domains` the domains of magnitudes, `poses`
+//! the poses against the constraints at their time, `definitions` the
+//! transforms that two relations or paths define.
 
+mod definitions;
+mod domains;
 mod intervals;
+mod poses;
 mod relation;
 
 use coplan_diagnostics::Span;
@@ -56,8 +61,10 @@ impl Checker<'_> {
                 for c in &conjuncts {
                     self.classify(id, c, &mut rc);
                 }
-                self.check_intervals(&conjuncts);
+                let impossible = self.check_intervals(&conjuncts);
                 self.check_relation(id, &mut rc);
+                conjuncts.retain(|c| !impossible.contains(&c.span));
+                self.check_relation_at_its_times(id, &conjuncts, &rc);
                 rc.condition = Some(cond);
                 self.ir.relations[id].constraints = rc;
             }
@@ -89,7 +96,7 @@ impl Checker<'_> {
             let c = self.condition(b, Place::Termination(relation));
             let mut conj = Vec::new();
             flatten_and(&c, &mut conj);
-            self.check_intervals(&conj);
+            let _ = self.check_intervals(&conj);
             c
         });
         let idx = self.ir.single_terminations.len();
@@ -111,8 +118,25 @@ impl Checker<'_> {
         let c = self.condition(body, Place::Global);
         let mut conj = Vec::new();
         flatten_and(&c, &mut conj);
-        self.check_intervals(&conj);
+        let impossible = self.check_intervals(&conj);
+        conj.retain(|c| !impossible.contains(&c.span));
+        self.check_global_at_poses(&conj);
         self.ir.global_constraint = Some(c);
+    }
+
+    /// The checks of one relation against its own times: the speed against
+    /// its poses, its GOAL against its interpolation, every written pose
+    /// against its conjuncts.
+    fn check_relation_at_its_times(
+        &mut self,
+        id: usize,
+        conjuncts: &[&Condition],
+        rc: &RelationConstraints,
+    ) {
+        let name = self.ir.relations[id].name.clone();
+        self.check_speed_allows_motion(&name, rc);
+        self.check_interpolation_goal(&name, rc);
+        self.check_poses_at_their_time(id, conjuncts, rc);
     }
 
     /// Lowers a constraint tree (typed). `AND`, `OR`, `NOT` and
@@ -604,7 +628,7 @@ fn show_dim(d: Dim, v: f64) -> String {
     }
 }
 
-fn trim(v: f64) -> String {
+pub(super) fn trim(v: f64) -> String {
     let s = format!("{v:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.to_string() }

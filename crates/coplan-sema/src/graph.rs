@@ -331,6 +331,7 @@ impl Checker<'_> {
                 self.emit(d);
             }
         }
+        self.check_two_definitions();
     }
 }
 
@@ -348,7 +349,7 @@ pub fn edge_label(ir: &crate::ir::TaskIr, e: &GraphEdge) -> String {
 }
 
 /// The path from `from` to `to` in a forest, as (edge, next frame) steps.
-fn tree_path(
+pub(crate) fn tree_path(
     tree: &[Vec<(usize, FrameId)>],
     from: FrameId,
     to: FrameId,

@@ -1,19 +1,23 @@
 //! Interval reasoning over the conjuncts of one conjunction: each bounded
 //! quantity, by canonical form, gets the intersection of its bounds and its
-//! natural range; a second `=` value or an empty intersection is reported.
+//! domain ([`domains`](super::domains)); a second `=` value or an empty
+//! intersection is reported.
 
 use coplan_diagnostics::Span;
 use coplan_syntax::ast::CompareOp;
 
+use super::domains::{domain, outside_domain};
 use super::{flip, show_dim};
 use crate::Checker;
 use crate::codes::{self, diag};
-use crate::ir::{Condition, ConditionKind, Dim, Expr, ExprKind, Function, Type};
+use crate::ir::{Condition, ConditionKind, Dim, Expr, ExprKind};
 
 impl Checker<'_> {
-    /// Interval reasoning over the conjuncts of one conjunction.
-    pub(super) fn check_intervals(&mut self, conjuncts: &[&Condition]) {
+    /// Interval reasoning over the conjuncts of one conjunction; returns the
+    /// conjuncts it reported (they can never hold, so nothing more is said of them).
+    pub(super) fn check_intervals(&mut self, conjuncts: &[&Condition]) -> Vec<Span> {
         let mut groups = Intervals::default();
+        let mut reported = Vec::new();
         for c in conjuncts {
             for (q, lo, hi, is_eq) in bounded_items(c) {
                 let idx = groups.of(&q);
@@ -23,9 +27,11 @@ impl Checker<'_> {
                 }
                 if let Some(d) = acc.add(&q, lo, hi, is_eq, c.span, *dim) {
                     self.emit(d);
+                    reported.push(c.span);
                 }
             }
         }
+        reported
     }
 }
 
@@ -84,21 +90,22 @@ struct Intervals {
 }
 
 impl Intervals {
-    /// The index of `q`'s interval, which starts as its natural range.
+    /// The index of `q`'s interval, which starts as its domain.
     fn of(&mut self, q: &Expr) -> usize {
         let key = q.key();
         if let Some(&i) = self.group_of.get(&key) {
             return i;
         }
         self.group_of.insert(key, self.groups.len());
-        let (lo, hi) = natural_range(q);
+        let dom = domain(q);
         let dim = q.dim().unwrap_or(Dim::FREE);
         self.groups.push((
             Interval {
-                lo: lo.0,
-                lo_inc: lo.1,
-                hi: hi.0,
-                hi_inc: hi.1,
+                lo: dom.lo.0,
+                lo_inc: dom.lo.1,
+                hi: dom.hi.0,
+                hi_inc: dom.hi.1,
+                written: ((f64::NEG_INFINITY, false), (f64::INFINITY, false)),
                 eq: None,
                 spans: Vec::new(),
                 reported: false,
@@ -115,6 +122,8 @@ struct Interval {
     lo_inc: bool,
     hi: f64,
     hi_inc: bool,
+    /// The intersection of the written bounds alone (without the domain).
+    written: ((f64, bool), (f64, bool)),
     /// The first `=` value and where it was given.
     eq: Option<(f64, Span)>,
     /// Every bound, in order.
@@ -154,25 +163,30 @@ impl Interval {
                 self.eq = Some((x, span));
             }
         }
-        if let Some((x, inc)) = lo
-            && (x > self.lo || (x == self.lo && !inc))
-        {
-            self.lo = x;
-            self.lo_inc = inc;
+        if let Some(lo) = lo {
+            narrow_lower((&mut self.lo, &mut self.lo_inc), lo);
+            narrow_lower((&mut self.written.0.0, &mut self.written.0.1), lo);
         }
-        if let Some((x, inc)) = hi
-            && (x < self.hi || (x == self.hi && !inc))
-        {
-            self.hi = x;
-            self.hi_inc = inc;
+        if let Some(hi) = hi {
+            narrow_upper((&mut self.hi, &mut self.hi_inc), hi);
+            narrow_upper((&mut self.written.1.0, &mut self.written.1.1), hi);
         }
         self.spans.push(span);
-        let empty = self.lo > self.hi || (self.lo == self.hi && !(self.lo_inc && self.hi_inc));
-        if !empty {
+        if !is_empty((self.lo, self.lo_inc), (self.hi, self.hi_inc)) {
             return None;
         }
         self.reported = true;
-        Some(self.empty_range(q, span, dim))
+        if is_empty(self.written.0, self.written.1) {
+            Some(self.empty_range(q, span, dim))
+        } else {
+            Some(outside_domain(
+                q,
+                &quantity_text(q),
+                self.written,
+                &self.spans,
+                dim,
+            ))
+        }
     }
 
     /// The `empty-range` diagnostic; it labels the last earlier bounds (a
@@ -198,42 +212,33 @@ impl Interval {
         if shown < earlier.len() {
             dg = dg.with_note(format!("and {} earlier bounds", earlier.len() - shown));
         }
-        if self.spans.len() == 1 {
-            let (nlo, nhi) = natural_range(q);
-            if nlo.0 > f64::NEG_INFINITY || nhi.0 < f64::INFINITY {
-                dg = dg.with_help(format!(
-                    "`{}` lies in {} … {}",
-                    quantity_text(q),
-                    show_dim(d, nlo.0),
-                    show_dim(d, nhi.0)
-                ));
-            }
+        let dom = domain(q);
+        if dom.is_bounded() {
+            dg = dg.with_help(format!("`{}` lies in {}", quantity_text(q), dom.show(d)));
         }
         dg
     }
 }
 
-/// The natural range of a quantity: `DIST` and `SQRT` ≥ 0; `ANGLE` in
-/// [0, π] between two axes, [0, π/2] with a plane.
-fn natural_range(q: &Expr) -> ((f64, bool), (f64, bool)) {
-    let inf = ((f64::NEG_INFINITY, false), (f64::INFINITY, false));
-    match &q.kind {
-        ExprKind::Dist(..)
-        | ExprKind::Function {
-            function: Function::Sqrt,
-            ..
-        } => ((0.0, true), (f64::INFINITY, false)),
-        ExprKind::Angle(a, b) => {
-            let plane = a.ty == Type::Plane || b.ty == Type::Plane;
-            let hi = if plane {
-                std::f64::consts::FRAC_PI_2
-            } else {
-                std::f64::consts::PI
-            };
-            ((0.0, true), (hi, true))
-        }
-        _ => inf,
+/// Raises a lower end to `(x, inclusive)` when that is tighter.
+fn narrow_lower(end: (&mut f64, &mut bool), (x, inc): (f64, bool)) {
+    if x > *end.0 || (x == *end.0 && !inc) {
+        *end.0 = x;
+        *end.1 = inc;
     }
+}
+
+/// Lowers an upper end to `(x, inclusive)` when that is tighter.
+fn narrow_upper(end: (&mut f64, &mut bool), (x, inc): (f64, bool)) {
+    if x < *end.0 || (x == *end.0 && !inc) {
+        *end.0 = x;
+        *end.1 = inc;
+    }
+}
+
+/// True when no value lies between the two ends.
+fn is_empty(lo: (f64, bool), hi: (f64, bool)) -> bool {
+    lo.0 > hi.0 || (lo.0 == hi.0 && !(lo.1 && hi.1))
 }
 
 fn quantity_text(q: &Expr) -> String {
@@ -249,6 +254,7 @@ fn quantity_text(q: &Expr) -> String {
             None => format!("{kind:?}").to_uppercase(),
         },
         ExprKind::Variable(v) => v.clone(),
+        ExprKind::Function { function, .. } => format!("{function:?}(…)").to_uppercase(),
         _ => "the expression".into(),
     }
 }
