@@ -313,6 +313,11 @@ code!(INTERPOLATION_GOAL_MISMATCH, "CP3020", "interpolation-goal-mismatch", Erro
     why: "The interpolation reaches its last support pose at t = 1, where GOAL also gives the transform; two different values contradict each other.",
     example: "Bahn :\n    GOAL : (20, 0, 0, 0, 0, 0) AND\n    LINEAR_INTERPOLATED (0, 0, 0, 0, 0, 0), (10, 0, 0, 0, 0, 0) END_INTERPOLATED",
     fix: "End the interpolation at the GOAL pose, or drop GOAL.");
+code!(CONSTRAINT_CONTRADICTS_CHAIN, "CP3021", "constraint-contradicts-chain", Error,
+    "A relation's constraint fails for the transform that a chain of other relations gives it at t = 0 or t = 1.",
+    why: "A relation without a pose of its own at t = 0 (or t = 1) is still fixed there when its two frames are joined by a chain of transforms the task determines (FIXED, START, GOAL, support poses, the cell's named frames); its constraints hold at every t, so that transform must satisfy them. Only the translational DOF of a composed transform are compared.",
+    example: "GRAPH:\n  Transport : Glasplatte -> Welt\n  Hoehe : Glasplatte -> Welt\nRELATIONS:\n  Transport : START : (0, 0, 100, 0, 0, 0)\n  Hoehe : TZ >= 500",
+    fix: "Correct the poses of the chain or the relation's constraint.");
 
 // ---- CP5001 plannability ------------------------------------------------------
 
@@ -378,6 +383,7 @@ pub const ALL: &[CodeInfo] = &[
     GLOBAL_CONTRADICTS_POSE,
     TRANSFORM_DEFINED_TWICE,
     INTERPOLATION_GOAL_MISMATCH,
+    CONSTRAINT_CONTRADICTS_CHAIN,
     NOT_PLANNABLE,
 ];
 

@@ -215,3 +215,20 @@ fn an_interpolation_ends_at_its_goal() {
     );
     assert_eq!(codes(&task(&off, "", "")), ["CP3020"]);
 }
+
+#[test]
+fn a_relation_placed_by_a_chain_meets_its_constraints() {
+    let t = "    START : (100, -450, 100, 0, 0, 0)\n";
+    let edge = "Glasplatte -> Welt";
+    let mut c = parallel(t, "    TZ >= 500\n", edge);
+    c.sort();
+    assert_eq!(c, ["CP1102", "CP3021"]);
+    assert_eq!(parallel(t, "    TZ >= 50 + 50 * t\n", edge), ["CP1102"]);
+    // The rotations of a composed transform are not compared.
+    assert_eq!(parallel(t, "    RZ = 45\n", edge), ["CP1102"]);
+    // A constant chain is reported once, not again at t = 1.
+    let fixed = "    FIXED : (100, -450, 100, 0, 0, 0)\n";
+    let mut c = parallel(fixed, "    TZ >= 500\n", edge);
+    c.sort();
+    assert_eq!(c, ["CP1102", "CP3021"]);
+}

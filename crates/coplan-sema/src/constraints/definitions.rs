@@ -1,4 +1,4 @@
-//! One transform, two definitions (CP3019, CP3020).
+//! One transform, two definitions (CP3019, CP3020, CP3021).
 //!
 //! At t = 0 and t = 1 every edge of the graph whose transform the task fixes
 //! there (FIXED, START, GOAL, a support pose, six value constraints, a named
@@ -8,7 +8,10 @@
 //! shortest such cycles — and the two must agree within the tolerance of
 //! CP3010 (0.01 mm, 0.001°). Cycles of FIXED edges alone are left to CP3010;
 //! a cycle of transforms that hold for every t is reported at t = 0 only.
-//! The same forest places frames in the world for the global constraint.
+//! The same forest places frames in the world for the global constraint, and
+//! gives a relation without a pose of its own at that t the transform of the
+//! path between its frames, against which its constraints are checked
+//! (CP3021, translations only).
 //!
 //! Within one relation, the last support pose of an interpolation and GOAL
 //! both give the transform at t = 1 (CP3020; the first pose and START are
@@ -17,7 +20,10 @@
 use coplan_diagnostics::Span;
 use nalgebra::Isometry3;
 
-use super::poses::{FramePlace, PoseRole, pose_at};
+use super::flatten_and;
+use super::poses::{
+    FramePlace, Instant, KnownPose, PoseRole, code_of, pose_at, pose_violation, violation,
+};
 use crate::Checker;
 use crate::codes::{self, diag};
 use crate::graph::{CLOSE_TOL_M, CLOSE_TOL_RAD, tree_path};
@@ -119,11 +125,14 @@ impl Checker<'_> {
         out
     }
 
-    /// CP3019: at t = 0 and t = 1, every transform defined twice must agree.
+    /// CP3019: at t = 0 and t = 1, every transform defined twice must agree;
+    /// CP3021: a relation placed by a chain meets its constraints.
     pub(crate) fn check_two_definitions(&mut self) {
+        let mut reported = Vec::new();
         for t in [0.0, 1.0] {
             let edges = self.edges_at(t);
             let forest = Forest::grow(self.ir.frames.len(), &edges);
+            self.check_relations_placed_by_chains(t, &edges, &forest, &mut reported);
             for &k in &forest.chords {
                 let chord = &edges[k];
                 if chord.fixed {
@@ -151,6 +160,78 @@ impl Checker<'_> {
                     let d = self.defined_twice(t, chord, &others, dt, dr);
                     self.emit(d);
                 }
+            }
+        }
+    }
+
+    /// CP3021 at `t`: each relation without a pose of its own there, placed
+    /// by the path of the forest between its frames. `reported` keeps the
+    /// (relation, conjunct) pairs already reported, so a constant chain is
+    /// reported at t = 0 only.
+    fn check_relations_placed_by_chains(
+        &mut self,
+        t: f64,
+        edges: &[EdgeAt],
+        forest: &Forest,
+        reported: &mut Vec<(usize, Span)>,
+    ) {
+        for r in 0..self.ir.relations.len() {
+            let rel = &self.ir.relations[r];
+            let Some(cond) = &rel.constraints.condition else {
+                continue;
+            };
+            if pose_at(&rel.constraints, t).is_some() {
+                continue;
+            }
+            let Some(path) = tree_path(&forest.tree, rel.target, rel.source) else {
+                continue;
+            };
+            let mut target_from_v = Isometry3::identity();
+            let mut u = rel.target;
+            for &(e, v) in &path {
+                target_from_v *= step(&edges[e], u);
+                u = v;
+            }
+            let chain: Vec<&EdgeAt> = path.iter().map(|(e, _)| &edges[*e]).collect();
+            let pose = KnownPose {
+                role: PoseRole::Chain,
+                dofs: coplan_values::dofs_from_pose(&target_from_v),
+                span: chain.last().map_or(rel.span, |e| e.span),
+                constant: false,
+                rotations: false,
+            };
+            let mut conjuncts = Vec::new();
+            flatten_and(cond, &mut conjuncts);
+            let mut found = Vec::new();
+            for c in conjuncts {
+                if reported.contains(&(r, c.span)) {
+                    continue;
+                }
+                let at = Instant {
+                    t,
+                    own: Some((&rel.name, &pose)),
+                    relations: &[],
+                    frames: &[],
+                };
+                if let Some(v) = violation(c, &at) {
+                    let list: Vec<&str> = chain.iter().map(|e| e.what.as_str()).collect();
+                    let verb = if list.len() == 1 { "fixes" } else { "fix" };
+                    let what = format!(
+                        "the transform of `{}` that {} {verb}",
+                        rel.name,
+                        list.join(" and ")
+                    );
+                    let mut d =
+                        pose_violation((&what, false), code_of(PoseRole::Chain), c.span, t, &v);
+                    for e in &chain[..chain.len().saturating_sub(1)] {
+                        d = d.with_label(e.span, format!("part of the chain: {}", e.what));
+                    }
+                    found.push((r, c.span, d));
+                }
+            }
+            for (r, span, d) in found {
+                reported.push((r, span));
+                self.emit(d);
             }
         }
     }

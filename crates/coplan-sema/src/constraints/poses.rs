@@ -48,6 +48,8 @@ pub(super) enum PoseRole {
     },
     /// Value constraints (or functions of t) for all six DOF.
     Values,
+    /// Composed along a chain of other relations' known transforms.
+    Chain,
 }
 
 impl PoseRole {
@@ -56,7 +58,7 @@ impl PoseRole {
         match self {
             PoseRole::Start => Some(0.0),
             PoseRole::Goal => Some(1.0),
-            PoseRole::Fixed | PoseRole::Values => None,
+            PoseRole::Fixed | PoseRole::Values | PoseRole::Chain => None,
             PoseRole::Support { index, count } => Some(index as f64 / (count.max(2) - 1) as f64),
         }
     }
@@ -69,6 +71,7 @@ impl PoseRole {
             PoseRole::Fixed => "FIXED pose".into(),
             PoseRole::Support { index, .. } => format!("support pose {}", index + 1),
             PoseRole::Values => "value constraints".into(),
+            PoseRole::Chain => "transform the chain gives".into(),
         }
     }
 }
@@ -84,6 +87,9 @@ pub(super) struct KnownPose {
     pub span: Span,
     /// True when it holds for every t.
     pub constant: bool,
+    /// False when the rotational DOF are not the ones written (a composed
+    /// pose: its roll–pitch–yaw triple is not unique); they are not compared.
+    pub rotations: bool,
 }
 
 /// The poses a relation writes out: START, GOAL, FIXED, support poses.
@@ -94,6 +100,7 @@ pub(super) fn written_poses(rc: &RelationConstraints) -> Vec<KnownPose> {
             dofs,
             span: p.span,
             constant: role == PoseRole::Fixed,
+            rotations: true,
         })
     };
     let mut out: Vec<KnownPose> = [
@@ -153,6 +160,7 @@ fn values_at(rc: &RelationConstraints, t: f64) -> Option<KnownPose> {
         dofs,
         span: span?,
         constant,
+        rotations: true,
     })
 }
 
@@ -315,8 +323,14 @@ fn dof_value(
     let (span, label, x) = match qualifier {
         None => {
             let (name, pose) = at.own?;
+            if dof.is_rotational() && !pose.rotations {
+                return None;
+            }
             let x = pose.dofs[dof.index()];
-            let label = format!("{} of `{name}`", pose.role.describe());
+            let label = match pose.role {
+                PoseRole::Chain => format!("the chain gives `{name}`"),
+                role => format!("{} of `{name}`", role.describe()),
+            };
             (pose.span, label, x)
         }
         Some(Qualifier::Relation(r)) => {
@@ -434,7 +448,7 @@ impl Checker<'_> {
                 });
                 if let Some((t, v)) = found {
                     let what = format!("the {} of `{name}`", pose.role.describe());
-                    let d = pose_violation(&what, code_of(pose.role), c.span, t, &v);
+                    let d = pose_violation((&what, false), code_of(pose.role), c.span, t, &v);
                     self.emit(d);
                 }
             }
@@ -471,8 +485,9 @@ impl Checker<'_> {
                     frames: &cache[k].frames,
                 };
                 if let Some(v) = violation(c, &at) {
+                    let names = poses_named(&v);
                     let d = pose_violation(
-                        &poses_named(&v),
+                        (&names.join(" and "), names.len() > 1),
                         &codes::GLOBAL_CONTRADICTS_POSE,
                         c.span,
                         t,
@@ -567,10 +582,9 @@ fn named_in(c: &Condition) -> Option<(Vec<RelationId>, Vec<usize>)> {
     (!relations.is_empty() || !frames.is_empty()).then_some((relations, frames))
 }
 
-/// `the START of `A` and the FIXED pose of `B``: the poses a violation read.
-fn poses_named(v: &Violation) -> String {
-    let names: Vec<String> = v
-        .used
+/// `the START of `A``, `the FIXED pose of `B``: the poses a violation read.
+fn poses_named(v: &Violation) -> Vec<String> {
+    v.used
         .iter()
         .filter(|(_, l)| !l.starts_with("part of "))
         .map(|(_, l)| {
@@ -581,23 +595,23 @@ fn poses_named(v: &Violation) -> String {
                 format!("the {name}")
             }
         })
-        .collect();
-    names.join(" and ")
+        .collect()
 }
 
 /// The code of a relation's own pose that violates one of its constraints.
-fn code_of(role: PoseRole) -> &'static coplan_diagnostics::CodeInfo {
+pub(super) fn code_of(role: PoseRole) -> &'static coplan_diagnostics::CodeInfo {
     match role {
         PoseRole::Start => &codes::VALUE_CONTRADICTS_START,
         PoseRole::Goal => &codes::VALUE_CONTRADICTS_GOAL,
         PoseRole::Fixed | PoseRole::Values => &codes::VALUE_CONTRADICTS_FIXED,
         PoseRole::Support { .. } => &codes::CONSTRAINT_CONTRADICTS_SUPPORT,
+        PoseRole::Chain => &codes::CONSTRAINT_CONTRADICTS_CHAIN,
     }
 }
 
 /// The diagnostic of a pose that violates the constraint at `span` at `t`.
-fn pose_violation(
-    what: &str,
+pub(super) fn pose_violation(
+    (what, plural): (&str, bool),
     code: &'static coplan_diagnostics::CodeInfo,
     span: Span,
     t: f64,
@@ -609,11 +623,7 @@ fn pose_violation(
         span,
         format!(
             "{what} {} this constraint at t = {t_text} by {}",
-            if what.contains(" and ") {
-                "violate"
-            } else {
-                "violates"
-            },
+            if plural { "violate" } else { "violates" },
             show_quantity(v.dim, v.by)
         ),
     )
