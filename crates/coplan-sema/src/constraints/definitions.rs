@@ -27,7 +27,9 @@ use super::poses::{
 use crate::Checker;
 use crate::codes::{self, diag};
 use crate::graph::{CLOSE_TOL_M, CLOSE_TOL_RAD, tree_path};
-use crate::ir::{EdgeKind, FrameId, FrameRole, RelationConstraints};
+use crate::ir::{
+    Condition, ConditionKind, EdgeKind, ExprKind, FrameId, FrameRole, RelationConstraints,
+};
 
 /// An edge of the graph with the transform the task fixes for it at one t.
 struct EdgeAt {
@@ -76,6 +78,40 @@ impl Forest {
         }
         Forest { tree, chords }
     }
+}
+
+/// True when a comparison or range reads a translational DOF of its own relation.
+fn reads_own_translation(c: &Condition) -> bool {
+    let mut found = false;
+    let mut visit = |e: &crate::ir::Expr| {
+        e.walk(&mut |x| {
+            if let ExprKind::Dof {
+                qualifier: None,
+                dof,
+                ..
+            } = x.kind
+            {
+                found |= dof.is_translation();
+            }
+        })
+    };
+    match &c.kind {
+        ConditionKind::Compare { left, right, .. } => {
+            visit(left);
+            visit(right);
+        }
+        ConditionKind::InRange {
+            value,
+            lower,
+            upper,
+        } => {
+            visit(value);
+            visit(lower);
+            visit(upper);
+        }
+        _ => {}
+    }
+    found
 }
 
 /// `u_from_v` across edge `e` from frame `u` to its other end `v`.
@@ -180,7 +216,10 @@ impl Checker<'_> {
             let Some(cond) = &rel.constraints.condition else {
                 continue;
             };
-            if pose_at(&rel.constraints, t).is_some() {
+            let mut conjuncts = Vec::new();
+            flatten_and(cond, &mut conjuncts);
+            conjuncts.retain(|c| reads_own_translation(c));
+            if conjuncts.is_empty() || pose_at(&rel.constraints, t).is_some() {
                 continue;
             }
             let Some(path) = tree_path(&forest.tree, rel.target, rel.source) else {
@@ -200,8 +239,6 @@ impl Checker<'_> {
                 constant: false,
                 rotations: false,
             };
-            let mut conjuncts = Vec::new();
-            flatten_and(cond, &mut conjuncts);
             let mut found = Vec::new();
             for c in conjuncts {
                 if reported.contains(&(r, c.span)) {

@@ -122,15 +122,34 @@ pub(super) fn written_poses(rc: &RelationConstraints) -> Vec<KnownPose> {
 
 /// The relation's transform at `t`, when the task fixes it there.
 pub(super) fn pose_at(rc: &RelationConstraints, t: f64) -> Option<KnownPose> {
-    let poses = written_poses(rc);
-    let at_t = |role: PoseRole| role.t().is_none_or(|pt| (pt - t).abs() < 1e-9);
-    let order = |p: &KnownPose| match p.role {
-        PoseRole::Fixed => 0,
-        PoseRole::Start | PoseRole::Goal => 1,
-        _ => 2,
+    let known = |p: Option<&crate::ir::PoseConstraint>, role: PoseRole| {
+        let p = p?;
+        Some(KnownPose {
+            role,
+            dofs: p.dofs_si?,
+            span: p.span,
+            constant: role == PoseRole::Fixed,
+            rotations: true,
+        })
     };
-    let best = poses.into_iter().filter(|p| at_t(p.role)).min_by_key(order);
-    best.or_else(|| values_at(rc, t))
+    let support = || {
+        let poses = &rc.interpolation.as_ref()?.poses;
+        let count = poses.len();
+        // Support pose i is reached at t = i / (n − 1).
+        let x = t * (count.max(2) - 1) as f64;
+        let index = x.round();
+        if (x - index).abs() > 1e-9 || index < 0.0 {
+            return None;
+        }
+        let index = index as usize;
+        let role = PoseRole::Support { index, count };
+        known(poses.get(index), role)
+    };
+    known(rc.fixed.as_ref(), PoseRole::Fixed)
+        .or_else(|| known(rc.start.as_ref().filter(|_| t == 0.0), PoseRole::Start))
+        .or_else(|| known(rc.goal.as_ref().filter(|_| t == 1.0), PoseRole::Goal))
+        .or_else(support)
+        .or_else(|| values_at(rc, t))
 }
 
 /// The six DOF at `t` from value constraints and functions of t alone.
@@ -457,32 +476,32 @@ impl Checker<'_> {
 
     /// The global constraint's conjuncts against the poses the task fixes.
     pub(super) fn check_global_at_poses(&mut self, conjuncts: &[&Condition]) {
-        let mut cache: Vec<KnownAt> = Vec::new();
+        let mut cache: std::collections::HashMap<(u64, bool), KnownAt> = Default::default();
         for c in conjuncts {
             let Some((relations, frames)) = named_in(c) else {
                 continue;
             };
             let mut times = vec![0.0, 1.0];
             for &r in &relations {
-                for p in written_poses(&self.ir.relations[r].constraints) {
-                    times.extend(p.role.t());
+                if let Some(i) = &self.ir.relations[r].constraints.interpolation {
+                    let count = i.poses.len();
+                    times.extend(
+                        (0..count).filter_map(|index| PoseRole::Support { index, count }.t()),
+                    );
                 }
             }
             times.sort_by(f64::total_cmp);
             times.dedup();
             for t in times {
-                let k = match cache.iter().position(|k| k.t == t) {
-                    Some(k) => k,
-                    None => {
-                        cache.push(self.instant_data(t, !frames.is_empty()));
-                        cache.len() - 1
-                    }
-                };
+                let with_frames = !frames.is_empty();
+                let known = cache
+                    .entry((t.to_bits(), with_frames))
+                    .or_insert_with(|| self.instant_data(t, with_frames));
                 let at = Instant {
                     t,
                     own: None,
-                    relations: &cache[k].relations,
-                    frames: &cache[k].frames,
+                    relations: &known.relations,
+                    frames: &known.frames,
                 };
                 if let Some(v) = violation(c, &at) {
                     let names = poses_named(&v);
@@ -519,17 +538,12 @@ impl Checker<'_> {
         } else {
             Vec::new()
         };
-        KnownAt {
-            t,
-            relations,
-            frames,
-        }
+        KnownAt { relations, frames }
     }
 }
 
 /// What the task fixes at one t: each relation's pose, each frame's place.
 struct KnownAt {
-    t: f64,
     relations: Vec<(String, Option<KnownPose>)>,
     frames: Vec<(String, Option<FramePlace>)>,
 }
