@@ -303,7 +303,7 @@ impl Checker<'_> {
                 dr.to_degrees()
             ),
         )
-        .with_label(chord.span, format!("{} is here", chord.what));
+        .with_label(chord.span, format!("this definition: {}", chord.what));
         for o in others {
             d = d.with_label(o.span, format!("the other definition: {}", o.what));
         }

@@ -159,10 +159,14 @@ pub(super) fn outside_domain(
             dom.show(dim)
         ),
     )
-    .with_label(
-        last,
-        format!("this leaves {}, outside the domain", written.show(dim)),
-    );
+    .with_label(last, {
+        let (lo, hi) = bounds;
+        if lo.0 == hi.0 {
+            format!("this is {}, outside the domain", show_quantity(dim, lo.0))
+        } else {
+            format!("this leaves {}, outside the domain", written.show(dim))
+        }
+    });
     for s in &spans[..spans.len() - 1] {
         d = d.with_label(*s, "bound here");
     }
@@ -248,4 +252,42 @@ fn speed_held_at_zero(rc: &RelationConstraints) -> Option<Span> {
                 .is_some_and(|b| b.inclusive && is_zero(b.value_si))
         })
         .map(|r| r.span)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_shown_in_the_units_of_the_language() {
+        let speed = Dim {
+            length: 1,
+            time: -1,
+            ..Dim::NONE
+        };
+        assert_eq!(show_quantity(speed, -0.003), "-3 mm/s");
+        let time = Dim {
+            time: 1,
+            ..Dim::NONE
+        };
+        assert_eq!(show_quantity(time, 0.0), "0 s");
+        assert_eq!(show_quantity(Dim::LENGTH, 0.25), "250 mm");
+        assert_eq!(show_quantity(Dim::ANGLE, f64::INFINITY), "∞");
+    }
+
+    #[test]
+    fn domains_show_their_open_and_closed_ends() {
+        let d = Domain {
+            lo: (0.0, false),
+            hi: (f64::INFINITY, false),
+            what: "a duration",
+        };
+        let time = Dim {
+            time: 1,
+            ..Dim::NONE
+        };
+        assert_eq!(d.show(time), "(0 s, ∞)");
+        assert!(d.is_bounded());
+        assert!(!Domain::ALL_REALS.is_bounded());
+    }
 }

@@ -657,3 +657,33 @@ pub(super) fn pose_violation(
     ))
     .with_note("thesis 6.6.6: a constraint holds for every t, so every pose the task fixes must satisfy it at its t")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn support_poses_lie_at_equal_steps_of_t() {
+        let t = |index, count| PoseRole::Support { index, count }.t();
+        assert_eq!(t(0, 3), Some(0.0));
+        assert_eq!(t(1, 3), Some(0.5));
+        assert_eq!(t(2, 3), Some(1.0));
+        assert_eq!(PoseRole::Fixed.t(), None);
+    }
+
+    #[test]
+    fn angle_differences_wrap_and_tolerances_follow_the_dimension() {
+        assert!((wrapped(std::f64::consts::TAU + 0.1) - 0.1).abs() < 1e-12);
+        assert!((wrapped(-0.1) + 0.1).abs() < 1e-12);
+        assert_eq!(tolerance(Dim::LENGTH, 5.0), CLOSE_TOL_M);
+        assert_eq!(tolerance(Dim::ANGLE, 5.0), CLOSE_TOL_RAD);
+        assert!(tolerance(Dim::NONE, 1e6) > 1e-4);
+    }
+
+    #[test]
+    fn selectors_at_another_time_have_no_value() {
+        assert!(holds_at(At::Start, 0.0) && !holds_at(At::Start, 0.5));
+        assert!(holds_at(At::End, 1.0) && !holds_at(At::End, 0.0));
+        assert!(holds_at(At::Always, 0.25));
+    }
+}
