@@ -289,8 +289,8 @@ code!(OUTSIDE_DOMAIN, "CP3015", "outside-domain", Error,
     example: "Transport : START : (0, 0, 0, 0, 0, 0) AND DURATION < 0 s",
     fix: "Correct the bound (the message names the domain), or compare the signed quantity (`SPEED(TX)`) instead of the magnitude.");
 code!(SPEED_ZERO_BUT_MOVING, "CP3016", "speed-zero-but-moving", Error,
-    "The speed of a relation's origin is held at 0 although its poses put the origin at different places.",
-    why: "`SPEED` without a DOF is the magnitude of the origin's velocity; `SPEED = 0` (or `<= 0`) keeps the origin still for every t, so it cannot get from the START position to the GOAL (or through the support poses).",
+    "The speed of a relation's origin is held at 0 although its poses (or a function of t) put the origin at different places.",
+    why: "`SPEED` without a DOF is the magnitude of the origin's velocity; `SPEED = 0` (or `<= 0`) keeps the origin still for every t, so it cannot get from the START position to the GOAL, through the support poses, or along a translational DOF that is a function of t.",
     example: "Transport :\n    START : (0, 0, 0, 0, 0, 0) AND\n    GOAL : (500, 0, 0, 0, 0, 0) AND\n    SPEED = 0 mm/s",
     fix: "Give a positive speed, or make the poses share their position.");
 code!(CONSTRAINT_CONTRADICTS_SUPPORT, "CP3017", "constraint-contradicts-support-pose", Error,

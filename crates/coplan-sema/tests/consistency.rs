@@ -76,6 +76,16 @@ fn speed_zero_needs_a_moving_origin() {
     // A turn on the spot keeps the origin where it is.
     let turn = "    START : (100, -450, 100, 0, 0, 0) AND\n    GOAL : (100, -450, 100, 0, 0, 90) AND\n    SPEED = 0 mm/s\n";
     assert_eq!(codes(&task(turn, "", "")), Vec::<&str>::new());
+    // A function of t moves the origin too; a constant one does not.
+    let rising = |f: &str| {
+        codes(&task(
+            &format!("{START}    TZ = {f} AND\n    SPEED = 0 mm/s\n"),
+            "",
+            "",
+        ))
+    };
+    assert_eq!(rising("100 + 100 * t"), ["CP3016"]);
+    assert_eq!(rising("100 + 0 * t"), Vec::<&str>::new());
 }
 
 #[test]

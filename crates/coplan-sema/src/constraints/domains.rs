@@ -13,7 +13,8 @@
 //!
 //! A magnitude `SPEED` held at 0 (`SPEED = 0`, `SPEED <= 0`) while the
 //! relation's START, GOAL or support poses put its origin at different
-//! places is `speed-zero-but-moving`. `ACCELERATION = 0` is not flagged: a
+//! places, or a translational DOF is a function of t that differs at t = 0
+//! and t = 1, is `speed-zero-but-moving`. `ACCELERATION = 0` is not flagged: a
 //! motion at constant velocity has it.
 
 use coplan_diagnostics::Span;
@@ -23,7 +24,7 @@ use super::show_dim;
 use crate::Checker;
 use crate::codes::{self, diag};
 use crate::graph::CLOSE_TOL_M;
-use crate::ir::{Dim, Expr, ExprKind, Function, RealTimeKind, RelationConstraints, Type};
+use crate::ir::{At, Dim, Expr, ExprKind, Function, RealTimeKind, RelationConstraints, Type};
 
 /// The values a quantity can take at all.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -200,28 +201,67 @@ impl Checker<'_> {
         if let Some(p) = &rc.goal {
             push(p, "GOAL");
         }
-        let Some(&(first_span, first_word, a)) = poses.first() else {
+        let moved = moved_between(&poses).or_else(|| moved_by_function(rc));
+        let Some((what, labels)) = moved else {
             return;
         };
-        let far = poses.iter().skip(1).find_map(|&(span, word, b)| {
-            let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
-            (d > CLOSE_TOL_M).then_some((span, word, d))
-        });
-        let Some((span, word, dist)) = far else {
-            return;
-        };
-        self.emit(
-            diag(
-                &codes::SPEED_ZERO_BUT_MOVING,
-                still,
-                format!("the origin of `{name}` may not move, but its {first_word} and {word} are {} apart", show_dim(Dim::LENGTH, dist)),
-            )
-            .with_label(still, "`SPEED` (a magnitude) is held at 0 for every t")
-            .with_label(first_span, format!("{first_word} is here"))
-            .with_label(span, format!("{word} is here"))
-            .with_help("give a positive speed, or make the poses share their position"),
-        );
+        let mut d = diag(
+            &codes::SPEED_ZERO_BUT_MOVING,
+            still,
+            format!("the origin of `{name}` may not move, but {what}"),
+        )
+        .with_label(still, "`SPEED` (a magnitude) is held at 0 for every t");
+        for (span, label) in labels {
+            d = d.with_label(span, label);
+        }
+        self.emit(d.with_help("give a positive speed, or make the origin stay where it is"));
     }
+}
+
+/// What moves the origin, with labels: two poses at different positions.
+type Motion = (String, Vec<(Span, String)>);
+
+/// Two of the poses at different positions.
+fn moved_between(poses: &[(Span, &'static str, [f64; 3])]) -> Option<Motion> {
+    let &(first_span, first_word, a) = poses.first()?;
+    poses.iter().skip(1).find_map(|&(span, word, b)| {
+        let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        (d > CLOSE_TOL_M).then(|| {
+            (
+                format!(
+                    "its {first_word} and {word} are {} apart",
+                    show_dim(Dim::LENGTH, d)
+                ),
+                vec![
+                    (first_span, format!("{first_word} is here")),
+                    (span, format!("{word} is here")),
+                ],
+            )
+        })
+    })
+}
+
+/// A translational DOF given as a function of t that differs at t = 0 and t = 1.
+fn moved_by_function(rc: &RelationConstraints) -> Option<Motion> {
+    rc.functions.iter().find_map(|f| {
+        if !f.dof.is_translation() || f.at != At::Always || !f.value.is_function_of_t() {
+            return None;
+        }
+        let change = (f.value.eval(Some(1.0))? - f.value.eval(Some(0.0))?).abs();
+        (change > CLOSE_TOL_M).then(|| {
+            (
+                format!(
+                    "`{}` changes by {} from t = 0 to t = 1",
+                    f.dof.as_str(),
+                    show_dim(Dim::LENGTH, change)
+                ),
+                vec![(
+                    f.span,
+                    format!("`{}` is a function of t here", f.dof.as_str()),
+                )],
+            )
+        })
+    })
 }
 
 /// The span of a constraint that holds the magnitude `SPEED` at exactly 0
