@@ -249,7 +249,23 @@ fn user_cells_come_from_cell_path_and_coplan_toml() {
     std::fs::write(&task_path, &task).unwrap();
 
     let unknown = coplanc(&["check", task_path.to_str().unwrap()]);
-    assert!(stdout(&unknown).contains("CP1010"), "{}", stdout(&unknown));
+    assert_eq!(unknown.status.code(), Some(1), "{}", stdout(&unknown));
+    assert!(
+        stdout(&unknown).contains("error[CP1010]"),
+        "{}",
+        stdout(&unknown)
+    );
+    let allowed = coplanc(&[
+        "check",
+        "--allow-unknown-environment",
+        task_path.to_str().unwrap(),
+    ]);
+    assert_eq!(allowed.status.code(), Some(0), "{}", stdout(&allowed));
+    assert!(
+        stdout(&allowed).contains("warning[CP1010]"),
+        "{}",
+        stdout(&allowed)
+    );
 
     let with_flag = coplanc(&[
         "--cell-path",

@@ -169,8 +169,9 @@ has 'checked 2 file\(s\): no errors' "(a) check summary"
 if grep -q 'CP1010' <<<"$out"; then fail "(a) the shipped cell was not found from a repository elsewhere (CP1010)"; fi
 
 # (b) broken tasks are refused with their diagnostics. unknown_object needs
-# the shipped cell Zwei_Pumas to be an error at all (without the cell it is
-# only the CP1010 warning), so it also proves the cell lookup.
+# the shipped cell Zwei_Pumas to be reported as an unknown object (without
+# the cell it would be the CP1010 error instead), so it also proves the cell
+# lookup.
 note "(b) broken tasks are refused"
 broken=(unknown_object:tasks/glasscheibe.coplan undefined_frame_edge:tasks/ablage.coplan)
 for pair in "${broken[@]}"; do

@@ -6,16 +6,23 @@
 //! catalogue of the semantic phase ([`coplan_sema::Environment`]) is filled
 //! from the cell that `coplan-world` finds for the task's ENVIRONMENT; when
 //! there is none, the task gets `CP1010 unknown-environment` at the
-//! ENVIRONMENT name (a warning: everything that does not need the cell is
-//! still checked), and a cell that exists but does not load gets
-//! `CP4001 cell-error`.
+//! ENVIRONMENT name (an error, a warning with
+//! [`CheckOptions::allow_unknown_environment`]; everything that does not need
+//! the cell is still checked), and a cell that exists but does not load gets
+//! `CP4001 cell-error`. At most [`cap::MAX_PER_CODE`] diagnostics of one code
+//! are returned.
+
+mod cap;
+mod environment;
 
 use std::path::Path;
 
 use coplan_diagnostics::{Code, CodeInfo, Diagnostic, Severity, Span};
 use coplan_sema::{EnvObject, Environment, NamedFrame, TaskIr};
 use coplan_syntax::Parse;
-use coplan_world::{Cell, CellError, CellSearchPath};
+use coplan_world::{Cell, CellSearchPath};
+
+pub use cap::MAX_PER_CODE;
 
 /// The cell of the ENVIRONMENT exists but cannot be loaded.
 pub const CELL_ERROR: CodeInfo = CodeInfo {
@@ -73,6 +80,34 @@ pub fn check_source(text: &str) -> Analysis {
 /// Checks one task text. `task_path` (when known) adds the task's directory
 /// and its `coplan.toml` to `search` for finding the ENVIRONMENT.
 pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearchPath) -> Analysis {
+    check_source_with(text, task_path, search, CheckOptions::default())
+}
+
+/// What `check` lets pass that it would otherwise report as an error.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CheckOptions {
+    /// An ENVIRONMENT that names no cell is a warning, not an error: for
+    /// checking tasks whose cells are not at hand.
+    pub allow_unknown_environment: bool,
+}
+
+impl CheckOptions {
+    fn unknown_environment_severity(self) -> Severity {
+        if self.allow_unknown_environment {
+            Severity::Warning
+        } else {
+            Severity::Error
+        }
+    }
+}
+
+/// [`check_source_at`] with [`CheckOptions`].
+pub fn check_source_with(
+    text: &str,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+    options: CheckOptions,
+) -> Analysis {
     let parse = coplan_syntax::parse(text);
     let mut diagnostics = parse.diagnostics.clone();
     if parse.has_errors() {
@@ -80,69 +115,21 @@ pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearch
             parse,
             ir: None,
             environment: None,
-            diagnostics,
+            diagnostics: cap::cap_per_code(diagnostics),
         };
     }
     let mut environment = None;
     if let Some(env_name) = &parse.ast.environment {
-        let search = match task_path.and_then(Path::parent) {
-            Some(dir) => {
-                let dir = if dir.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    dir
-                };
-                search.clone().discover_from(dir)
-            }
-            None => Ok(search.clone()),
-        };
-        match search.and_then(|s| s.load(&env_name.text)) {
+        let unknown = options.unknown_environment_severity();
+        match environment::find_cell(env_name, task_path, search, unknown) {
             Ok(cell) => environment = Some(catalogue(&cell)),
-            Err(CellError::NotFound { searched, .. }) => {
-                let mut d = Diagnostic::new(
-                    coplan_sema::codes::UNKNOWN_ENVIRONMENT.code,
-                    coplan_sema::codes::UNKNOWN_ENVIRONMENT.severity,
-                    env_name.span,
-                    format!("no cell named `{}` in the cell search path", env_name.text),
-                );
-                let builtin = CellSearchPath::builtin_cells();
-                if let Some(s) =
-                    coplan_syntax::suggest::did_you_mean(&env_name.text, builtin.iter().copied())
-                {
-                    d = d.with_suggestion(format!("replace with `{s}`"), env_name.span, s);
-                }
-                if !searched.is_empty() {
-                    d = d.with_note(format!("searched: {}", searched.join(", ")));
-                }
-                d = d.with_help(
-                    "effectors, objects and named frames were not checked against a cell",
-                );
-                diagnostics.push(d);
-            }
-            Err(CellError::InvalidName { reason, .. }) => {
-                diagnostics.push(
-                    Diagnostic::new(
-                        coplan_sema::codes::UNKNOWN_ENVIRONMENT.code,
-                        coplan_sema::codes::UNKNOWN_ENVIRONMENT.severity,
-                        env_name.span,
-                        format!("`{}` cannot name a cell: {reason}", env_name.text),
-                    )
-                    .with_help(
-                        "effectors, objects and named frames were not checked against a cell",
-                    ),
-                );
-            }
-            Err(e) => {
-                diagnostics.push(Diagnostic::error(
-                    CELL_ERROR.code,
-                    env_name.span,
-                    format!("the cell `{}` cannot be loaded: {e}", env_name.text),
-                ));
-            }
+            Err(d) => diagnostics.push(*d),
         }
     }
     let (ir, sema) = coplan_sema::analyze(&parse.ast, environment.as_ref());
     diagnostics.extend(sema);
+    diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
+    let mut diagnostics = cap::cap_per_code(diagnostics);
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
     Analysis {
         parse,
@@ -206,19 +193,60 @@ mod tests {
         );
     }
 
-    #[test]
-    fn unknown_environment_is_a_warning_at_the_name() {
-        let text = "TASK: T\nENVIRONMENT: Keine_Zelle\nGRAPH:\n  OBJECT A\n  Lage : A -> Welt\nRELATIONS:\n  Lage : START : (0, 0, 0, 0, 0, 0)\n";
-        let a = check_source_at(text, None, &CellSearchPath::new().without_builtin());
+    const NO_CELL: &str = "TASK: T\nENVIRONMENT: Keine_Zelle\nGRAPH:\n  OBJECT A\n  Lage : A -> Welt\nRELATIONS:\n  Lage : START : (0, 0, 0, 0, 0, 0)\n";
+
+    fn unknown_environment(options: CheckOptions) -> (Analysis, Diagnostic) {
+        let search = CellSearchPath::new().without_builtin();
+        let a = check_source_with(NO_CELL, None, &search, options);
         let d = a
             .diagnostics
             .iter()
             .find(|d| d.code.code == "CP1010")
-            .expect("CP1010");
+            .expect("CP1010")
+            .clone();
+        assert_eq!(&NO_CELL[d.span.start..d.span.end], "Keine_Zelle");
+        assert!(a.ir.is_some(), "the rest of the task is still checked");
+        (a, d)
+    }
+
+    #[test]
+    fn unknown_environment_is_an_error_at_the_name() {
+        let (a, d) = unknown_environment(CheckOptions::default());
+        assert_eq!(d.severity, Severity::Error);
+        assert!(a.has_errors());
+    }
+
+    #[test]
+    fn allow_unknown_environment_makes_it_a_warning() {
+        let options = CheckOptions {
+            allow_unknown_environment: true,
+        };
+        let (a, d) = unknown_environment(options);
         assert_eq!(d.severity, Severity::Warning);
-        assert_eq!(&text[d.span.start..d.span.end], "Keine_Zelle");
         assert!(!a.has_errors());
-        assert!(a.ir.is_some());
+    }
+
+    #[test]
+    fn a_misspelt_environment_is_corrected_to_a_cell_on_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("Meine_Zelle.toml"), "").unwrap();
+        let search = CellSearchPath::new().with_dir(dir.path());
+        for (written, meant) in [
+            ("meine_zelle", "Meine_Zelle"),
+            ("Meine_Zlele", "Meine_Zelle"),
+            ("Zwie_Pumas", "Zwei_Pumas"),
+            ("zwei_pumas_mit_tisch", "Zwei_Pumas_mit_Tisch"),
+        ] {
+            let text = NO_CELL.replace("Keine_Zelle", written);
+            let a = check_source_at(&text, None, &search);
+            let d = a.diagnostics.iter().find(|d| d.code.code == "CP1010");
+            let fix = d.and_then(|d| d.suggestions.first());
+            assert_eq!(
+                fix.map(|s| s.replacement.as_str()),
+                Some(meant),
+                "{written}"
+            );
+        }
     }
 
     #[test]

@@ -75,11 +75,11 @@ code!(REAL_VARIABLE, "CP1009", "real-variable", Info,
     why: "Seed 5.2.1: any other name inside an expression is a free real parameter (`v`, `F`, `sa`). A build needs a value for each (`coplanc build --set v=20`); the checker lists them with their uses.",
     example: "Einsetzen : SPEED(TZ) = v mm/s",
     fix: "Nothing to fix; give the value when building. If the name was meant as a selector, correct its spelling.");
-code!(UNKNOWN_ENVIRONMENT, "CP1010", "unknown-environment", Warning,
+code!(UNKNOWN_ENVIRONMENT, "CP1010", "unknown-environment", Error,
     "The `ENVIRONMENT` names no cell in the cell search path.",
-    why: "Effectors, objects and named frames are checked against the cell; without it those checks are skipped (and nothing can be planned).",
+    why: "Effectors, objects and named frames are checked against the cell, and nothing can be planned without it: a misspelt cell name would otherwise leave the task unchecked without anyone noticing. `coplanc check --allow-unknown-environment` makes it a warning, for checking tasks whose cells are not at hand (the rest of the task is checked either way).",
     example: "ENVIRONMENT: Zwei_Pumas_mit_Tish",
-    fix: "Correct the name, or add the cell's directory to the search path (`coplan.toml`, `[cells] path = [...]`).");
+    fix: "Correct the name (the `help:` line names the closest cell on the search path), or add the cell's directory to the search path (`--cell-path DIR`, or `coplan.toml` with `[cells] path = [...]`).");
 code!(UNKNOWN_MANIPULATOR, "CP1011", "unknown-manipulator", Error,
     "An `EFFECTOR` is not a manipulator of the environment.",
     why: "Effector frames are the tool centre points of the cell's manipulators (LANGUAGE.md §2.1); an unknown name cannot be moved.",
@@ -100,6 +100,12 @@ code!(WORLD_DECLARED_AS, "CP1014", "world-not-auxiliary", Error,
     why: "The world is the fixed reference of the cell; it is an auxiliary frame and may only be listed with `FRAME`.",
     example: "GRAPH:\n  OBJECT Welt",
     fix: "Write `FRAME Welt`, or leave it out.");
+// CP1015-CP1019: names of the wrong kind.
+code!(NAME_OF_ANOTHER_KIND, "CP1015", "name-of-another-kind", Error,
+    "A name is used where another kind of name is needed: a relation where a frame is expected, a frame where a relation is expected, a termination condition where a frame is expected …",
+    why: "Frames, relations and termination conditions have names of one syntax, and each place takes one kind (an edge connects frames, RELATIONS describes relations, an overall condition combines single conditions). Saying the name is undeclared would send one looking for a declaration that exists.",
+    example: "GRAPH:\n  OBJECT Block\n  Transport : Block -> Welt\n  Ablage : Block -> Transport",
+    fix: "Use a name of the kind the place needs (the `help:` line says which).");
 
 // ---- CP11xx graph -------------------------------------------------------------
 
@@ -304,6 +310,7 @@ pub const ALL: &[CodeInfo] = &[
     UNKNOWN_OBJECT,
     UNKNOWN_NAMED_FRAME,
     WORLD_DECLARED_AS,
+    NAME_OF_ANOTHER_KIND,
     SELF_LOOP,
     DUPLICATE_EDGE,
     FRAME_NOT_CONNECTED,

@@ -90,6 +90,8 @@ pub(crate) struct Checker<'a> {
     pub(crate) dropped_edges: std::collections::HashSet<String>,
     /// The name span of each relation's edge (for messages).
     pub(crate) relation_name_spans: Vec<Span>,
+    /// Every name the task declares, by kind (built on first use).
+    pub(crate) declared: std::cell::OnceCell<names::Declared>,
 }
 
 impl<'a> Checker<'a> {
@@ -109,6 +111,7 @@ impl<'a> Checker<'a> {
             single_names: HashMap::new(),
             dropped_edges: std::collections::HashSet::new(),
             relation_name_spans: Vec::new(),
+            declared: std::cell::OnceCell::new(),
         }
     }
 

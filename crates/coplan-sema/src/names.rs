@@ -98,8 +98,13 @@ impl Checker<'_> {
                 name.text, env.name
             ),
         );
-        if let Some(s) = did_you_mean(&name.text, env.manipulators.iter().map(String::as_str)) {
-            d = d.with_suggestion(format!("replace with `{s}`"), name.span, s);
+        let free = env
+            .manipulators
+            .iter()
+            .map(String::as_str)
+            .filter(|m| !self.frame_names.contains_key(*m));
+        if let Some(s) = did_you_mean(&name.text, free) {
+            d = d.with_help(rename_help(&name.text, s));
         }
         d = d.with_help(format!(
             "the manipulators of `{}` are {}",
@@ -122,8 +127,13 @@ impl Checker<'_> {
                 name.text, env.name
             ),
         );
-        if let Some(s) = did_you_mean(&name.text, env.objects.iter().map(|o| o.name.as_str())) {
-            d = d.with_suggestion(format!("replace with `{s}`"), name.span, s);
+        let free = env
+            .objects
+            .iter()
+            .map(|o| o.name.as_str())
+            .filter(|o| !self.frame_names.contains_key(*o));
+        if let Some(s) = did_you_mean(&name.text, free) {
+            d = d.with_help(rename_help(&name.text, s));
         }
         d = d.with_help(format!(
             "the objects of `{}` are {}",
@@ -141,21 +151,43 @@ impl Checker<'_> {
         if Self::is_world_name(&name.text) {
             return Some(self.world_frame(name.span, &name.text));
         }
-        let mut d = diag(
-            &codes::UNDEFINED_FRAME,
-            name.span,
-            format!("frame `{}` is not declared", name.text),
-        );
-        let candidates: Vec<&str> = self.ir.frames.iter().map(|f| f.name.as_str()).collect();
-        if let Some(s) = did_you_mean(&name.text, candidates) {
-            let s = s.to_string();
-            d = d.with_suggestion(format!("replace with `{s}`"), name.span, s);
-        } else {
-            d = d.with_help(format!(
-                "declare it with `EFFECTOR {0}`, `OBJECT {0}` or `FRAME {0}`",
-                name.text
-            ));
+        let mut candidates: Vec<&str> = self.ir.frames.iter().map(|f| f.name.as_str()).collect();
+        if !self.ir.frames.iter().any(|f| f.role == FrameRole::World) {
+            candidates.extend(["Welt", "World"]);
         }
+        let close = did_you_mean(&name.text, candidates).map(str::to_owned);
+        let d = match self.declared().other_kind(&name.text, NameKind::Frame) {
+            Some((kind, at)) => {
+                let d = self.wrong_kind(name, kind, at, "a frame");
+                match &close {
+                    Some(_) => d,
+                    None => d.with_help(format!(
+                        "an edge `R : A -> B` connects two frames: name one of {}, or declare a frame with `FRAME`",
+                        list(self.ir.frames.iter().take(8).map(|f| f.name.as_str()))
+                    )),
+                }
+            }
+            None => {
+                let d = diag(
+                    &codes::UNDEFINED_FRAME,
+                    name.span,
+                    format!("frame `{}` is not declared", name.text),
+                );
+                match &close {
+                    Some(_) => d,
+                    None => d.with_help(format!(
+                        "declare it with `EFFECTOR {0}`, `OBJECT {0}` or `FRAME {0}`",
+                        name.text
+                    )),
+                }
+            }
+        };
+        let d = match close {
+            Some(s) => d
+                .with_help(format!("did you mean the frame `{s}`?"))
+                .with_suggestion(format!("replace with `{s}`"), name.span, s),
+            None => d,
+        };
         self.emit(d);
         None
     }
@@ -282,6 +314,13 @@ impl Checker<'_> {
                     self.ir.relations[id].span = rel.span;
                 }
                 None if self.dropped_edges.contains(&rel.name.text) => {}
+                None if self
+                    .declared()
+                    .other_kind(&rel.name.text, NameKind::Relation)
+                    .is_some() =>
+                {
+                    self.description_of_another_kind(&rel.name);
+                }
                 None => {
                     let mut d = diag(
                         &codes::RELATION_NOT_AN_EDGE,
@@ -292,7 +331,9 @@ impl Checker<'_> {
                         self.ir.relations.iter().map(|r| r.name.as_str()).collect();
                     if let Some(s) = did_you_mean(&rel.name.text, names) {
                         let s = s.to_string();
-                        d = d.with_suggestion(format!("replace with `{s}`"), rel.name.span, s);
+                        d = d
+                            .with_help(format!("did you mean the relation `{s}`?"))
+                            .with_suggestion(format!("replace with `{s}`"), rel.name.span, s);
                     } else {
                         d = d.with_help(format!(
                             "add an edge `{} : <frame> -> <reference frame>` to the GRAPH",
@@ -322,9 +363,52 @@ impl Checker<'_> {
         }
     }
 
+    /// `CP1015` for a RELATIONS entry named after a frame (or a
+    /// termination condition): it says which relations there are at it.
+    fn description_of_another_kind(&mut self, name: &ast::Ident) {
+        let Some((kind, at)) = self.declared().other_kind(&name.text, NameKind::Relation) else {
+            return;
+        };
+        let at_frame: Vec<&str> = match self.frame_names.get(&name.text) {
+            Some(&f) => self
+                .ir
+                .relations
+                .iter()
+                .filter(|r| r.source == f || r.target == f)
+                .map(|r| r.name.as_str())
+                .collect(),
+            None => Vec::new(),
+        };
+        let help = if at_frame.is_empty() {
+            "RELATIONS describes the edges of the graph by their relation names (`R : A -> B` is described as `R : …`)".to_string()
+        } else {
+            format!(
+                "RELATIONS describes the edges by their relation names; the relations at `{}` are {}",
+                name.text,
+                list(at_frame.iter().copied())
+            )
+        };
+        let d = self
+            .wrong_kind(name, kind, at, "a relation")
+            .with_help(help);
+        self.emit(d);
+    }
+
     /// Auxiliary frames that no relation positions are named frames of cell
     /// objects; declared frames without edges are unused.
     pub(crate) fn classify_named_frames(&mut self) {
+        // Frames of edges dropped for an error reported there are not unused.
+        let ast = self.ast;
+        let in_edges: std::collections::HashSet<&str> = ast
+            .graph
+            .iter()
+            .flat_map(|g| &g.items)
+            .filter_map(|item| match item {
+                GraphItem::Edge(e) => Some([e.source.text.as_str(), e.target.text.as_str()]),
+                GraphItem::Frames(_) => None,
+            })
+            .flatten()
+            .collect();
         let n = self.ir.frames.len();
         let mut is_source = vec![false; n];
         let mut touched = vec![false; n];
@@ -338,7 +422,7 @@ impl Checker<'_> {
             if frame.role == FrameRole::World {
                 continue;
             }
-            if !touched[id] {
+            if !touched[id] && !in_edges.contains(frame.name.as_str()) {
                 let d = diag(
                     &codes::UNUSED_FRAME,
                     frame.span,
@@ -348,7 +432,7 @@ impl Checker<'_> {
                 self.emit(d);
                 continue;
             }
-            if frame.role != FrameRole::Auxiliary || is_source[id] {
+            if !touched[id] || frame.role != FrameRole::Auxiliary || is_source[id] {
                 continue;
             }
             let name = frame.name.clone();
@@ -395,9 +479,11 @@ impl Checker<'_> {
                                 env.name
                             ),
                         );
+                        let short = short
+                            .into_iter()
+                            .filter(|f| !self.frame_names.contains_key(*f));
                         if let Some(s) = did_you_mean(&name, short) {
-                            let s = s.to_string();
-                            d = d.with_suggestion(format!("replace with `{s}`"), span, s);
+                            d = d.with_help(rename_help(&name, s));
                         }
                         d = d.with_help(if all.is_empty() {
                             format!("the objects of `{}` have no named frames; position `{name}` by a relation (`R : {name} -> …`)", env.name)
@@ -455,6 +541,13 @@ impl Checker<'_> {
     }
 }
 
+/// The help for a declaration that is probably a misspelt name of the cell.
+/// It is no machine-applicable fix: the declaration and every use of it are
+/// renamed together, and a fix is one replacement.
+fn rename_help(written: &str, meant: &str) -> String {
+    format!("did you mean `{meant}`? rename `{written}` here and where it is used")
+}
+
 /// `a`, `b` and `c` in backticks.
 pub(crate) fn list<'s>(items: impl IntoIterator<Item = &'s str>) -> String {
     let items: Vec<String> = items.into_iter().map(|s| format!("`{s}`")).collect();
@@ -462,5 +555,118 @@ pub(crate) fn list<'s>(items: impl IntoIterator<Item = &'s str>) -> String {
         "none".to_string()
     } else {
         items.join(", ")
+    }
+}
+
+/// What kind of thing a name is declared as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum NameKind {
+    /// `EFFECTOR`, `OBJECT` or `FRAME`.
+    Frame,
+    /// The name of an edge of the graph.
+    Relation,
+    /// A name in a relation's `TERMINATION:` list.
+    SingleTermination,
+    /// A name in `TERMINATION_CONDITIONS`.
+    OverallTermination,
+}
+
+impl NameKind {
+    /// The kind with its article, for messages.
+    pub(crate) fn described(self) -> &'static str {
+        match self {
+            NameKind::Frame => "a frame",
+            NameKind::Relation => "a relation",
+            NameKind::SingleTermination => "a single termination condition",
+            NameKind::OverallTermination => "an overall termination condition",
+        }
+    }
+}
+
+/// Every name the task text declares, with its kind and the place of its
+/// first declaration, whether or not the declaration survived the checks:
+/// a name that is of another kind than a place needs is said to be so, and
+/// a name whose declaration was dropped for an error already reported is
+/// not reported again where it is used.
+#[derive(Debug, Default)]
+pub(crate) struct Declared {
+    names: HashMap<String, Vec<(NameKind, Span)>>,
+}
+
+impl Declared {
+    fn of(task: &ast::Task) -> Declared {
+        let mut d = Declared::default();
+        if let Some(graph) = &task.graph {
+            for item in &graph.items {
+                match item {
+                    GraphItem::Frames(decl) => {
+                        for n in &decl.names {
+                            d.add(n, NameKind::Frame);
+                        }
+                    }
+                    GraphItem::Edge(e) => d.add(&e.name, NameKind::Relation),
+                }
+            }
+        }
+        for r in task.relations.iter().flat_map(|r| &r.items) {
+            for t in r.termination.iter().flat_map(|t| &t.items) {
+                d.add(&t.name, NameKind::SingleTermination);
+            }
+        }
+        for o in task.termination_conditions.iter().flat_map(|t| &t.items) {
+            d.add(&o.name, NameKind::OverallTermination);
+        }
+        d
+    }
+
+    fn add(&mut self, name: &ast::Ident, kind: NameKind) {
+        let kinds = self.names.entry(name.text.clone()).or_default();
+        if !kinds.iter().any(|(k, _)| *k == kind) {
+            kinds.push((kind, name.span));
+        }
+    }
+
+    /// Whether the text declares `name` as `kind` (even where the
+    /// declaration was dropped).
+    pub(crate) fn is(&self, name: &str, kind: NameKind) -> bool {
+        self.names
+            .get(name)
+            .is_some_and(|k| k.iter().any(|(x, _)| *x == kind))
+    }
+
+    /// The first kind other than `wanted` that `name` is declared as, with
+    /// the place; `None` when it is declared as `wanted` or not at all.
+    pub(crate) fn other_kind(&self, name: &str, wanted: NameKind) -> Option<(NameKind, Span)> {
+        let kinds = self.names.get(name)?;
+        if kinds.iter().any(|(k, _)| *k == wanted) {
+            return None;
+        }
+        kinds.first().copied()
+    }
+}
+
+impl Checker<'_> {
+    /// The names of the task by kind.
+    pub(crate) fn declared(&self) -> &Declared {
+        self.declared.get_or_init(|| Declared::of(self.ast))
+    }
+
+    /// `CP1015`: `name` is of another kind than the place needs.
+    pub(crate) fn wrong_kind(
+        &self,
+        name: &ast::Ident,
+        kind: NameKind,
+        declared_at: Span,
+        wanted: &str,
+    ) -> coplan_diagnostics::Diagnostic {
+        diag(
+            &codes::NAME_OF_ANOTHER_KIND,
+            name.span,
+            format!("`{}` is {}, not {wanted}", name.text, kind.described()),
+        )
+        .with_label(
+            declared_at,
+            format!("`{}` is declared here as {}", name.text, kind.described()),
+        )
     }
 }

@@ -16,6 +16,7 @@ use coplan_syntax::suggest::did_you_mean;
 use crate::Checker;
 use crate::codes::{self, diag};
 use crate::ir::{Overall, OverallTermination};
+use crate::names::NameKind;
 
 impl Checker<'_> {
     pub(crate) fn lower_overall(&mut self) {
@@ -108,7 +109,19 @@ impl Checker<'_> {
                 used[i] = true;
                 Overall::Single(i)
             }
+            // Defined in a relation dropped for an error reported there.
+            None if self.declared().is(&id.text, NameKind::SingleTermination) => Overall::Invalid,
             None => {
+                if let Some((kind, at)) = self
+                    .declared()
+                    .other_kind(&id.text, NameKind::SingleTermination)
+                {
+                    let d = self
+                        .wrong_kind(id, kind, at, "a single termination condition")
+                        .with_help("an overall condition combines the single conditions named in the relations' `TERMINATION:` lists (and `T = 1`)");
+                    self.emit(d);
+                    return Overall::Invalid;
+                }
                 let mut d = diag(
                     &codes::UNDEFINED_TERMINATION,
                     id.span,
@@ -125,7 +138,9 @@ impl Checker<'_> {
                     .collect();
                 if let Some(s) = did_you_mean(&id.text, names) {
                     let s = s.to_string();
-                    d = d.with_suggestion(format!("replace with `{s}`"), id.span, s);
+                    d = d
+                        .with_help(format!("did you mean the condition `{s}`?"))
+                        .with_suggestion(format!("replace with `{s}`"), id.span, s);
                 } else {
                     d = d.with_help(
                         "single conditions are defined in a relation's `TERMINATION:` list",

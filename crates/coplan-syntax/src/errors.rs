@@ -19,6 +19,15 @@ const SECTION_KEYWORDS: [&str; 6] = [
     "TERMINATION_CONDITIONS",
 ];
 
+/// The keywords that close an interpolation (LANGUAGE.md 5.3.3).
+const INTERPOLATION_ENDS: [&str; 5] = [
+    "END_INTERPOLATED",
+    "END_LINEAR_INTERPOLATED",
+    "END_QUADRATIC_INTERPOLATED",
+    "END_CUBIC_INTERPOLATED",
+    "END_SPLINE_INTERPOLATED",
+];
+
 pub(crate) struct ErrorCollector<'a> {
     pub text: &'a str,
     pub index: &'a LineIndex,
@@ -170,16 +179,50 @@ impl<'a> ErrorCollector<'a> {
         let kind_node = first_child_of_kind(open, "interpolation_kind").unwrap_or(open);
         let keyword = self.text_of(kind_node);
         let line = self.line(kind_node.start_byte());
-        Diagnostic::error(
+        let d = Diagnostic::error(
             codes::UNCLOSED_INTERPOLATION.code,
             at,
             format!("expected `END_INTERPOLATED` to close the interpolation opened on line {line}"),
         )
-        .with_label(span(kind_node), format!("`{keyword}` opened here"))
-        .with_suggestion("insert `END_INTERPOLATED`", at, "END_INTERPOLATED")
-        .with_help(
-            "an interpolation lists its poses and ends with `END_INTERPOLATED` (or `END_<TYPE>`)",
-        )
+        .with_label(span(kind_node), format!("`{keyword}` opened here"));
+        if let Some((word, closer)) = self.misspelt_closer(at) {
+            let mut d = d;
+            d.span = word;
+            return d
+                .with_help(format!(
+                    "`{}` is no closing keyword: did you mean `{closer}`?",
+                    self.text_of_span(word)
+                ))
+                .with_suggestion(format!("replace with `{closer}`"), word, closer);
+        }
+        d.with_suggestion("insert `END_INTERPOLATED`", at, "END_INTERPOLATED")
+            .with_help(
+                "an interpolation lists its poses and ends with `END_INTERPOLATED` (or `END_<TYPE>`)",
+            )
+    }
+
+    /// The word just before `at` when it is a misspelt closing keyword
+    /// (`END_INTERPOLATE`), with the keyword it stands for: replacing it
+    /// closes the interpolation, inserting another closer after it would not.
+    fn misspelt_closer(&self, at: Span) -> Option<(Span, &'static str)> {
+        let before = self.text.get(..at.start)?.trim_end_matches([' ', '\t']);
+        let start = before
+            .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .map_or(0, |i| {
+                i + before[i..].chars().next().map_or(1, char::len_utf8)
+            });
+        let word = &before[start..];
+        if word.is_empty() || INTERPOLATION_ENDS.contains(&word) {
+            return None;
+        }
+        let closer = crate::suggest::did_you_mean(word, INTERPOLATION_ENDS.iter().copied())
+            .or_else(|| is_upper_word(word).then_some("END_INTERPOLATED"))
+            .filter(|_| word.to_uppercase().starts_with("END"))?;
+        Some((Span::new(start, before.len()), closer))
+    }
+
+    fn text_of_span(&self, s: Span) -> &'a str {
+        self.text.get(s.start..s.end).unwrap_or("")
     }
 
     /// An ERROR node; `ancestors` are its ancestors, the root first. The
@@ -195,6 +238,7 @@ impl<'a> ErrorCollector<'a> {
             .or_else(|| first.and_then(|f| self.stray_closer(f)))
             .or_else(|| self.trailing_connective(node))
             .or_else(|| self.unclosed_delimiter(node))
+            .or_else(|| first.and_then(|f| self.cell_file_name(f)))
             .unwrap_or_else(|| self.unexpected(node, first, ancestors));
         self.push(diagnostic);
     }
@@ -306,6 +350,32 @@ impl<'a> ErrorCollector<'a> {
         Some(
             Diagnostic::error(codes::MISSING_TOKEN.code, span(last), format!("expected a constraint after `{word}`"))
                 .with_help(format!("remove the trailing `{word}` or add the constraint it combines; a `Name :` at the relation's column starts the next relation")),
+        )
+    }
+
+    /// `ENVIRONMENT: Zwei_Pumas.toml`: the cell's file instead of its name.
+    fn cell_file_name(&self, first: Node<'_>) -> Option<Diagnostic> {
+        let dot = first.start_byte();
+        let line_start = self.text[..dot].rfind('\n').map_or(0, |i| i + 1);
+        let before = self.text[line_start..dot].trim_start();
+        let extension = self.text[dot..].get(..5)?;
+        let after = self.text[dot + 5..].chars().next();
+        if self.text_of(first) != "."
+            || !before.starts_with("ENVIRONMENT")
+            || !extension.eq_ignore_ascii_case(".toml")
+            || after.is_some_and(|c| c.is_alphanumeric() || c == '_')
+        {
+            return None;
+        }
+        let extension = Span::new(dot, dot + 5);
+        Some(
+            Diagnostic::error(
+                codes::SYNTAX_ERROR.code,
+                extension,
+                "unexpected `.`: an ENVIRONMENT names a cell, not its file",
+            )
+            .with_help("write the cell's name without `.toml`")
+            .with_suggestion("remove `.toml`", extension, ""),
         )
     }
 

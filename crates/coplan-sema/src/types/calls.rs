@@ -161,8 +161,11 @@ impl Checker<'_> {
                             dof.as_str()
                         ),
                     )
-                    .with_suggestion("a force along it", function_id.span, "FORCE")
-                    .with_help(format!("the torque about that axis is `TORQUE({rot})`")),
+                    .with_help(format!(
+                        "the torque about that axis is `TORQUE({rot})` (the unit `Nm` stays); a force along it is `FORCE({})` with a unit of force (`N`)",
+                        dof.as_str()
+                    ))
+                    .with_suggestion(format!("replace with `{rot}`"), args[0].span, rot),
                 );
                 return Expr::error(span);
             }
@@ -178,8 +181,11 @@ impl Checker<'_> {
                             dof.as_str()
                         ),
                     )
-                    .with_suggestion("a torque about it", function_id.span, "TORQUE")
-                    .with_help(format!("the force along that axis is `FORCE({tr})`")),
+                    .with_help(format!(
+                        "the force along that axis is `FORCE({tr})` (the unit `N` stays); a torque about it is `TORQUE({})` with a unit of torque (`Nm`)",
+                        dof.as_str()
+                    ))
+                    .with_suggestion(format!("replace with `{tr}`"), args[0].span, tr),
                 );
                 return Expr::error(span);
             }

@@ -4,6 +4,7 @@
 use coplan_diagnostics::Span;
 
 use super::*;
+use crate::names::NameKind;
 
 impl Checker<'_> {
     /// Lowers and types an expression (bottom-up). Call [`settle`](Self::settle) afterwards.
@@ -236,6 +237,20 @@ impl Checker<'_> {
         if Self::is_world_name(&q.text) {
             let f = self.world_frame(q.span, &q.text);
             return Some(Qualifier::Frame(f));
+        }
+        let declared = self.declared();
+        if declared.is(&q.text, NameKind::Relation) {
+            // An edge dropped for an error reported at it.
+            return None;
+        }
+        if let Some((kind, at)) = declared.other_kind(&q.text, NameKind::Frame) {
+            let d = self
+                .wrong_kind(q, kind, at, "a frame or a relation")
+                .with_help(
+                    "a selector is qualified by a frame or a relation (`Block.TZ`, `Transport.TZ`)",
+                );
+            self.emit(d);
+            return None;
         }
         let mut d = diag(
             &codes::UNDEFINED_FRAME,

@@ -15,6 +15,9 @@ pub struct Args {
     /// Output format: `human` (rustc style) or `json` (see docs/diagnostics.md).
     #[arg(long, value_enum, default_value_t = Format::Human)]
     format: Format,
+    /// An ENVIRONMENT that names no cell is a warning, not an error (checking tasks without their cells).
+    #[arg(long)]
+    allow_unknown_environment: bool,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -24,6 +27,9 @@ enum Format {
 }
 
 pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
+    let options = coplan_driver::CheckOptions {
+        allow_unknown_environment: args.allow_unknown_environment,
+    };
     let mut status = Status::Clean;
     let mut checked = Vec::new();
     // Files that could not be checked, with why (reported, never counted as checked).
@@ -32,7 +38,9 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         match ctx.io.read_text(path) {
             Ok(text) => {
                 let analysis = match ctx.search(path) {
-                    Ok(search) => coplan_driver::check_source_at(&text, Some(path), &search),
+                    Ok(search) => {
+                        coplan_driver::check_source_with(&text, Some(path), &search, options)
+                    }
                     Err(e) => {
                         eprintln!("coplanc: error: {e}");
                         status = Status::Failure;
