@@ -25,7 +25,7 @@ use crate::ir::{
     Bound, Condition, ConditionKind, Dim, Dof, Expr, InterpolationIr, PoseConstraint, PoseKind,
     RelationConstraints, SingleTermination, Type,
 };
-use crate::types::{describe_dim, unify_dims};
+use crate::types::{a_dim, describe_dim, unify_dims, what_fits};
 use crate::{Checker, Place};
 
 /// A comparison's right side and its unit.
@@ -81,7 +81,10 @@ impl Checker<'_> {
                         item.name.text
                     ),
                 )
-                .with_label(prev, "first defined here"),
+                .with_label(prev, "first defined here")
+                .with_help(
+                    "rename one of them; an overall condition names each single condition once",
+                ),
             );
             return;
         }
@@ -222,7 +225,13 @@ impl Checker<'_> {
                             &dof.text,
                             ["TX", "TY", "TZ", "RX", "RY", "RZ"],
                         ) {
-                            d = d.with_suggestion(format!("replace with `{s}`"), dof.span, s);
+                            d = d.with_help(format!("did you mean `{s}`?")).with_suggestion(
+                                format!("replace with `{s}`"),
+                                dof.span,
+                                s,
+                            );
+                        } else {
+                            d = d.with_help("the DOF are `TX`, `TY`, `TZ`, `RX`, `RY`, `RZ`");
                         }
                         self.emit(d);
                         ConditionKind::Invalid
@@ -409,10 +418,10 @@ impl Checker<'_> {
                         &codes::UNIT_MISMATCH,
                         u.span,
                         format!(
-                            "unit `{}` does not fit a {} ({})",
+                            "unit `{}` ({}) does not fit {}",
                             u.unit.text(),
-                            describe_dim(ld),
-                            describe_dim(ud)
+                            a_dim(ud),
+                            a_dim(ld)
                         ),
                     )
                     .with_label(l.span, describe_dim(ld))
@@ -427,15 +436,18 @@ impl Checker<'_> {
                     && !rd.same(ud)
                     && unit.is_some()
                 {
-                    self.emit(diag(
-                        &codes::UNIT_MISMATCH,
-                        u.span,
-                        format!(
-                            "unit `{}` after a side that is a {}",
-                            u.unit.text(),
-                            describe_dim(rd)
-                        ),
-                    ));
+                    self.emit(
+                        diag(
+                            &codes::UNIT_MISMATCH,
+                            u.span,
+                            format!(
+                                "unit `{}` after a side that is {}",
+                                u.unit.text(),
+                                a_dim(rd)
+                            ),
+                        )
+                        .with_help(format!("that side fits {}", what_fits(rd))),
+                    );
                     return false;
                 }
             }
@@ -450,14 +462,11 @@ impl Checker<'_> {
                         diag(
                             &codes::DIMENSION_MISMATCH,
                             span,
-                            format!(
-                                "a {} is compared with a {}",
-                                describe_dim(t),
-                                describe_dim(rd)
-                            ),
+                            format!("{} is compared with {}", a_dim(t), a_dim(rd)),
                         )
                         .with_label(l.span, describe_dim(t))
-                        .with_label(r.span, describe_dim(rd)),
+                        .with_label(r.span, describe_dim(rd))
+                        .with_help(format!("compare it with {}", what_fits(t))),
                     );
                     return false;
                 }
@@ -552,7 +561,7 @@ fn unit_help(d: Dim) -> String {
         ),
     ];
     match list.iter().find(|(k, _)| k.same(d)) {
-        Some((_, u)) => format!("a {} is written in {u}", describe_dim(d)),
+        Some((_, u)) => format!("{} is written in {u}", a_dim(d)),
         None => "use a unit of the quantity".into(),
     }
 }

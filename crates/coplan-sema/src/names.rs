@@ -28,7 +28,8 @@ impl Checker<'_> {
                             name.span,
                             format!("frame `{}` is declared twice", name.text),
                         )
-                        .with_label(prev_span, "first declared here"),
+                        .with_label(prev_span, "first declared here")
+                        .with_help("a frame is declared once, with one kind: remove this declaration or rename the frame"),
                     );
                     continue;
                 }
@@ -231,7 +232,8 @@ impl Checker<'_> {
                         edge.name.span,
                         format!("relation `{}` is an edge twice", edge.name.text),
                     )
-                    .with_label(prev, "first edge here"),
+                    .with_label(prev, "first edge here")
+                    .with_help("a relation is one edge: rename this one (and its description in RELATIONS)"),
                 );
                 continue;
             }

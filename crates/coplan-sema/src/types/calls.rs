@@ -9,11 +9,14 @@ use super::*;
 impl Checker<'_> {
     pub(super) fn dof_arg(&mut self, what: &str, args: &[ast::Expr], span: Span) -> Option<Dof> {
         if args.len() != 1 {
-            self.emit(diag(
-                &codes::WRONG_ARGUMENT_COUNT,
-                span,
-                format!("`{what}` takes one DOF, found {} arguments", args.len()),
-            ));
+            self.emit(
+                diag(
+                    &codes::WRONG_ARGUMENT_COUNT,
+                    span,
+                    format!("`{what}` takes one DOF, found {} arguments", args.len()),
+                )
+                .with_help(format!("write one DOF: `{what}(TZ)`")),
+            );
             return None;
         }
         let a = &args[0];
@@ -27,7 +30,11 @@ impl Checker<'_> {
                 format!("`{}` is not a DOF", id.text),
             );
             if let Some(s) = did_you_mean(&id.text, builtin_names(is_dof)) {
-                d = d.with_suggestion(format!("replace with `{s}`"), a.span, s);
+                d = d.with_help(format!("did you mean `{s}`?")).with_suggestion(
+                    format!("replace with `{s}`"),
+                    a.span,
+                    s,
+                );
             } else {
                 d = d.with_help("the DOF are `TX`, `TY`, `TZ`, `RX`, `RY`, `RZ`");
             }
@@ -222,14 +229,19 @@ impl Checker<'_> {
     /// Whether `DIST`/`ANGLE` has its two arguments (else a diagnostic).
     pub(super) fn measure_arity(&mut self, fname: &str, args: &[ast::Expr], span: Span) -> bool {
         if args.len() != 2 {
-            self.emit(diag(
-                &codes::WRONG_ARGUMENT_COUNT,
-                span,
-                format!(
-                    "`{fname}` takes two frame components, found {} arguments",
-                    args.len()
-                ),
-            ));
+            self.emit(
+                diag(
+                    &codes::WRONG_ARGUMENT_COUNT,
+                    span,
+                    format!(
+                        "`{fname}` takes two frame components, found {} arguments",
+                        args.len()
+                    ),
+                )
+                .with_help(format!(
+                    "write `{fname}(a, b)` with two frame components (`ORIGIN`, `Z_AXIS`, `XY_PLANE` …)"
+                )),
+            );
             return false;
         }
         true
@@ -309,7 +321,11 @@ impl Checker<'_> {
                 format!("unknown function `{fname}`"),
             );
             if let Some(s) = did_you_mean(fname, builtin_names(is_callable)) {
-                d = d.with_suggestion(format!("replace with `{s}`"), function_id.span, s);
+                d = d.with_help(format!("did you mean `{s}`?")).with_suggestion(
+                    format!("replace with `{s}`"),
+                    function_id.span,
+                    s,
+                );
             } else {
                 d = d.with_help("the functions are EXP, SQRT, SIN, COS, TAN, ACOS, ASIN, ATAN, LOG, DIST and ANGLE");
             }
@@ -317,11 +333,14 @@ impl Checker<'_> {
             return None;
         };
         if args.len() != 1 {
-            self.emit(diag(
-                &codes::WRONG_ARGUMENT_COUNT,
-                span,
-                format!("`{fname}` takes one argument, found {}", args.len()),
-            ));
+            self.emit(
+                diag(
+                    &codes::WRONG_ARGUMENT_COUNT,
+                    span,
+                    format!("`{fname}` takes one argument, found {}", args.len()),
+                )
+                .with_help(format!("write `{fname}(x)`")),
+            );
             return None;
         }
         Some(function)
@@ -342,16 +361,20 @@ impl Checker<'_> {
             _ => true,
         };
         if !accepted {
-            let wanted = if b.argument == Argument::Angle {
-                "an angle"
+            let (wanted, fits) = if b.argument == Argument::Angle {
+                ("an angle", what_fits(Dim::ANGLE))
             } else {
-                "a pure number"
+                ("a pure number", what_fits(Dim::NONE))
             };
-            self.emit(diag(
-                &codes::DIMENSION_MISMATCH,
-                x.span,
-                format!("`{fname}` takes {wanted}, found {}", describe_dim(d)),
-            ));
+            self.emit(
+                diag(
+                    &codes::DIMENSION_MISMATCH,
+                    x.span,
+                    format!("`{fname}` takes {wanted}, found {}", a_dim(d)),
+                )
+                .with_label(x.span, a_dim(d))
+                .with_help(format!("`{fname}` fits {fits}")),
+            );
             return Expr::error(span);
         }
         let result = match b.result {
@@ -359,11 +382,16 @@ impl Checker<'_> {
             Quantity::SquareRoot => {
                 let e = d.exps();
                 if e.iter().any(|x| x % 2 != 0) {
-                    self.emit(diag(
-                        &codes::DIMENSION_MISMATCH,
-                        x.span,
-                        format!("`{fname}` of {} has no unit", describe_dim(d)),
-                    ));
+                    self.emit(
+                        diag(
+                            &codes::DIMENSION_MISMATCH,
+                            x.span,
+                            format!("`{fname}` of {} has no unit", a_dim(d)),
+                        )
+                        .with_help(format!(
+                            "`{fname}` fits a pure number or a square such as an area; divide by a quantity of its unit first (`{fname}(x / 1 mm)`)"
+                        )),
+                    );
                     return Expr::error(span);
                 }
                 Dim::from_exps(e.map(|x| x / 2))
@@ -387,14 +415,19 @@ impl Checker<'_> {
         span: Span,
     ) -> Option<At> {
         if args.len() != 1 {
-            self.emit(diag(
-                &codes::WRONG_ARGUMENT_COUNT,
-                span,
-                format!(
-                    "`{fname}` takes one time argument (`t`, `0` or `1`), found {}",
-                    args.len()
-                ),
-            ));
+            self.emit(
+                diag(
+                    &codes::WRONG_ARGUMENT_COUNT,
+                    span,
+                    format!(
+                        "`{fname}` takes one time argument (`t`, `0` or `1`), found {}",
+                        args.len()
+                    ),
+                )
+                .with_help(format!(
+                    "write `{fname}(t)` for all times, `{fname}(0)` for the start, `{fname}(1)` for the end"
+                )),
+            );
             return None;
         }
         let a = &args[0];

@@ -269,6 +269,71 @@ pub fn describe_dim(d: Dim) -> String {
     parts.join("·")
 }
 
+/// [`describe_dim`] with its article: `a length`, `an angle`, `no unit`.
+pub fn a_dim(d: Dim) -> String {
+    let word = describe_dim(d);
+    if word.starts_with("a ") || word.starts_with("no ") {
+        word
+    } else if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        format!("an {word}")
+    } else {
+        format!("a {word}")
+    }
+}
+
+/// What is written for a quantity of dimension `d`: its units, or how to
+/// make a value of it.
+pub fn what_fits(d: Dim) -> String {
+    let units = [
+        (Dim::LENGTH, "`mm`, `cm` or `m`"),
+        (Dim::ANGLE, "`deg`, `grad`, `°` or `rad`"),
+        (
+            Dim {
+                time: 1,
+                ..Dim::NONE
+            },
+            "`s`",
+        ),
+        (
+            Dim {
+                force: 1,
+                ..Dim::NONE
+            },
+            "`N`",
+        ),
+        (
+            Dim {
+                torque: 1,
+                ..Dim::NONE
+            },
+            "`Nm`",
+        ),
+        (
+            Dim {
+                length: 1,
+                time: -1,
+                ..Dim::NONE
+            },
+            "`mm/s`, `cm/s` or `m/s`",
+        ),
+        (
+            Dim {
+                angle: 1,
+                time: -1,
+                ..Dim::NONE
+            },
+            "`deg/s`, `grad/s` or `rad/s`",
+        ),
+    ];
+    if d.free || d.is_none() {
+        return "a number without a unit".into();
+    }
+    match units.iter().find(|(k, _)| k.same(d)) {
+        Some((_, u)) => format!("{} (a number in {u})", a_dim(d)),
+        None => a_dim(d),
+    }
+}
+
 fn real(d: Dim) -> Type {
     Type::Real(d)
 }

@@ -84,16 +84,22 @@ impl Checker<'_> {
                     _ => match (vec_of(lt), vec_of(rt)) {
                         (Some(a), Some(b)) => (a, b, true),
                         _ => {
-                            self.emit(diag(
-                                &codes::TYPE_MISMATCH,
-                                span,
-                                format!(
-                                    "`{}` between {} and {}",
-                                    op.as_str(),
-                                    describe_type(lt),
-                                    describe_type(rt)
-                                ),
-                            ));
+                            self.emit(
+                                diag(
+                                    &codes::TYPE_MISMATCH,
+                                    span,
+                                    format!(
+                                        "`{}` between {} and {}",
+                                        op.as_str(),
+                                        describe_type(lt),
+                                        describe_type(rt)
+                                    ),
+                                )
+                                .with_help(format!(
+                                    "`{}` takes two reals or two vectors (a point is a vector of lengths)",
+                                    op.as_str()
+                                )),
+                            );
                             return None;
                         }
                     },
@@ -113,14 +119,19 @@ impl Checker<'_> {
                                 &codes::DIMENSION_MISMATCH,
                                 span,
                                 format!(
-                                    "`{}` between a {} and a {}",
+                                    "`{}` between {} and {}",
                                     op.as_str(),
-                                    describe_dim(ld),
-                                    describe_dim(rd)
+                                    a_dim(ld),
+                                    a_dim(rd)
                                 ),
                             )
                             .with_label(lspan, describe_dim(ld))
-                            .with_label(r.span, describe_dim(rd)),
+                            .with_label(r.span, describe_dim(rd))
+                            .with_help(format!(
+                                "`{}` takes two quantities of one kind: here {}",
+                                op.as_str(),
+                                what_fits(ld)
+                            )),
                         );
                         None
                     }
@@ -139,15 +150,18 @@ impl Checker<'_> {
                 _ => match (vec_of(lt), vec_of(rt)) {
                     (Some(a), Some(b)) => Some((BinOp::Dot, real(a.mul(b)))),
                     _ => {
-                        self.emit(diag(
-                            &codes::TYPE_MISMATCH,
-                            span,
-                            format!(
-                                "`*` between {} and {}",
-                                describe_type(lt),
-                                describe_type(rt)
-                            ),
-                        ));
+                        self.emit(
+                            diag(
+                                &codes::TYPE_MISMATCH,
+                                span,
+                                format!(
+                                    "`*` between {} and {}",
+                                    describe_type(lt),
+                                    describe_type(rt)
+                                ),
+                            )
+                            .with_help("`*` multiplies reals, scales a vector by a real, or is the dot product of two vectors; measure axes and planes with `DIST` or `ANGLE`"),
+                        );
                         None
                     }
                 },
@@ -167,30 +181,36 @@ impl Checker<'_> {
                     Some((BinOp::Div, Type::Vector(d)))
                 }
                 _ => {
-                    self.emit(diag(
-                        &codes::TYPE_MISMATCH,
-                        span,
-                        format!(
-                            "`/` between {} and {}",
-                            describe_type(lt),
-                            describe_type(rt)
-                        ),
-                    ));
+                    self.emit(
+                        diag(
+                            &codes::TYPE_MISMATCH,
+                            span,
+                            format!(
+                                "`/` between {} and {}",
+                                describe_type(lt),
+                                describe_type(rt)
+                            ),
+                        )
+                        .with_help("`/` divides a real or a vector by a real"),
+                    );
                     None
                 }
             },
             BinaryOp::Cross => match (vec_of(lt), vec_of(rt)) {
                 (Some(a), Some(b)) => Some((BinOp::Cross, Type::Vector(a.mul(b)))),
                 _ => {
-                    self.emit(diag(
-                        &codes::TYPE_MISMATCH,
-                        span,
-                        format!(
-                            "`×` between {} and {}: the cross product takes two vectors",
-                            describe_type(lt),
-                            describe_type(rt)
-                        ),
-                    ));
+                    self.emit(
+                        diag(
+                            &codes::TYPE_MISMATCH,
+                            span,
+                            format!(
+                                "`×` between {} and {}: the cross product takes two vectors",
+                                describe_type(lt),
+                                describe_type(rt)
+                            ),
+                        )
+                        .with_help("write two vectors (`X_VECTOR`, `(0, 0, 1)`, a difference of points); for a real, use `*`"),
+                    );
                     None
                 }
             },

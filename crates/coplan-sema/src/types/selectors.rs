@@ -72,15 +72,21 @@ impl Checker<'_> {
                 Type::Real(d) => match unify(dim, d) {
                     Some(u) => dim = u,
                     None => {
-                        self.emit(diag(
-                            &codes::DIMENSION_MISMATCH,
-                            x.span,
-                            format!(
-                                "vector components of different dimensions ({} and {})",
-                                describe_dim(dim),
-                                describe_dim(d)
-                            ),
-                        ));
+                        self.emit(
+                            diag(
+                                &codes::DIMENSION_MISMATCH,
+                                x.span,
+                                format!(
+                                    "vector components of different dimensions ({} and {})",
+                                    describe_dim(dim),
+                                    describe_dim(d)
+                                ),
+                            )
+                            .with_help(format!(
+                                "the components of a vector are of one kind: here {}",
+                                what_fits(dim)
+                            )),
+                        );
                         ok = false;
                     }
                 },
@@ -116,11 +122,23 @@ impl Checker<'_> {
     }
 
     pub(super) fn type_mismatch(&mut self, span: Span, what: &str, expected: &str, found: Type) {
-        self.emit(diag(
-            &codes::TYPE_MISMATCH,
-            span,
-            format!("{what} needs {expected}, found {}", describe_type(found)),
-        ));
+        let help = match found {
+            Type::Axis | Type::Plane => {
+                format!("{what} takes {expected}; measure axes and planes with `DIST` or `ANGLE`")
+            }
+            Type::Point | Type::Vector(_) => format!(
+                "{what} takes {expected}; a component of a vector is a dot product (`Z_VECTOR * (0, 0, 1)`), a distance of points is `DIST`"
+            ),
+            _ => format!("{what} takes {expected}"),
+        };
+        self.emit(
+            diag(
+                &codes::TYPE_MISMATCH,
+                span,
+                format!("{what} needs {expected}, found {}", describe_type(found)),
+            )
+            .with_help(help),
+        );
     }
 
     pub(super) fn name_expr(&mut self, id: &ast::Ident, place: Place) -> Expr {
@@ -205,6 +223,7 @@ impl Checker<'_> {
                     span,
                     format!("unknown selector `{name}`"),
                 )
+                .with_help(format!("did you mean the selector `{s}`?"))
                 .with_suggestion(format!("replace with `{s}`"), span, s)
                 .with_note("an upper-case name close to a selector is taken as a misspelt selector; real variables are written in lower case"),
             );
@@ -260,8 +279,19 @@ impl Checker<'_> {
         let mut names: Vec<String> = self.frame_names.keys().cloned().collect();
         names.extend(self.relation_names.keys().cloned());
         names.sort();
-        if let Some(s) = did_you_mean(&q.text, names.iter().map(String::as_str)) {
-            d = d.with_suggestion(format!("replace with `{s}`"), q.span, s);
+        match did_you_mean(&q.text, names.iter().map(String::as_str)) {
+            Some(s) => {
+                d = d.with_help(format!("did you mean `{s}`?")).with_suggestion(
+                    format!("replace with `{s}`"),
+                    q.span,
+                    s,
+                );
+            }
+            None => {
+                d = d.with_help(
+                    "a selector is qualified by a declared frame or a relation of the graph",
+                );
+            }
         }
         self.emit(d);
         None
@@ -309,7 +339,9 @@ impl Checker<'_> {
             );
             let members = builtin_names(is_member);
             if let Some(s) = did_you_mean(name, members) {
-                d = d.with_suggestion(format!("replace with `{s}`"), member.span, s);
+                d = d
+                    .with_help(format!("did you mean `{}.{s}`?", object.text))
+                    .with_suggestion(format!("replace with `{s}`"), member.span, s);
             } else {
                 d = d.with_help("frame selectors are `ORIGIN`, `X_VECTOR`…`Z_VECTOR`, `X_AXIS`…`Z_AXIS`, `XY_PLANE`, `XZ_PLANE`, `YZ_PLANE` and `TX`…`RZ`");
             }
