@@ -296,6 +296,13 @@ impl Checker<'_> {
             return;
         };
         let mut seen: Vec<Option<Span>> = vec![None; self.ir.relations.len()];
+        // A misspelt entry is corrected only to an edge that no entry
+        // describes: renaming it to a described edge describes that twice.
+        let described: std::collections::HashSet<&str> = relations
+            .items
+            .iter()
+            .map(|r| r.name.text.as_str())
+            .collect();
         for rel in &relations.items {
             match self.relation_names.get(&rel.name.text) {
                 Some(&id) => {
@@ -329,8 +336,13 @@ impl Checker<'_> {
                         rel.name.span,
                         format!("relation `{}` is not an edge of the graph", rel.name.text),
                     );
-                    let names: Vec<&str> =
-                        self.ir.relations.iter().map(|r| r.name.as_str()).collect();
+                    let names: Vec<&str> = self
+                        .ir
+                        .relations
+                        .iter()
+                        .map(|r| r.name.as_str())
+                        .filter(|n| !described.contains(n))
+                        .collect();
                     if let Some(s) = did_you_mean(&rel.name.text, names) {
                         let s = s.to_string();
                         d = d
@@ -611,6 +623,11 @@ impl Declared {
             }
         }
         for r in task.relations.iter().flat_map(|r| &r.items) {
+            // A description without an edge is reported where it stands;
+            // one named after a frame stays that frame.
+            if !d.names.contains_key(&r.name.text) {
+                d.add(&r.name, NameKind::Relation);
+            }
             for t in r.termination.iter().flat_map(|t| &t.items) {
                 d.add(&t.name, NameKind::SingleTermination);
             }
