@@ -343,7 +343,11 @@ impl Checker<'_> {
                         .map(|r| r.name.as_str())
                         .filter(|n| !described.contains(n))
                         .collect();
-                    if let Some(s) = did_you_mean(&rel.name.text, names) {
+                    if let Some(k) = misspelt_clause_keyword(&rel.name.text) {
+                        d = d
+                            .with_help(format!("did you mean the keyword `{k}`?"))
+                            .with_suggestion(format!("replace with `{k}`"), rel.name.span, k);
+                    } else if let Some(s) = did_you_mean(&rel.name.text, names) {
                         let s = s.to_string();
                         d = d
                             .with_help(format!("did you mean the relation `{s}`?"))
@@ -553,6 +557,25 @@ impl Checker<'_> {
             self.emit(d);
         }
     }
+}
+
+/// The clause keyword (`START`, `FIXED` …) that an upper-case RELATIONS
+/// entry such as `STRAT :` misspells: the parser read it as a relation name.
+fn misspelt_clause_keyword(name: &str) -> Option<&'static str> {
+    use coplan_syntax::builtins::{KEYWORDS, KeywordKind};
+    if name.len() < 2 || !name.chars().all(|c| c.is_ascii_uppercase() || c == '_') {
+        return None;
+    }
+    let clauses = KEYWORDS
+        .iter()
+        .filter(|k| {
+            matches!(
+                k.kind,
+                KeywordKind::RelationClause | KeywordKind::Interpolation
+            )
+        })
+        .flat_map(|k| std::iter::once(k.name).chain(k.aliases.iter().copied()));
+    did_you_mean(name, clauses)
 }
 
 /// The help for a declaration that is probably a misspelt name of the cell.

@@ -239,6 +239,7 @@ impl<'a> ErrorCollector<'a> {
             .or_else(|| self.trailing_connective(node))
             .or_else(|| self.unclosed_delimiter(node))
             .or_else(|| first.and_then(|f| self.cell_file_name(f)))
+            .or_else(|| first.and_then(|f| self.misspelt_unit(f)))
             .unwrap_or_else(|| self.unexpected(node, first, ancestors));
         self.push(diagnostic);
     }
@@ -376,6 +377,28 @@ impl<'a> ErrorCollector<'a> {
             )
             .with_help("write the cell's name without `.toml`")
             .with_suggestion("remove `.toml`", extension, ""),
+        )
+    }
+
+    /// `10 Mm`: a word after a number that misspells a unit.
+    fn misspelt_unit(&self, first: Node<'_>) -> Option<Diagnostic> {
+        let word = self.text_of(first);
+        let after_number = self.text[..first.start_byte()]
+            .trim_end_matches([' ', '\t'])
+            .ends_with(|c: char| c.is_ascii_digit());
+        if !after_number || !word.chars().all(char::is_alphabetic) {
+            return None;
+        }
+        let units = crate::builtins::UNITS.iter().map(|u| u.text);
+        let unit = crate::suggest::did_you_mean(word, units)?;
+        Some(
+            Diagnostic::error(
+                codes::SYNTAX_ERROR.code,
+                span(first),
+                format!("unknown unit `{word}`"),
+            )
+            .with_help(format!("did you mean `{unit}`?"))
+            .with_suggestion(format!("replace with `{unit}`"), span(first), unit),
         )
     }
 
