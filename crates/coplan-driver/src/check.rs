@@ -9,7 +9,7 @@
 //! ENVIRONMENT name (an error, a warning with
 //! [`CheckOptions::allow_unknown_environment`]; everything that does not need
 //! the cell is still checked), and a cell that exists but does not load gets
-//! `CP4001 cell-error`. At most [`cap::MAX_PER_CODE`] diagnostics of one code
+//! `CP4001 cell-error`. At most [`MAX_PER_CODE`] diagnostics of one code
 //! are returned.
 
 mod cap;
