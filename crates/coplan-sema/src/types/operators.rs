@@ -66,77 +66,9 @@ impl Checker<'_> {
         if lt == Type::Error || r.ty == Type::Error {
             return None;
         }
-        let vec_of = |t: Type| match t {
-            Type::Vector(d) => Some(d),
-            Type::Point => Some(Dim::LENGTH),
-            _ => None,
-        };
         let rt = r.ty;
         match op {
-            BinaryOp::Add | BinaryOp::Sub => {
-                let iop = if op == BinaryOp::Add {
-                    BinOp::Add
-                } else {
-                    BinOp::Sub
-                };
-                let (ld, rd, vector) = match (lt, rt) {
-                    (Type::Real(a), Type::Real(b)) => (a, b, false),
-                    _ => match (vec_of(lt), vec_of(rt)) {
-                        (Some(a), Some(b)) => (a, b, true),
-                        _ => {
-                            self.emit(
-                                diag(
-                                    &codes::TYPE_MISMATCH,
-                                    span,
-                                    format!(
-                                        "`{}` between {} and {}",
-                                        op.as_str(),
-                                        describe_type(lt),
-                                        describe_type(rt)
-                                    ),
-                                )
-                                .with_help(format!(
-                                    "`{}` takes two reals or two vectors (a point is a vector of lengths)",
-                                    op.as_str()
-                                )),
-                            );
-                            return None;
-                        }
-                    },
-                };
-                match unify(ld, rd) {
-                    Some(d) => {
-                        let ty = if vector {
-                            Type::Vector(d)
-                        } else {
-                            Type::Real(d)
-                        };
-                        Some((iop, ty))
-                    }
-                    None => {
-                        self.emit(
-                            diag(
-                                &codes::DIMENSION_MISMATCH,
-                                span,
-                                format!(
-                                    "`{}` between {} and {}",
-                                    op.as_str(),
-                                    a_dim(ld),
-                                    a_dim(rd)
-                                ),
-                            )
-                            .with_label(lspan, describe_dim(ld))
-                            .with_label(r.span, describe_dim(rd))
-                            .with_help(format!(
-                                "`{}` takes two quantities of one kind: here {}",
-                                op.as_str(),
-                                what_fits(ld)
-                            )),
-                        );
-                        None
-                    }
-                }
-            }
+            BinaryOp::Add | BinaryOp::Sub => self.add_or_sub(op, lt, lspan, r, span),
             BinaryOp::Mul => match (lt, rt) {
                 (Type::Real(a), Type::Real(b)) => Some((BinOp::Mul, real(a.mul(b)))),
                 (Type::Real(a), _) if vec_of(rt).is_some() => {
@@ -214,6 +146,75 @@ impl Checker<'_> {
                     None
                 }
             },
+        }
+    }
+
+    /// `left + right`, `left - right`: two reals or two vectors of one dimension.
+    fn add_or_sub(
+        &mut self,
+        op: BinaryOp,
+        lt: Type,
+        lspan: Span,
+        r: &Expr,
+        span: Span,
+    ) -> Option<(BinOp, Type)> {
+        let rt = r.ty;
+        let iop = if op == BinaryOp::Add {
+            BinOp::Add
+        } else {
+            BinOp::Sub
+        };
+        let (ld, rd, vector) = match (lt, rt) {
+            (Type::Real(a), Type::Real(b)) => (a, b, false),
+            _ => match (vec_of(lt), vec_of(rt)) {
+                (Some(a), Some(b)) => (a, b, true),
+                _ => {
+                    self.emit(
+                        diag(
+                            &codes::TYPE_MISMATCH,
+                            span,
+                            format!(
+                                "`{}` between {} and {}",
+                                op.as_str(),
+                                describe_type(lt),
+                                describe_type(rt)
+                            ),
+                        )
+                        .with_help(format!(
+                            "`{}` takes two reals or two vectors (a point is a vector of lengths)",
+                            op.as_str()
+                        )),
+                    );
+                    return None;
+                }
+            },
+        };
+        match unify(ld, rd) {
+            Some(d) => {
+                let ty = if vector {
+                    Type::Vector(d)
+                } else {
+                    Type::Real(d)
+                };
+                Some((iop, ty))
+            }
+            None => {
+                self.emit(
+                    diag(
+                        &codes::DIMENSION_MISMATCH,
+                        span,
+                        format!("`{}` between {} and {}", op.as_str(), a_dim(ld), a_dim(rd)),
+                    )
+                    .with_label(lspan, describe_dim(ld))
+                    .with_label(r.span, describe_dim(rd))
+                    .with_help(format!(
+                        "`{}` takes two quantities of one kind: here {}",
+                        op.as_str(),
+                        what_fits(ld)
+                    )),
+                );
+                None
+            }
         }
     }
 
@@ -353,4 +354,13 @@ pub(super) fn unify(a: Dim, b: Dim) -> Option<Dim> {
 
 pub(crate) fn unify_dims(a: Dim, b: Dim) -> Option<Dim> {
     unify(a, b)
+}
+
+/// The vector a vector or point stands for (a point is a vector of lengths).
+fn vec_of(t: Type) -> Option<Dim> {
+    match t {
+        Type::Vector(d) => Some(d),
+        Type::Point => Some(Dim::LENGTH),
+        _ => None,
+    }
 }
