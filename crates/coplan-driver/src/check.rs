@@ -84,6 +84,7 @@ pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearch
         };
     }
     let mut environment = None;
+    let mut cell = None;
     if let Some(env_name) = &parse.ast.environment {
         let search = match task_path.and_then(Path::parent) {
             Some(dir) => {
@@ -97,7 +98,10 @@ pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearch
             None => Ok(search.clone()),
         };
         match search.and_then(|s| s.load(&env_name.text)) {
-            Ok(cell) => environment = Some(catalogue(&cell)),
+            Ok(loaded) => {
+                environment = Some(catalogue(&loaded));
+                cell = Some(loaded);
+            }
             Err(CellError::NotFound { searched, .. }) => {
                 let mut d = Diagnostic::new(
                     coplan_sema::codes::UNKNOWN_ENVIRONMENT.code,
@@ -143,6 +147,10 @@ pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearch
     }
     let (ir, sema) = coplan_sema::analyze(&parse.ast, environment.as_ref());
     diagnostics.extend(sema);
+    // The planner's own verdict, where the structural one leaves the task in its class.
+    if let Some(cell) = cell.filter(|_| !coplan_diagnostics::has_errors(&diagnostics)) {
+        diagnostics.extend(crate::bridge::planning_verdict(&ir, cell));
+    }
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
     Analysis {
         parse,

@@ -128,13 +128,29 @@ fn grasps_follow_the_interpolated_relation() {
     assert!((z(1.0) - 1.0).abs() < 1e-12);
 }
 
+/// The planning task of a text whose START or GOAL `check` refuses: the
+/// problem built from the checked IR without `check`'s own verdict.
+fn task_past_check(text: &str) -> (coplan_driver::Analysis, PlanningTask) {
+    let a = coplan_driver::check_source(text);
+    let ir = a.ir.as_ref().unwrap();
+    let cell = bridge::load_cell(
+        ir.environment.as_deref().unwrap(),
+        None,
+        &CellSearchPath::new(),
+    )
+    .unwrap();
+    let task = PlanningTask::new(ir, cell).unwrap();
+    (a, task)
+}
+
 #[test]
 fn start_invalid_everywhere_names_every_state_and_the_grasps() {
+    // The block in the table: every arm reaches it, no state is free.
     let src = text("transport").replace(
         "START : (94, -112, 1027, 0, 0, 0) AND\n    GOAL : (94, 900, 1027, 0, 0, 0) AND\n    TZ = 1027",
-        "START : (94, -112, 2700, 0, 0, 0) AND\n    GOAL : (94, 900, 2700, 0, 0, 0) AND\n    TZ = 2700",
+        "START : (0, 300, 800, 0, 0, 0) AND\n    GOAL : (94, 900, 800, 0, 0, 0) AND\n    TZ = 800",
     );
-    let task = task_of(&src).unwrap();
+    let (checked, task) = task_past_check(&src);
     let r = task
         .plan(&task.default_options(), 0, &AtomicBool::new(false))
         .unwrap();
@@ -144,12 +160,41 @@ fn start_invalid_everywhere_names_every_state_and_the_grasps() {
     assert_eq!(reasons.len(), 64);
     let d = task.failure_diagnostics(&r.status, None);
     assert_eq!(d[0].code.code, "CP5002");
-    assert!(src[d[0].span.start..d[0].span.end].starts_with("(94, -112, 2700"));
+    assert!(src[d[0].span.start..d[0].span.end].starts_with("(0, 300, 800"));
     let notes = d[0].notes.join("\n");
-    assert!(notes.contains("cannot reach"), "{notes}");
+    assert!(notes.contains("collides"), "{notes}");
     // every state is named once
     assert_eq!(notes.matches(" × ").count(), 64, "{notes}");
     assert!(!d[0].labels.is_empty(), "the grasp relations are labelled");
+    // `check` reports the same diagnostic
+    let from_check: Vec<_> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| d.code.code == "CP5002")
+        .collect();
+    assert_eq!(from_check, [&d[0]]);
+}
+
+#[test]
+fn start_out_of_reach_names_the_arms_and_the_distance() {
+    let src = text("transport").replace(
+        "START : (94, -112, 1027, 0, 0, 0) AND\n    GOAL : (94, 900, 1027, 0, 0, 0) AND\n    TZ = 1027",
+        "START : (94, -112, 2700, 0, 0, 0) AND\n    GOAL : (94, 900, 2700, 0, 0, 0) AND\n    TZ = 2700",
+    );
+    let (checked, task) = task_past_check(&src);
+    let r = task
+        .plan(&task.default_options(), 0, &AtomicBool::new(false))
+        .unwrap();
+    let d = task.failure_diagnostics(&r.status, None);
+    assert_eq!(d[0].code.code, "CP5002");
+    assert!(
+        d[0].message.contains("out of reach of `Puma_1` by")
+            && d[0].message.contains("and of `Puma_2` by"),
+        "{}",
+        d[0].message
+    );
+    assert_eq!(d[0].labels.len(), 2, "both grasps are labelled");
+    assert!(checked.diagnostics.contains(&d[0]));
 }
 
 #[test]

@@ -204,6 +204,29 @@ impl PumaSolver {
         }
     }
 
+    /// How far the wrist centre of `pose` lies outside the set the arm
+    /// reaches, m (0 inside): in the plane of the upper and fore arm, the
+    /// distance to the annulus `|L2 − L3| ≤ r ≤ L2 + L3` about joint 2's axis
+    /// (of the nearer arm branch), combined with how far the centre lies
+    /// inside the cylinder of radius `b` about joint 1's axis that the
+    /// shoulder offset keeps it out of. The distance in space is at most
+    /// this, and equal to it up to a few per cent when the wrist centre is
+    /// far from joint 1's axis compared with the offset `b`.
+    pub(crate) fn reach_shortfall_m(&self, pose: &Pose) -> f64 {
+        let t = self.target(pose);
+        let rho = t.x.hypot(t.y);
+        let inside_cylinder = (self.b.abs() - rho).max(0.0);
+        let xs = (rho * rho - self.b * self.b).max(0.0).sqrt();
+        let l2 = self.e2[0].hypot(self.e2[1]);
+        let l3 = self.e3[0].hypot(self.e3[1]);
+        let planar = |x: f64| {
+            let r = (x - self.a1).hypot(t.z);
+            (r - (l2 + l3)).max((l2 - l3).abs() - r).max(0.0)
+        };
+        let shortfall = planar(xs).min(planar(-xs));
+        shortfall.hypot(inside_cylinder)
+    }
+
     /// `x'` of the arm branch, or `None` when out of reach.
     fn reach(&self, t: &Target) -> Option<f64> {
         let rr = t.x * t.x + t.y * t.y - self.b * self.b;

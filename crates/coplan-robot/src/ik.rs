@@ -133,6 +133,17 @@ impl Robot {
         out
     }
 
+    /// How far `base_from_flange` lies out of the arm's reach, metres: the
+    /// distance of its wrist centre from the set of wrist centres that some
+    /// kinematic state reaches (joint limits aside); 0 when one does. `None`
+    /// for a robot without closed-form inverse kinematics, whose reach is
+    /// not known in closed form. See the PUMA solver for how it is measured.
+    pub fn reach_shortfall_m(&self, base_from_flange: &Pose) -> Option<f64> {
+        self.analytic
+            .as_ref()
+            .map(|solver| solver.reach_shortfall_m(base_from_flange))
+    }
+
     /// The solution in `state`, whether or not it lies within the limits.
     pub fn solve_in_state(
         &self,

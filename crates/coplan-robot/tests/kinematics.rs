@@ -215,6 +215,48 @@ fn unreachable_pose_has_no_solution() {
     );
 }
 
+/// The reach shortfall is zero exactly where the inverse kinematics has a
+/// solution, and grows with the distance for a pose moved straight out.
+#[test]
+fn reach_shortfall_is_zero_exactly_where_the_arm_reaches() {
+    let robot = puma();
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut out = 0;
+    for _ in 0..2000 {
+        let p: [f64; 6] = std::array::from_fn(|i| {
+            if i < 3 {
+                2.4 * next() - 1.2
+            } else {
+                std::f64::consts::TAU * next()
+            }
+        });
+        let pose = Pose::from_parts(
+            nalgebra::Translation3::new(p[0], p[1], p[2]),
+            nalgebra::UnitQuaternion::from_euler_angles(p[3], p[4], p[5]),
+        );
+        let shortfall = robot.reach_shortfall_m(&pose).unwrap();
+        let reached = !robot.inverse(&pose).is_empty();
+        if shortfall > 1e-9 {
+            out += 1;
+        }
+        assert_eq!(shortfall <= 1e-9, reached, "{p:?}: shortfall {shortfall}");
+    }
+    assert!(out > 100, "{out} of 2000 out of reach");
+    let far = Pose::translation(2.0, 0.0, 0.7);
+    let farther = Pose::translation(2.5, 0.0, 0.7);
+    let (a, b) = (
+        robot.reach_shortfall_m(&far).unwrap(),
+        robot.reach_shortfall_m(&farther).unwrap(),
+    );
+    assert!(a > 0.5 && (b - a - 0.5).abs() < 0.05, "{a} {b}");
+}
+
 #[test]
 fn inverse_near_picks_the_nearest_turn() {
     let robot = puma();

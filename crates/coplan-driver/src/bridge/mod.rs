@@ -27,7 +27,11 @@
 //! returned path independently of the planner.
 
 pub mod codes;
+mod failure;
+mod verdict;
 pub mod walk;
+
+pub use verdict::planning_verdict;
 
 use std::path::Path as FsPath;
 use std::sync::Arc;
@@ -35,8 +39,8 @@ use std::sync::atomic::AtomicBool;
 
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_plan::{
-    Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlanStatus,
-    PlannerOptions, Problem, ProblemError, RangeConstraint, StateSpace,
+    Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlannerOptions, Problem,
+    ProblemError, RangeConstraint, StateSpace,
 };
 use coplan_sema::ir::{
     At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Qualifier,
@@ -328,113 +332,6 @@ impl PlanningTask {
             }
         };
         format!("{} × {}", arm(0), arm(1))
-    }
-
-    /// The diagnostics of an unsuccessful planning status (none for a
-    /// success or a cancellation).
-    pub fn failure_diagnostics(
-        &self,
-        status: &PlanStatus<Reason>,
-        budget_ms: Option<f64>,
-    ) -> Vec<Diagnostic> {
-        match status {
-            PlanStatus::StartInvalid { reasons } => vec![self.invalid(
-                &codes::START_INVALID,
-                self.sources.start,
-                format!(
-                    "START of `{}` is not free in any of the {} composite kinematic states",
-                    self.sources.object_relation_name,
-                    reasons.len()
-                ),
-                reasons,
-            )],
-            PlanStatus::GoalInvalid { reasons } => vec![self.invalid(
-                &codes::GOAL_INVALID,
-                self.sources.goal.unwrap_or(self.sources.object_relation),
-                format!(
-                    "GOAL of `{}` is not free in any of the {} composite kinematic states in which START is free",
-                    self.sources.object_relation_name,
-                    reasons.len()
-                ),
-                reasons,
-            )],
-            PlanStatus::BudgetExhausted {
-                best_distance_to_goal_m,
-                intermediate_goal_spaces,
-                validity_checks,
-                motion_checks,
-            } => {
-                let budget = budget_ms.map_or(String::new(), |b| format!(" of {b:.0} ms"));
-                let mut d = Diagnostic::error(
-                    codes::NO_PATH.code,
-                    self.sources.goal.unwrap_or(self.sources.object_relation),
-                    format!(
-                        "no path found within the budget{budget}: closest approach to the goal {:.1} mm",
-                        best_distance_to_goal_m * 1000.0
-                    ),
-                )
-                .with_note(format!(
-                    "{intermediate_goal_spaces} intermediate goal space(s), {validity_checks} validity checks, {motion_checks} guard-layer checks"
-                ))
-                .with_help(if budget_ms.is_some() {
-                    "raise the budget (`--budget-ms`) or try another `--seed`"
-                } else {
-                    "raise the budget (`--budget-ms`, `--max-checks`) or try another `--seed`"
-                });
-                if self.sources.goal.is_some() {
-                    d = d.with_label(self.sources.start, "from here");
-                }
-                vec![d]
-            }
-            _ => Vec::new(),
-        }
-    }
-
-    fn invalid(
-        &self,
-        code: &coplan_diagnostics::CodeInfo,
-        span: Span,
-        message: String,
-        reasons: &[(KinematicStateIndex, Reason)],
-    ) -> Diagnostic {
-        let mut d = Diagnostic::error(code.code, span, message);
-        // Group the states by reason; each note names every state of a group.
-        let mut groups: Vec<(String, Vec<KinematicStateIndex>)> = Vec::new();
-        let mut arms_blamed = [false; 2];
-        for (k, r) in reasons {
-            let text = r.to_string();
-            match groups.iter_mut().find(|(t, _)| *t == text) {
-                Some((_, ks)) => ks.push(*k),
-                None => groups.push((text, vec![*k])),
-            }
-            let robot = match r {
-                Reason::NoIk { robot, .. } | Reason::JointLimit { robot, .. } => {
-                    Some(robot.to_string())
-                }
-                _ => None,
-            };
-            if let Some(robot) = robot {
-                if let Some(i) = self.robots.iter().position(|n| *n == robot) {
-                    arms_blamed[i] = true;
-                }
-            }
-        }
-        for (text, ks) in &groups {
-            let states: Vec<String> = ks.iter().map(|k| self.state_name(*k)).collect();
-            d = d.with_note(format!("{text} in {}", states.join(", ")));
-        }
-        for (arm, blamed) in arms_blamed.iter().enumerate() {
-            if !blamed {
-                continue;
-            }
-            if let Some((span, name)) = self.sources.effector_relations[arm].last() {
-                d = d.with_label(
-                    *span,
-                    format!("`{}` holds the object through `{name}`", self.robots[arm]),
-                );
-            }
-        }
-        d.with_help("move the pose, or change the grasps of the effector relations")
     }
 }
 
