@@ -284,7 +284,7 @@ code!(VALUE_CONTRADICTS_FIXED, "CP3014", "value-contradicts-fixed", Error,
 
 code!(NOT_PLANNABLE, "CP5001", "not-plannable", Info,
     "The task is outside the class the planner plans (LANGUAGE.md §3).",
-    why: "The planner of thesis chapter 6 needs two manipulators, one object with exactly one START relative to the world, and effector chains that are fully determined for every t. The task is still valid (it can be executed as a program); this becomes an error only when a plan is asked for (`coplanc build`).",
+    why: "The planner of thesis chapter 6 needs two manipulators, one object with exactly one START relative to the world (and no other object that moves against the world, which the planner would leave where it is), and effector chains that are fully determined for every t. Each reason points at the constraint that breaks the class and names its DOF. This is the structural verdict; for a task inside the class `coplanc check` then builds the planning problem as `coplanc plan` does (`CP5005`, `CP5002`, `CP5003`). The task is still valid (it can be executed as a program); this becomes an error only when a plan is asked for (`coplanc build`).",
     example: "GRAPH:\n  EFFECTOR Puma_1\n  OBJECT Objekt\n  Kante : Puma_1 -> Objekt",
     fix: "Nothing to fix for checking. To plan the task, meet the requirement named in the message.");
 

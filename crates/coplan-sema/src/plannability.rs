@@ -4,7 +4,10 @@
 //! The requirements, in the order they are checked (every failing one is a
 //! reason):
 //! 1. exactly two effectors, both manipulators of the cell;
-//! 2. one object frame `Obj` with a relation directly to the world;
+//! 2. one object frame `Obj` with a relation directly to the world, and no
+//!    other object that moves against the world (a START, GOAL or
+//!    prescribed motion on its own world relation) which the planner would
+//!    leave where it is;
 //! 3. that relation has exactly one START (and optionally a GOAL, value,
 //!    range and real-time constraints — nothing else: no FIXED,
 //!    interpolation, function of t, force set-point or TRACK);
@@ -16,6 +19,13 @@
 //!
 //! Sensor constraints (force/torque, termination conditions) are ignored, as
 //! the planner ignores them.
+//!
+//! Each reason points at the constraint that breaks the class (the relation's
+//! description, not its edge in the GRAPH, where there is one) and says which
+//! DOF or constraint it is. This is the structural first stage, without the
+//! cell; the driver then builds the planning problem with the planner's own
+//! code, which refuses what this stage cannot see (a range the planner does
+//! not take, START or GOAL out of reach).
 
 use std::collections::VecDeque;
 
@@ -24,36 +34,45 @@ use coplan_diagnostics::Span;
 use crate::Checker;
 use crate::codes::{self, diag};
 use crate::ir::{
-    EffectorChain, FrameId, FrameKind, FrameRole, Plannability, PlanningSpec, RelationId,
-    Requirement,
+    Dof, EffectorChain, FrameId, FrameKind, FrameRole, Plannability, PlanningSpec, Relation,
+    RelationConstraints, RelationId, Requirement,
 };
+
+/// A failing requirement, where, and what exactly breaks it.
+type Reason = (Requirement, Span, String);
 
 impl Checker<'_> {
     pub(crate) fn classify_plannability(&mut self) {
-        let verdict = self.plannability();
-        if let Plannability::NotPlannable { reasons } = &verdict {
-            if let Some(((first, span), rest)) = reasons.split_first() {
-                let mut d = diag(
-                    &codes::NOT_PLANNABLE,
-                    *span,
-                    format!(
-                        "the task is outside the planner's class: {}",
-                        first.describe()
-                    ),
-                );
-                for (r, s) in rest {
-                    d = d.with_label(*s, r.describe());
-                }
-                d = d.with_note("LANGUAGE.md §3; the task can still be checked and run as a program, but `coplanc build` cannot plan it");
-                self.emit(d);
+        let (verdict, reasons) = self.plannability();
+        if let Some(((_, span, first), rest)) = reasons.split_first() {
+            let mut d = diag(
+                &codes::NOT_PLANNABLE,
+                *span,
+                format!("the task is outside the planner's class: {first}"),
+            );
+            for (_, s, detail) in rest {
+                d = d.with_label(*s, detail.clone());
             }
+            d = d.with_note("LANGUAGE.md §3; the task can still be checked and run as a program, but `coplanc build` cannot plan it");
+            self.emit(d);
         }
         self.ir.plannability = verdict;
     }
 
-    fn plannability(&self) -> Plannability {
+    /// Where the constraints of relation `r` are written: its description
+    /// in RELATIONS, or its edge when it has none.
+    fn described_at(&self, r: RelationId) -> Span {
+        let rel = &self.ir.relations[r];
+        if rel.described {
+            rel.span
+        } else {
+            self.relation_name_spans[r]
+        }
+    }
+
+    fn plannability(&self) -> (Plannability, Vec<Reason>) {
         let ir = &self.ir;
-        let mut reasons: Vec<(Requirement, Span)> = Vec::new();
+        let mut reasons: Vec<Reason> = Vec::new();
         let task_span = self
             .ast
             .graph
@@ -64,7 +83,15 @@ impl Checker<'_> {
             .collect();
         if effectors.len() != 2 {
             let span = effectors.first().map_or(task_span, |&f| ir.frames[f].span);
-            reasons.push((Requirement::TwoManipulators, span));
+            reasons.push((
+                Requirement::TwoManipulators,
+                span,
+                format!(
+                    "the task has {} effector(s); {}",
+                    effectors.len(),
+                    Requirement::TwoManipulators.describe()
+                ),
+            ));
         }
         let world = ir.frames.iter().position(|f| f.role == FrameRole::World);
         // Candidate object-world relations.
@@ -93,30 +120,52 @@ impl Checker<'_> {
                 .iter()
                 .find(|f| f.kind == FrameKind::Object)
                 .map_or(task_span, |f| f.span);
-            reasons.push((Requirement::ObjectWorldRelation, span));
+            reasons.push(described(Requirement::ObjectWorldRelation, span));
             self.chain_reasons(&effectors, None, &mut reasons);
             if let Some(g) = &self.ast.global_constraint {
-                reasons.push((Requirement::NoGlobalConstraint, g.keyword_span));
+                reasons.push(described(Requirement::NoGlobalConstraint, g.keyword_span));
             }
-            return Plannability::NotPlannable { reasons };
+            return not_plannable(reasons);
         };
         let r = &ir.relations[rel];
         let c = &r.constraints;
         let start = c.start.as_ref().and_then(|p| p.target_from_source);
         if start.is_none() {
-            reasons.push((Requirement::ObjectStart, self.relation_name_spans[rel]));
+            let detail = match &c.start {
+                Some(_) => format!("the START of `{}` is not a constant pose", r.name),
+                None => format!(
+                    "`{}` has no START: the planner starts the object there",
+                    r.name
+                ),
+            };
+            let span = c.start.as_ref().map_or(self.described_at(rel), |p| p.span);
+            reasons.push((Requirement::ObjectStart, span, detail));
         }
-        let shape_violation = c
-            .fixed
-            .as_ref()
-            .map(|p| p.span)
-            .or(c.interpolation.as_ref().map(|p| p.span))
-            .or(c.functions.first().map(|f| f.span))
-            .or(c.set_points.first().map(|s| s.span))
-            .or(c.track.first().map(|t| t.span))
-            .or(c.other.first().map(|o| o.span));
-        if let Some(span) = shape_violation {
-            reasons.push((Requirement::ObjectRelationShape, span));
+        if let Some((span, what)) = shape_violation(c) {
+            reasons.push((
+                Requirement::ObjectRelationShape,
+                span,
+                format!(
+                    "{what} on `{}`: {}",
+                    r.name,
+                    Requirement::ObjectRelationShape.describe()
+                ),
+            ));
+        }
+        for (other, other_rel) in candidates.iter().filter(|(_, i)| *i != rel) {
+            if let Some((span, what)) = self.moves_against_world(*other_rel) {
+                reasons.push((
+                    Requirement::ObjectWorldRelation,
+                    span,
+                    format!(
+                        "`{}` moves too ({what} in `{}`), but the planner moves only `{}` and would leave `{}` where it is",
+                        ir.frames[*other].name,
+                        ir.relations[*other_rel].name,
+                        ir.frames[object].name,
+                        ir.frames[*other].name
+                    ),
+                ));
+            }
         }
         let chains = self.chain_reasons(&effectors, Some((object, rel)), &mut reasons);
         let has_goal = c.goal.is_some();
@@ -128,19 +177,23 @@ impl Checker<'_> {
         {
             reasons.push((
                 Requirement::GoalOrTimeDependence,
-                self.relation_name_spans[rel],
+                self.described_at(rel),
+                format!(
+                    "`{}` has no GOAL and no effector relation depends on t: the planner would have no goal",
+                    r.name
+                ),
             ));
         }
         if let Some(g) = &self.ast.global_constraint {
-            reasons.push((Requirement::NoGlobalConstraint, g.keyword_span));
+            reasons.push(described(Requirement::NoGlobalConstraint, g.keyword_span));
         }
         if !reasons.is_empty() {
-            return Plannability::NotPlannable { reasons };
+            return not_plannable(reasons);
         }
         let inverted = ir.relations[rel].source != object;
         let world_from =
             |p: Option<nalgebra::Isometry3<f64>>| p.map(|t| if inverted { t.inverse() } else { t });
-        Plannability::Plannable(Box::new(PlanningSpec {
+        let spec = Plannability::Plannable(Box::new(PlanningSpec {
             object,
             object_relation: rel,
             world_from_object_start: world_from(start).unwrap_or_default(),
@@ -149,7 +202,28 @@ impl Checker<'_> {
             range_constraints: c.ranges.clone(),
             object_relation_inverted: inverted,
             effector_chains: chains,
-        }))
+        }));
+        (spec, reasons)
+    }
+
+    /// The first constraint by which relation `r` (of another object to the
+    /// world) moves that object: its START, GOAL, interpolation or function
+    /// of t, with what it is.
+    fn moves_against_world(&self, r: RelationId) -> Option<(Span, String)> {
+        let c = &self.ir.relations[r].constraints;
+        if let Some(p) = &c.start {
+            return Some((p.span, "a START".into()));
+        }
+        if let Some(p) = &c.goal {
+            return Some((p.span, "a GOAL".into()));
+        }
+        if let Some(i) = &c.interpolation {
+            return Some((i.span, "a prescribed motion".into()));
+        }
+        c.functions
+            .iter()
+            .find(|f| f.depends_on_t)
+            .map(|f| (f.span, format!("`{}` a function of t", f.dof)))
     }
 
     /// Finds for each effector a chain of fully determined relations to the
@@ -158,7 +232,7 @@ impl Checker<'_> {
         &self,
         effectors: &[FrameId],
         object: Option<(FrameId, RelationId)>,
-        reasons: &mut Vec<(Requirement, Span)>,
+        reasons: &mut Vec<Reason>,
     ) -> Vec<EffectorChain> {
         let ir = &self.ir;
         let Some((object, object_rel)) = object else {
@@ -225,16 +299,94 @@ impl Checker<'_> {
                 }),
                 None => {
                     // Point at the first undetermined relation of any chain.
-                    let span = find(false)
-                        .and_then(|p| {
-                            p.into_iter()
-                                .find(|(r, _)| !ir.relations[*r].is_fully_determined())
-                        })
-                        .map_or(ir.frames[e].span, |(r, _)| self.relation_name_spans[r]);
-                    reasons.push((Requirement::DeterminedEffectorChain, span));
+                    let undetermined = find(false).and_then(|p| {
+                        p.into_iter()
+                            .find(|(r, _)| !ir.relations[*r].is_fully_determined())
+                    });
+                    reasons.push(match undetermined {
+                        Some((r, _)) => (
+                            Requirement::DeterminedEffectorChain,
+                            self.described_at(r),
+                            undetermined_dofs(&ir.relations[r], &ir.frames[e].name),
+                        ),
+                        None => (
+                            Requirement::DeterminedEffectorChain,
+                            ir.frames[e].span,
+                            format!(
+                                "`{}` is tied to `{}` by no chain of relations (the world does not count): {}",
+                                ir.frames[e].name,
+                                ir.frames[object].name,
+                                Requirement::DeterminedEffectorChain.describe()
+                            ),
+                        ),
+                    });
                 }
             }
         }
         chains
     }
+}
+
+/// A reason with the requirement's own sentence as its detail.
+fn described(requirement: Requirement, span: Span) -> Reason {
+    (requirement, span, requirement.describe().to_string())
+}
+
+fn not_plannable(reasons: Vec<Reason>) -> (Plannability, Vec<Reason>) {
+    let verdict = Plannability::NotPlannable {
+        reasons: reasons.iter().map(|(r, s, _)| (*r, *s)).collect(),
+    };
+    (verdict, reasons)
+}
+
+/// The first constraint of the object relation outside its class, and what
+/// it is ("FIXED", "`TX` a function of t", …).
+fn shape_violation(c: &RelationConstraints) -> Option<(Span, String)> {
+    if let Some(p) = &c.fixed {
+        return Some((p.span, "FIXED".into()));
+    }
+    if let Some(i) = &c.interpolation {
+        return Some((i.span, "an interpolation".into()));
+    }
+    if let Some(f) = c.functions.first() {
+        let what = if f.depends_on_t {
+            "a function of t"
+        } else {
+            "an expression that is not a constant"
+        };
+        return Some((f.span, format!("`{}` {what}", f.dof)));
+    }
+    if let Some(s) = c.set_points.first() {
+        return Some((s.span, format!("a set-point on `{}`", s.dof)));
+    }
+    if let Some(t) = c.track.first() {
+        return Some((t.span, format!("`TRACK({})`", t.dof)));
+    }
+    c.other
+        .first()
+        .map(|o| (o.span, "a condition with OR or NOT".into()))
+}
+
+/// "`RZ`, `TZ` of `Greifpunkt_1` are not determined for every t …".
+fn undetermined_dofs(r: &Relation, effector: &str) -> String {
+    let determined = r.constraints.determined_dofs();
+    let open: Vec<String> = Dof::ALL
+        .iter()
+        .filter(|d| !determined[d.index()])
+        .map(|d| format!("`{d}`"))
+        .collect();
+    let verb = if open.len() == 1 { "is" } else { "are" };
+    let what = if open.len() == Dof::ALL.len() {
+        format!("`{}` determines none of its DOF for every t", r.name)
+    } else {
+        format!(
+            "{} of `{}` {verb} not determined for every t",
+            open.join(", "),
+            r.name
+        )
+    };
+    format!(
+        "{what}, so `{effector}`'s grasp is not known: {}",
+        Requirement::DeterminedEffectorChain.describe()
+    )
 }

@@ -10,9 +10,9 @@ pub const START_INVALID: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "The object's START pose is not a free configuration in any composite kinematic state of the two arms.",
-    why: "The planner starts from START: in some kinematic state of each arm both inverse kinematics must exist, every joint must lie inside its limits and no two bodies may come closer than the guard layer `d_schutz`. The diagnostic lists, per kinematic state (`Puma_1 right/above/noflip × Puma_2 …`), why it is not free: the arm that cannot reach its grasp, the joint at its limit, or the colliding pair.",
-    example: "Transport : START : (94, -112, 300, 0, 0, 0)   # the block inside the table",
-    fix: "Move START (or the grasps of the effector relations named in the labels) so that both arms reach it without a collision; `coplanc check` does not see this, `coplanc plan` does.",
+    why: "The planner starts from START: in some kinematic state of each arm both inverse kinematics must exist, every joint must lie inside its limits and no two bodies may come closer than the guard layer `d_schutz`. When an arm reaches the pose in none of its kinematic states, the message names the arm and how far its wrist centre lies beyond the wrist centres it reaches (joint limits aside); otherwise the diagnostic lists, per kinematic state (`Puma_1 right/above/noflip × Puma_2 …`), why it is not free: the joint at its limit or the colliding pair. `coplanc check` reports this with the planner's own validation, as `coplanc plan` does.",
+    example: "Transport : START : (94, -112, 1800, 0, 0, 0)   # out of reach of Puma_2 by 48 mm",
+    fix: "Move START (or the grasps of the effector relations named in the labels) so that both arms reach it without a collision: towards the arm that is out of reach, by at least the distance the message gives.",
 };
 
 /// GOAL is invalid in every kinematic state in which START is valid.
@@ -23,9 +23,9 @@ pub const GOAL_INVALID: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "The object's GOAL pose is not a free configuration in any composite kinematic state in which START is free.",
-    why: "A path never changes the kinematic states of the arms (thesis 6.7.3), so GOAL must be free in one of the states START is free in. The diagnostic lists, per such state, why GOAL is not.",
-    example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND GOAL : (94, 900, 300, 0, 0, 0)",
-    fix: "Move GOAL, or the grasps named in the labels.",
+    why: "A path never changes the kinematic states of the arms (thesis 6.7.3), so GOAL must be free in one of the states START is free in. When an arm reaches GOAL in none of its kinematic states, the message names the arm and the distance (as for `CP5002`); otherwise the diagnostic lists, per such state, why GOAL is not free. `coplanc check` reports this as `coplanc plan` does.",
+    example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND GOAL : (94, 1400, 1027, 0, 0, 0)   # out of reach of both arms",
+    fix: "Move GOAL, or the grasps named in the labels; for a GOAL out of reach, towards the arm by at least the distance the message gives.",
 };
 
 /// The budget ran out before a path was found.
@@ -49,7 +49,7 @@ pub const UNSUPPORTED: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "A constraint of a plannable task cannot be turned into the planning problem.",
-    why: "The bridge evaluates effector relations as functions of the formal time `t` and object-relation constraints as value and range constraints on the object pose. Expressions with real variables or other relations' DOF, range constraints on quantities other than the relation's own DOF (`DIST`, `ANGLE`), and value constraints on a relation written `Welt -> Obj` are outside that.",
+    why: "The bridge evaluates effector relations as functions of the formal time `t` and object-relation constraints as value and range constraints on the object pose. Expressions with real variables or other relations' DOF, range constraints on quantities other than the relation's own DOF (`DIST`, `ANGLE`), at one instant (`TZ(1)`) or with a bound that is not a constant, and value constraints on a relation written `Welt -> Obj` are outside that. The message names the DOF or the quantity; `coplanc check` builds the planning problem with the same code and reports it too.",
     example: "Bearbeitung : TX = a * t AND TY = 0 AND TZ = 0 AND RX = 0 AND RY = 0 AND RZ = 0   # `a` is a real variable",
     fix: "Give the constraint with constants and `t` only, or write the object relation as `Obj -> Welt`.",
 };

@@ -28,6 +28,7 @@
 
 pub mod codes;
 mod failure;
+mod ranges;
 mod verdict;
 pub mod walk;
 
@@ -40,11 +41,11 @@ use std::sync::atomic::AtomicBool;
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_plan::{
     Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlannerOptions, Problem,
-    ProblemError, RangeConstraint, StateSpace,
+    ProblemError, StateSpace,
 };
 use coplan_sema::ir::{
-    At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Qualifier,
-    Relation, RelationId, TaskIr,
+    At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Relation,
+    RelationId, TaskIr,
 };
 use coplan_world::{
     Cell, CellError, CellSearchPath, Interpolation, KinematicState, PlanningState, Pose, PoseCurve,
@@ -174,7 +175,7 @@ impl PlanningTask {
             spec.effector_chains[0].manipulator.clone(),
             spec.effector_chains[1].manipulator.clone(),
         ];
-        let problem = match object_problem(spec, rel, spec.object_relation, &cell) {
+        let problem = match object_problem(ir, spec, rel, spec.object_relation, &cell) {
             Ok(p) => Some(p),
             Err(mut d) => {
                 errors.append(&mut d);
@@ -349,6 +350,7 @@ fn orientation_near(i: usize, start: &[f64; 6], value: f64) -> f64 {
 
 /// The object part of the problem: space, start, goal space, states.
 fn object_problem(
+    ir: &TaskIr,
     spec: &PlanningSpec,
     rel: &Relation,
     rel_id: RelationId,
@@ -384,13 +386,7 @@ fn object_problem(
         None => GoalSpace::at_time(1.0),
     };
     if inverted && (!spec.value_constraints.is_empty() || !spec.range_constraints.is_empty()) {
-        errors.push(unsupported(
-            rel.edge_span,
-            format!(
-                "value and range constraints on `{}` refer to the world in object coordinates; the planner needs them on the object pose",
-                rel.name
-            ),
-        ).with_help("write the relation as `Obj -> Welt`"));
+        errors.push(inverted_constraint(ir, spec, rel));
     } else {
         for v in &spec.value_constraints {
             let dof = Dof::ALL[v.dof.index()];
@@ -402,14 +398,9 @@ fn object_problem(
             }
         }
         for r in &spec.range_constraints {
-            match range_constraint(r, rel_id) {
-                Some(rc) => space = space.with_range(rc),
-                None => errors.push(
-                    unsupported(
-                        r.span,
-                        "the planner takes range constraints only on the relation's own DOF with constant bounds",
-                    ),
-                ),
+            match ranges::range_constraint(ir, r, rel_id) {
+                Ok(rc) => space = space.with_range(rc),
+                Err(why) => errors.push(unsupported(r.span, why)),
             }
         }
     }
@@ -427,36 +418,34 @@ fn object_problem(
     })
 }
 
-fn range_constraint(
-    r: &coplan_sema::ir::RangeConstraint,
-    rel: RelationId,
-) -> Option<RangeConstraint> {
-    let ExprKind::Dof {
-        qualifier,
-        dof,
-        at: At::Always,
-    } = &r.quantity.kind
-    else {
-        return None;
-    };
-    match qualifier {
-        None => {}
-        Some(Qualifier::Relation(q)) if *q == rel => {}
-        _ => return None,
-    }
-    let lower = match &r.lower {
-        Some(b) => Some(b.value_si?),
-        None => None,
-    };
-    let upper = match &r.upper {
-        Some(b) => Some(b.value_si?),
-        None => None,
-    };
-    Some(RangeConstraint {
-        coordinate: Coordinate::Pose(Dof::ALL[dof.index()]),
-        lower,
-        upper,
-    })
+/// `CP5005` at the first value or range constraint of an object relation
+/// written `Welt -> Obj`: its DOF are the world's in object coordinates.
+fn inverted_constraint(ir: &TaskIr, spec: &PlanningSpec, rel: &Relation) -> Diagnostic {
+    let first = spec
+        .value_constraints
+        .iter()
+        .map(|v| (v.span, format!("the value of `{}`", v.dof)))
+        .chain(spec.range_constraints.iter().map(|r| {
+            let what = match &r.quantity.kind {
+                ExprKind::Dof { dof, .. } => format!("the range on `{dof}`"),
+                _ => "a range".to_string(),
+            };
+            (r.span, what)
+        }))
+        .min_by_key(|(span, _)| span.start);
+    let (span, what) = first.unwrap_or((rel.edge_span, "a constraint".into()));
+    unsupported(
+        span,
+        format!(
+            "{what} in `{}` bounds the world's pose in the object's coordinates, since the relation is written `{} -> {}`: the planner takes value and range constraints on the object's pose",
+            rel.name, ir.frames[rel.source].name, ir.frames[rel.target].name
+        ),
+    )
+    .with_label(rel.edge_span, "written against the object here")
+    .with_help(format!(
+        "write the relation as `{} -> {}`",
+        ir.frames[rel.target].name, ir.frames[rel.source].name
+    ))
 }
 
 /// Sampling box of the object position: the cell's workspace cube (both arms
