@@ -6,7 +6,10 @@
 //! planner's class the planning problem, the two-arm scene and the
 //! planner's START/GOAL validation (inverse kinematics, limits and
 //! collisions in every composite kinematic state). Target: under 10 ms per
-//! task. Results go into the "coplan-driver: check" section of
+//! task. `part/…` splits it: loading a cell, and for each plannable task
+//! the planner's verdict (`verdict/`), its problem construction with the
+//! collision scene (`problem/`) and its START/GOAL validation
+//! (`endpoints/`). Results go into the "coplan-driver: check" section of
 //! `docs/benchmarks.md`.
 
 use std::hint::black_box;
@@ -37,6 +40,34 @@ fn bench(c: &mut Criterion) {
     for (name, path, text) in &tasks() {
         group.bench_function(name.as_str(), |b| {
             b.iter(|| coplan_driver::check_source_at(black_box(text), Some(path), &search))
+        });
+    }
+    group.finish();
+    // The parts: loading the cell, and the planner's verdict on a checked task.
+    let mut group = c.benchmark_group("part");
+    for cell in ["Zwei_Pumas", "Zwei_Pumas_mit_Tisch"] {
+        group.bench_function(format!("load/{cell}"), |b| {
+            b.iter(|| coplan_driver::bridge::load_cell(black_box(cell), None, &search).unwrap())
+        });
+    }
+    for (name, path, text) in &tasks() {
+        let a = coplan_driver::check_source_at(text, Some(path), &search);
+        let ir = a.ir.unwrap();
+        if !ir.plannability.is_plannable() {
+            continue;
+        }
+        let cell =
+            coplan_driver::bridge::load_cell(ir.environment.as_deref().unwrap(), None, &search)
+                .unwrap();
+        group.bench_function(format!("verdict/{name}"), |b| {
+            b.iter(|| coplan_driver::bridge::planning_verdict(black_box(&ir), cell.clone()))
+        });
+        group.bench_function(format!("problem/{name}"), |b| {
+            b.iter(|| coplan_driver::bridge::PlanningTask::new(black_box(&ir), cell.clone()))
+        });
+        let task = coplan_driver::bridge::PlanningTask::new(&ir, cell.clone()).unwrap();
+        group.bench_function(format!("endpoints/{name}"), |b| {
+            b.iter(|| black_box(&task).endpoint_diagnostics())
         });
     }
     group.finish();

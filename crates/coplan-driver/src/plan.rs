@@ -431,11 +431,7 @@ pub fn plan_analysis_at(
                 Ok(r) => r,
                 Err(e) => {
                     return PlanOutcome::Failed {
-                        diagnostics: vec![Diagnostic::error(
-                            crate::bridge::codes::SETUP_ERROR.code,
-                            anchor,
-                            format!("the planner refuses the problem: {e}"),
-                        )],
+                        diagnostics: vec![task.problem_refused(&e)],
                     };
                 }
             };
