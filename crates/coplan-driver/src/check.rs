@@ -119,15 +119,23 @@ pub fn check_source_with(
         };
     }
     let mut environment = None;
+    let mut cell = None;
     if let Some(env_name) = &parse.ast.environment {
         let unknown = options.unknown_environment_severity();
         match environment::find_cell(env_name, task_path, search, unknown) {
-            Ok(cell) => environment = Some(catalogue(&cell)),
+            Ok(loaded) => {
+                environment = Some(catalogue(&loaded));
+                cell = Some(loaded);
+            }
             Err(d) => diagnostics.push(*d),
         }
     }
     let (ir, sema) = coplan_sema::analyze(&parse.ast, environment.as_ref());
     diagnostics.extend(sema);
+    // The planner's own verdict, where the structural one leaves the task in its class.
+    if let Some(cell) = cell.filter(|_| !coplan_diagnostics::has_errors(&diagnostics)) {
+        diagnostics.extend(crate::bridge::planning_verdict(&ir, cell));
+    }
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
     let mut diagnostics = cap::cap_per_code(diagnostics);
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));

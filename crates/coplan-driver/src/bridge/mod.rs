@@ -27,7 +27,12 @@
 //! returned path independently of the planner.
 
 pub mod codes;
+mod failure;
+mod ranges;
+mod verdict;
 pub mod walk;
+
+pub use verdict::planning_verdict;
 
 use std::path::Path as FsPath;
 use std::sync::Arc;
@@ -35,12 +40,12 @@ use std::sync::atomic::AtomicBool;
 
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_plan::{
-    Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlanStatus,
-    PlannerOptions, Problem, ProblemError, RangeConstraint, StateSpace,
+    Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlannerOptions, Problem,
+    ProblemError, StateSpace,
 };
 use coplan_sema::ir::{
-    At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Qualifier,
-    Relation, RelationId, TaskIr,
+    At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Relation,
+    RelationId, TaskIr,
 };
 use coplan_world::{
     Cell, CellError, CellSearchPath, Interpolation, KinematicState, PlanningState, Pose, PoseCurve,
@@ -170,7 +175,7 @@ impl PlanningTask {
             spec.effector_chains[0].manipulator.clone(),
             spec.effector_chains[1].manipulator.clone(),
         ];
-        let problem = match object_problem(spec, rel, spec.object_relation, &cell) {
+        let problem = match object_problem(ir, spec, rel, spec.object_relation, &cell) {
             Ok(p) => Some(p),
             Err(mut d) => {
                 errors.append(&mut d);
@@ -329,113 +334,6 @@ impl PlanningTask {
         };
         format!("{} × {}", arm(0), arm(1))
     }
-
-    /// The diagnostics of an unsuccessful planning status (none for a
-    /// success or a cancellation).
-    pub fn failure_diagnostics(
-        &self,
-        status: &PlanStatus<Reason>,
-        budget_ms: Option<f64>,
-    ) -> Vec<Diagnostic> {
-        match status {
-            PlanStatus::StartInvalid { reasons } => vec![self.invalid(
-                &codes::START_INVALID,
-                self.sources.start,
-                format!(
-                    "START of `{}` is not free in any of the {} composite kinematic states",
-                    self.sources.object_relation_name,
-                    reasons.len()
-                ),
-                reasons,
-            )],
-            PlanStatus::GoalInvalid { reasons } => vec![self.invalid(
-                &codes::GOAL_INVALID,
-                self.sources.goal.unwrap_or(self.sources.object_relation),
-                format!(
-                    "GOAL of `{}` is not free in any of the {} composite kinematic states in which START is free",
-                    self.sources.object_relation_name,
-                    reasons.len()
-                ),
-                reasons,
-            )],
-            PlanStatus::BudgetExhausted {
-                best_distance_to_goal_m,
-                intermediate_goal_spaces,
-                validity_checks,
-                motion_checks,
-            } => {
-                let budget = budget_ms.map_or(String::new(), |b| format!(" of {b:.0} ms"));
-                let mut d = Diagnostic::error(
-                    codes::NO_PATH.code,
-                    self.sources.goal.unwrap_or(self.sources.object_relation),
-                    format!(
-                        "no path found within the budget{budget}: closest approach to the goal {:.1} mm",
-                        best_distance_to_goal_m * 1000.0
-                    ),
-                )
-                .with_note(format!(
-                    "{intermediate_goal_spaces} intermediate goal space(s), {validity_checks} validity checks, {motion_checks} guard-layer checks"
-                ))
-                .with_help(if budget_ms.is_some() {
-                    "raise the budget (`--budget-ms`) or try another `--seed`"
-                } else {
-                    "raise the budget (`--budget-ms`, `--max-checks`) or try another `--seed`"
-                });
-                if self.sources.goal.is_some() {
-                    d = d.with_label(self.sources.start, "from here");
-                }
-                vec![d]
-            }
-            _ => Vec::new(),
-        }
-    }
-
-    fn invalid(
-        &self,
-        code: &coplan_diagnostics::CodeInfo,
-        span: Span,
-        message: String,
-        reasons: &[(KinematicStateIndex, Reason)],
-    ) -> Diagnostic {
-        let mut d = Diagnostic::error(code.code, span, message);
-        // Group the states by reason; each note names every state of a group.
-        let mut groups: Vec<(String, Vec<KinematicStateIndex>)> = Vec::new();
-        let mut arms_blamed = [false; 2];
-        for (k, r) in reasons {
-            let text = r.to_string();
-            match groups.iter_mut().find(|(t, _)| *t == text) {
-                Some((_, ks)) => ks.push(*k),
-                None => groups.push((text, vec![*k])),
-            }
-            let robot = match r {
-                Reason::NoIk { robot, .. } | Reason::JointLimit { robot, .. } => {
-                    Some(robot.to_string())
-                }
-                _ => None,
-            };
-            if let Some(robot) = robot {
-                if let Some(i) = self.robots.iter().position(|n| *n == robot) {
-                    arms_blamed[i] = true;
-                }
-            }
-        }
-        for (text, ks) in &groups {
-            let states: Vec<String> = ks.iter().map(|k| self.state_name(*k)).collect();
-            d = d.with_note(format!("{text} in {}", states.join(", ")));
-        }
-        for (arm, blamed) in arms_blamed.iter().enumerate() {
-            if !blamed {
-                continue;
-            }
-            if let Some((span, name)) = self.sources.effector_relations[arm].last() {
-                d = d.with_label(
-                    *span,
-                    format!("`{}` holds the object through `{name}`", self.robots[arm]),
-                );
-            }
-        }
-        d.with_help("move the pose, or change the grasps of the effector relations")
-    }
 }
 
 /// `value` of pose DOF `i`; a rotation more than half a turn from the
@@ -452,6 +350,7 @@ fn orientation_near(i: usize, start: &[f64; 6], value: f64) -> f64 {
 
 /// The object part of the problem: space, start, goal space, states.
 fn object_problem(
+    ir: &TaskIr,
     spec: &PlanningSpec,
     rel: &Relation,
     rel_id: RelationId,
@@ -487,13 +386,7 @@ fn object_problem(
         None => GoalSpace::at_time(1.0),
     };
     if inverted && (!spec.value_constraints.is_empty() || !spec.range_constraints.is_empty()) {
-        errors.push(unsupported(
-            rel.edge_span,
-            format!(
-                "value and range constraints on `{}` refer to the world in object coordinates; the planner needs them on the object pose",
-                rel.name
-            ),
-        ).with_help("write the relation as `Obj -> Welt`"));
+        errors.push(inverted_constraint(ir, spec, rel));
     } else {
         for v in &spec.value_constraints {
             let dof = Dof::ALL[v.dof.index()];
@@ -505,14 +398,9 @@ fn object_problem(
             }
         }
         for r in &spec.range_constraints {
-            match range_constraint(r, rel_id) {
-                Some(rc) => space = space.with_range(rc),
-                None => errors.push(
-                    unsupported(
-                        r.span,
-                        "the planner takes range constraints only on the relation's own DOF with constant bounds",
-                    ),
-                ),
+            match ranges::range_constraint(ir, r, rel_id) {
+                Ok(rc) => space = space.with_range(rc),
+                Err(why) => errors.push(unsupported(r.span, why)),
             }
         }
     }
@@ -530,36 +418,34 @@ fn object_problem(
     })
 }
 
-fn range_constraint(
-    r: &coplan_sema::ir::RangeConstraint,
-    rel: RelationId,
-) -> Option<RangeConstraint> {
-    let ExprKind::Dof {
-        qualifier,
-        dof,
-        at: At::Always,
-    } = &r.quantity.kind
-    else {
-        return None;
-    };
-    match qualifier {
-        None => {}
-        Some(Qualifier::Relation(q)) if *q == rel => {}
-        _ => return None,
-    }
-    let lower = match &r.lower {
-        Some(b) => Some(b.value_si?),
-        None => None,
-    };
-    let upper = match &r.upper {
-        Some(b) => Some(b.value_si?),
-        None => None,
-    };
-    Some(RangeConstraint {
-        coordinate: Coordinate::Pose(Dof::ALL[dof.index()]),
-        lower,
-        upper,
-    })
+/// `CP5005` at the first value or range constraint of an object relation
+/// written `Welt -> Obj`: its DOF are the world's in object coordinates.
+fn inverted_constraint(ir: &TaskIr, spec: &PlanningSpec, rel: &Relation) -> Diagnostic {
+    let first = spec
+        .value_constraints
+        .iter()
+        .map(|v| (v.span, format!("the value of `{}`", v.dof)))
+        .chain(spec.range_constraints.iter().map(|r| {
+            let what = match &r.quantity.kind {
+                ExprKind::Dof { dof, .. } => format!("the range on `{dof}`"),
+                _ => "a range".to_string(),
+            };
+            (r.span, what)
+        }))
+        .min_by_key(|(span, _)| span.start);
+    let (span, what) = first.unwrap_or((rel.edge_span, "a constraint".into()));
+    unsupported(
+        span,
+        format!(
+            "{what} in `{}` bounds the world's pose in the object's coordinates, since the relation is written `{} -> {}`: the planner takes value and range constraints on the object's pose",
+            rel.name, ir.frames[rel.source].name, ir.frames[rel.target].name
+        ),
+    )
+    .with_label(rel.edge_span, "written against the object here")
+    .with_help(format!(
+        "write the relation as `{} -> {}`",
+        ir.frames[rel.target].name, ir.frames[rel.source].name
+    ))
 }
 
 /// Sampling box of the object position: the cell's workspace cube (both arms
