@@ -136,6 +136,14 @@ fn build_report_holds_graph_replay_statistics_and_verification() {
     assert!(stdout(&o).contains("report.html"), "{}", stdout(&o));
     assert!(page.contains("closed chain 1: Welt"), "the graph SVG");
     assert_eq!(page.matches("<svg").count(), 3, "the graph and two plots");
+    for kind in ["position", "velocity", "acceleration"] {
+        assert_eq!(
+            page.matches(&format!("<polyline class=\"{kind}\"")).count(),
+            12,
+            "the {kind} of each of both arms' six joints"
+        );
+    }
+    assert!(page.contains("joint accelerations (rad/s²)"));
     let start = page.find("srcdoc=\"").unwrap() + "srcdoc=\"".len();
     let end = start + page[start..].find('"').unwrap();
     let replay = page[start..end]

@@ -1,5 +1,5 @@
-//! SVG plot per robot: joint positions and velocities over time, with the
-//! joint limits drawn as dashed lines. No external tools.
+//! SVG plot per robot: joint positions, velocities and accelerations over
+//! time, with the joint limits drawn as dashed lines. No external tools.
 
 use askama::Template;
 
@@ -159,11 +159,45 @@ fn panel(
     }
 }
 
-/// The plot of robot `robot` (index into [`ControllerProgram::robots`]): two
-/// panels, joint positions (rad) with their lower and upper limits and joint
-/// velocities (rad/s) with ± the velocity limit; one `<polyline>` per joint
-/// and panel (`class="position"`/`"velocity"`, `data-joint`), one dashed
-/// `<line class="limit">` per finite limit.
+/// The joint accelerations at the samples (rad/s²): central differences of
+/// the velocities (one-sided at the ends), since the samples carry none.
+fn accelerations(times: &[f64], velocities: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let n = velocities.len();
+    (0..n)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+            let dt = times[b] - times[a];
+            velocities[k]
+                .iter()
+                .enumerate()
+                .map(|(j, _)| {
+                    if dt > 0.0 {
+                        (velocities[b][j] - velocities[a][j]) / dt
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `±limit`, or no limit when the robot has none (zero or not finite).
+fn symmetric(limit: f64) -> (f64, f64) {
+    if limit.is_finite() && limit > 0.0 {
+        (-limit, limit)
+    } else {
+        (f64::NAN, f64::NAN)
+    }
+}
+
+/// The plot of robot `robot` (index into [`ControllerProgram::robots`]): three
+/// panels, joint positions (rad) with their lower and upper limits, joint
+/// velocities (rad/s) with ± the velocity limit and joint accelerations
+/// (rad/s², differences of the velocities) with ± the acceleration limit;
+/// one `<polyline>` per joint and panel (`class="position"`/`"velocity"`/
+/// `"acceleration"`, `data-joint`), one dashed `<line class="limit">` per
+/// finite limit.
 pub fn emit_svg(program: &ControllerProgram, robot: usize) -> Result<String, CodegenError> {
     program.validate()?;
     let r = program.robots.get(robot).ok_or(CodegenError::NoSuchRobot {
@@ -190,7 +224,13 @@ pub fn emit_svg(program: &ControllerProgram, robot: usize) -> Result<String, Cod
     let vel_limits: Vec<(f64, f64)> = r
         .joints
         .iter()
-        .map(|j| (-j.velocity_rad_s, j.velocity_rad_s))
+        .map(|j| symmetric(j.velocity_rad_s))
+        .collect();
+    let accelerations = accelerations(&times, &velocities);
+    let acc_limits: Vec<(f64, f64)> = r
+        .joints
+        .iter()
+        .map(|j| symmetric(j.acceleration_rad_s2))
         .collect();
     let panels = vec![
         panel(
@@ -211,6 +251,15 @@ pub fn emit_svg(program: &ControllerProgram, robot: usize) -> Result<String, Cod
             &velocities,
             &vel_limits,
         ),
+        panel(
+            ("acceleration", "joint accelerations (rad/s²)"),
+            TOP + 2.0 * (PANEL_HEIGHT + GAP),
+            &times,
+            duration,
+            &names,
+            &accelerations,
+            &acc_limits,
+        ),
     ];
     let legend = names
         .iter()
@@ -225,7 +274,7 @@ pub fn emit_svg(program: &ControllerProgram, robot: usize) -> Result<String, Cod
         robot: r.name.clone(),
         task: program.task.clone(),
         width: f2(WIDTH),
-        height: f2(TOP + 2.0 * PANEL_HEIGHT + GAP + 40.0),
+        height: f2(TOP + 3.0 * PANEL_HEIGHT + 2.0 * GAP + 40.0),
         left: f2(LEFT),
         right: f2(WIDTH - RIGHT),
         plot_width: f2(WIDTH - RIGHT - LEFT),

@@ -170,8 +170,8 @@ fn svg_has_polylines_and_limit_lines() {
             .filter(|n| n.has_tag_name("polyline"))
             .collect();
         let joints = p.robots[robot].joints.len();
-        assert_eq!(polylines.len(), 2 * joints);
-        for kind in ["position", "velocity"] {
+        assert_eq!(polylines.len(), 3 * joints);
+        for kind in ["position", "velocity", "acceleration"] {
             let of_kind: Vec<_> = polylines
                 .iter()
                 .filter(|n| n.attribute("class") == Some(kind))
@@ -186,13 +186,30 @@ fn svg_has_polylines_and_limit_lines() {
             .descendants()
             .filter(|n| n.has_tag_name("line") && n.attribute("class") == Some("limit"))
             .collect();
-        // Lower and upper position limit and ± velocity limit per joint.
-        assert_eq!(limits.len(), 4 * joints);
-        let v1 = p.robots[robot].joints[0].velocity_rad_s;
-        assert!(
-            limits
-                .iter()
-                .any(|l| l.attribute("data-value") == Some(&format!("{v1:.3}")))
+        // Lower and upper position limit, ± velocity and ± acceleration
+        // limit per joint.
+        assert_eq!(limits.len(), 6 * joints);
+        let j1 = &p.robots[robot].joints[0];
+        for limit in [j1.velocity_rad_s, -j1.acceleration_rad_s2] {
+            assert!(
+                limits
+                    .iter()
+                    .any(|l| l.attribute("data-value") == Some(&format!("{limit:.3}")))
+            );
+        }
+        let titles: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.is_text())
+            .filter_map(|n| n.text())
+            .filter(|t| t.starts_with("joint "))
+            .collect();
+        assert_eq!(
+            titles,
+            [
+                "joint positions (rad)",
+                "joint velocities (rad/s)",
+                "joint accelerations (rad/s²)"
+            ]
         );
     }
     assert!(matches!(

@@ -33,7 +33,7 @@ pub struct Args {
     /// Controller rate, Hz.
     #[arg(long, default_value_t = coplan_driver::build::default_rate_hz())]
     rate: f64,
-    /// Also write an SVG plot per robot (joint positions and velocities with their limits).
+    /// Also write an SVG plot per robot (joint positions, velocities and accelerations with their limits).
     #[arg(long)]
     plot: bool,
     /// CSV joint columns in degrees instead of radians.

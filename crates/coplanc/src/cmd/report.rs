@@ -47,7 +47,7 @@ pub fn report_page(
         "<iframe title=\"3D replay\" srcdoc=\"{}\"></iframe>",
         escape(&view)
     );
-    body.push_str("<h2>Joint positions and velocities</h2>\n");
+    body.push_str("<h2>Joint positions, velocities and accelerations</h2>\n");
     body.push_str(&plots(built, stem)?);
     body.push_str("<h2>Planning statistics</h2>\n");
     body.push_str(&statistics(built));
