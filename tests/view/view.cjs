@@ -6,6 +6,10 @@
 //   - at the end of the motion the object is at the GOAL within 1 mm / 0.1°:
 //     the program's result record (as `coplanc verify` reads it) and, when the
 //     task fixes one, the GOAL of the task page (computed from the task alone);
+//   - the planner's intermediate goal spaces are drawn where the program's
+//     planning record puts them, the formal time at the slider follows the
+//     record (0 at START, 1 at the end, the record's value mid-motion) and
+//     the kinematic states are the program's;
 //   - no console errors, no network request; the time to open is measured
 //     (from navigation to `coplanView.ready`; VIEW_MAX_OPEN_MS bounds it);
 //   - a screenshot (640×400) is saved.
@@ -80,6 +84,58 @@ async function openPage(browser, file) {
   return { page, errors, openMs };
 }
 
+// The page's goal spaces, formal times and kinematic states, read back.
+async function readPlanning(page) {
+  return page.evaluate(() => {
+    const v = window.coplanView;
+    const formalAt = (s) => { v.setTime(s); return v.formalTime(); };
+    const mid = v.duration / 2;
+    return {
+      goalSpaces: v.goalSpaces,
+      states: v.states,
+      clock: (v.setTime(mid), document.getElementById('clock').textContent),
+      hud: document.getElementById('hud').textContent,
+      formal: { start: formalAt(0), mid: formalAt(mid), end: formalAt(v.duration) },
+      mid,
+    };
+  });
+}
+
+// The formal time of the program's sample at real time s (linear between samples).
+function recordFormalAt(program, s) {
+  const samples = program.trajectory.samples;
+  const formal = program.planning.formal_time;
+  let k = samples.findIndex((x) => x.time_s >= s);
+  if (k <= 0) return formal[Math.max(k, 0)];
+  const [a, b] = [samples[k - 1].time_s, samples[k].time_s];
+  return formal[k - 1] + ((formal[k] - formal[k - 1]) * (s - a)) / (b - a);
+}
+
+function checkPlanningRecord(seen, program, failures) {
+  const record = program.planning;
+  check(record && record.formal_time.length === program.trajectory.samples.length, 'the program records a formal time per sample', failures);
+  if (!record) return;
+  const spaces = record.goal_spaces;
+  check(seen.goalSpaces.length === spaces.length, `${seen.goalSpaces.length} goal spaces drawn, the program has ${spaces.length}`, failures);
+  spaces.forEach((g, k) => {
+    const drawn = seen.goalSpaces[k];
+    if (!drawn) return;
+    const point = [0, 1, 2].map((i) => (g.dofs[i] === null ? g.reached.translation_m[i] : g.dofs[i]));
+    const offMm = Math.hypot(...point.map((c, i) => c - drawn.position[i])) * 1000;
+    check(drawn.meshes > 0 && offMm <= POSITION_TOLERANCE_M * 1000, `goal space ${k + 1} drawn ${offMm.toFixed(3)} mm off (${drawn.meshes} meshes)`, failures);
+    check(Math.abs(drawn.reachedT - g.reached_t) < 1e-5, `goal space ${k + 1} reached at t = ${drawn.reachedT}, the program says ${g.reached_t}`, failures);
+  });
+  if (spaces.length) check(/intermediate goal space/.test(seen.hud), `the info panel names the goal spaces: ${seen.hud}`, failures);
+  check(Math.abs(seen.formal.start) < 1e-6 && Math.abs(seen.formal.end - 1) < 1e-6, `formal time ${seen.formal.start} at START and ${seen.formal.end} at the end`, failures);
+  // Frames are sparser than samples: the page interpolates between frames.
+  const expected = recordFormalAt(program, seen.mid);
+  check(Math.abs(seen.formal.mid - expected) < 2e-3, `formal time mid-motion ${seen.formal.mid}, the program's ${expected}`, failures);
+  check(/t = \d\.\d{3}/.test(seen.clock), `the slider shows the formal time: ${seen.clock}`, failures);
+  const states = program.robots.map((r) => `${r.name} ${r.kinematic_state}`);
+  check(JSON.stringify(seen.states) === JSON.stringify(states), `kinematic states ${JSON.stringify(seen.states)} != ${JSON.stringify(states)}`, failures);
+  check(states.every((s) => seen.hud.includes(s)), `the info panel names the kinematic states: ${seen.hud}`, failures);
+}
+
 async function checkCase(browser, c) {
   const failures = [];
   const program = JSON.parse(fs.readFileSync(c.program, 'utf8')).program;
@@ -113,6 +169,7 @@ async function checkCase(browser, c) {
   const goalError = [poseError(atEnd, goal), poseError(atEnd, inverse(goal))]
     .sort((a, b) => a.positionMm - b.positionMm)[0];
   check(within(goalError), `GOAL (result record) missed by ${JSON.stringify(goalError)}`, failures);
+  checkPlanningRecord(await readPlanning(page), program, failures);
   // The task's own GOAL, from the task page (no build involved).
   const task = await openPage(browser, c.taskPage);
   const taskGoal = await task.page.evaluate(() => window.coplanView.goal);
@@ -137,7 +194,8 @@ async function checkCase(browser, c) {
   const maxOpenMs = Number(process.env.VIEW_MAX_OPEN_MS || 0);
   check(!maxOpenMs || openMs <= maxOpenMs, `opened in ${openMs} ms, more than VIEW_MAX_OPEN_MS = ${maxOpenMs}`, failures);
   const bytes = fs.statSync(c.page).size;
-  return { task: c.task, bytes, openMs, taskOpenMs: task.openMs, frames: view.frameCount, samples: samples.length, goalError, taskGoalError, failures };
+  const goalSpaces = (program.planning || { goal_spaces: [] }).goal_spaces.length;
+  return { task: c.task, bytes, openMs, taskOpenMs: task.openMs, frames: view.frameCount, samples: samples.length, goalSpaces, goalError, taskGoalError, failures };
 }
 
 (async () => {
@@ -163,7 +221,7 @@ async function checkCase(browser, c) {
   }
   console.log(`[view test] an empty page opens in ${blankMs} ms`);
   for (const r of results) {
-    console.log(`[view test] ${r.task}: ${(r.bytes / 1e6).toFixed(2)} MB, opened in ${r.openMs} ms, ${r.frames} frames of ${r.samples} samples, ` +
+    console.log(`[view test] ${r.task}: ${(r.bytes / 1e6).toFixed(2)} MB, opened in ${r.openMs} ms, ${r.frames} frames of ${r.samples} samples, ${r.goalSpaces} goal spaces, ` +
       `GOAL off by ${r.goalError.positionMm.toFixed(4)} mm / ${r.goalError.angleDeg.toFixed(4)}°` +
       (r.taskGoalError ? ` (task GOAL ${r.taskGoalError.positionMm.toFixed(4)} mm / ${r.taskGoalError.angleDeg.toFixed(4)}°)` : '') +
       (r.failures.length ? `\n  FAILED: ${r.failures.join('\n  FAILED: ')}` : ': ok'));

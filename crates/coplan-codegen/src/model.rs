@@ -182,6 +182,34 @@ pub struct Statistic {
     pub unit: String,
 }
 
+/// What the planner did that the samples do not show, for replays: the
+/// formal time of every sample and the intermediate goal spaces the path
+/// passes through.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlanningRecord {
+    /// The formal time `t` (0 at START, 1 at the end) of every sample, in
+    /// sample order; empty when not known.
+    pub formal_time: Vec<f64>,
+    /// The intermediate goal spaces of the planner's path, in path order.
+    pub goal_spaces: Vec<GoalSpaceRecord>,
+}
+
+/// One intermediate goal space (thesis 6.7.2) of the planner's path: the
+/// object's world coordinates it fixes, the others free.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GoalSpaceRecord {
+    /// `TX TY TZ` (m) and `RX RY RZ` (rad, Paul RPY) of the object in the
+    /// world that the goal space fixes (with those the task fixes for the
+    /// whole motion); `null` where it leaves the coordinate free.
+    pub dofs: [Option<f64>; 6],
+    /// The formal time the goal space fixes, if it fixes one.
+    pub t: Option<f64>,
+    /// Where the path arrives in it: the object's world pose.
+    pub reached: Pose,
+    /// The formal time of that arrival.
+    pub reached_t: f64,
+}
+
 /// How the motion was planned.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlanningStatistics {
@@ -304,6 +332,10 @@ pub struct ControllerProgram {
     /// The smallest clearance over the samples, when the build measured it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clearance: Option<DeliveredClearance>,
+    /// The formal time and the intermediate goal spaces, when the build
+    /// recorded them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planning: Option<PlanningRecord>,
 }
 
 /// The smallest distance between any two bodies the planner keeps apart

@@ -101,6 +101,19 @@ pub struct Path {
     /// The configurations; `t` never decreases and no point moves more than
     /// `d_schutz` between neighbours (as measured by the world).
     pub configs: Vec<Config>,
+    /// The intermediate goal spaces the path found by the search passes
+    /// through, in path order (simplification keeps them as they were).
+    pub goal_spaces: Vec<PassedGoalSpace>,
+}
+
+/// An intermediate goal space (thesis 6.7.2) a found path passes through.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PassedGoalSpace {
+    /// The goal space.
+    pub goal: GoalSpace,
+    /// The configuration at which the search's path arrives in it (its
+    /// formal time that of the path, also for a time-independent problem).
+    pub reached: Config,
 }
 
 impl Path {

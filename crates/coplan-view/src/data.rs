@@ -32,8 +32,29 @@ pub struct ViewData {
     pub start: Option<[f64; 7]>,
     /// The object's GOAL pose (world), when the task fixes all six DOF.
     pub goal: Option<[f64; 7]>,
+    /// The intermediate goal spaces the planner's path passes through
+    /// (the program's planning record; none for a task page).
+    pub goal_spaces: Vec<GoalSpaceView>,
     /// The displayed frames.
     pub motion: Motion,
+}
+
+/// An intermediate goal space of the planner: the object's position it
+/// fixes (free coordinates taken from where the path arrives), the
+/// coordinates it leaves free and the formal time.
+#[derive(Debug, Clone, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct GoalSpaceView {
+    /// Its point (m, world): the fixed translation, the arrival's elsewhere.
+    pub position: [f64; 3],
+    /// The object's pose where the path arrives in it (world).
+    pub reached: [f64; 7],
+    /// The DOF it leaves free (`RX`, …).
+    pub free: Vec<String>,
+    /// The formal time it fixes, if any.
+    pub t: Option<f64>,
+    /// The formal time of the arrival.
+    pub reached_t: f64,
 }
 
 /// One robot.
@@ -102,6 +123,9 @@ pub struct FrameView {
 pub struct Motion {
     /// Real time of each frame (s), first 0.
     pub times: Vec<f64>,
+    /// Formal time of each frame (0 at START, 1 at the end; 1e-6), or
+    /// empty when the program does not record it.
+    pub formal: Vec<f64>,
     /// Per frame, the world poses of every robot body (robots in order,
     /// bodies in order), concatenated: 7 numbers per body.
     pub bodies: Vec<f64>,

@@ -8,7 +8,9 @@ use coplan_driver::world::{CellSearchPath, Pose};
 
 use crate::ViewError;
 use crate::bodies::{RobotBody, cell_parts, joint_vector, push_body_poses, robot_view};
-use crate::data::{ClearanceTrack, Motion, ViewData, pose7};
+use coplan_driver::planner::Dof;
+
+use crate::data::{ClearanceTrack, GoalSpaceView, Motion, ViewData, pose7, round};
 
 /// Frames per second of real time the page replays (at most).
 pub const FRAMES_PER_SECOND: f64 = 30.0;
@@ -39,7 +41,11 @@ pub fn program_view(json: &str, search: &CellSearchPath) -> Result<ViewData, Vie
     let replay = Replay::new(&program, search)?;
     let samples = verify::program_samples(&program);
     let (robots, obstacles, object) = cell_parts(&replay.cell, Some(&replay.object));
-    let motion = motion(&replay, &robots, &samples);
+    let formal = program
+        .planning
+        .as_ref()
+        .map_or(&[][..], |r| r.formal_time.as_slice());
+    let motion = motion(&replay, &robots, &samples, formal);
     let states: Vec<Option<String>> = replay
         .cell
         .robots
@@ -82,6 +88,12 @@ pub fn program_view(json: &str, search: &CellSearchPath) -> Result<ViewData, Vie
         object,
         start: start.as_ref().map(pose7),
         goal: goal.as_ref().map(pose7),
+        goal_spaces: program
+            .planning
+            .iter()
+            .flat_map(|r| &r.goal_spaces)
+            .map(|g| goal_space_view(&g.dofs, g.t, &verify::iso(&g.reached), g.reached_t))
+            .collect(),
         motion,
     })
 }
@@ -95,9 +107,40 @@ fn oriented_like(g: Pose, reached: Option<Pose>) -> Pose {
     if far(&inverse) < far(&g) { inverse } else { g }
 }
 
+/// A goal space of the planning record as the page draws it: the world
+/// DOF it fixes (`None`: free), the formal time it fixes, and where and
+/// when the path arrives in it.
+fn goal_space_view(
+    dofs: &[Option<f64>; 6],
+    t: Option<f64>,
+    reached: &Pose,
+    reached_t: f64,
+) -> GoalSpaceView {
+    let reached = pose7(reached);
+    let position = [0, 1, 2].map(|i| dofs[i].map_or(reached[i], |v| round(v, 1e5)));
+    GoalSpaceView {
+        position,
+        reached,
+        free: Dof::ALL
+            .iter()
+            .zip(dofs)
+            .filter(|(_, v)| v.is_none())
+            .map(|(d, _)| d.as_str().to_string())
+            .collect(),
+        t: t.map(|t| round(t, 1e6)),
+        reached_t: round(reached_t, 1e6),
+    }
+}
+
 /// The displayed frames of `samples`: every robot body and the object by
-/// forward kinematics, and the clearance.
-fn motion(replay: &Replay, robots: &[Vec<RobotBody>], samples: &[PositionSample]) -> Motion {
+/// forward kinematics, the formal time (from `formal`, one per sample, when
+/// given) and the clearance.
+fn motion(
+    replay: &Replay,
+    robots: &[Vec<RobotBody>],
+    samples: &[PositionSample],
+    formal: &[f64],
+) -> Motion {
     let times: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
     let indices = frame_indices(&times, FRAMES_PER_SECOND, MAX_FRAMES);
     let mut m = Motion {
@@ -111,6 +154,9 @@ fn motion(replay: &Replay, robots: &[Vec<RobotBody>], samples: &[PositionSample]
     for &k in &indices {
         let s = &samples[k];
         m.times.push(s.time_s);
+        if formal.len() == samples.len() {
+            m.formal.push(round(formal[k], 1e6));
+        }
         for (c, bodies) in replay.cell.robots.iter().zip(robots) {
             let q = replay
                 .robots

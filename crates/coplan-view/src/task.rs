@@ -58,6 +58,7 @@ pub fn task_view(
                 object: None,
                 start: None,
                 goal: None,
+                goal_spaces: Vec::new(),
                 motion,
             })
         }
@@ -67,6 +68,7 @@ pub fn task_view(
 fn single_frame() -> Motion {
     Motion {
         times: vec![0.0],
+        formal: vec![0.0],
         samples: 0,
         ..Motion::default()
     }
@@ -135,6 +137,7 @@ fn planning_view(name: String, task: &PlanningTask) -> ViewData {
         object,
         start: Some(pose7(&start)),
         goal: complete_goal(task).as_ref().map(pose7),
+        goal_spaces: Vec::new(),
         motion,
     }
 }

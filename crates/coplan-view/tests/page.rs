@@ -128,6 +128,23 @@ fn a_program_page_holds_robots_obstacles_and_the_motion() {
     for (e, g) in end.iter().zip(goal.as_array().unwrap()) {
         assert!((e - g.as_f64().unwrap()).abs() < 1e-4, "{end:?} vs {goal}");
     }
+    // The planning record: the formal time per frame, the goal spaces.
+    let formal = motion["formal"].as_array().unwrap();
+    assert_eq!(formal.len(), frames);
+    assert_eq!(formal[0], 0.0);
+    assert_eq!(formal[frames - 1], 1.0);
+    let spaces = data["goalSpaces"].as_array().unwrap();
+    let recorded = program["planning"]["goal_spaces"].as_array().unwrap();
+    assert!(!recorded.is_empty(), "TRANSPORT's path passes goal spaces");
+    assert_eq!(spaces.len(), recorded.len());
+    for (s, r) in spaces.iter().zip(recorded) {
+        assert_eq!(s["free"], serde_json::json!(["RZ"]));
+        assert_eq!(s["t"], Value::Null, "TRANSPORT is time-independent");
+        for i in 0..2 {
+            let fixed = r["dofs"][i].as_f64().unwrap();
+            assert!((s["position"][i].as_f64().unwrap() - fixed).abs() < 1e-5);
+        }
+    }
 }
 
 #[test]

@@ -156,6 +156,7 @@ pub fn transport() -> ControllerProgram {
             ],
         }],
         clearance: None,
+        planning: None,
     }
 }
 
@@ -247,6 +248,7 @@ pub fn bolzen_einsetzen() -> ControllerProgram {
         obstacles: vec![],
         objects: vec![],
         clearance: None,
+        planning: None,
     }
 }
 

@@ -28,7 +28,9 @@
 //!    and `TRACK` DOF (in the relation's source frame), monitors from the
 //!    single termination conditions, the overall conditions, the result
 //!    record (the object relation first), planning statistics, the cell's
-//!    obstacles and the object with its grasps;
+//!    obstacles and the object with its grasps, and the planning record
+//!    (`record`: the samples' formal time, the path's intermediate goal
+//!    spaces) for replays;
 //! 7. `emit`: the requested formats are emitted in memory; the front end
 //!    writes them as one transaction ([`crate::Io::write_all`]).
 //!
@@ -49,6 +51,7 @@ mod path;
 mod planning;
 mod program;
 mod progress;
+mod record;
 mod result;
 mod set;
 mod smoothing;
@@ -292,6 +295,7 @@ pub fn build_task(
             states,
             stats: &planned.stats,
             path_configs: planned.path.configs.len(),
+            goal_spaces: &planned.path.goal_spaces,
             path: &path,
             timed: &timed,
         },

@@ -9,6 +9,7 @@ use coplan_world::{Geometry, KinematicState, Pose};
 
 use super::object::object_geometry;
 use super::path::JointPath;
+use super::record::planning_record;
 use super::result::result_record;
 use super::timing::Timed;
 use super::{Arms, BuildOptions};
@@ -34,6 +35,8 @@ pub(crate) struct ProgramInput<'a> {
     pub stats: &'a coplan_plan::PlanStats,
     /// Configurations of the planned path.
     pub path_configs: usize,
+    /// The intermediate goal spaces the planned path passes through.
+    pub goal_spaces: &'a [coplan_plan::PassedGoalSpace],
     /// The joint path.
     pub path: &'a JointPath,
     /// The timed motion.
@@ -73,6 +76,7 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
         timed.sample_formal.clone()
     };
     let duration = samples.last().map_or(0.0, |s| s.time_s);
+    let samples_len = samples.len();
     cg::ControllerProgram {
         task: ir.name.clone().unwrap_or_else(|| stem.to_string()),
         task_sha256: crate::verify::task_sha256(text),
@@ -103,6 +107,12 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
                 shapes: o.solids.iter().map(shape).collect(),
             })
             .collect(),
+        planning: Some(planning_record(
+            &task.problem.space,
+            input.goal_spaces,
+            &formal,
+            samples_len,
+        )),
         objects: vec![object_geometry(task, &start_pose, &formal)],
         clearance: None,
     }

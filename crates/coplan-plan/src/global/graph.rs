@@ -219,8 +219,17 @@ impl Graph {
         best
     }
 
-    pub(super) fn path_from(&self, seq: &[(usize, usize)]) -> Vec<Config> {
+    /// The configurations of the node sequence `seq` (from the start), and
+    /// the intermediate goal spaces it passes through with the index of the
+    /// configuration where it arrives in each (a connection between two
+    /// members of one goal space stays in it).
+    pub(super) fn path_from(
+        &self,
+        seq: &[(usize, usize)],
+    ) -> (Vec<Config>, Vec<(GoalSpace, usize)>) {
         let mut out = vec![self.nodes[self.spaces[START].members[0]].q];
+        let mut passed = Vec::new();
+        let mut last_space = START;
         for &(to, e) in seq {
             let edge = &self.edges[e];
             let forward = edge.b == to;
@@ -229,7 +238,13 @@ impl Graph {
                 cs.reverse();
             }
             out.extend(cs.into_iter().skip(1));
+            let id = self.nodes[to].space;
+            let space = &self.spaces[id];
+            if space.kind == Kind::Intermediate && id != last_space {
+                passed.push((space.goal, out.len() - 1));
+            }
+            last_space = id;
         }
-        out
+        (out, passed)
     }
 }

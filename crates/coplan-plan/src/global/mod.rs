@@ -33,7 +33,9 @@ use crate::ctx::{Ctx, Stop};
 use crate::goal::GoalSpace;
 use crate::local::{LocalOutcome, LocalPath, LocalPlanner, TimeDirection};
 use crate::options::{GoalMode, PlannerOptions};
-use crate::result::{Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
+use crate::result::{
+    PassedGoalSpace, Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError,
+};
 use crate::space::{COORDS, Config, Coordinate, Dof, KinematicStateIndex, StateSpace, TIME};
 use crate::world::{PlanningWorld, Validity};
 
@@ -177,13 +179,14 @@ pub fn plan<W: PlanningWorld>(
         g.turns += 1;
         match work(g, problem, &mut ctx) {
             Turn::Solved(seq) => {
-                let raw = g.path_from(&seq);
+                let (raw, passed) = g.path_from(&seq);
                 let state = g.state;
                 let path = Path {
                     state,
                     configs: raw,
+                    goal_spaces: Vec::new(),
                 };
-                return Ok(solved(ctx, path, &graphs, &states, end_t));
+                return Ok(solved(ctx, path, &passed, &graphs, &states, end_t));
             }
             Turn::Stopped(stop) => return Ok(stopped(ctx, problem, stop, &graphs, &states)),
             Turn::Worked => {}
@@ -491,10 +494,13 @@ fn stopped<W: PlanningWorld>(
     r
 }
 
-/// The result of a found path, not yet simplified ([`crate::simplify`]).
+/// The result of a found path, not yet simplified ([`crate::simplify`]);
+/// `passed` are the intermediate goal spaces it passes through with the
+/// index of its configuration in each.
 fn solved<W: PlanningWorld>(
     mut ctx: Ctx<'_, W>,
     mut path: Path,
+    passed: &[(GoalSpace, usize)],
     graphs: &[Graph],
     states: &[KinematicStateIndex],
     end_t: f64,
@@ -506,6 +512,18 @@ fn solved<W: PlanningWorld>(
     if space.time_independent {
         retime(&mut path.configs, space, end_t);
     }
+    path.goal_spaces = passed
+        .iter()
+        .map(|&(goal, i)| PassedGoalSpace {
+            // A time-independent search fixes only the start's time.
+            goal: if space.time_independent {
+                goal.without(Coordinate::Time)
+            } else {
+                goal
+            },
+            reached: path.configs[i],
+        })
+        .collect();
     let mut r = finish(ctx, PlanStatus::Solved, Some(path), states);
     totals(&mut r.stats, graphs);
     r

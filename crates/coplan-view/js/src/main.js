@@ -10,6 +10,8 @@ const OBSTACLE_COLOR = 0x9aa0a6;
 const OBJECT_COLOR = 0xd4a017;
 const START_COLOR = 0x22aa44;
 const GOAL_COLOR = 0xdd3344;
+const GOAL_SPACE_COLOR = 0x8e44ad;
+const GOAL_SPACE_SIZE = 0.06;
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 4];
 
 performance.mark('coplan-view:script');
@@ -129,6 +131,21 @@ if (data.object && frameCount > 1) {
   scene.add(path);
 }
 
+// The planner's intermediate goal spaces: a translucent cube at each one's
+// point, its edges drawn through everything (the rotation it leaves free is
+// not drawn).
+const goalSpaceMaterial = material(GOAL_SPACE_COLOR, true);
+const goalSpaceEdges = new THREE.LineBasicMaterial({ color: GOAL_SPACE_COLOR, depthTest: false, transparent: true });
+data.goalSpaces.forEach((g, k) => {
+  const geometry = new THREE.BoxGeometry(GOAL_SPACE_SIZE, GOAL_SPACE_SIZE, GOAL_SPACE_SIZE);
+  const cube = new THREE.Mesh(geometry, goalSpaceMaterial);
+  cube.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry), goalSpaceEdges));
+  cube.position.set(g.position[0], g.position[1], g.position[2]);
+  cube.name = `goal space ${k + 1}`;
+  cube.userData = { kind: 'goal-space', name: cube.name };
+  scene.add(cube);
+});
+
 performance.mark('coplan-view:scene');
 
 // Pose of every moving body at time t: frames are interpolated (lerp, slerp).
@@ -156,6 +173,14 @@ function place(group, values, stride, index, k, alpha) {
   qa.set(values[a + 3], values[a + 4], values[a + 5], values[a + 6]);
   qb.set(values[b + 3], values[b + 4], values[b + 5], values[b + 6]);
   group.quaternion.copy(alpha === 0 ? qa : qa.slerp(qb, alpha)).normalize();
+}
+
+// The formal time at real time t (linear between frames), or null.
+function formalAt(t) {
+  if (!motion.formal.length) return null;
+  const [index, alpha] = frameAt(t);
+  const next = Math.min(index + 1, motion.formal.length - 1);
+  return motion.formal[index] + (motion.formal[next] - motion.formal[index]) * alpha;
 }
 
 let time = 0;
@@ -205,14 +230,22 @@ function text(s) {
 }
 function updateReadout() {
   slider.value = String(Math.round(time * 1000));
-  clock.textContent = static_ ? 'START' : `${time.toFixed(3)} / ${duration.toFixed(3)} s`;
+  const formal = formalAt(time);
+  clock.textContent = (static_ ? 'START' : `${time.toFixed(3)} / ${duration.toFixed(3)} s`) +
+    (formal === null ? '' : ` · t = ${formal.toFixed(3)}`);
   const c = clearanceAt(motion, time);
-  const states = data.robots.map((r) => `${text(r.name)}${r.state ? ` <i>${text(r.state)}</i>` : ''}`).join(' · ');
+  const states = 'kinematic states: ' +
+    data.robots.map((r) => `${text(r.name)}${r.state ? ` <i>${text(r.state)}</i>` : ''}`).join(' · ');
+  const passed = formal === null ? 0 : data.goalSpaces.filter((g) => g.reachedT <= formal + 1e-9).length;
+  const spaces = data.goalSpaces.length
+    ? `<br><span style="color:#8e44ad">${data.goalSpaces.length} intermediate goal space${data.goalSpaces.length > 1 ? 's' : ''}</span>` +
+      ` (${passed} passed; free ${text(data.goalSpaces[0].free.join(' ') || 'nothing')})`
+    : '';
   const samples = motion.samples ? `, ${motion.samples} samples shown as ${frameCount} frames` : '';
   const ghosts = [data.start && '<span style="color:#22aa44">START</span>', data.goal && '<span style="color:#dd3344">GOAL</span>']
     .filter(Boolean).join(' ');
   hud.innerHTML = `<b>${text(data.task)}</b> in <b>${text(data.cell)}</b>${samples}<br>${states}` +
-    (ghosts ? `<br>${ghosts}` : '') +
+    (ghosts ? `<br>${ghosts}` : '') + spaces +
     (c ? `<br>clearance ${c.distanceMm.toFixed(1)} mm: ${text(c.a)} – ${text(c.b)}` : '');
   if (motion.clearance) drawClearance(plot, motion, time);
 }
@@ -317,7 +350,10 @@ window.coplanView = {
   samples: motion.samples,
   start: data.start,
   goal: data.goal,
+  goalSpaces: members('goal-space').map((g, k) => ({ ...g, ...data.goalSpaces[k] })),
+  states: data.robots.map((r) => (r.state ? `${r.name} ${r.state}` : null)),
   time: () => time,
+  formalTime: () => formalAt(time),
   setTime,
   play: () => setPlaying(true),
   pause: () => setPlaying(false),
