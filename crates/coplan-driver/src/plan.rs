@@ -27,6 +27,7 @@ use coplan_world::{CellSearchPath, Reason};
 
 use crate::Analysis;
 use crate::bridge::PlanningTask;
+use crate::build::{Phase, RunControl};
 
 /// The outcome of a planning run, reported at the object relation.
 pub const PLAN_OUTCOME: CodeInfo = CodeInfo {
@@ -190,8 +191,18 @@ pub fn plan_task(
     options: &PlanOptions,
     cancel: &AtomicBool,
 ) -> Result<PlanRun, ProblemError> {
+    plan_task_with(task, options, RunControl::quiet(cancel))
+}
+
+/// [`plan_task`], reporting each [`Phase`] (the search, the simplification)
+/// to `control.progress` as it begins.
+pub fn plan_task_with(
+    task: &PlanningTask,
+    options: &PlanOptions,
+    control: RunControl<'_>,
+) -> Result<PlanRun, ProblemError> {
     let planner = options.switches.options(task, options.time_budget);
-    let result = task.plan(&planner, options.seed, cancel)?;
+    let result = plan_in_phases(task, &planner, options.seed, control)?;
     let budget_ms = options.time_budget.as_millis() as f64;
     let diagnostics = task.failure_diagnostics(
         &result.status,
@@ -203,6 +214,35 @@ pub fn plan_task(
         result,
         diagnostics,
     })
+}
+
+/// The planner's search on `task`, then the simplification of the path it
+/// found (what [`PlanningTask::plan`] does, with the same calls, so the
+/// results are the same), reporting [`Phase::Planning`] and
+/// [`Phase::Simplifying`] as they begin.
+pub fn plan_in_phases(
+    task: &PlanningTask,
+    planner: &PlannerOptions,
+    seed: u64,
+    control: RunControl<'_>,
+) -> Result<PlanResult<Reason>, ProblemError> {
+    let Ok(mut world) = task.world() else {
+        return Err(ProblemError::NoKinematicStates);
+    };
+    (control.progress)(Phase::Planning);
+    let mut result = coplan_plan::plan(&task.problem, &mut world, planner, seed, control.cancel)?;
+    if result.path.is_some() {
+        (control.progress)(Phase::Simplifying);
+    }
+    coplan_plan::simplify(
+        &task.problem,
+        &mut world,
+        planner,
+        seed,
+        control.cancel,
+        &mut result,
+    );
+    Ok(result)
 }
 
 /// Mean, median, minimum and maximum of a series of figures (NaN, +∞ and −∞
@@ -511,6 +551,35 @@ mod tests {
         let d = out.diagnostics();
         assert_eq!(d.len(), 1);
         assert_eq!(d[0].code.code, "CP5100");
+    }
+
+    /// The phases of a planning run come in order, and reporting them
+    /// changes nothing: the same path and figures as the planning task's own
+    /// `plan` (wall-clock times aside).
+    #[test]
+    fn a_planning_run_reports_search_then_simplification_and_plans_the_same() {
+        let text = transport();
+        let search = CellSearchPath::new();
+        let analysis = crate::check_source_at(&text, None, &search);
+        let task = crate::bridge::prepare(&analysis, None, &search).unwrap();
+        let options = PlanOptions {
+            time_budget: Duration::from_secs(120),
+            seed: 1,
+            ..PlanOptions::default()
+        };
+        let cancel = AtomicBool::new(false);
+        let seen = std::cell::RefCell::new(Vec::new());
+        let control = RunControl {
+            cancel: &cancel,
+            progress: &|p| seen.borrow_mut().push(p),
+        };
+        let run = plan_task_with(&task, &options, control).unwrap();
+        assert_eq!(seen.into_inner(), [Phase::Planning, Phase::Simplifying]);
+        let planner = options.switches.options(&task, options.time_budget);
+        let direct = task.plan(&planner, options.seed, &cancel).unwrap();
+        assert_eq!(run.result.path, direct.path);
+        let checks = |r: &PlanResult<Reason>| (r.stats.validity_checks, r.stats.motion_checks);
+        assert_eq!(checks(&run.result), checks(&direct));
     }
 
     #[test]

@@ -250,8 +250,7 @@ pub fn build_task(
 ) -> Result<Built, Vec<Diagnostic>> {
     let progress = control.progress;
     timing::check_rate(options.rate_hz, anchor)?;
-    progress(Phase::Planning);
-    let planned = planning::plan(task, options, control.cancel, anchor)?;
+    let planned = planning::plan(task, options, control, anchor)?;
     progress(Phase::SolvingJoints);
     let arms = planning::arms(task, anchor)?;
     let states = planned.states;

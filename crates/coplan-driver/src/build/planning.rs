@@ -1,13 +1,11 @@
 //! The planning call of a build: the planner with the build's seed and
 //! budgets, its path, the path's kinematic states and the task's two robots.
 
-use std::sync::atomic::AtomicBool;
-
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_plan::{PlanStatus, Termination};
 use coplan_world::KinematicState;
 
-use super::{Arms, BuildOptions};
+use super::{Arms, BuildOptions, RunControl};
 use crate::bridge::{self, PlanningTask};
 
 /// A solved planning problem.
@@ -20,11 +18,12 @@ pub(crate) struct Planned {
     pub states: [KinematicState; 2],
 }
 
-/// Plans the task with the build's seed, check budget and wall-clock guard.
+/// Plans the task with the build's seed, check budget and wall-clock guard,
+/// reporting the planner's phases to `control`.
 pub(crate) fn plan(
     task: &PlanningTask,
     options: &BuildOptions,
-    cancel: &AtomicBool,
+    control: RunControl<'_>,
     anchor: Span,
 ) -> Result<Planned, Vec<Diagnostic>> {
     let setup_error = |message: String| {
@@ -40,8 +39,7 @@ pub(crate) fn plan(
         max_checks: Some(options.max_checks),
         ..Termination::time(options.time_budget)
     };
-    let result = task
-        .plan(&planner, options.seed, cancel)
+    let result = crate::plan::plan_in_phases(task, &planner, options.seed, control)
         .map_err(|e| setup_error(format!("the planner refuses the problem: {e}")))?;
     let path = match (&result.status, result.path) {
         (PlanStatus::Solved, Some(p)) => p,

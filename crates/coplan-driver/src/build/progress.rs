@@ -1,5 +1,5 @@
-//! What a running build reports: the phase it begins, for a front end to
-//! show (a spinner on a terminal); and the flag that cancels it.
+//! What a running build or planning run reports: the phase it begins, for a
+//! front end to show (a spinner on a terminal); and the flag that cancels it.
 
 use std::sync::atomic::AtomicBool;
 
@@ -9,6 +9,8 @@ use std::sync::atomic::AtomicBool;
 pub enum Phase {
     /// The planner searches the path.
     Planning,
+    /// The planner shortens the path it found.
+    Simplifying,
     /// Smoothing the path and solving every configuration's joints.
     SolvingJoints,
     /// Scaling the joint path in time.
@@ -18,10 +20,11 @@ pub enum Phase {
 }
 
 impl Phase {
-    /// `planning`, `solving joints`, `time scaling`, `writing`.
+    /// `planning`, `simplifying`, `solving joints`, `time scaling`, `writing`.
     pub fn as_str(self) -> &'static str {
         match self {
             Phase::Planning => "planning",
+            Phase::Simplifying => "simplifying",
             Phase::SolvingJoints => "solving joints",
             Phase::TimeScaling => "time scaling",
             Phase::Writing => "writing",

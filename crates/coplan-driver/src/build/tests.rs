@@ -122,6 +122,7 @@ fn the_progress_callback_sees_the_phases_in_order() {
         seen.into_inner(),
         [
             Phase::Planning,
+            Phase::Simplifying,
             Phase::SolvingJoints,
             Phase::TimeScaling,
             Phase::Writing

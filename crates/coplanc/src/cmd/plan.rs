@@ -4,10 +4,10 @@ use std::time::Duration;
 
 use coplan_driver::Io as _;
 use coplan_driver::bridge::{self, PlanningTask};
-use coplan_driver::build::Phase;
+use coplan_driver::build::{Phase, RunControl};
 use coplan_driver::diagnostics::Diagnostic;
 use coplan_driver::diagnostics::render::{self, Source};
-use coplan_driver::plan::{PlanOptions, PlanRun, PlannerSwitches, plan_task};
+use coplan_driver::plan::{PlanOptions, PlanRun, PlannerSwitches, plan_task_with};
 use coplan_driver::planner::{PlanResult, PlanStatus};
 use coplan_driver::world::Reason;
 
@@ -144,8 +144,12 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     };
     let cancel = AtomicBool::new(false);
     let spinner = Spinner::new(args.quiet);
-    spinner.phase(&shown, Phase::Planning.as_str());
-    let planned = plan_task(&task, &options, &cancel);
+    spinner.phase(&shown, "preparing");
+    let control = RunControl {
+        cancel: &cancel,
+        progress: &|p: Phase| spinner.phase(&shown, p.as_str()),
+    };
+    let planned = plan_task_with(&task, &options, control);
     spinner.finish();
     let PlanRun {
         result,
