@@ -22,6 +22,10 @@ end, {
   desc = 'coplan: show the relation graph (SVG in the viewer, or DOT in a buffer)',
 })
 
+cmd('CoplanView', function()
+  require('coplan').view()
+end, { desc = 'coplan: show the task in 3D (the page of coplanc view, in the browser)' })
+
 cmd('CoplanBuild', function(a)
   require('coplan').build({ dir = a.args })
 end, { nargs = '?', complete = 'dir', desc = 'coplan: coplanc build the task into [dir]' })

@@ -425,6 +425,21 @@ check('7. :CoplanGraph opens the SVG, :CoplanGraph dot the DOT text', function()
   assert(vim.api.nvim_get_current_buf() == sbuf, 'not back in the task')
 end)
 
+check('7. :CoplanView writes the 3D page and opens it', function()
+  opened = {}
+  vim.cmd('CoplanView')
+  local path = wait_for(30000, 'vim.ui.open of the page', function()
+    return opened[1]
+  end)
+  assert(path:match('%.html$'), 'not an .html file: ' .. path)
+  local f = assert(io.open(path, 'r'), 'no file ' .. path)
+  local page = f:read('*a')
+  f:close()
+  assert(page:match('^<!DOCTYPE html>'), 'not a page: ' .. page:sub(1, 80))
+  assert(page:find('id="coplan-view-data"', 1, true), 'the page has no view data')
+  assert(page:find('"kind":"task"', 1, true), 'not the task page')
+end)
+
 check('7. the code lens above GRAPH: runs coplan.showGraph client-side', function()
   local row = find(sbuf, '^(GRAPH):')
   wait_for(20000, 'the closed-chain lens', function()

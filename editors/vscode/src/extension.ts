@@ -20,6 +20,7 @@ import { findCli, findServer, notFoundMessage, type DiscoveryEnv } from './disco
 import { graphHtml, makeNonce, panelTitle, type GraphResult } from './graphHtml';
 import { didChangeConfigurationParams, initializationOptions, serverSettings, type Getter } from './settings';
 import { fileName, PlanTracker, statusView, type PlanStatus, type StatusView, type Update } from './status';
+import { noViewHtml, viewHtml, viewPanelTitle, type ViewResult } from './viewHtml';
 
 const LANGUAGE = 'coplan';
 /** Commands the server executes; the client registers those the server lists. */
@@ -93,16 +94,24 @@ class CoplanExtension {
   private readonly progress = new Map<string, { resolve: () => void; timer?: NodeJS.Timeout }>();
   private lastPlanUri: string | undefined;
   private readonly graph: GraphPanel;
+  private readonly view: ViewPanel;
 
   constructor(context: vscode.ExtensionContext) {
     this.status = vscode.window.createStatusBarItem('coplan.planStatus', vscode.StatusBarAlignment.Left, 10);
     this.status.name = 'Coplan planning';
     this.cliOutput = vscode.window.createOutputChannel('Coplan');
     this.graph = new GraphPanel(() => this.client, () => serverSettings(config()).debounceMs);
+    this.view = new ViewPanel(() => this.client);
     context.subscriptions.push(
       this.status,
       this.cliOutput,
       this.graph,
+      this.view,
+      vscode.commands.registerCommand('coplan.showView', (uri?: vscode.Uri) => {
+        const target = this.targetUri(uri ? [uri] : []);
+        if (!target) return vscode.window.showWarningMessage('Coplan: open a .coplan task first.');
+        return this.view.show(vscode.Uri.parse(target, true));
+      }),
       vscode.commands.registerCommand('coplan.check', (uri?: vscode.Uri) => this.runCli('check', uri)),
       vscode.commands.registerCommand('coplan.build', (uri?: vscode.Uri) => this.runCli('build', uri)),
       vscode.commands.registerCommand('coplan.restartServer', () => this.restart()),
@@ -543,6 +552,74 @@ class GraphPanel implements vscode.Disposable {
 
   dispose(): void {
     if (this.timer) clearTimeout(this.timer);
+    this.panel?.dispose();
+    this.disposables.forEach((d) => d.dispose());
+  }
+}
+
+// --------------------------------------------------------------- 3D view
+
+/**
+ * One webview with the 3D page of `coplan/view` (the cell at START with
+ * START and GOAL: an open document has no build). It asks again when the
+ * document is saved; the page runs its own script under the CSP of viewHtml.
+ */
+class ViewPanel implements vscode.Disposable {
+  private panel: vscode.WebviewPanel | undefined;
+  private uri: vscode.Uri | undefined;
+  private readonly disposables: vscode.Disposable[] = [];
+  private sequence = 0;
+
+  constructor(private readonly client: () => LanguageClient | undefined) {
+    this.disposables.push(
+      vscode.workspace.onDidSaveTextDocument((d) => {
+        if (this.panel && d.uri.toString() === this.uri?.toString()) void this.refresh();
+      }),
+    );
+  }
+
+  async show(uri: vscode.Uri): Promise<void> {
+    this.uri = uri;
+    if (!this.panel) {
+      this.panel = vscode.window.createWebviewPanel(
+        'coplan.view',
+        viewPanelTitle(undefined),
+        { viewColumn: vscode.ViewColumn.Beside, preserveFocus: true },
+        { enableScripts: true, enableCommandUris: false, localResourceRoots: [], retainContextWhenHidden: true },
+      );
+      this.panel.onDidDispose(() => {
+        this.panel = undefined;
+      });
+    } else {
+      this.panel.reveal(undefined, true);
+    }
+    await this.refresh();
+  }
+
+  private async refresh(): Promise<void> {
+    const panel = this.panel;
+    const uri = this.uri;
+    if (!panel || !uri) return;
+    const seq = ++this.sequence;
+    const name = path.posix.basename(uri.path);
+    const client = this.client();
+    let html: string;
+    if (!client || !client.isRunning()) {
+      html = noViewHtml(name, 'the coplan language server is not running', nonce(), panel.webview.cspSource);
+    } else {
+      try {
+        const result = await client.sendRequest<ViewResult>('coplan/view', { textDocument: { uri: uri.toString() } });
+        html = viewHtml(result.html, nonce(), panel.webview.cspSource);
+      } catch (err) {
+        html = noViewHtml(name, errorMessage(err), nonce(), panel.webview.cspSource);
+      }
+    }
+    if (seq !== this.sequence || this.panel !== panel) return;
+    panel.title = viewPanelTitle(name);
+    panel.webview.html = html;
+  }
+
+  dispose(): void {
     this.panel?.dispose();
     this.disposables.forEach((d) => d.dispose());
   }

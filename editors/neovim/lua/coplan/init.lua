@@ -217,17 +217,24 @@ local function current_uri(buf)
   return vim.uri_from_bufnr(buf)
 end
 
-local function open_svg(svg, task)
-  local path = vim.fn.tempname() .. '-' .. (task or 'graph'):gsub('[^%w_-]', '_') .. '.svg'
+--- Writes `contents` to a temporary file named after `name` with `ext` and
+--- opens it with the system's viewer (vim.ui.open); `what` names it in the
+--- warning when no viewer opens.
+local function open_temp(contents, name, ext, what)
+  local path = vim.fn.tempname() .. '-' .. name:gsub('[^%w_-]', '_') .. '.' .. ext
   local f = assert(io.open(path, 'w'))
-  f:write(svg)
+  f:write(contents)
   f:close()
   local ok, obj, err = pcall(vim.ui.open, path)
   if not ok or (obj == nil and err) then
-    notify('graph written to ' .. path .. ' (could not open it: ' .. tostring(ok and err or obj) .. ')',
+    notify(what .. ' written to ' .. path .. ' (could not open it: ' .. tostring(ok and err or obj) .. ')',
       vim.log.levels.WARN)
   end
   return path
+end
+
+local function open_svg(svg, task)
+  return open_temp(svg, task or 'graph', 'svg', 'graph')
 end
 
 local function show_dot(dot, task)
@@ -269,6 +276,34 @@ function M.graph(opts)
     end
     if opts.callback then
       opts.callback(result, out)
+    end
+  end, buf)
+end
+
+-- ----------------------------------------------------------------- 3D view
+
+--- :CoplanView — requests `coplan/view` for `opts.bufnr` (or `opts.uri`):
+--- the 3D page of the task (the cell at START with START and GOAL), written
+--- to a temporary .html file and opened in the browser with vim.ui.open.
+--- `opts.callback(result, path)` runs afterwards.
+function M.view(opts)
+  opts = opts or {}
+  local buf = opts.bufnr or buf_of_uri(opts.uri) or vim.api.nvim_get_current_buf()
+  local client = M.client(buf)
+  if not client then
+    notify('no coplan language server attached to this buffer', vim.log.levels.ERROR)
+    return
+  end
+  local uri = opts.uri or current_uri(buf)
+  request(client, 'coplan/view', { textDocument = { uri = uri } }, function(err, result)
+    if err or type(result) ~= 'table' or type(result.html) ~= 'string' then
+      notify('no 3D view: ' .. (err and err.message or 'the document is not open'), vim.log.levels.ERROR)
+      return
+    end
+    local name = vim.fn.fnamemodify(vim.uri_to_fname(uri), ':t:r')
+    local path = open_temp(result.html, name ~= '' and name or 'task', 'html', '3D view')
+    if opts.callback then
+      opts.callback(result, path)
     end
   end, buf)
 end

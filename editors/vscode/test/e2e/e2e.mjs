@@ -2,6 +2,7 @@
 // /usr/bin/chromium) and checks what a user sees of the coplan extension:
 //  1. the Problems panel lists the broken task's diagnostic with its code,
 //  2. "Coplan: Show Graph" opens a webview whose frame contains an <svg>,
+//     "Coplan: Show 3D View" one whose page runs (window.coplanView.ready),
 //  3. after saving the plannable task the status bar shows "coplan: planned …".
 //  4. "Coplan: Plan Now" and "Coplan: Check" report their outcome,
 //  5. typing a relation into an empty task indents it in the canonical layout
@@ -129,6 +130,19 @@ async function graphFrame() {
   return undefined;
 }
 
+/** The frame (of any depth) holding the 3D view's page (its data element). */
+async function viewFrame() {
+  for (const frame of page.frames()) {
+    if (frame === page.mainFrame()) continue;
+    try {
+      if ((await frame.locator('#coplan-view-data').count()) > 0) return frame;
+    } catch {
+      // a frame that navigated away
+    }
+  }
+  return undefined;
+}
+
 async function main() {
   fs.mkdirSync(args.screenshots, { recursive: true });
   fs.rmSync(args.profile, { recursive: true, force: true });
@@ -141,6 +155,9 @@ async function main() {
     args: [
       '--no-sandbox',
       '--disable-gpu',
+      // WebGL on the CPU for the 3D view.
+      '--use-angle=swiftshader',
+      '--enable-unsafe-swiftshader',
       '--disable-quic',
       '--no-first-run',
       '--disable-background-networking',
@@ -189,6 +206,34 @@ async function main() {
       const title = await frame.title();
       if (title !== `Coplan graph: ${PLANNABLE_TASK}`) throw new Error(`webview document title: ${title}`);
       log(`webview frame ${frame.url().slice(0, 80)}… has the SVG (title "${title}")`);
+    });
+
+    await step('"Coplan: Show 3D View" opens a webview whose page runs (START of the task)', async () => {
+      await page.locator('.tabs-container .tab', { hasText: PLANNABLE }).first().click({ timeout: 10_000 });
+      await runCommand('Coplan: Show 3D View');
+      await page
+        .locator('.tabs-container .tab', { hasText: `Coplan 3D: ${PLANNABLE}` })
+        .first()
+        .waitFor({ state: 'visible', timeout: 60_000 });
+      const frame = await until('a webview frame with the 3D page', 60_000, viewFrame, 500);
+      // The page's script sets coplanView once it has drawn: the CSP let it run.
+      const view = await until('the page to be ready', 60_000, () =>
+        frame.evaluate(() => window.coplanView && window.coplanView.ready && {
+          kind: window.coplanView.kind,
+          task: window.coplanView.task,
+          robots: window.coplanView.robots.length,
+        }), 500);
+      if (view.kind !== 'task' || view.task !== PLANNABLE_TASK || view.robots !== 2) {
+        throw new Error(`the 3D page shows ${JSON.stringify(view)}`);
+      }
+      log(`3D view: ${JSON.stringify(view)}`);
+      // Closed again, so that the steps after it see the workbench as before.
+      await page.locator('.tabs-container .tab', { hasText: `Coplan 3D: ${PLANNABLE}` }).first().click({ timeout: 10_000 });
+      await runCommand('View: Close Editor');
+      await page
+        .locator('.tabs-container .tab', { hasText: `Coplan 3D: ${PLANNABLE}` })
+        .first()
+        .waitFor({ state: 'detached', timeout: 20_000 });
     });
 
     await step('saving the plannable task shows "coplan: planned" in the status bar', async () => {
