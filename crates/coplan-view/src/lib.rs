@@ -3,9 +3,11 @@
 //! One self-contained HTML file shows a cell in 3D — both arms from their
 //! URDF primitives, the tools, the obstacles, the object, named frames as
 //! small axes — and plays a built program: play/pause, a time slider in real
-//! time, speed, the object's path as a line, START/GOAL ghosts, the minimum
-//! clearance over time with the closest pair at the cursor. For a task
-//! without a build, the page shows the cell at START with START and GOAL.
+//! time with the formal time beside it, speed, the object's path as a line,
+//! START/GOAL ghosts, the intermediate goal spaces the planner's path passes
+//! through (the program's planning record), the arms' kinematic states, the
+//! minimum clearance over time with the closest pair at the cursor. For a
+//! task without a build, the page shows the cell at START with START and GOAL.
 //!
 //! The link poses are computed here by forward kinematics, per displayed
 //! frame (at most [`program::FRAMES_PER_SECOND`] per second and
