@@ -227,9 +227,11 @@ async function main() {
         throw new Error(`the 3D page shows ${JSON.stringify(view)}`);
       }
       log(`3D view: ${JSON.stringify(view)}`);
-      // Closed again, so that the steps after it see the workbench as before.
-      await page.locator('.tabs-container .tab', { hasText: `Coplan 3D: ${PLANNABLE}` }).first().click({ timeout: 10_000 });
-      await runCommand('View: Close Editor');
+      // Closed again (its tab's close button: the keyboard would go to the
+      // webview), so that the steps after it see the workbench as before.
+      const tab = page.locator('.tabs-container .tab', { hasText: `Coplan 3D: ${PLANNABLE}` }).first();
+      await tab.hover({ timeout: 10_000 });
+      await tab.locator('.tab-actions .action-label').first().click({ timeout: 10_000, force: true });
       await page
         .locator('.tabs-container .tab', { hasText: `Coplan 3D: ${PLANNABLE}` })
         .first()
