@@ -73,7 +73,12 @@ pub fn check_source(text: &str) -> Analysis {
 /// Checks one task text. `task_path` (when known) adds the task's directory
 /// and its `coplan.toml` to `search` for finding the ENVIRONMENT.
 pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearchPath) -> Analysis {
-    let parse = coplan_syntax::parse(text);
+    check_parse_at(coplan_syntax::parse(text), task_path, search)
+}
+
+/// Checks a task that is parsed already (an editor's incremental
+/// [`coplan_syntax::reparse`]), as [`check_source_at`] does.
+pub fn check_parse_at(parse: Parse, task_path: Option<&Path>, search: &CellSearchPath) -> Analysis {
     let mut diagnostics = parse.diagnostics.clone();
     if parse.has_errors() {
         return Analysis {

@@ -26,7 +26,7 @@ pub use coplan_world as world;
 
 pub use io::{FsIo, Io, IoError, WriteFailure, cell_search_path};
 
-pub use check::{Analysis, CELL_ERROR, catalogue, check_source, check_source_at};
+pub use check::{Analysis, CELL_ERROR, catalogue, check_parse_at, check_source, check_source_at};
 
 /// Formats a task text; `Err` when it has syntax errors.
 pub fn format_source(text: &str) -> Result<String, coplan_syntax::format::FormatError> {

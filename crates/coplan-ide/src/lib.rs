@@ -78,6 +78,27 @@ impl Document {
     pub fn new(text: impl Into<String>, path: Option<&Path>, search: &CellSearchPath) -> Document {
         let text = text.into();
         let analysis = coplan_driver::check_source_at(&text, path, search);
+        Document::of_analysis(text, analysis)
+    }
+
+    /// Analyses `text`, the text of `previous` after `edits` (tree-sitter
+    /// edits in the order they were applied): the previous tree is edited
+    /// and reparsed instead of parsing from scratch; the result is the same
+    /// as [`Document::new`]'s.
+    pub fn reparsed(
+        previous: &Document,
+        edits: &[coplan_syntax::tree_sitter::InputEdit],
+        text: impl Into<String>,
+        path: Option<&Path>,
+        search: &CellSearchPath,
+    ) -> Document {
+        let text = text.into();
+        let parse = coplan_syntax::reparse(&previous.analysis.parse, edits, &text);
+        let analysis = coplan_driver::check_parse_at(parse, path, search);
+        Document::of_analysis(text, analysis)
+    }
+
+    fn of_analysis(text: String, analysis: Analysis) -> Document {
         let line_index = LineIndex::new(&text);
         let index = symbols::Index::build(&analysis);
         let tokens = tokens::lex(&text, &analysis);

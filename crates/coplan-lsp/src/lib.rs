@@ -5,7 +5,7 @@
 //! server itself only keeps documents, schedules work and talks the protocol:
 //!
 //! - **Versions.** tower-lsp runs handlers concurrently and can reorder
-//!   notifications (tower-lsp#284). The server uses full-text sync, keeps the
+//!   notifications (tower-lsp#284). The server uses incremental sync, keeps the
 //!   newest version of every document and ignores older ones; analysis runs
 //!   after a debounce, in a blocking task, and its result is published only
 //!   while its version is still the newest one, under a per-document gate so
@@ -25,11 +25,11 @@ mod convert;
 mod documents;
 mod frames;
 mod framing;
+mod methods;
 mod planning;
 mod view;
 
 use std::collections::HashMap;
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
@@ -89,9 +89,8 @@ struct State {
     watch_registration: AtomicBool,
     /// The client asked for `$/logTrace` (`trace` other than `off`).
     trace: AtomicBool,
-    /// A ranged change was logged already (once per session).
-    ranged_change_logged: AtomicBool,
     next_token: AtomicU64,
+    methods: methods::MethodState,
 }
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -129,20 +128,18 @@ impl Backend {
     /// The analysed newest version of `uri` (`None`: not open). The first
     /// caller of a version analyses it; the others wait for that analysis.
     async fn document(&self, uri: &lsp::Url) -> Option<Arc<Document>> {
-        let (analysis, text, path, version) = {
+        let (analysis, source, version) = {
             let docs = lock(&self.state.docs);
             let d = docs.get(uri)?;
-            (
-                d.analysis.clone(),
-                d.text.clone(),
-                d.path.clone(),
-                d.version,
-            )
+            (d.analysis.clone(), d.source(), d.version)
         };
         analysis
             .get_or_try_init(|| async {
                 let started = std::time::Instant::now();
-                let doc = analyse(text, path).await.ok_or(())?;
+                let doc = analyse(source).await.ok_or(())?;
+                if let Some(d) = lock(&self.state.docs).get_mut(uri) {
+                    d.analysed(version, &doc);
+                }
                 self.trace(format!(
                     "analysed {uri} v{version} in {} ms",
                     started.elapsed().as_millis()
@@ -203,6 +200,9 @@ impl Backend {
     /// Publishes the check (and plan) diagnostics of `version`, unless a
     /// newer version exists or a newer one was published already.
     async fn publish(&self, uri: &lsp::Url, version: i32) {
+        if self.state.methods.pull.enabled() {
+            return; // the client pulls (`methods/pull.rs`)
+        }
         let Some(gate) = lock(&self.state.docs).get(uri).map(|d| d.gate.clone()) else {
             return;
         };
@@ -214,20 +214,7 @@ impl Backend {
             if d.version != version || last.is_some_and(|l| l > version) {
                 return;
             }
-            let enc = self.encoding();
-            let mut out: Vec<lsp::Diagnostic> = doc
-                .diagnostics()
-                .iter()
-                .map(|x| convert::diagnostic(doc, enc, uri, x))
-                .collect();
-            if let Some(plan) = d.plan.as_ref().filter(|p| p.version == version) {
-                out.extend(
-                    plan.diagnostics
-                        .iter()
-                        .map(|x| convert::diagnostic(doc, enc, uri, x)),
-                );
-            }
-            out
+            methods::pull::diagnostics_of(d, doc, self.encoding(), uri)
         };
         self.client
             .publish_diagnostics(uri.clone(), diagnostics, Some(version))
@@ -235,12 +222,14 @@ impl Backend {
         *last = Some(version);
     }
 
-    /// Re-checks every open document: a cell, URDF or `coplan.toml` that
-    /// their analyses may have read changed.
-    fn recheck_all(&self) {
+    /// Re-checks the open documents that the changed cell, URDF or
+    /// `coplan.toml` files may concern (`methods::pull::affected_by`).
+    fn recheck(&self, changes: &[lsp::FileEvent]) {
         let open: Vec<(lsp::Url, i32)> = {
             let mut docs = lock(&self.state.docs);
+            let affected = methods::pull::affected_by(&docs, changes);
             docs.iter_mut()
+                .filter(|(uri, _)| affected.contains(*uri))
                 .map(|(uri, d)| {
                     d.invalidate();
                     (uri.clone(), d.version)
@@ -332,14 +321,10 @@ fn search_path(path: Option<&std::path::Path>) -> CellSearchPath {
 
 /// Analyses a text on a thread of its own with a known stack
 /// ([`ide::THREAD_STACK`]), whatever runtime runs the server.
-async fn analyse(text: Arc<String>, path: Option<PathBuf>) -> Option<Arc<Document>> {
+async fn analyse(source: documents::Source) -> Option<Arc<Document>> {
     let (done, result) = tokio::sync::oneshot::channel();
     let work = move || {
-        let doc = Document::new(
-            text.as_str(),
-            path.as_deref(),
-            &search_path(path.as_deref()),
-        );
+        let doc = source.analyse(&search_path(source.path.as_deref()));
         // The receiver is gone when the request was cancelled.
         let _ = done.send(Arc::new(doc));
     };
@@ -361,7 +346,7 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         text_document_sync: Some(lsp::TextDocumentSyncCapability::Options(
             lsp::TextDocumentSyncOptions {
                 open_close: Some(true),
-                change: Some(lsp::TextDocumentSyncKind::FULL),
+                change: Some(lsp::TextDocumentSyncKind::INCREMENTAL),
                 will_save: None,
                 will_save_wait_until: None,
                 save: Some(lsp::TextDocumentSyncSaveOptions::SaveOptions(
@@ -391,13 +376,15 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
                         token_types: convert::TOKEN_TYPES.to_vec(),
                         token_modifiers: convert::TOKEN_MODIFIERS.to_vec(),
                     },
-                    full: Some(lsp::SemanticTokensFullOptions::Bool(true)),
-                    range: None,
+                    full: Some(lsp::SemanticTokensFullOptions::Delta { delta: Some(true) }),
+                    range: Some(true),
                     work_done_progress_options: Default::default(),
                 },
             ),
         ),
         document_formatting_provider: Some(lsp::OneOf::Left(true)),
+        document_range_formatting_provider: Some(lsp::OneOf::Left(true)),
+        diagnostic_provider: Some(methods::pull::capability()),
         code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
             lsp::CodeActionOptions {
                 code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX]),
@@ -405,7 +392,7 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
             },
         )),
         code_lens_provider: Some(lsp::CodeLensOptions {
-            resolve_provider: Some(false),
+            resolve_provider: Some(true),
         }),
         execute_command_provider: Some(lsp::ExecuteCommandOptions {
             commands: commands::COMMANDS.iter().map(|c| c.to_string()).collect(),
@@ -464,6 +451,7 @@ impl LanguageServer for Backend {
             .and_then(|c| c.dynamic_registration)
             .unwrap_or(false);
         self.state.watch_registration.store(watch, Ordering::SeqCst);
+        self.state.methods.pull.configure(caps);
         if let Some(options) = &params.initialization_options {
             lock(&self.state.config).update(options);
         }
@@ -508,28 +496,21 @@ impl LanguageServer for Backend {
         let uri = params.text_document.uri;
         let version = params.text_document.version;
         let enc = self.encoding();
-        let ranged = {
+        {
             let mut docs = lock(&self.state.docs);
             let Some(d) = docs.get_mut(&uri) else { return };
             if version <= d.version {
                 return; // reordered or repeated: an older version than we have
             }
-            let (text, ranged) = documents::apply_changes(&d.text, params.content_changes, enc);
+            d.change(documents::apply_changes(
+                &d.text,
+                params.content_changes,
+                enc,
+            ));
             d.version = version;
-            d.text = Arc::new(text);
-            d.invalidate();
             if let Some(c) = d.plan_cancel.take() {
                 c.store(true, Ordering::SeqCst);
             }
-            ranged
-        };
-        if ranged && !self.state.ranged_change_logged.swap(true, Ordering::SeqCst) {
-            self.client
-                .log_message(
-                    lsp::MessageType::WARNING,
-                    "coplan: the client sent ranged changes although the server asked for full-text sync; they are applied as edits",
-                )
-                .await;
         }
         let delay = lock(&self.state.config).debounce;
         self.schedule_check(uri, version, delay);
@@ -548,7 +529,9 @@ impl LanguageServer for Backend {
                 c.store(true, Ordering::SeqCst);
             }
             let _gate = d.gate.lock().await;
-            self.client.publish_diagnostics(uri, Vec::new(), None).await;
+            if !self.state.methods.pull.enabled() {
+                self.client.publish_diagnostics(uri, Vec::new(), None).await;
+            }
         }
     }
 
@@ -557,12 +540,14 @@ impl LanguageServer for Backend {
     }
 
     async fn did_change_watched_files(&self, params: lsp::DidChangeWatchedFilesParams) {
-        let relevant = params.changes.iter().any(|c| {
-            let path = c.uri.path();
-            path.ends_with(".toml") || path.ends_with(".urdf")
-        });
-        if relevant {
-            self.recheck_all();
+        let changes: Vec<lsp::FileEvent> = params
+            .changes
+            .into_iter()
+            .filter(|c| c.uri.path().ends_with(".toml") || c.uri.path().ends_with(".urdf"))
+            .collect();
+        if !changes.is_empty() {
+            self.recheck(&changes);
+            self.refresh_pulled_diagnostics().await;
         }
     }
 
@@ -720,32 +705,49 @@ impl LanguageServer for Backend {
         &self,
         params: lsp::SemanticTokensParams,
     ) -> Result<Option<lsp::SemanticTokensResult>> {
-        let Some(doc) = self.document(&params.text_document.uri).await else {
-            return Ok(None);
-        };
-        let enc = self.encoding();
-        let data = convert::semantic_tokens(&doc, enc, &ide::semantic_tokens(&doc));
-        Ok(Some(lsp::SemanticTokensResult::Tokens(
-            lsp::SemanticTokens {
-                result_id: None,
-                data,
-            },
-        )))
+        self.tokens_full(params).await
+    }
+
+    async fn semantic_tokens_full_delta(
+        &self,
+        params: lsp::SemanticTokensDeltaParams,
+    ) -> Result<Option<lsp::SemanticTokensFullDeltaResult>> {
+        self.tokens_delta(params).await
+    }
+
+    async fn semantic_tokens_range(
+        &self,
+        params: lsp::SemanticTokensRangeParams,
+    ) -> Result<Option<lsp::SemanticTokensRangeResult>> {
+        self.tokens_range(params).await
     }
 
     async fn formatting(
         &self,
         params: lsp::DocumentFormattingParams,
     ) -> Result<Option<Vec<lsp::TextEdit>>> {
-        let Some(doc) = self.document(&params.text_document.uri).await else {
-            return Ok(None);
-        };
-        let enc = self.encoding();
-        match ide::format(&doc) {
-            Ok(edits) => Ok(Some(convert::edits(&doc, enc, &edits))),
-            // A file with syntax errors is left as it is (its diagnostics say why).
-            Err(_) => Ok(None),
-        }
+        self.format_document(params).await
+    }
+
+    async fn range_formatting(
+        &self,
+        params: lsp::DocumentRangeFormattingParams,
+    ) -> Result<Option<Vec<lsp::TextEdit>>> {
+        self.format_range(params).await
+    }
+
+    async fn diagnostic(
+        &self,
+        params: lsp::DocumentDiagnosticParams,
+    ) -> Result<lsp::DocumentDiagnosticReportResult> {
+        self.pull_document(params).await
+    }
+
+    async fn workspace_diagnostic(
+        &self,
+        params: lsp::WorkspaceDiagnosticParams,
+    ) -> Result<lsp::WorkspaceDiagnosticReportResult> {
+        self.pull_workspace(params).await
     }
 
     async fn code_action(
@@ -783,46 +785,11 @@ impl LanguageServer for Backend {
     }
 
     async fn code_lens(&self, params: lsp::CodeLensParams) -> Result<Option<Vec<lsp::CodeLens>>> {
-        let uri = params.text_document.uri;
-        let Some(doc) = self.document(&uri).await else {
-            return Ok(None);
-        };
-        let enc = self.encoding();
-        let mut lenses: Vec<lsp::CodeLens> = ide::code_lenses(&doc)
-            .into_iter()
-            .map(|l| lsp::CodeLens {
-                range: convert::range(&doc, enc, l.span),
-                command: Some(lsp::Command {
-                    title: l.title,
-                    command: match l.command {
-                        ide::LensCommand::ShowGraph => commands::SHOW_GRAPH.into(),
-                    },
-                    arguments: Some(vec![serde_json::json!(uri.as_str())]),
-                }),
-                data: None,
-            })
-            .collect();
-        let plan = {
-            let docs = lock(&self.state.docs);
-            docs.get(&uri).and_then(|d| {
-                d.plan
-                    .as_ref()
-                    .filter(|p| p.version == d.version)
-                    .map(|p| (p.diagnostics.first().map(|x| x.span), p.summary.clone()))
-            })
-        };
-        if let Some((Some(span), summary)) = plan {
-            lenses.push(lsp::CodeLens {
-                range: convert::range(&doc, enc, span),
-                command: Some(lsp::Command {
-                    title: summary,
-                    command: commands::SHOW_PLAN.into(),
-                    arguments: Some(vec![serde_json::json!(uri.as_str())]),
-                }),
-                data: None,
-            });
-        }
-        Ok(Some(lenses))
+        self.lenses(params).await
+    }
+
+    async fn code_lens_resolve(&self, lens: lsp::CodeLens) -> Result<lsp::CodeLens> {
+        self.resolve_lens(lens).await
     }
 }
 

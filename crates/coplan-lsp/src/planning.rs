@@ -163,6 +163,7 @@ impl Backend {
             }
             if this.document(&uri).await.is_some() {
                 this.publish(&uri, version).await;
+                this.refresh_pulled_diagnostics().await;
             }
             if this.state.code_lens_refresh.load(Ordering::SeqCst) {
                 let _ = this.client.code_lens_refresh().await;

@@ -155,10 +155,7 @@ fn commands_plan_show_the_plan_and_the_graph_and_lenses_refresh() {
     c.wait_for("the outcome as a message", |m| {
         m["method"] == "window/showMessage" && m["params"]["message"] == summary.as_str()
     });
-    let lenses = c.call(
-        "textDocument/codeLens",
-        json!({"textDocument": {"uri": uri}}),
-    );
+    let lenses = c.resolved_lenses(uri.as_str());
     assert!(
         lenses
             .as_array()
@@ -268,12 +265,6 @@ fn a_ranged_change_edits_the_text_instead_of_replacing_it() {
     );
     let d = diags.iter().find(|d| d["code"] == "CP1003").unwrap();
     assert_eq!(d["range"]["start"]["line"], at["line"]);
-    c.wait_for("a log line about ranged changes", |m| {
-        m["method"] == "window/logMessage"
-            && m["params"]["message"]
-                .as_str()
-                .is_some_and(|s| s.contains("ranged changes"))
-    });
 }
 
 #[test]

@@ -45,7 +45,7 @@ fn initialize_announces_every_capability() {
     ] {
         assert!(!caps[key].is_null(), "{key} missing: {caps}");
     }
-    assert_eq!(caps["textDocumentSync"]["change"], 1, "full sync");
+    assert_eq!(caps["textDocumentSync"]["change"], 2, "incremental sync");
     assert_eq!(caps["experimental"]["coplanGraph"], "coplan/graph");
     assert_eq!(caps["experimental"]["coplanView"], "coplan/view");
     assert_eq!(r["serverInfo"]["name"], "coplan-lsp");
@@ -246,10 +246,7 @@ fn graph_request_returns_dot_svg_json_and_cycles() {
     assert!(r["svg"].as_str().unwrap().contains("<svg"));
     assert!(!r["json"]["cycles"].as_array().unwrap().is_empty());
     assert!(r["cycles"][0].as_str().unwrap().contains("Block"));
-    let lenses = c.call(
-        "textDocument/codeLens",
-        json!({"textDocument": {"uri": uri}}),
-    );
+    let lenses = c.resolved_lenses(uri.as_str());
     assert!(
         lenses[0]["command"]["title"]
             .as_str()

@@ -24,11 +24,17 @@
 //! A relation whose constraint is one elementary constraint stays on the
 //! relation's line; a conjunction (or disjunction) at the top puts one operand
 //! per line with the operator at the end of the line; interpolations list one
-//! pose per line. Files with syntax errors are not formatted.
+//! pose per line. Files with syntax errors are not formatted by [`format`];
+//! [`format_around_errors`] (the editor's formatting) formats their
+//! well-formed sections and leaves the broken ones as they are.
+
+mod partial;
 
 use tree_sitter::Node;
 
 use crate::Parse;
+
+pub use partial::{Partial, format_around_errors};
 
 /// Why a file was not formatted.
 #[derive(Debug, Clone, PartialEq, Eq)]

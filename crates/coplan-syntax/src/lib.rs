@@ -17,6 +17,7 @@ pub mod builtins;
 pub mod codes;
 mod errors;
 pub mod format;
+mod incremental;
 mod lower;
 pub mod suggest;
 
@@ -24,6 +25,7 @@ use std::cell::RefCell;
 
 use coplan_diagnostics::{Diagnostic, LineIndex};
 
+pub use incremental::{input_edit, reparse};
 pub use tree_sitter;
 
 /// The result of parsing one file.

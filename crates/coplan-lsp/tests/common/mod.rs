@@ -281,3 +281,21 @@ pub fn pos(text: &str, needle: &str, nth: usize) -> Value {
         .count();
     json!({"line": line, "character": col})
 }
+
+impl Client {
+    /// `textDocument/codeLens`, each lens resolved with `codeLens/resolve`.
+    pub fn resolved_lenses(&mut self, uri: &str) -> Value {
+        let lenses = self.call(
+            "textDocument/codeLens",
+            json!({"textDocument": {"uri": uri}}),
+        );
+        let resolved: Vec<Value> = lenses
+            .as_array()
+            .cloned()
+            .unwrap_or_default()
+            .into_iter()
+            .map(|l| self.call("codeLens/resolve", l))
+            .collect();
+        Value::Array(resolved)
+    }
+}
