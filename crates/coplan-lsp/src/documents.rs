@@ -107,8 +107,13 @@ impl DocState {
     /// it is still the newest version.
     pub fn analysed(&mut self, version: i32, doc: &Arc<Document>) {
         if self.version == version {
-            self.base = Some(doc.clone());
+            let old = self.base.replace(doc.clone());
             self.edits.clear();
+            // Freeing a large tree and AST takes a while: not on the way to
+            // the publication.
+            if let Some(old) = old {
+                std::thread::spawn(move || drop(old));
+            }
         }
     }
 
