@@ -84,9 +84,30 @@ fn drop_null_params(v: &mut Value) -> bool {
     false
 }
 
+/// Copies `capabilities.workspace.diagnostics` of `initialize` (the spelling
+/// of the protocol) to `diagnostic` (the one lsp-types 0.94 reads).
+fn spell_workspace_diagnostics(v: &mut Value) -> bool {
+    if v.get("method").and_then(Value::as_str) != Some("initialize") {
+        return false;
+    }
+    let Some(workspace) = v
+        .pointer_mut("/params/capabilities/workspace")
+        .and_then(Value::as_object_mut)
+    else {
+        return false;
+    };
+    match workspace.get("diagnostics").cloned() {
+        Some(d) if !workspace.contains_key("diagnostic") => {
+            workspace.insert("diagnostic".into(), d);
+            true
+        }
+        _ => false,
+    }
+}
+
 /// A well-formed message's body, as it is to be forwarded.
 fn forward_message(body: &[u8], mut v: Value) -> Vec<u8> {
-    if drop_null_params(&mut v) {
+    if drop_null_params(&mut v) | spell_workspace_diagnostics(&mut v) {
         frame_bytes(v.to_string().as_bytes())
     } else {
         frame_bytes(body)

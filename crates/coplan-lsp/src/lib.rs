@@ -337,7 +337,7 @@ async fn analyse(source: documents::Source) -> Option<Arc<Document>> {
     result.await.ok()
 }
 
-fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
+fn capabilities(encoding: Encoding, pull: bool) -> lsp::ServerCapabilities {
     lsp::ServerCapabilities {
         position_encoding: Some(match encoding {
             Encoding::Utf8 => lsp::PositionEncodingKind::UTF8,
@@ -384,7 +384,7 @@ fn capabilities(encoding: Encoding) -> lsp::ServerCapabilities {
         ),
         document_formatting_provider: Some(lsp::OneOf::Left(true)),
         document_range_formatting_provider: Some(lsp::OneOf::Left(true)),
-        diagnostic_provider: Some(methods::pull::capability()),
+        diagnostic_provider: pull.then(methods::pull::capability),
         code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
             lsp::CodeActionOptions {
                 code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX]),
@@ -456,7 +456,7 @@ impl LanguageServer for Backend {
             lock(&self.state.config).update(options);
         }
         Ok(lsp::InitializeResult {
-            capabilities: capabilities(encoding),
+            capabilities: capabilities(encoding, self.state.methods.pull.enabled()),
             server_info: Some(lsp::ServerInfo {
                 name: "coplan-lsp".into(),
                 version: Some(env!("CARGO_PKG_VERSION").into()),

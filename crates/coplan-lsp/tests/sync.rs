@@ -179,8 +179,17 @@ fn initialize_announces_the_new_capabilities() {
     assert_eq!(caps["semanticTokensProvider"]["range"], true);
     assert_eq!(caps["documentRangeFormattingProvider"], true);
     assert_eq!(caps["codeLensProvider"]["resolveProvider"], true);
+    assert!(caps["diagnosticProvider"].is_null(), "push client: {caps}");
+    let mut c = Client::server();
+    let caps = c.initialize(pull_caps(), Value::Null)["capabilities"].clone();
     assert_eq!(caps["diagnosticProvider"]["workspaceDiagnostics"], true);
     assert_eq!(caps["diagnosticProvider"]["interFileDependencies"], true);
+    // Pull support without refresh support: pushed diagnostics, no pulls offered.
+    let mut c = Client::server();
+    let caps =
+        c.initialize(json!({"textDocument": {"diagnostic": {}}}), Value::Null)["capabilities"]
+            .clone();
+    assert!(caps["diagnosticProvider"].is_null(), "{caps}");
 }
 
 fn pull_caps() -> Value {

@@ -1,13 +1,14 @@
 //! Pull diagnostics: `textDocument/diagnostic` and `workspace/diagnostic`.
 //!
-//! A client that announces `textDocument.diagnostic` pulls: the server then
-//! never pushes `publishDiagnostics` (one source of diagnostics, not two),
-//! and asks for a new pull with `workspace/diagnostic/refresh` where the
-//! client cannot know that diagnostics changed: after a plan, and after a
-//! cell file changed. The refresh is sent to every pulling client (the
-//! capability `workspace.diagnostics.refreshSupport` does not reach the
-//! server: lsp-types 0.94 reads it as `workspace.diagnostic`); one that
-//! does not know it answers with an error, which is ignored. A report is
+//! A client that announces `textDocument.diagnostic` and
+//! `workspace.diagnostics.refreshSupport` pulls: the server then never
+//! pushes `publishDiagnostics` (one source of diagnostics, not two), and
+//! asks for a new pull with `workspace/diagnostic/refresh` where the client
+//! cannot know that diagnostics changed: after a plan, and after a cell file
+//! changed. The server announces `diagnosticProvider` only to such a
+//! client; one without refresh support (Neovim 0.11 pulls but has no handler
+//! for the refresh) is not offered pulls and gets pushed diagnostics as
+//! before. A report is
 //! `unchanged` when the client's `previousResultId` is the id of the last
 //! report of that document and the analysis and diagnostics are still the
 //! same ones; every other pull gets a full report with a new id.
@@ -41,13 +42,21 @@ struct Report {
 }
 
 impl PullState {
-    /// Reads the client's capabilities.
+    /// Reads the client's capabilities: pull mode needs pull support and
+    /// `workspace/diagnostic/refresh`, without which a plan's outcome or a
+    /// cell change could not reach the client.
     pub fn configure(&self, caps: &lsp::ClientCapabilities) {
         let pull = caps
             .text_document
             .as_ref()
             .is_some_and(|t| t.diagnostic.is_some());
-        self.enabled.store(pull, Ordering::SeqCst);
+        let refresh = caps
+            .workspace
+            .as_ref()
+            .and_then(|w| w.diagnostic.as_ref())
+            .and_then(|d| d.refresh_support)
+            .unwrap_or(false);
+        self.enabled.store(pull && refresh, Ordering::SeqCst);
     }
 
     /// True when the client pulls: the server must not push.
