@@ -24,7 +24,7 @@
 //! A relation whose constraint is one elementary constraint stays on the
 //! relation's line; a conjunction (or disjunction) at the top puts one operand
 //! per line with the operator at the end of the line; interpolations list one
-//! pose per line. Files with syntax errors are not formatted by [`format`];
+//! pose per line. Files with syntax errors are not formatted by [`format()`];
 //! [`format_around_errors`] (the editor's formatting) formats their
 //! well-formed sections and leaves the broken ones as they are.
 
