@@ -108,7 +108,22 @@ pub fn check_source_with(
     search: &CellSearchPath,
     options: CheckOptions,
 ) -> Analysis {
-    let parse = coplan_syntax::parse(text);
+    check_parse_with(coplan_syntax::parse(text), task_path, search, options)
+}
+
+/// Checks a task that is parsed already (an editor's incremental
+/// [`coplan_syntax::reparse`]), as [`check_source_at`] does.
+pub fn check_parse_at(parse: Parse, task_path: Option<&Path>, search: &CellSearchPath) -> Analysis {
+    check_parse_with(parse, task_path, search, CheckOptions::default())
+}
+
+/// [`check_parse_at`] with [`CheckOptions`].
+pub fn check_parse_with(
+    parse: Parse,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+    options: CheckOptions,
+) -> Analysis {
     let mut diagnostics = parse.diagnostics.clone();
     if parse.has_errors() {
         return Analysis {

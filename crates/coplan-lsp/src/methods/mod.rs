@@ -1,18 +1,26 @@
-//! The handlers of navigation and reading a task: document links,
-//! definition (also into the cell file), workspace symbols, document
-//! highlight, signature help, inlay hints and selection ranges. Each
-//! converts positions, calls its feature in [`coplan_ide`] and converts the
-//! answer; `lib.rs` only delegates to them.
+//! The language server's handlers beyond the core, each in its own file:
+//! navigation and reading a task (document links, definition also into the
+//! cell file, workspace symbols, document highlight, signature help, inlay
+//! hints, selection ranges) and the newer protocol features (pull
+//! diagnostics, semantic-token deltas and ranges, code-lens resolve, range
+//! formatting). Each converts positions, calls its feature in
+//! [`coplan_ide`] and converts the answer; `lib.rs` only delegates to them,
+//! and what they remember between requests is in [`MethodState`].
 
 mod definition;
 mod highlight;
 mod inlay;
+pub mod lenses;
 mod links;
+pub mod pull;
+pub mod range_format;
 mod selection;
 mod signature;
 pub(crate) mod symbols;
+pub mod tokens;
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use coplan_driver::diagnostics::{LineIndex, Span};
 use coplan_ide::CellFile;
@@ -82,5 +90,20 @@ pub(crate) fn signature_help_options() -> lsp::SignatureHelpOptions {
         trigger_characters: Some(vec!["(".into(), ",".into()]),
         retrigger_characters: None,
         work_done_progress_options: Default::default(),
+    }
+}
+
+/// What the handlers here remember between requests.
+#[derive(Debug, Default)]
+pub struct MethodState {
+    pub pull: pull::PullState,
+    pub tokens: tokens::TokenCache,
+    next_id: AtomicU64,
+}
+
+impl MethodState {
+    /// A fresh `resultId` (unique in the session).
+    pub fn result_id(&self) -> String {
+        (self.next_id.fetch_add(1, Ordering::SeqCst) + 1).to_string()
     }
 }
