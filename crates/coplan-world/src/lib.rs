@@ -26,6 +26,7 @@ pub mod files;
 mod geometry;
 mod planning;
 mod pose;
+mod project;
 mod scene;
 mod search;
 mod two_arm;
@@ -48,6 +49,7 @@ pub use planning::{
 pub use pose::{
     Pose, pose_from_dofs, pose_from_language, pose_to_language, rotation_from_language_deg,
 };
+pub use project::{ProjectValue, ProjectVariables, ValueText};
 pub use scene::{
     BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,
 };

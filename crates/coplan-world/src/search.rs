@@ -25,6 +25,7 @@ use std::sync::Arc;
 use serde::Deserialize;
 
 use crate::cell::{Cell, CellError, CellErrorKind, Resolve, Resolved, check_reference, load_cell};
+use crate::project::ProjectVariables;
 
 mod embedded {
     include!(concat!(env!("OUT_DIR"), "/embedded.rs"));
@@ -91,6 +92,7 @@ pub struct CellSearchPath {
     dirs: Vec<PathBuf>,
     embedded: bool,
     io: Arc<dyn CellIo>,
+    variables: Option<Arc<ProjectVariables>>,
 }
 
 impl fmt::Debug for CellSearchPath {
@@ -134,6 +136,7 @@ impl CellSearchPath {
             dirs: Vec::new(),
             embedded: true,
             io: Arc::new(StdIo),
+            variables: None,
         }
     }
 
@@ -160,6 +163,17 @@ impl CellSearchPath {
     pub fn with_io(mut self, io: Arc<dyn CellIo>) -> Self {
         self.io = io;
         self
+    }
+
+    /// Uses `variables` as the project's `[variables]` (tests, callers without a project file).
+    pub fn with_variables(mut self, variables: ProjectVariables) -> Self {
+        self.variables = Some(Arc::new(variables));
+        self
+    }
+
+    /// The `[variables]` of the project file [`discover`](Self::discover) found.
+    pub fn project_variables(&self) -> Option<&ProjectVariables> {
+        self.variables.as_deref()
     }
 
     /// The user directories, in search order.
@@ -204,6 +218,7 @@ impl CellSearchPath {
                         message: e.message().to_owned(),
                     }
                 })?;
+                self.variables = ProjectVariables::parse(file.clone(), &text)?.map(Arc::new);
                 if let Some(cells) = project.cells {
                     for p in cells.path {
                         self.push_dir(d.join(p.get_ref()));
