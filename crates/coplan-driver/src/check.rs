@@ -143,6 +143,7 @@ pub fn check_source_at(text: &str, task_path: Option<&Path>, search: &CellSearch
     }
     let (ir, sema) = coplan_sema::analyze(&parse.ast, environment.as_ref());
     diagnostics.extend(sema);
+    crate::build::describe_sources(&mut diagnostics, &ir, task_path, search);
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
     Analysis {
         parse,

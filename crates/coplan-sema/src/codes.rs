@@ -72,7 +72,7 @@ code!(DUPLICATE_OVERALL, "CP1008", "duplicate-overall-termination", Error,
     fix: "Rename one, or combine them with `OR`.");
 code!(REAL_VARIABLE, "CP1009", "real-variable", Info,
     "A name in an expression is a real variable: a fixed value that the task leaves open.",
-    why: "Seed 5.2.1: any other name inside an expression is a free real parameter (`v`, `F`, `sa`). A build needs a value for each (`coplanc build --set v=20`); the checker lists them with their uses.",
+    why: "Seed 5.2.1: any other name inside an expression is a free real parameter (`v`, `F`, `sa`). A build needs a value for each, given once in the project's `coplan.toml` (`[variables]`, `v = \"5 mm/s\"`) or per build (`coplanc build --set v=20`); the checker lists them with their uses and where their values come from.",
     example: "Einsetzen : SPEED(TZ) = v mm/s",
     fix: "Nothing to fix; give the value when building. If the name was meant as a selector, correct its spelling.");
 code!(UNKNOWN_ENVIRONMENT, "CP1010", "unknown-environment", Warning,

@@ -444,7 +444,7 @@ impl Checker<'_> {
                 format!("`{}` is a real variable{quantity}", v.name),
             )
             .with_help(format!(
-                "a build needs a value for it (`coplanc build --set {}=…`)",
+                "a build needs a value for it: `{0} = …` under `[variables]` in the project's coplan.toml, or `coplanc build --set {0}=…`",
                 v.name
             ));
             for u in &v.uses[1..] {

@@ -10,9 +10,9 @@ pub const UNSET_VARIABLE: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "A real variable of the task has no value, so no program can be generated.",
-    why: "A controller program is a list of numbers: every free parameter of the task must be fixed before planning. `coplanc build --set NAME=VALUE` gives a value; the number takes the unit the language gives its place (mm for lengths, degrees for angles, N for forces).",
+    why: "A controller program is a list of numbers: every free parameter of the task must be fixed before planning. The project's `coplan.toml` gives values once (`[variables]`, `v = \"5 mm/s\"`, or a table per task file, `[variables.lackieren]`); `coplanc build --set NAME=VALUE` gives or overrides one for a build. A bare number takes the unit the language gives its place (mm for lengths, degrees for angles, N for forces); a value with a unit is converted. The error also stands for a project value that is not a number, has an unknown unit or a unit of another dimension than the variable's use.",
     example: "Startposition : START : (67, -356, h, 86, -157, 1)   # h has no value",
-    fix: "Pass `--set h=1062` (one `--set` per variable), or write the number into the task.",
+    fix: "Add `h = \"1062 mm\"` under `[variables]` in the project's coplan.toml, pass `--set h=1062` (one `--set` per variable), or write the number into the task.",
 };
 
 /// `--set` names something that is not a real variable of the task.

@@ -53,6 +53,7 @@ mod result;
 mod set;
 mod smoothing;
 mod timing;
+mod values;
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -74,12 +75,14 @@ pub use codes::{
 pub use emit::emit;
 pub use program::cg_pose;
 pub use progress::{Phase, RunControl};
-pub use set::apply_set;
+pub use set::{apply_set, apply_values};
 pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
 pub use timing::{
     CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX, MAX_GRID_SEGMENTS, MAX_SAMPLES,
     MIN_RATE_HZ,
 };
+pub use values::AssignedValue;
+pub(crate) use values::describe_sources;
 
 /// The task's two robots, in the task's order.
 pub(crate) type Arms<'a> = [&'a coplan_world::CellRobot; 2];
@@ -156,6 +159,8 @@ pub struct Built {
     pub warnings: Vec<Diagnostic>,
     /// The text the warnings' spans refer to (the task with the `--set` values).
     pub text: String,
+    /// The values of the task's real variables and where each came from.
+    pub variables: Vec<AssignedValue>,
 }
 
 /// A failed build: the diagnostics, against `text` (the task with the
@@ -214,12 +219,17 @@ pub fn build_source_with(
     if !errors.is_empty() {
         return Err(fail(text, errors));
     }
-    let (text, analysis) = match apply_set(text, &analysis, &options.set) {
+    let stem = task_path
+        .and_then(|p| p.file_stem())
+        .and_then(|s| s.to_str());
+    let project_file = values::project_of(task_path, search);
+    let project = project_file.as_ref().map(|p| (p, stem));
+    let (text, analysis, variables) = match apply_values(text, &analysis, &options.set, project) {
         Err(d) => return Err(fail(text, d)),
-        Ok(None) => (text.to_string(), analysis),
-        Ok(Some(t)) => {
+        Ok((None, variables)) => (text.to_string(), analysis, variables),
+        Ok((Some(t), variables)) => {
             let a = crate::check_source_at(&t, task_path, search);
-            (t, a)
+            (t, a, variables)
         }
     };
     let errors = errors_of(&analysis);
@@ -232,7 +242,10 @@ pub fn build_source_with(
     };
     let anchor = crate::plan::anchor(ir).unwrap_or_else(|| analysis.task_span());
     let stem = output_stem(task_path, Some(ir));
-    build_task(&task, ir, &text, &stem, options, control, anchor).map_err(|d| fail(&text, d))
+    let mut built = build_task(&task, ir, &text, &stem, options, control, anchor)
+        .map_err(|d| fail(&text, d))?;
+    built.variables = variables;
+    Ok(built)
 }
 
 /// Plans, scales and emits a prepared task.
@@ -318,6 +331,7 @@ pub fn build_task(
         path_configs: planned.path.configs.len(),
         warnings,
         text: text.to_string(),
+        variables: Vec::new(),
     })
 }
 

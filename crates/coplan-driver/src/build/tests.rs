@@ -63,6 +63,79 @@ fn poses_print_without_negative_zero() {
     assert_eq!(q.rpy_rad, [0.0; 3]);
 }
 
+fn project(text: &str) -> coplan_world::ProjectVariables {
+    coplan_world::ProjectVariables::parse("p/coplan.toml".into(), text)
+        .unwrap()
+        .unwrap()
+}
+
+#[test]
+fn project_values_are_converted_and_set_overrides_them() {
+    let text = stange().replace(
+        "(67, -356, 1062, 86, -157, 1)",
+        "(67, -356, h, 86, -157, 1)",
+    );
+    let analysis = crate::check_source(&text);
+    let vars = project("[variables]\nh = \"1.062 m\"\n[variables.other]\nh = 5\n");
+    let (out, values) = apply_values(&text, &analysis, &[], Some((&vars, Some("stange")))).unwrap();
+    assert!(out.unwrap().contains("(67, -356, 1062, 86, -157, 1)"));
+    assert_eq!(values[0].source, "p/coplan.toml:2");
+    assert_eq!(values[0].unit.as_deref(), Some("m"));
+    let own = apply_values(&text, &analysis, &[], Some((&vars, Some("other")))).unwrap();
+    assert!(own.0.unwrap().contains("(67, -356, 5, 86"));
+    let (out, values) =
+        apply_values(&text, &analysis, &[("h".into(), 7.0)], Some((&vars, None))).unwrap();
+    assert!(out.unwrap().contains("(67, -356, 7, 86"));
+    assert_eq!(values[0].source, "--set");
+}
+
+#[test]
+fn bad_project_values_name_the_file_and_line() {
+    let text = stange().replace(
+        "(67, -356, 1062, 86, -157, 1)",
+        "(67, -356, h, 86, -157, 1)",
+    );
+    let analysis = crate::check_source(&text);
+    for (value, expected) in [
+        ("\"high\"", "does not start with a finite number"),
+        ("\"5 furlong\"", "not a unit"),
+    ] {
+        let vars = project(&format!("[variables]\n\nh = {value}\n"));
+        let errors = apply_values(&text, &analysis, &[], Some((&vars, None))).unwrap_err();
+        assert_eq!(errors[0].code.code, "CP7001");
+        assert!(
+            errors[0].message.contains("p/coplan.toml:3"),
+            "{}",
+            errors[0].message
+        );
+        assert!(
+            errors[0].message.contains(expected),
+            "{}",
+            errors[0].message
+        );
+    }
+}
+
+#[test]
+fn a_unit_of_another_dimension_is_refused() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tasks/stab_tischkante.coplan"
+    ))
+    .unwrap();
+    let analysis = crate::check_source(&text);
+    let vars = project("[variables]\nv = \"2 N\"\n");
+    let errors = apply_values(&text, &analysis, &[], Some((&vars, None))).unwrap_err();
+    assert!(
+        errors[0].message.contains("is a force"),
+        "{}",
+        errors[0].message
+    );
+    let vars = project("[variables]\nv = \"5 mm/s\"\n");
+    let (out, _) = apply_values(&text, &analysis, &[], Some((&vars, None))).unwrap();
+    assert!(out.unwrap().contains("SPEED(TY) = 0.5 cm/s"));
+}
+
 #[test]
 fn an_unplannable_task_is_not_built() {
     let text = std::fs::read_to_string(concat!(

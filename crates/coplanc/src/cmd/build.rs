@@ -114,8 +114,16 @@ fn summary_line(shown: &str, built: &Built, rate_hz: f64, names: &[String]) -> S
                 c.guard_layer_m * 1000.0
             )
         });
+    let values: String = built
+        .variables
+        .iter()
+        .map(|v| {
+            let unit = v.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
+            format!("\n  {} = {}{unit} (from {})", v.name, v.value, v.source)
+        })
+        .collect();
     format!(
-        "{shown}: {} samples at {rate_hz} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}{clearance}; planned in {:.2} s\n  wrote {}",
+        "{shown}: {} samples at {rate_hz} Hz, {:.3} s (fastest {:.3} s), {} path configurations, {}{clearance}; planned in {:.2} s{values}\n  wrote {}",
         built.program.trajectory.samples.len(),
         built.duration_s,
         built.fastest_duration_s,
@@ -187,6 +195,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                 }
                 exports.push(serde_json::json!({
                     "problem": built.scaling,
+                    "variables": built.variables,
                     "coplan": {
                         "fastest_duration_s": built.fastest_duration_s,
                         "certification_stretch": built.certification_stretch,
