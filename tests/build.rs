@@ -739,3 +739,59 @@ fn compliance_monitors_conditions_and_result_record() {
     );
     assert_eq!(t.len(), 3);
 }
+
+#[test]
+fn real_variables_take_the_projects_values_and_set_overrides_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("tasks/stange.coplan"))
+        .unwrap()
+        .replace(
+            "(67, -356, 1062, 86, -157, 1)",
+            "(67, -356, z0, 86, -157, 1)",
+        );
+    let task = dir.path().join("stange_var.coplan");
+    std::fs::write(&task, text).unwrap();
+    let project = dir.path().join("coplan.toml");
+    let out = dir.path().join("out");
+    let build = |extra: &[&str]| {
+        let mut args = vec!["build", task.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        args.extend_from_slice(&["--format", "json"]);
+        args.extend_from_slice(extra);
+        coplanc(&args)
+    };
+    let height = || {
+        let program = verify::read_program_json(&read(&out, "stange_var.json")).unwrap();
+        program.objects[0].world_from_object.translation_m[2]
+    };
+    std::fs::write(&project, "[variables]\nz0 = \"5 furlong\"\n").unwrap();
+    let o = build(&[]);
+    let text = stdout(&o);
+    assert!(
+        text.contains("CP7001") && text.contains("coplan.toml:2"),
+        "{text}"
+    );
+    assert!(text.contains("not a unit"), "{text}");
+    std::fs::write(
+        &project,
+        "[variables]\nz0 = 1\n\n[variables.stange_var]\nz0 = \"1.062 m\"\n",
+    )
+    .unwrap();
+    let o = build(&[]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert!(stdout(&o).contains("z0 = 1.062 m (from"), "{}", stdout(&o));
+    assert!((height() - 1.062).abs() < 1e-9, "{}", height());
+    let o = build(&["--set", "z0=1000"]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("z0 = 1000 (from --set)"),
+        "{}",
+        stdout(&o)
+    );
+    assert!((height() - 1.0).abs() < 1e-9, "{}", height());
+    let check = coplanc(&["check", task.to_str().unwrap()]);
+    assert!(
+        stdout(&check).contains("1.062 m from"),
+        "{}",
+        stdout(&check)
+    );
+}

@@ -248,6 +248,31 @@ pub fn build_source_with(
     Ok(built)
 }
 
+/// The task text with the project's `[variables]` in place of its real
+/// variables, and its analysis, for planning without a build (`coplanc
+/// plan`); the text unchanged when the project gives no value or a bad one
+/// (planning then reports the variable as before, a build says why).
+pub fn with_project_values(
+    text: &str,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+) -> (String, crate::Analysis) {
+    let analysis = crate::check_source_at(text, task_path, search);
+    let Some(project) = values::project_of(task_path, search) else {
+        return (text.to_string(), analysis);
+    };
+    let stem = task_path
+        .and_then(|p| p.file_stem())
+        .and_then(|s| s.to_str());
+    match apply_values(text, &analysis, &[], Some((&project, stem))) {
+        Ok((Some(t), _)) => {
+            let a = crate::check_source_at(&t, task_path, search);
+            (t, a)
+        }
+        _ => (text.to_string(), analysis),
+    }
+}
+
 /// Plans, scales and emits a prepared task.
 pub fn build_task(
     task: &PlanningTask,

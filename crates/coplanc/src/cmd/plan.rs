@@ -118,7 +118,7 @@ pub fn load(
 ) -> anyhow::Result<(String, Result<PlanningTask, Vec<Diagnostic>>)> {
     let text = ctx.io.read_text(path)?;
     let search = ctx.search(path)?;
-    let analysis = coplan_driver::check_source_at(&text, Some(path), &search);
+    let (text, analysis) = coplan_driver::build::with_project_values(&text, Some(path), &search);
     let task = bridge::prepare(&analysis, Some(path), &search);
     Ok((text, task))
 }
