@@ -86,7 +86,7 @@ fn project_value(
 ) -> Result<AssignedValue, String> {
     let bad = |why: String| {
         format!(
-            "the value of `{}` in {source} is not a value: {why}",
+            "the value of `{}` in {source} cannot be used: {why}",
             v.name
         )
     };
@@ -176,8 +176,13 @@ pub(crate) fn describe_sources(
         }) else {
             continue;
         };
-        let Some(Ok(value)) = resolve(v, &[], Some((&vars, stem)), d.span) else {
-            continue;
+        let value = match resolve(v, &[], Some((&vars, stem)), d.span) {
+            Some(Ok(value)) => value,
+            Some(Err(bad)) => {
+                d.help = vec![bad.message];
+                continue;
+            }
+            None => continue,
         };
         let unit = value
             .unit
