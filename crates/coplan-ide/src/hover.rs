@@ -295,10 +295,25 @@ fn variable(doc: &Document, name: &str) -> String {
         }
         let _ = write!(s, "\n\nUsed {} time(s).", v.uses.len());
     }
-    let _ = write!(
-        s,
-        "\n\nA build needs a value: `coplanc build --set {name}=…`."
-    );
+    // The check's CP1009 says where the value comes from (the project's coplan.toml).
+    let info = v.and_then(|v| {
+        doc.analysis.diagnostics.iter().find(|d| {
+            d.code == coplan_sema::codes::REAL_VARIABLE.code && Some(&d.span) == v.uses.first()
+        })
+    });
+    match info {
+        Some(d) => {
+            for line in d.notes.iter().chain(&d.help) {
+                let _ = write!(s, "\n\n{line}");
+            }
+        }
+        None => {
+            let _ = write!(
+                s,
+                "\n\nA build needs a value: `coplanc build --set {name}=…`."
+            );
+        }
+    }
     s
 }
 

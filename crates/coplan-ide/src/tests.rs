@@ -427,3 +427,19 @@ fn every_keyword_is_hovered_and_completed_where_it_fits() {
         }
     }
 }
+
+#[test]
+fn hover_on_a_real_variable_says_where_its_value_comes_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("stab_tischkante.coplan");
+    let text = task("stab_tischkante");
+    std::fs::write(
+        dir.path().join("coplan.toml"),
+        "[variables]\nv = \"5 mm/s\"\n",
+    )
+    .unwrap();
+    let d = Document::new(text.clone(), Some(&path), &CellSearchPath::new());
+    let h = hover(&d, at(&text, "v cm/s", 0)).unwrap();
+    assert!(h.markdown.contains("value: 5 mm/s, from"), "{}", h.markdown);
+    assert!(h.markdown.contains("coplan.toml:2"), "{}", h.markdown);
+}

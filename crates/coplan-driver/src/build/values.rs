@@ -189,6 +189,10 @@ pub(crate) fn describe_sources(
             .as_deref()
             .map_or(String::new(), |u| format!(" {u}"));
         d.message = format!("{}, {}{unit} from {}", d.message, value.value, value.source);
+        d.notes.push(format!(
+            "value: {}{unit}, from {}",
+            value.value, value.source
+        ));
         d.help = vec![format!(
             "`coplanc build --set {}=…` overrides the project's value",
             v.name
