@@ -63,6 +63,12 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let search = ctx.search(&input)?;
     let shown = input.display().to_string();
     let is_task = input.extension().and_then(|x| x.to_str()) != Some("json");
+    // A task's real variables take the project's values, as in `plan` and `build`.
+    let text = if is_task {
+        coplan_driver::build::with_project_values(&text, Some(&input), &search).0
+    } else {
+        text
+    };
     let page = if is_task {
         coplan_view::task_page(&text, Some(&input), &search)
     } else {
