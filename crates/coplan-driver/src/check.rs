@@ -147,6 +147,7 @@ pub fn check_parse_with(
     }
     let (ir, sema) = coplan_sema::analyze(&parse.ast, environment.as_ref());
     diagnostics.extend(sema);
+    crate::build::describe_sources(&mut diagnostics, &ir, task_path, search);
     // The planner's own verdict, where the structural one leaves the task in its class.
     if let Some(cell) = cell.filter(|_| !coplan_diagnostics::has_errors(&diagnostics)) {
         diagnostics.extend(crate::bridge::planning_verdict(&ir, cell));
