@@ -2,22 +2,11 @@
 //! `tasks/invalid/` produce says what to do: it has a `help:` line (a fix
 //! alone is not enough, the human output shows a fix only without help).
 
-use std::path::{Path, PathBuf};
-
 use coplan_driver::diagnostics::Severity;
 use coplan_driver::world::CellSearchPath;
 
-fn invalid_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks/invalid");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "coplan"))
-        .collect();
-    files.sort();
-    files
-}
+mod corpus;
+use corpus::invalid_files;
 
 #[test]
 fn every_name_graph_type_and_unit_error_has_a_help_line() {

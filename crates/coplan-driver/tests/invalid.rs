@@ -8,14 +8,10 @@
 //! chains, real variables, plannability) are compared only for the codes a
 //! file annotates.
 
-use std::path::{Path, PathBuf};
-
 use coplan_driver::diagnostics::{LineIndex, Severity};
 use coplan_driver::world::CellSearchPath;
 
-fn invalid_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks/invalid")
-}
+mod corpus;
 
 fn expectations(text: &str) -> Vec<(String, usize)> {
     let mut out = Vec::new();
@@ -37,14 +33,8 @@ fn expectations(text: &str) -> Vec<(String, usize)> {
 
 #[test]
 fn every_invalid_task_gives_exactly_its_annotated_diagnostics() {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(invalid_dir())
-        .unwrap()
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "coplan"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 60, "only {} files", files.len());
+    let files = corpus::invalid_files();
+    assert!(files.len() >= 150, "only {} files", files.len());
     let search = CellSearchPath::new();
     let mut failures = Vec::new();
     let mut codes_seen = std::collections::BTreeSet::new();

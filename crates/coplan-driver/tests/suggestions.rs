@@ -5,22 +5,13 @@
 //!
 //! The test runs over whatever files the directory holds.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use coplan_driver::diagnostics::{Diagnostic, Severity, Suggestion};
 use coplan_driver::world::CellSearchPath;
 
-fn invalid_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks/invalid");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "coplan"))
-        .collect();
-    files.sort();
-    files
-}
+mod corpus;
+use corpus::invalid_files;
 
 /// Where the byte `offset` of the old text is after the edit (`None`: the
 /// edit replaced it).

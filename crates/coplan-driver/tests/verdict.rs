@@ -5,7 +5,7 @@
 //! itself: the problem built from the checked IR, then `PlanningTask::plan`
 //! with a budget of no world queries past START/GOAL validation.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use coplan_driver::bridge::{self, PlanningTask};
@@ -13,23 +13,10 @@ use coplan_driver::diagnostics::Diagnostic;
 use coplan_driver::planner::{PlanStatus, Termination};
 use coplan_driver::world::CellSearchPath;
 
+mod corpus;
+
 /// The codes of the planner's verdict before its search.
 const VERDICT: [&str; 4] = ["CP5002", "CP5003", "CP5005", "CP5006"];
-
-fn files() -> Vec<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tasks");
-    let mut out = Vec::new();
-    for dir in [root.clone(), root.join("invalid")] {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.extension().is_some_and(|e| e == "coplan") {
-                out.push(p);
-            }
-        }
-    }
-    out.sort();
-    out
-}
 
 /// What planning refuses before its search: `None` when it would search
 /// (or the task never reaches the planner: errors before planning, not in
@@ -72,7 +59,7 @@ fn check_refuses_exactly_what_plan_refuses_before_searching() {
     let search = CellSearchPath::new();
     let mut failures = Vec::new();
     let mut refused = 0;
-    for path in files() {
+    for path in [corpus::task_files(""), corpus::invalid_files()].concat() {
         let text = std::fs::read_to_string(&path).unwrap();
         let a = coplan_driver::check_source_at(&text, Some(&path), &search);
         let from_check: Vec<&Diagnostic> = a
