@@ -160,6 +160,20 @@ pub enum PlanStatus<R> {
     Cancelled,
 }
 
+impl<R> PlanStatus<R> {
+    /// The status as the JSON outputs spell it (`solved`, `start-invalid`,
+    /// `goal-invalid`, `budget-exhausted`, `cancelled`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlanStatus::Solved => "solved",
+            PlanStatus::StartInvalid { .. } => "start-invalid",
+            PlanStatus::GoalInvalid { .. } => "goal-invalid",
+            PlanStatus::BudgetExhausted { .. } => "budget-exhausted",
+            PlanStatus::Cancelled => "cancelled",
+        }
+    }
+}
+
 /// Planner statistics (the thesis's figures of 6.8 and more).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct PlanStats {

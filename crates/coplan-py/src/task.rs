@@ -344,7 +344,7 @@ impl Task {
         let d = PyDict::new(py);
         let solved = matches!(result.status, PlanStatus::Solved);
         d.set_item("solved", solved)?;
-        d.set_item("status", status_name(&result.status))?;
+        d.set_item("status", result.status.name())?;
         d.set_item("validity_checks", result.stats.validity_checks)?;
         d.set_item("motion_checks", result.stats.motion_checks)?;
         d.set_item("path_length_m", result.stats.path_length_m)?;
@@ -441,13 +441,3 @@ impl Task {
     }
 }
 
-fn status_name<R>(s: &PlanStatus<R>) -> &'static str {
-    match s {
-        PlanStatus::Solved => "solved",
-        PlanStatus::StartInvalid { .. } => "start-invalid",
-        PlanStatus::GoalInvalid { .. } => "goal-invalid",
-        PlanStatus::BudgetExhausted { .. } => "budget-exhausted",
-        PlanStatus::Cancelled => "cancelled",
-        _ => "other",
-    }
-}

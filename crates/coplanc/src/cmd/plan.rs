@@ -183,17 +183,6 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     })
 }
 
-fn status_name(s: &PlanStatus<Reason>) -> &'static str {
-    match s {
-        PlanStatus::Solved => "solved",
-        PlanStatus::StartInvalid { .. } => "start-invalid",
-        PlanStatus::GoalInvalid { .. } => "goal-invalid",
-        PlanStatus::BudgetExhausted { .. } => "budget-exhausted",
-        PlanStatus::Cancelled => "cancelled",
-        _ => "other",
-    }
-}
-
 fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: u64) -> String {
     use std::fmt::Write as _;
     let s = &r.stats;
@@ -201,7 +190,7 @@ fn human_summary(file: &str, task: &PlanningTask, r: &PlanResult<Reason>, seed: 
     let _ = writeln!(
         out,
         "{file}: {} in {:.1} ms (seed {seed})",
-        status_name(&r.status),
+        r.status.name(),
         s.planning_time_s * 1000.0
     );
     if let Some(p) = &r.path {
@@ -262,7 +251,7 @@ pub fn summary_json(task: &PlanningTask, r: &PlanResult<Reason>) -> serde_json::
     let s = &r.stats;
     serde_json::json!({
         "task": task_name(task),
-        "status": status_name(&r.status),
+        "status": r.status.name(),
         "planning_time_ms": s.planning_time_s * 1000.0,
         "intermediate_goal_spaces": s.intermediate_goal_spaces,
         "meeting_points": s.meeting_points,
