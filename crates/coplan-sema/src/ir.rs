@@ -327,6 +327,22 @@ pub struct Condition {
     pub span: Span,
 }
 
+impl Condition {
+    /// The expressions a comparison or a range compares, in source order;
+    /// none for the other forms.
+    pub fn compared_exprs(&self) -> Vec<&Expr> {
+        match &self.kind {
+            ConditionKind::Compare { left, right, .. } => vec![left, right],
+            ConditionKind::InRange {
+                value,
+                lower,
+                upper,
+            } => vec![value, lower, upper],
+            _ => Vec::new(),
+        }
+    }
+}
+
 /// The forms of a condition.
 #[derive(Clone, Debug, Serialize)]
 pub enum ConditionKind {

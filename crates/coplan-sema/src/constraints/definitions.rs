@@ -27,9 +27,7 @@ use super::poses::{
 use crate::Checker;
 use crate::codes::{self, diag};
 use crate::graph::{CLOSE_TOL_M, CLOSE_TOL_RAD, tree_path};
-use crate::ir::{
-    Condition, ConditionKind, EdgeKind, ExprKind, FrameId, FrameRole, RelationConstraints,
-};
+use crate::ir::{Condition, EdgeKind, ExprKind, FrameId, FrameRole, RelationConstraints};
 
 /// An edge of the graph with the transform the task fixes for it at one t.
 struct EdgeAt {
@@ -95,21 +93,8 @@ fn reads_own_translation(c: &Condition) -> bool {
             }
         })
     };
-    match &c.kind {
-        ConditionKind::Compare { left, right, .. } => {
-            visit(left);
-            visit(right);
-        }
-        ConditionKind::InRange {
-            value,
-            lower,
-            upper,
-        } => {
-            visit(value);
-            visit(lower);
-            visit(upper);
-        }
-        _ => {}
+    for e in c.compared_exprs() {
+        visit(e);
     }
     found
 }

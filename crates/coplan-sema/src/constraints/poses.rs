@@ -573,21 +573,8 @@ fn named_in(c: &Condition) -> Option<(Vec<RelationId>, Vec<usize>)> {
             _ => {}
         })
     };
-    match &c.kind {
-        ConditionKind::Compare { left, right, .. } => {
-            visit(left);
-            visit(right);
-        }
-        ConditionKind::InRange {
-            value,
-            lower,
-            upper,
-        } => {
-            visit(value);
-            visit(lower);
-            visit(upper);
-        }
-        _ => return None,
+    for e in c.compared_exprs() {
+        visit(e);
     }
     relations.sort_unstable();
     relations.dedup();
