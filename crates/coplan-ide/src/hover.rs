@@ -213,22 +213,19 @@ pub(crate) fn cycle_text(ir: &TaskIr, frames: &[usize]) -> String {
 
 fn pose_text(p: Option<&PoseConstraint>) -> String {
     match p.and_then(|p| p.dofs_si) {
-        Some(d) => {
-            let deg = 180.0 / std::f64::consts::PI;
-            let v = [
-                d[0] * 1e3,
-                d[1] * 1e3,
-                d[2] * 1e3,
-                d[3] * deg,
-                d[4] * deg,
-                d[5] * deg,
-            ];
-            let parts: Vec<String> = v.iter().map(|x| number(*x)).collect();
-            format!("`({})`", parts.join(", "))
-        }
+        Some(d) => format!("`{}`", pose_tuple(&d)),
         None if p.is_some() => "given, depends on real variables".to_string(),
         None => "not known".to_string(),
     }
+}
+
+/// A pose of six SI DOF values as the language writes it, `(x, y, z, rx, ry, rz)` in mm and deg.
+pub(crate) fn pose_tuple(dofs_si: &[f64; 6]) -> String {
+    let parts: Vec<String> = coplan_values::pose::dofs_to_language(dofs_si)
+        .iter()
+        .map(|x| number(*x))
+        .collect();
+    format!("({})", parts.join(", "))
 }
 
 pub(crate) fn number(x: f64) -> String {

@@ -238,18 +238,7 @@ fn transform_label(c: &RelationConstraints) -> Option<String> {
 }
 
 fn pose_mm_deg(p: Option<&PoseConstraint>) -> Option<String> {
-    let d = p?.dofs_si?;
-    let deg = 180.0 / std::f64::consts::PI;
-    let scaled = [
-        d[0] * 1e3,
-        d[1] * 1e3,
-        d[2] * 1e3,
-        d[3] * deg,
-        d[4] * deg,
-        d[5] * deg,
-    ];
-    let parts: Vec<String> = scaled.iter().map(|x| super::hover::number(*x)).collect();
-    Some(format!("({})", parts.join(", ")))
+    Some(super::hover::pose_tuple(&p?.dofs_si?))
 }
 
 /// The planned kinematic state after the START pose (or the first

@@ -96,7 +96,12 @@ pub fn pose_from_language(p: &[f64; 6]) -> Pose {
 /// The inverse of [`pose_from_language`], angles as in [`rpy_from_rotation`];
 /// every transform the tools print goes through it.
 pub fn pose_to_language(pose: &Pose) -> [f64; 6] {
-    let [x, y, z, rx, ry, rz] = dofs_from_pose(pose);
+    dofs_to_language(&dofs_from_pose(pose))
+}
+
+/// Six DOF values in SI (m, rad) in the language's units (mm, deg).
+pub fn dofs_to_language(d: &[f64; 6]) -> [f64; 6] {
+    let [x, y, z, rx, ry, rz] = *d;
     [
         x * MM_PER_M,
         y * MM_PER_M,
