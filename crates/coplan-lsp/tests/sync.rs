@@ -505,3 +505,22 @@ fn code_lenses_come_without_command_and_resolve_to_one() {
     let bad = c.request("codeLens/resolve", json!({"range": lens["range"]}));
     assert!(bad.get("error").is_some(), "{bad}");
 }
+
+#[path = "common/generate.rs"]
+mod generate;
+
+/// The sync benchmark's task must stay free of errors (its figures are for a
+/// document the server analyses to the end, the planner's verdict included).
+#[test]
+fn the_generated_benchmark_task_checks_without_errors() {
+    let text = generate::large_task(20_000);
+    assert!(text.len() >= 20_000);
+    let analysis = coplan_driver::check_source(&text);
+    let errors: Vec<String> = analysis
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == coplan_driver::diagnostics::Severity::Error)
+        .map(|d| format!("{} {}", d.code.code, d.message))
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+}

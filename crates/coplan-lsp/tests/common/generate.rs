@@ -1,12 +1,13 @@
 //! A generated large task for the sync benchmark and tests: a star of
 //! auxiliary frames around the world, each with a relation that has START,
-//! value and range constraints, an interpolation and a termination list.
+//! value and range constraints, an interpolation and a termination list;
+//! the object relation is TRANSPORT's, whose START and GOAL the planner accepts.
 
 /// A task of at least `bytes` bytes that checks without errors against
 /// `Zwei_Pumas`.
 pub fn large_task(bytes: usize) -> String {
     let mut out = String::from(
-        "# generated for the sync benchmark\nTASK: Gross\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  EFFECTOR Puma_1, Puma_2\n  OBJECT   Platte\n  FRAME    Welt\n  Griff_1 : Puma_1 -> Platte\n  Griff_2 : Puma_2 -> Platte\n  Weg : Platte -> Welt\n",
+        "# generated for the sync benchmark\nTASK: Gross\nENVIRONMENT: Zwei_Pumas\nGRAPH:\n  EFFECTOR Puma_1, Puma_2\n  OBJECT   Block\n  FRAME    Welt\n  Griff_1 : Puma_1 -> Block\n  Griff_2 : Puma_2 -> Block\n  Weg : Block -> Welt\n",
     );
     let relation = |i: usize| {
         format!(
