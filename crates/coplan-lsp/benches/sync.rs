@@ -1,7 +1,7 @@
 //! Time from `didChange` of one small edit to the `publishDiagnostics` of
 //! that version, for a generated task of about 1 MB, against the real
 //! server binary over stdio
-//! (`cargo bench -p coplan-lsp --bench sync --profile dev`; the figures are
+//! (`cargo bench -p coplan-lsp --bench sync`; the figures are
 //! in `docs/benchmarks.md`).
 //!
 //! `full_text_change` sends the whole new text (full sync), `ranged_change`
