@@ -60,6 +60,32 @@ fn initialize_announces_every_capability() {
 }
 
 #[test]
+fn a_misspelt_environment_is_an_error_with_the_cell_to_use() {
+    let c = started();
+    let uri = task_uri("transport");
+    let good = task("transport");
+    let broken = good.replace("ENVIRONMENT: Zwei_Pumas", "ENVIRONMENT: Zwie_Pumas");
+    assert_ne!(broken, good);
+    c.open(&uri, 1, &broken);
+    let diags = c.diagnostics(&uri, 1);
+    let d = errors(&diags)
+        .into_iter()
+        .find(|d| d["code"] == "CP1010")
+        .unwrap_or_else(|| panic!("CP1010 as an error expected: {diags:?}"));
+    let line = broken[..broken.find("Zwie_Pumas").unwrap()]
+        .matches('\n')
+        .count();
+    assert_eq!(d["range"]["start"]["line"], line);
+    assert!(
+        d["message"].as_str().unwrap().contains("Zwie_Pumas"),
+        "{d:?}"
+    );
+    c.change(&uri, 2, &good);
+    let diags = c.diagnostics(&uri, 2);
+    assert!(errors(&diags).is_empty(), "{diags:?}");
+}
+
+#[test]
 fn diagnostics_on_open_and_cleared_by_a_fixing_change() {
     let c = started();
     let uri = task_uri("transport");
