@@ -453,17 +453,23 @@ fn plot_has_one_svg_per_robot(dir: &Path, task: &str) {
     }
 }
 
-#[test]
-fn real_variables_need_values_and_take_the_languages_units() {
-    let dir = tempfile::tempdir().unwrap();
+/// STANGE with its START height as the real variable `z0`, written into `dir`.
+fn stange_with_variable_z0(dir: &std::path::Path) -> std::path::PathBuf {
     let text = std::fs::read_to_string(root().join("tasks/stange.coplan"))
         .unwrap()
         .replace(
             "(67, -356, 1062, 86, -157, 1)",
             "(67, -356, z0, 86, -157, 1)",
         );
-    let task = dir.path().join("stange_var.coplan");
+    let task = dir.join("stange_var.coplan");
     std::fs::write(&task, text).unwrap();
+    task
+}
+
+#[test]
+fn real_variables_need_values_and_take_the_languages_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let task = stange_with_variable_z0(dir.path());
     let out = dir.path().join("out");
     let o = coplanc(&["build", task.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
@@ -751,14 +757,7 @@ fn compliance_monitors_conditions_and_result_record() {
 #[test]
 fn real_variables_take_the_projects_values_and_set_overrides_them() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(root().join("tasks/stange.coplan"))
-        .unwrap()
-        .replace(
-            "(67, -356, 1062, 86, -157, 1)",
-            "(67, -356, z0, 86, -157, 1)",
-        );
-    let task = dir.path().join("stange_var.coplan");
-    std::fs::write(&task, text).unwrap();
+    let task = stange_with_variable_z0(dir.path());
     let project = dir.path().join("coplan.toml");
     let out = dir.path().join("out");
     let build = |extra: &[&str]| {

@@ -4,24 +4,7 @@
 use coplan_world::CellSearchPath;
 
 use super::*;
-
-fn task(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../tasks/{name}.coplan",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
-
-fn doc(text: &str) -> Document {
-    Document::new(text, None, &CellSearchPath::new())
-}
-
-/// The `nth` occurrence of `needle` from `TASK:` on.
-fn at(text: &str, needle: &str, nth: usize) -> usize {
-    let body = text.find("TASK:").unwrap();
-    body + text[body..].match_indices(needle).nth(nth).unwrap().0
-}
+use crate::tests::{at, doc, task};
 
 fn cell_target(t: Option<Target>) -> (CellFile, Span) {
     match t {

@@ -5,7 +5,7 @@ use coplan_world::CellSearchPath;
 
 use super::*;
 
-fn task(name: &str) -> String {
+pub(crate) fn task(name: &str) -> String {
     std::fs::read_to_string(format!(
         "{}/../../tasks/{name}.coplan",
         env!("CARGO_MANIFEST_DIR")
@@ -13,12 +13,12 @@ fn task(name: &str) -> String {
     .unwrap()
 }
 
-fn doc(text: &str) -> Document {
+pub(crate) fn doc(text: &str) -> Document {
     Document::new(text, None, &CellSearchPath::new())
 }
 
 /// The `nth` occurrence of `needle` after the comments (from `TASK:` on).
-fn at(text: &str, needle: &str, nth: usize) -> usize {
+pub(crate) fn at(text: &str, needle: &str, nth: usize) -> usize {
     let body = text.find("TASK:").unwrap();
     body + text[body..].match_indices(needle).nth(nth).unwrap().0
 }
