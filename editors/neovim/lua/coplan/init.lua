@@ -250,19 +250,29 @@ local function show_dot(dot, task)
   return b
 end
 
+--- The buffer, client and URI of a page request (`coplan/graph`,
+--- `coplan/view`): `opts.bufnr`, the buffer of `opts.uri`, or the current
+--- one; nothing, after a message, when no server is attached to it.
+local function page_target(opts)
+  local buf = opts.bufnr or buf_of_uri(opts.uri) or vim.api.nvim_get_current_buf()
+  local client = M.client(buf)
+  if not client then
+    notify('no coplan language server attached to this buffer', vim.log.levels.ERROR)
+    return nil
+  end
+  return buf, client, opts.uri or current_uri(buf)
+end
+
 --- Requests `coplan/graph` for `opts.bufnr` (or `opts.uri`) and shows it:
 --- `format = 'svg'` (default) writes the SVG to a temporary file and opens it
 --- with vim.ui.open, `'dot'` opens the DOT text in a scratch buffer.
 --- `opts.callback(result, path_or_buf)` runs afterwards.
 function M.graph(opts)
   opts = opts or {}
-  local buf = opts.bufnr or buf_of_uri(opts.uri) or vim.api.nvim_get_current_buf()
-  local client = M.client(buf)
-  if not client then
-    notify('no coplan language server attached to this buffer', vim.log.levels.ERROR)
+  local buf, client, uri = page_target(opts)
+  if not buf then
     return
   end
-  local uri = opts.uri or current_uri(buf)
   request(client, 'coplan/graph', { textDocument = { uri = uri } }, function(err, result)
     if err or type(result) ~= 'table' then
       notify('no graph: ' .. (err and err.message or 'the document is not open'), vim.log.levels.ERROR)
@@ -288,13 +298,10 @@ end
 --- `opts.callback(result, path)` runs afterwards.
 function M.view(opts)
   opts = opts or {}
-  local buf = opts.bufnr or buf_of_uri(opts.uri) or vim.api.nvim_get_current_buf()
-  local client = M.client(buf)
-  if not client then
-    notify('no coplan language server attached to this buffer', vim.log.levels.ERROR)
+  local buf, client, uri = page_target(opts)
+  if not buf then
     return
   end
-  local uri = opts.uri or current_uri(buf)
   request(client, 'coplan/view', { textDocument = { uri = uri } }, function(err, result)
     if err or type(result) ~= 'table' or type(result.html) ~= 'string' then
       notify('no 3D view: ' .. (err and err.message or 'the document is not open'), vim.log.levels.ERROR)
