@@ -27,7 +27,9 @@
 //! returned path independently of the planner.
 
 pub mod codes;
+mod curves;
 mod failure;
+mod problem;
 mod ranges;
 mod verdict;
 pub mod walk;
@@ -35,21 +37,16 @@ pub mod walk;
 pub use verdict::planning_verdict;
 
 use std::path::Path as FsPath;
-use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_plan::{
-    Config, Coordinate, Dof, GoalSpace, KinematicStateIndex, PlanResult, PlannerOptions, Problem,
-    ProblemError, StateSpace,
+    Config, Coordinate, KinematicStateIndex, PlanResult, PlannerOptions, Problem, ProblemError,
 };
-use coplan_sema::ir::{
-    At, BinOp, Expr, ExprKind, FrameRole, InterpolationKind, Plannability, PlanningSpec, Relation,
-    RelationId, TaskIr,
-};
+use coplan_sema::ir::{FrameRole, Plannability, TaskIr};
 use coplan_world::{
-    Cell, CellError, CellSearchPath, Interpolation, KinematicState, PlanningState, Pose, PoseCurve,
-    Reason, TurnWindows, TwoArmScene, TwoArmWorld,
+    Cell, CellError, CellSearchPath, KinematicState, PlanningState, Pose, PoseCurve, Reason,
+    TurnWindows, TwoArmScene, TwoArmWorld,
 };
 
 /// Where the planning problem came from in the source, for diagnostics.
@@ -164,7 +161,7 @@ impl PlanningTask {
             for &(r, against) in chain.relations.iter().rev() {
                 let relation = &ir.relations[r];
                 effector_relations[arm].push((relation.edge_span, relation.name.clone()));
-                match relation_curve(relation, r) {
+                match curves::relation_curve(relation, r) {
                     Ok(c) => curves.push(if against { c.inverse() } else { c }),
                     Err(d) => errors.push(d),
                 }
@@ -175,7 +172,7 @@ impl PlanningTask {
             spec.effector_chains[0].manipulator.clone(),
             spec.effector_chains[1].manipulator.clone(),
         ];
-        let problem = match object_problem(ir, spec, rel, spec.object_relation, &cell) {
+        let problem = match problem::object_problem(ir, spec, rel, spec.object_relation, &cell) {
             Ok(p) => Some(p),
             Err(mut d) => {
                 errors.append(&mut d);
@@ -333,265 +330,6 @@ impl PlanningTask {
             }
         };
         format!("{} × {}", arm(0), arm(1))
-    }
-}
-
-/// `value` of pose DOF `i`; a rotation more than half a turn from the
-/// start's becomes the same orientation nearest to it, since the planner
-/// compares angles as coordinates.
-fn orientation_near(i: usize, start: &[f64; 6], value: f64) -> f64 {
-    let d = value - start[i];
-    if !Dof::ALL[i].is_rotational() || (-std::f64::consts::PI < d && d <= std::f64::consts::PI) {
-        value
-    } else {
-        start[i] + coplan_values::wrap_angle(d)
-    }
-}
-
-/// The object part of the problem: space, start, goal space, states.
-fn object_problem(
-    ir: &TaskIr,
-    spec: &PlanningSpec,
-    rel: &Relation,
-    rel_id: RelationId,
-    cell: &Cell,
-) -> Result<Problem, Vec<Diagnostic>> {
-    let mut errors = Vec::new();
-    let c = &rel.constraints;
-    let inverted = spec.object_relation_inverted;
-    let dofs = |p: Option<&coplan_sema::ir::PoseConstraint>,
-                iso: Option<nalgebra::Isometry3<f64>>|
-     -> Option<[f64; 6]> {
-        if !inverted {
-            if let Some(d) = p.and_then(|p| p.dofs_si) {
-                return Some(d);
-            }
-        }
-        iso.map(|i| Config::from_isometry(&i, 0.0).pose)
-    };
-    let Some(start) = dofs(c.start.as_ref(), Some(spec.world_from_object_start)) else {
-        return Err(vec![unsupported(rel.span, "START is not a constant pose")]);
-    };
-    let goal = dofs(c.goal.as_ref(), spec.world_from_object_goal)
-        .map(|g| std::array::from_fn(|i| orientation_near(i, &start, g[i])));
-    if c.goal.is_some() && goal.is_none() {
-        errors.push(unsupported(
-            c.goal.as_ref().map_or(rel.span, |g| g.span),
-            "GOAL is not a constant pose",
-        ));
-    }
-    let mut space = StateSpace::new(bounds(cell, &start, goal.as_ref()));
-    let mut goal_space = match goal {
-        Some(g) => GoalSpace::configuration(&Config::new(g, 1.0)),
-        None => GoalSpace::at_time(1.0),
-    };
-    if inverted && (!spec.value_constraints.is_empty() || !spec.range_constraints.is_empty()) {
-        errors.push(inverted_constraint(ir, spec, rel));
-    } else {
-        for v in &spec.value_constraints {
-            let dof = Dof::ALL[v.dof.index()];
-            let value = orientation_near(dof.index(), &start, v.value_si);
-            match v.at {
-                At::Always => space = space.fix(dof, value),
-                At::End => goal_space = goal_space.with(Coordinate::Pose(dof), value),
-                At::Start => {}
-            }
-        }
-        for r in &spec.range_constraints {
-            match ranges::range_constraint(ir, r, rel_id) {
-                Ok(rc) => space = space.with_range(rc),
-                Err(why) => errors.push(unsupported(r.span, why)),
-            }
-        }
-    }
-    if !errors.is_empty() {
-        return Err(errors);
-    }
-    let mut start_q = Config::new(start, 0.0);
-    space.apply_fixed(&mut start_q);
-    let states = Vec::new();
-    Ok(Problem {
-        space,
-        start: start_q,
-        goal: goal_space,
-        states,
-    })
-}
-
-/// `CP5005` at the first value or range constraint of an object relation
-/// written `Welt -> Obj`: its DOF are the world's in object coordinates.
-fn inverted_constraint(ir: &TaskIr, spec: &PlanningSpec, rel: &Relation) -> Diagnostic {
-    let first = spec
-        .value_constraints
-        .iter()
-        .map(|v| (v.span, format!("the value of `{}`", v.dof)))
-        .chain(spec.range_constraints.iter().map(|r| {
-            let what = match &r.quantity.kind {
-                ExprKind::Dof { dof, .. } => format!("the range on `{dof}`"),
-                _ => "a range".to_string(),
-            };
-            (r.span, what)
-        }))
-        .min_by_key(|(span, _)| span.start);
-    let (span, what) = first.unwrap_or((rel.edge_span, "a constraint".into()));
-    unsupported(
-        span,
-        format!(
-            "{what} in `{}` bounds the world's pose in the object's coordinates, since the relation is written `{} -> {}`: the planner takes value and range constraints on the object's pose",
-            rel.name, ir.frames[rel.source].name, ir.frames[rel.target].name
-        ),
-    )
-    .with_label(rel.edge_span, "written against the object here")
-    .with_help(format!(
-        "write the relation as `{} -> {}`",
-        ir.frames[rel.target].name, ir.frames[rel.source].name
-    ))
-}
-
-/// Sampling box of the object position: the cell's workspace cube (both arms
-/// reach it), START and GOAL, with a margin of 0.2 m; rotations in (−π, π].
-fn bounds(cell: &Cell, start: &[f64; 6], goal: Option<&[f64; 6]>) -> [(f64, f64); 6] {
-    let mut lo = [start[0], start[1], start[2]];
-    let mut hi = lo;
-    let mut grow = |p: [f64; 3]| {
-        for i in 0..3 {
-            lo[i] = lo[i].min(p[i]);
-            hi[i] = hi[i].max(p[i]);
-        }
-    };
-    if let Some(w) = &cell.workspace {
-        grow([w.min_m.x, w.min_m.y, w.min_m.z]);
-        grow([w.max_m.x, w.max_m.y, w.max_m.z]);
-    }
-    if let Some(g) = goal {
-        grow([g[0], g[1], g[2]]);
-    }
-    let m = 0.2;
-    let pi = std::f64::consts::PI;
-    [
-        (lo[0] - m, hi[0] + m),
-        (lo[1] - m, hi[1] + m),
-        (lo[2] - m, hi[2] + m),
-        (-pi, pi),
-        (-pi, pi),
-        (-pi, pi),
-    ]
-}
-
-/// `target_from_source(t)` of a fully determined relation.
-#[allow(clippy::result_large_err)]
-fn relation_curve(r: &Relation, _id: RelationId) -> Result<PoseCurve, Diagnostic> {
-    let c = &r.constraints;
-    if let Some(f) = &c.fixed {
-        return f
-            .target_from_source
-            .map(PoseCurve::Fixed)
-            .ok_or_else(|| unsupported(f.span, "the FIXED pose is not constant"));
-    }
-    if let Some(i) = &c.interpolation {
-        let mut supports = Vec::with_capacity(i.poses.len());
-        for p in &i.poses {
-            supports.push(
-                p.dofs_si
-                    .ok_or_else(|| unsupported(p.span, "a support pose is not constant"))?,
-            );
-        }
-        let kind = match i.kind {
-            InterpolationKind::Linear => Interpolation::Linear,
-            InterpolationKind::Quadratic => Interpolation::Quadratic,
-            InterpolationKind::Cubic => Interpolation::Cubic,
-            _ => Interpolation::Spline,
-        };
-        return Ok(PoseCurve::interpolated(kind, &supports));
-    }
-    // Six DOF, each a value or a function of t.
-    let mut exprs: [Option<Expr>; 6] = Default::default();
-    let mut values: [Option<f64>; 6] = [None; 6];
-    for v in &c.values {
-        if v.at == At::Always {
-            values[v.dof.index()] = Some(v.value_si);
-        }
-    }
-    for f in &c.functions {
-        if f.at == At::Always {
-            if let Err(span) = evaluable(&f.value) {
-                return Err(unsupported(
-                    span,
-                    format!(
-                        "`{}` of `{}` must be a function of `t` and constants for planning",
-                        f.dof.as_str(),
-                        r.name
-                    ),
-                ));
-            }
-            exprs[f.dof.index()] = Some(f.value.clone());
-        }
-    }
-    for i in 0..6 {
-        if values[i].is_none() && exprs[i].is_none() {
-            return Err(unsupported(
-                r.span,
-                format!(
-                    "`{}` of `{}` is not determined",
-                    coplan_sema::ir::Dof::ALL[i].as_str(),
-                    r.name
-                ),
-            ));
-        }
-    }
-    if exprs.iter().all(Option::is_none) {
-        let d: [f64; 6] = std::array::from_fn(|i| values[i].unwrap_or(0.0));
-        return Ok(PoseCurve::Fixed(coplan_world::pose_from_dofs(&d)));
-    }
-    let exprs = Arc::new(exprs);
-    Ok(PoseCurve::Dofs(Arc::new(move |t| {
-        std::array::from_fn(|i| match (&exprs[i], values[i]) {
-            (Some(e), _) => eval(e, t),
-            (None, Some(v)) => v,
-            (None, None) => 0.0,
-        })
-    })))
-}
-
-/// Whether `e` uses only constants, `t`, arithmetic and the built-in functions.
-fn evaluable(e: &Expr) -> Result<(), Span> {
-    match &e.kind {
-        ExprKind::Number { .. } | ExprKind::Time => Ok(()),
-        ExprKind::Neg(x) | ExprKind::Function { arg: x, .. } => evaluable(x),
-        ExprKind::Binary { first, rest } => {
-            evaluable(first)?;
-            for step in rest {
-                match step.op {
-                    BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div => evaluable(&step.right)?,
-                    _ => return Err(step.span),
-                }
-            }
-            Ok(())
-        }
-        _ => Err(e.span),
-    }
-}
-
-fn eval(e: &Expr, t: f64) -> f64 {
-    match &e.kind {
-        ExprKind::Number { value_si, .. } => *value_si,
-        ExprKind::Time => t,
-        ExprKind::Neg(x) => -eval(x, t),
-        ExprKind::Binary { first, rest } => rest.iter().fold(eval(first, t), |a, step| {
-            let b = eval(&step.right, t);
-            match step.op {
-                BinOp::Add => a + b,
-                BinOp::Sub => a - b,
-                BinOp::Mul => a * b,
-                BinOp::Div => a / b,
-                _ => f64::NAN,
-            }
-        }),
-        ExprKind::Function { function, arg } => {
-            let x = eval(arg, t);
-            function.apply(x)
-        }
-        _ => f64::NAN,
     }
 }
 
