@@ -398,6 +398,70 @@ pub fn plan_source(
     plan_analysis_at(&analysis, task_path, search, options, cancel)
 }
 
+/// [`plan_source`] with the values of the project's `[variables]` for the
+/// task's real variables (as `coplanc plan` and `build` take them); the
+/// outcome's places refer to `text` itself, with its variables.
+pub fn plan_source_in_project(
+    text: &str,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+    options: &PlanOptions,
+    cancel: &AtomicBool,
+) -> PlanOutcome {
+    if cancel.load(Ordering::Relaxed) {
+        return PlanOutcome::Cancelled;
+    }
+    let (_, analysis, edits) = crate::build::with_project_values_mapped(text, task_path, search);
+    if edits != crate::build::ValueEdits::default()
+        && analysis.has_errors()
+        && !crate::check_source_at(text, task_path, search).has_errors()
+    {
+        // Errors only the values cause (a START out of reach): the document
+        // itself checks clean, so they are the plan's to report.
+        let diagnostics = analysis
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == coplan_diagnostics::Severity::Error)
+            .map(|d| {
+                edits.diagnostic(d.clone().with_note(
+                    "with the values of the project's `[variables]` for the task's real variables",
+                ))
+            })
+            .collect();
+        return PlanOutcome::Failed { diagnostics };
+    }
+    let outcome = plan_analysis_at(&analysis, task_path, search, options, cancel);
+    outcome.onto_original(&edits)
+}
+
+impl PlanOutcome {
+    /// The outcome with every place moved from the substituted text back
+    /// onto the text the values were written into.
+    fn onto_original(self, edits: &crate::build::ValueEdits) -> PlanOutcome {
+        match self {
+            PlanOutcome::Planned(mut r) => {
+                r.anchor = edits.original(r.anchor);
+                PlanOutcome::Planned(r)
+            }
+            PlanOutcome::Failed { diagnostics } => PlanOutcome::Failed {
+                diagnostics: diagnostics
+                    .into_iter()
+                    .map(|d| edits.diagnostic(d))
+                    .collect(),
+            },
+            PlanOutcome::NotPlanned { reason, anchor } => PlanOutcome::NotPlanned {
+                reason,
+                anchor: edits.original(anchor),
+            },
+            PlanOutcome::Unavailable { reason, anchor } => PlanOutcome::Unavailable {
+                reason,
+                anchor: edits.original(anchor),
+            },
+            PlanOutcome::Cancelled => PlanOutcome::Cancelled,
+        }
+    }
+}
+
 /// Plans a checked task, finding its cell in the shipped cells (see
 /// [`plan_analysis_at`]).
 pub fn plan_analysis(

@@ -136,7 +136,7 @@ impl Backend {
             };
             let flag = cancel.clone();
             let run = tokio::task::spawn_blocking(move || {
-                plan::plan_source(
+                plan::plan_source_in_project(
                     &text,
                     path.as_deref(),
                     &search_path(path.as_deref()),

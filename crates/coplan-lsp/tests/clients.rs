@@ -399,3 +399,72 @@ fn broken_frames_are_answered_and_the_server_reads_on() {
         assert_eq!(c.shutdown().code(), Some(0), "frame {i}: exit still works");
     }
 }
+
+/// STANGE with its START height as the real variable `z0`, and a project
+/// file that gives it `z0`, in a directory of its own.
+fn stange_with_project_value(z0: &str) -> (tempfile::TempDir, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let text = task("stange").replace(
+        "(67, -356, 1062, 86, -157, 1)",
+        "(67, -356, z0, 86, -157, 1)",
+    );
+    let path = dir.path().join("stange_var.coplan");
+    std::fs::write(&path, &text).unwrap();
+    std::fs::write(
+        dir.path().join("coplan.toml"),
+        format!("[variables]\nz0 = \"{z0}\"\n"),
+    )
+    .unwrap();
+    let uri = format!("file://{}", path.canonicalize().unwrap().display());
+    (dir, uri, text)
+}
+
+#[test]
+fn planning_takes_the_projects_values_and_reports_at_the_documents_places() {
+    let mut c = Client::server();
+    c.initialize(caps(), json!({"debounceMs": 10, "planTimeBudgetMs": 20000}));
+    let (_dir, uri, text) = stange_with_project_value("1062 mm");
+    c.open(&uri, 1, &text);
+    c.diagnostics(&uri, 1);
+    let planned = c.call(
+        "workspace/executeCommand",
+        json!({"command": "coplan.planNow", "arguments": [uri]}),
+    );
+    assert_eq!(planned["ok"], true, "z0 from coplan.toml: {planned}");
+
+    // Out of reach: the planner's diagnostic is placed on the START the
+    // document writes with `z0`, not at the offsets of the substituted text.
+    let (_far, far_uri, far_text) = stange_with_project_value("3000 mm");
+    c.open(&far_uri, 1, &far_text);
+    c.diagnostics(&far_uri, 1);
+    let failed = c.call(
+        "workspace/executeCommand",
+        json!({"command": "coplan.planNow", "arguments": [far_uri]}),
+    );
+    assert_eq!(failed["ok"], false, "{failed}");
+    let published = c.wait_for("the plan's diagnostics", |m| {
+        m["method"] == "textDocument/publishDiagnostics"
+            && m["params"]["uri"] == far_uri.as_str()
+            && m["params"]["diagnostics"].as_array().is_some_and(|d| {
+                d.iter()
+                    .any(|d| d["code"].as_str().is_some_and(|c| c.starts_with("CP500")))
+            })
+    });
+    let start = pos(&far_text, "(67, -356, z0", 0);
+    let at_start = published["params"]["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["code"].as_str().is_some_and(|c| c.starts_with("CP500")))
+        .any(|d| {
+            let written = "(67, -356, z0, 86, -157, 1)".len() as u64;
+            d["range"]["start"] == start
+                && d["range"]["end"]["line"] == start["line"]
+                && d["range"]["end"]["character"].as_u64()
+                    == start["character"].as_u64().map(|c| c + written)
+        });
+    assert!(
+        at_start,
+        "a plan diagnostic on the START written {start}: {published}"
+    );
+}

@@ -78,7 +78,7 @@ pub use codes::{
 pub use emit::emit;
 pub use program::cg_pose;
 pub use progress::{Phase, RunControl};
-pub use set::{apply_set, apply_values};
+pub use set::{ValueEdits, apply_set, apply_values};
 pub use smoothing::{DENSIFY, SMOOTHING_ITERATIONS};
 pub use timing::{
     CERTIFICATION_TARGET, GRID_PER_INTERVAL, GRID_PER_INTERVAL_MAX, MAX_GRID_SEGMENTS, MAX_SAMPLES,
@@ -260,19 +260,31 @@ pub fn with_project_values(
     task_path: Option<&Path>,
     search: &CellSearchPath,
 ) -> (String, crate::Analysis) {
+    let (text, analysis, _) = with_project_values_mapped(text, task_path, search);
+    (text, analysis)
+}
+
+/// [`with_project_values`], with the edits that bring the substituted
+/// text's spans back to `text` (for an editor, whose document keeps the
+/// variables).
+pub fn with_project_values_mapped(
+    text: &str,
+    task_path: Option<&Path>,
+    search: &CellSearchPath,
+) -> (String, crate::Analysis, ValueEdits) {
     let analysis = crate::check_source_at(text, task_path, search);
     let Some(project) = values::project_of(task_path, search) else {
-        return (text.to_string(), analysis);
+        return (text.to_string(), analysis, ValueEdits::default());
     };
     let stem = task_path
         .and_then(|p| p.file_stem())
         .and_then(|s| s.to_str());
-    match apply_values(text, &analysis, &[], Some((&project, stem))) {
-        Ok((Some(t), _)) => {
+    match set::substitute(text, &analysis, &[], Some((&project, stem))) {
+        Ok((Some((t, edits)), _)) => {
             let a = crate::check_source_at(&t, task_path, search);
-            (t, a)
+            (t, a, edits)
         }
-        _ => (text.to_string(), analysis),
+        _ => (text.to_string(), analysis, ValueEdits::default()),
     }
 }
 
