@@ -494,6 +494,38 @@ fn assert_no_spinner(out: &Output) {
     );
 }
 
+/// `--threads 2` plans the same path for a seed every time, and says so;
+/// `--threads 1` is the sequential planner, whose checks are all its own.
+#[test]
+fn plan_on_two_threads_is_reproducible_and_reports_its_threads() {
+    let (code, a) = plan_json(
+        "tasks/transport.coplan",
+        "2",
+        "1000000",
+        &["--threads", "2"],
+    );
+    assert_eq!(code, Some(0), "{a}");
+    let (_, b) = plan_json(
+        "tasks/transport.coplan",
+        "2",
+        "1000000",
+        &["--threads", "2"],
+    );
+    assert_eq!(a["threads"], 2);
+    for key in ["validity_checks", "path_length_m", "kinematic_states"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    assert!(a["validity_checks_all_threads"].as_u64() >= a["validity_checks"].as_u64());
+    let (_, one) = plan_json(
+        "tasks/transport.coplan",
+        "2",
+        "1000000",
+        &["--threads", "1"],
+    );
+    assert_eq!(one["threads"], 1);
+    assert_eq!(one["validity_checks_all_threads"], one["validity_checks"]);
+}
+
 /// `plan --json` reports the share of post-processing: its checks within
 /// the totals, its time within the planning time; without it both are 0
 /// and the path is the one found.

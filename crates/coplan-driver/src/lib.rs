@@ -10,6 +10,7 @@ pub mod build;
 mod check;
 pub mod cspace;
 mod io;
+pub mod parallel;
 pub mod plan;
 pub mod verify;
 

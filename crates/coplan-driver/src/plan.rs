@@ -28,6 +28,7 @@ use coplan_world::{CellSearchPath, Reason};
 use crate::Analysis;
 use crate::bridge::PlanningTask;
 use crate::build::{Phase, RunControl};
+use crate::parallel;
 
 /// The outcome of a planning run, reported at the object relation.
 pub const PLAN_OUTCOME: CodeInfo = CodeInfo {
@@ -54,6 +55,9 @@ pub struct PlanOptions {
     pub seed: u64,
     /// Ablations and a check budget; the defaults plan as the planner does.
     pub switches: PlannerSwitches,
+    /// Threads of the search ([`crate::parallel`]); 1 is the sequential
+    /// planner.
+    pub threads: usize,
 }
 
 impl Default for PlanOptions {
@@ -62,6 +66,7 @@ impl Default for PlanOptions {
             time_budget: Duration::from_secs(10),
             seed: 0,
             switches: PlannerSwitches::default(),
+            threads: 1,
         }
     }
 }
@@ -182,6 +187,10 @@ pub struct PlanRun {
     pub result: PlanResult<Reason>,
     /// The planning-phase diagnostics (`CP5xxx`) of a failure.
     pub diagnostics: Vec<Diagnostic>,
+    /// The threads the search ran on (parts of the planner states).
+    pub threads: usize,
+    /// The validity checks of the search on all threads together.
+    pub all_checks: u64,
 }
 
 /// Plans a prepared task with `options` (budget, seed, switches) and
@@ -202,7 +211,8 @@ pub fn plan_task_with(
     control: RunControl<'_>,
 ) -> Result<PlanRun, ProblemError> {
     let planner = options.switches.options(task, options.time_budget);
-    let result = plan_in_phases(task, &planner, options.seed, control)?;
+    let search = plan_on_threads(task, &planner, options.seed, options.threads, control)?;
+    let (result, threads, all_checks) = (search.result, search.parts, search.all_checks);
     let budget_ms = options.time_budget.as_millis() as f64;
     let diagnostics = task.failure_diagnostics(
         &result.status,
@@ -213,6 +223,8 @@ pub fn plan_task_with(
     Ok(PlanRun {
         result,
         diagnostics,
+        threads,
+        all_checks,
     })
 }
 
@@ -226,23 +238,43 @@ pub fn plan_in_phases(
     seed: u64,
     control: RunControl<'_>,
 ) -> Result<PlanResult<Reason>, ProblemError> {
-    let Ok(mut world) = task.world() else {
-        return Err(ProblemError::NoKinematicStates);
-    };
+    plan_on_threads(task, planner, seed, 1, control).map(|s| s.result)
+}
+
+/// [`plan_in_phases`] with the search on `threads` threads
+/// ([`crate::parallel`]): the same result for the same seed and thread
+/// count, and with one thread the sequential planner's.
+pub fn plan_on_threads<'a>(
+    task: &'a PlanningTask,
+    planner: &PlannerOptions,
+    seed: u64,
+    threads: usize,
+    control: RunControl<'_>,
+) -> Result<parallel::Search<'a>, ProblemError> {
     (control.progress)(Phase::Planning);
-    let mut result = coplan_plan::plan(&task.problem, &mut world, planner, seed, control.cancel)?;
-    if result.path.is_some() {
+    let mut search = parallel::search(task, planner, seed, threads, control.cancel)?;
+    if search.result.path.is_some() {
         (control.progress)(Phase::Simplifying);
     }
+    let mut fresh;
+    let world = match search.world.as_mut() {
+        Some(w) => w,
+        None => {
+            fresh = task.world().map_err(|_| ProblemError::NoKinematicStates)?;
+            &mut fresh
+        }
+    };
+    let searched = search.result.stats.validity_checks;
     coplan_plan::simplify(
-        &task.problem,
-        &mut world,
+        &search.problem,
+        world,
         planner,
         seed,
         control.cancel,
-        &mut result,
+        &mut search.result,
     );
-    Ok(result)
+    search.all_checks += search.result.stats.validity_checks - searched;
+    Ok(search)
 }
 
 /// Mean, median, minimum and maximum of a series of figures (NaN, +∞ and −∞

@@ -39,6 +39,7 @@ fn a_goal_two_full_turns_away_plans_as_the_unturned_goal() {
             max_checks: Some(20_000),
             ..PlannerSwitches::default()
         },
+        ..PlanOptions::default()
     };
     let run = plan_task(&task, &options, &AtomicBool::new(false)).unwrap();
     assert!(

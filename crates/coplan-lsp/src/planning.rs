@@ -132,6 +132,8 @@ impl Backend {
             let options = PlanOptions {
                 time_budget: config.plan_time_budget,
                 seed: config.plan_seed,
+                // As `coplanc plan` plans: the search on every core.
+                threads: coplan_driver::parallel::all_cores(),
                 ..PlanOptions::default()
             };
             let flag = cancel.clone();

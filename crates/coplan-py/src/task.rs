@@ -336,6 +336,7 @@ impl Task {
                 max_checks: Some(max_checks),
                 ..PlannerSwitches::default()
             },
+            ..PlanOptions::default()
         };
         let task = self.task();
         let run = plan_task(task, &options, &AtomicBool::new(false))

@@ -109,6 +109,9 @@ pub struct BuildOptions {
     pub degrees: bool,
     /// An SVG plot per robot.
     pub plot: bool,
+    /// Threads of the planner's search ([`crate::parallel`]); the program
+    /// depends on the count, so the default is one.
+    pub threads: usize,
 }
 
 impl Default for BuildOptions {
@@ -122,6 +125,7 @@ impl Default for BuildOptions {
             formats: cg::Format::ALL.to_vec(),
             degrees: false,
             plot: false,
+            threads: 1,
         }
     }
 }

@@ -39,8 +39,10 @@ pub(crate) fn plan(
         max_checks: Some(options.max_checks),
         ..Termination::time(options.time_budget)
     };
-    let result = crate::plan::plan_in_phases(task, &planner, options.seed, control)
-        .map_err(|e| setup_error(format!("the planner refuses the problem: {e}")))?;
+    let result =
+        crate::plan::plan_on_threads(task, &planner, options.seed, options.threads, control)
+            .map_err(|e| setup_error(format!("the planner refuses the problem: {e}")))?
+            .result;
     let path = match (&result.status, result.path) {
         (PlanStatus::Solved, Some(p)) => p,
         (status, _) => {

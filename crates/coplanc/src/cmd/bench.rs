@@ -108,8 +108,20 @@ pub struct Args {
     /// One JSON object per task (one per line) instead of the table.
     #[arg(long)]
     json: bool,
+    /// Threads of each run's search (default: every core); 1 is the
+    /// sequential planner, and a run is reproducible for its seed and count.
+    #[arg(long)]
+    threads: Option<usize>,
     #[command(flatten)]
     ablation: Ablation,
+}
+
+impl Args {
+    fn threads(&self) -> usize {
+        self.threads
+            .unwrap_or_else(coplan_driver::parallel::all_cores)
+            .max(1)
+    }
 }
 
 #[derive(Debug, Default)]
@@ -123,6 +135,8 @@ struct TaskFigures {
     search_ms: Vec<f64>,
     subgoals: Vec<u64>,
     checks: Vec<u64>,
+    /// The checks of all threads of a solved run together.
+    all_checks: Vec<u64>,
     efficiency: Vec<f64>,
     path_length_m: Vec<f64>,
     worst_seed: Option<u64>,
@@ -206,10 +220,13 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                 time_budget: budget,
                 seed,
                 switches: args.ablation.switches(),
+                threads: args.threads(),
             };
             let PlanRun {
                 result: r,
                 diagnostics,
+                all_checks,
+                ..
             } = plan_task(task, &options, &cancel)?;
             let ms = r.stats.planning_time_s * 1000.0;
             fig.search_ms
@@ -224,6 +241,7 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                     fig.times_ms.push(ms);
                     fig.subgoals.push(r.stats.intermediate_goal_spaces);
                     fig.checks.push(r.stats.validity_checks);
+                    fig.all_checks.push(all_checks);
                     fig.path_length_m.push(r.stats.path_length_m);
                     let ideal = task.traversal_checks(path) as f64;
                     fig.efficiency
@@ -269,8 +287,11 @@ fn seed_for(task: &str) -> Option<&'static SeedFigures> {
 fn json(f: &TaskFigures, args: &Args) -> serde_json::Value {
     let sub: Vec<f64> = f.subgoals.iter().map(|&v| v as f64).collect();
     let checks: Vec<f64> = f.checks.iter().map(|&v| v as f64).collect();
+    let all_checks: Vec<f64> = f.all_checks.iter().map(|&v| v as f64).collect();
     let seed = seed_for(&f.task);
     serde_json::json!({
+        "threads": args.threads(),
+        "median_checks_all_threads": median(&all_checks),
         "task": f.task,
         "file": f.file,
         "options": args.ablation.switches().label(),
@@ -304,11 +325,12 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{} runs per task, seeds {}..{}, budget {} ms, {}",
+        "{} runs per task, seeds {}..{}, budget {} ms, {} thread(s), {}",
         args.runs,
         args.first_seed,
         args.first_seed + args.runs.saturating_sub(1),
         args.budget_ms,
+        args.threads(),
         args.ablation.switches().label()
     );
     let _ = writeln!(

@@ -54,6 +54,10 @@ pub struct Args {
     /// No progress spinner on stderr (it is drawn only on a terminal anyway).
     #[arg(long, short = 'q')]
     quiet: bool,
+    /// Threads of the planner's search. The program depends on the count
+    /// (for a given seed), so the default is 1: the same bytes on every machine.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
 }
 
 fn parse_set(s: &str) -> Result<(String, f64), String> {
@@ -95,6 +99,7 @@ fn options_of(args: &Args) -> anyhow::Result<BuildOptions> {
         formats,
         degrees: args.degrees,
         plot: args.plot,
+        threads: args.threads.max(1),
         ..BuildOptions::default()
     })
 }

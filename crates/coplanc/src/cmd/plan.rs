@@ -31,6 +31,10 @@ pub struct Args {
     /// No progress spinner on stderr (it is drawn only on a terminal anyway).
     #[arg(long, short = 'q')]
     quiet: bool,
+    /// Threads of the search (default: every core); 1 is the sequential
+    /// planner, and a run is reproducible for its seed and thread count.
+    #[arg(long)]
+    threads: Option<usize>,
     #[command(flatten)]
     ablation: Ablation,
 }
@@ -141,6 +145,10 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         time_budget: Duration::from_millis(args.budget_ms),
         seed: args.seed,
         switches: args.ablation.switches(),
+        threads: args
+            .threads
+            .unwrap_or_else(coplan_driver::parallel::all_cores)
+            .max(1),
     };
     let cancel = AtomicBool::new(false);
     let spinner = Spinner::new(args.quiet);
@@ -154,6 +162,8 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
     let PlanRun {
         result,
         diagnostics,
+        threads,
+        all_checks,
     } = match planned {
         Ok(r) => r,
         Err(e) => anyhow::bail!("the planner refuses the problem: {e}"),
@@ -163,6 +173,8 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         v["file"] = shown.clone().into();
         v["seed"] = args.seed.into();
         v["budget_ms"] = args.budget_ms.into();
+        v["threads"] = threads.into();
+        v["validity_checks_all_threads"] = all_checks.into();
         v["options"] = options.switches.label().into();
         v["diagnostics"] = diagnostics_json(source, &diagnostics);
         crate::outln!("{}", serde_json::to_string_pretty(&v)?);
@@ -175,6 +187,11 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
             );
         }
         crate::out!("{}", human_summary(&shown, &task, &result, args.seed));
+        if threads > 1 {
+            crate::outln!(
+                "  threads                   {threads} ({all_checks} checks on all of them)"
+            );
+        }
     }
     Ok(if matches!(result.status, PlanStatus::Solved) {
         Status::Clean
