@@ -376,6 +376,8 @@ fn bench_reports_the_figures_per_task() {
     assert_eq!(v["task"], "Platte");
     assert_eq!(v["runs"], 2);
     assert_eq!(v["successes"], 2);
+    assert!(v["threads"].as_u64() >= Some(1), "{v}");
+    assert!(v["median_checks_all_threads"].as_f64() >= v["median_checks"].as_f64());
     for key in [
         "median_ms",
         "median_search_ms",
@@ -407,7 +409,8 @@ fn bench_reports_the_figures_per_task() {
     ]);
     assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
     let text = stdout(&out);
-    assert!(text.contains("budget 1 ms, no post-processing"), "{text}");
+    assert!(text.contains("budget 1 ms, no post-processing, "), "{text}");
+    assert!(text.contains(" thread(s)"), "{text}");
     assert!(text.contains("| Stange | 0/1 |"), "{text}");
     assert!(text.contains("Stange: 1 failed run(s) (seeds 0)"), "{text}");
 }
@@ -477,6 +480,10 @@ fn plan_json(
         "--json",
     ];
     args.extend_from_slice(extra);
+    if !extra.contains(&"--threads") {
+        // The figures these tests compare are the sequential planner's.
+        args.extend_from_slice(&["--threads", "1"]);
+    }
     let out = coplanc(&args);
     assert_no_spinner(&out);
     let v: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();

@@ -325,13 +325,13 @@ fn table(all: &[TaskFigures], args: &Args) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{} runs per task, seeds {}..{}, budget {} ms, {} thread(s), {}",
+        "{} runs per task, seeds {}..{}, budget {} ms, {}, {} thread(s)",
         args.runs,
         args.first_seed,
         args.first_seed + args.runs.saturating_sub(1),
         args.budget_ms,
-        args.threads(),
-        args.ablation.switches().label()
+        args.ablation.switches().label(),
+        args.threads()
     );
     let _ = writeln!(
         out,
