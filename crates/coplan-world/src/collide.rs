@@ -65,6 +65,27 @@ pub(crate) fn to_parry(geometry: &Geometry) -> Result<(Convex, Pose), String> {
     })
 }
 
+/// The smallest box along the shape's own (parry) axes that contains it:
+/// centre and half extents.
+pub(crate) fn local_box(shape: &Convex) -> (Point3<f64>, Vector3<f64>) {
+    match shape {
+        Convex::Cuboid(s) => (Point3::origin(), s.half_extents),
+        Convex::Cylinder(s) => (
+            Point3::origin(),
+            Vector3::new(s.radius, s.half_height, s.radius),
+        ),
+        Convex::Ball(s) => (Point3::origin(), Vector3::repeat(s.radius)),
+        Convex::Hull(s) => {
+            let (mut lo, mut hi) = (Vector3::repeat(f64::MAX), Vector3::repeat(f64::MIN));
+            for p in s.points() {
+                lo = lo.inf(&p.coords);
+                hi = hi.sup(&p.coords);
+            }
+            (Point3::from((lo + hi) / 2.0), (hi - lo) / 2.0)
+        }
+    }
+}
+
 /// Converts a robot link's collision geometry. Meshes come back as `None`
 /// (the caller loads their vertices).
 pub(crate) fn robot_geometry(g: &coplan_robot::Geometry) -> Option<Geometry> {

@@ -11,9 +11,12 @@ use std::sync::Arc;
 
 use nalgebra::{Point3, Vector3};
 
-use crate::collide::{Convex, closer_than, distance, to_parry};
+use crate::collide::{Convex, closer_than, distance, local_box, to_parry};
 use crate::geometry::Solid;
 use crate::pose::Pose;
+
+mod broad;
+use broad::{BoundBox, PlacedBox};
 
 /// Index of a body in a [`CollisionScene`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -43,6 +46,8 @@ struct ShapeEntry {
     shape: Convex,
     center_in_body: Point3<f64>,
     radius_m: f64,
+    /// A box around the shape, in the body frame (broad phase).
+    bound: BoundBox,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -62,6 +67,9 @@ struct BodyPairEntry {
     reach2: f64,
     first: u32,
     end: u32,
+    /// Whether the boxes of the shapes can separate more than the bodies'
+    /// boxes (not when both bodies are one shape each: then they are the same).
+    shape_boxes: bool,
 }
 
 /// A sphere around all shapes of a body, in the body frame.
@@ -138,12 +146,18 @@ impl SceneBuilder {
                     message,
                 })?;
             let body_from_parry = s.body_from_shape * shape_from_parry;
+            let (center, half_m) = local_box(&shape);
+            let bound = BoundBox {
+                owner_from_box: body_from_parry * Pose::translation(center.x, center.y, center.z),
+                half_m,
+            };
             self.shapes.push(ShapeEntry {
                 body: id,
                 body_from_parry,
                 shape,
                 center_in_body: Point3::from(s.body_from_shape.translation.vector),
                 radius_m: s.geometry.bounding_radius_m(),
+                bound,
             });
         }
         let fixed = match mobility {
@@ -242,6 +256,7 @@ impl SceneBuilder {
                         reach2: reach * reach,
                         first,
                         end,
+                        shape_boxes: end - first > 1,
                     });
                 }
             }
@@ -258,6 +273,24 @@ impl SceneBuilder {
         let moving_bodies = (0..self.bodies.len() as u32)
             .filter(|&k| self.bodies[k as usize].fixed.is_none())
             .collect();
+        let body_boxes = (0..self.bodies.len() as u32)
+            .map(|k| {
+                let mine: Vec<BoundBox> = self
+                    .shapes
+                    .iter()
+                    .filter(|s| s.body == k)
+                    .map(|s| s.bound)
+                    .collect();
+                match mine.as_slice() {
+                    [] => BoundBox {
+                        owner_from_box: Pose::identity(),
+                        half_m: Vector3::zeros(),
+                    },
+                    [only] => *only,
+                    _ => BoundBox::around(&mine),
+                }
+            })
+            .collect();
         CollisionScene {
             d_schutz_m: self.d_schutz_m,
             bodies: self.bodies,
@@ -267,6 +300,8 @@ impl SceneBuilder {
             spheres,
             body_shapes,
             moving_bodies,
+            body_boxes,
+            broad_phase: true,
         }
     }
 }
@@ -286,6 +321,10 @@ pub struct CollisionScene {
     /// The bodies that move: only they are updated per query (the fixed ones
     /// are placed once, by [`CollisionScene::placement`]).
     moving_bodies: Vec<u32>,
+    /// Per body, a box around all its shapes, in the body frame.
+    body_boxes: Vec<BoundBox>,
+    /// Whether queries run the broad phase (the boxes) before the exact tests.
+    broad_phase: bool,
 }
 
 /// Poses of every body for one query, plus scratch space; reuse it across
@@ -314,6 +353,12 @@ pub struct Placement {
     /// a planner lie close together, so a pair that collided once is the
     /// likeliest to collide again. `u32::MAX`: none.
     last_hit: u32,
+    /// The broad phase's boxes of every shape and every body in the world,
+    /// placed on demand like the shapes (`boxed_for`: the query a moving
+    /// body's box was placed for).
+    shape_boxes: Vec<PlacedBox>,
+    body_boxes: Vec<PlacedBox>,
+    boxed_for: Vec<u64>,
 }
 
 impl Placement {
@@ -350,6 +395,13 @@ pub struct Clearance {
 }
 
 impl CollisionScene {
+    /// The same scene queried by the exact tests alone: the same answers,
+    /// slower; the reference of the broad phase's tests and benchmark.
+    pub fn without_broad_phase(mut self) -> Self {
+        self.broad_phase = false;
+        self
+    }
+
     /// The guard layer `d_schutz`, metres.
     pub fn d_schutz_m(&self) -> f64 {
         self.d_schutz_m
@@ -390,6 +442,9 @@ impl CollisionScene {
             query: 0,
             apart_along: vec![Vector3::zeros(); self.pairs.len()],
             last_hit: u32::MAX,
+            shape_boxes: vec![PlacedBox::default(); self.shapes.len()],
+            body_boxes: vec![PlacedBox::default(); self.bodies.len()],
+            boxed_for: vec![0; self.bodies.len()],
         };
         // The fixed shapes once and for all (and the moving ones at the
         // identity).
@@ -397,9 +452,11 @@ impl CollisionScene {
             let body = &p.world_from_body[s.body as usize];
             p.centers[k] = body * s.center_in_body;
             p.shape_poses[k] = body * s.body_from_parry;
+            p.shape_boxes[k] = s.bound.placed(body);
         }
         for (k, s) in self.spheres.iter().enumerate() {
             p.body_centers[k] = p.world_from_body[k] * s.center;
+            p.body_boxes[k] = self.body_boxes[k].placed(&p.world_from_body[k]);
         }
         p
     }
@@ -437,19 +494,49 @@ impl CollisionScene {
             let s = &self.shapes[i];
             placement.centers[i] = body * s.center_in_body;
             placement.shape_poses[i] = body * s.body_from_parry;
+            if self.broad_phase {
+                placement.shape_boxes[i] = s.bound.placed(&body);
+            }
         }
     }
 
-    /// Whether shape pair `p` is certainly apart, from bounding spheres and,
-    /// for boxes and cylinders, the other shape's sphere against the shape
-    /// itself.
+    /// Places the box around body `k` for the present query, unless it is
+    /// fixed or placed already.
     #[inline]
-    fn pair_apart(&self, placement: &Placement, p: &ShapePair) -> bool {
+    fn place_body_box(&self, placement: &mut Placement, k: u32) {
+        let k = k as usize;
+        if !placement.moving[k] || placement.boxed_for[k] == placement.query {
+            return;
+        }
+        placement.boxed_for[k] = placement.query;
+        placement.body_boxes[k] = self.body_boxes[k].placed(&placement.world_from_body[k]);
+    }
+
+    /// The broad phase of body pair `bp`: whether the bodies' boxes prove it apart.
+    #[inline]
+    fn bodies_apart(&self, placement: &mut Placement, bp: &BodyPairEntry) -> bool {
+        self.place_body_box(placement, bp.a);
+        self.place_body_box(placement, bp.b);
+        let margin_m = self.pairs[bp.first as usize].margin_m;
+        placement.body_boxes[bp.a as usize].apart(&placement.body_boxes[bp.b as usize], margin_m)
+    }
+
+    /// Whether shape pair `p` is certainly apart, from bounding spheres,
+    /// the shapes' boxes when `boxes` and, for boxes and cylinders, the
+    /// other shape's sphere against the shape itself.
+    #[inline]
+    fn pair_apart(&self, placement: &Placement, p: &ShapePair, boxes: bool) -> bool {
         let (ca, cb) = (
             &placement.centers[p.a as usize],
             &placement.centers[p.b as usize],
         );
         if (ca - cb).norm_squared() > p.reach2 {
+            return true;
+        }
+        if boxes
+            && placement.shape_boxes[p.a as usize]
+                .apart(&placement.shape_boxes[p.b as usize], p.margin_m)
+        {
             return true;
         }
         let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);
@@ -523,11 +610,15 @@ impl CollisionScene {
         if (ca - cb).norm_squared() > bp.reach2 {
             return false;
         }
+        if self.broad_phase && self.bodies_apart(placement, bp) {
+            return false;
+        }
         self.place_shapes(placement, bp.a);
         self.place_shapes(placement, bp.b);
+        let boxes = self.broad_phase && bp.shape_boxes;
         for k in bp.first as usize..bp.end as usize {
             let p = &self.pairs[k];
-            if self.pair_apart(placement, p) {
+            if self.pair_apart(placement, p, boxes) {
                 continue;
             }
             let (sa, sb) = (&self.shapes[p.a as usize], &self.shapes[p.b as usize]);

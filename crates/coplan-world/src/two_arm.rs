@@ -222,6 +222,14 @@ impl TwoArmScene {
         &self.scene
     }
 
+    /// The same scene checked without the broad phase
+    /// ([`CollisionScene::without_broad_phase`]): the reference the broad
+    /// phase is tested and measured against.
+    pub fn without_broad_phase(mut self) -> Self {
+        self.scene = self.scene.without_broad_phase();
+        self
+    }
+
     /// Names of the two arms.
     pub fn robot_names(&self) -> [&Arc<str>; 2] {
         [&self.arms[0].name, &self.arms[1].name]
