@@ -185,7 +185,9 @@ pub struct PlanRun {
 }
 
 /// Plans a prepared task with `options` (budget, seed, switches) and
-/// simplifies the path found: the one way every front end plans.
+/// simplifies the path found: the one way every front end plans. A
+/// prescribed object motion is followed instead of searched (solved with
+/// no search, its statistics the checks the follower spent).
 pub fn plan_task(
     task: &PlanningTask,
     options: &PlanOptions,
@@ -201,6 +203,14 @@ pub fn plan_task_with(
     options: &PlanOptions,
     control: RunControl<'_>,
 ) -> Result<PlanRun, ProblemError> {
+    if let Some(curve) = &task.trajectory {
+        (control.progress)(Phase::Planning);
+        let f = crate::build::follow::follow(task, curve, control.cancel);
+        return Ok(PlanRun {
+            result: f.result,
+            diagnostics: f.diagnostics,
+        });
+    }
     let planner = options.switches.options(task, options.time_budget);
     let result = plan_in_phases(task, &planner, options.seed, control)?;
     let budget_ms = options.time_budget.as_millis() as f64;

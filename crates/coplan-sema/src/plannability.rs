@@ -10,7 +10,9 @@
 //!    leave where it is;
 //! 3. that relation has exactly one START (and optionally a GOAL, value,
 //!    range and real-time constraints — nothing else: no FIXED,
-//!    interpolation, function of t, force set-point or TRACK);
+//!    interpolation, function of t, force set-point or TRACK); or it
+//!    prescribes the object's motion (interpolated, or all six DOF values or
+//!    functions of t), which the driver follows from its pose at t = 0;
 //! 4. each effector is tied to `Obj` by a chain of relations (not through the
 //!    world) each fully determined for every t: FIXED, interpolated, or a
 //!    value or function of t for all six DOF;
@@ -129,8 +131,11 @@ impl Checker<'_> {
         };
         let r = &ir.relations[rel];
         let c = &r.constraints;
+        // A prescribed motion of the object is followed, not searched: its
+        // START is the motion at t = 0.
+        let followed = followed_motion(r);
         let start = c.start.as_ref().and_then(|p| p.target_from_source);
-        if start.is_none() {
+        if start.is_none() && !followed {
             let detail = match &c.start {
                 Some(_) => format!("the START of `{}` is not a constant pose", r.name),
                 None => format!(
@@ -141,7 +146,14 @@ impl Checker<'_> {
             let span = c.start.as_ref().map_or(self.described_at(rel), |p| p.span);
             reasons.push((Requirement::ObjectStart, span, detail));
         }
-        if let Some((span, what)) = shape_violation(c) {
+        let start = start.or_else(|| {
+            c.interpolation
+                .as_ref()
+                .filter(|_| followed)
+                .and_then(|i| i.poses.first())
+                .and_then(|p| p.target_from_source)
+        });
+        if let Some((span, what)) = shape_violation(c, followed) {
             reasons.push((
                 Requirement::ObjectRelationShape,
                 span,
@@ -170,6 +182,7 @@ impl Checker<'_> {
         let chains = self.chain_reasons(&effectors, Some((object, rel)), &mut reasons);
         let has_goal = c.goal.is_some();
         if !has_goal
+            && !followed
             && !chains
                 .iter()
                 .flat_map(|ch| ch.relations.iter())
@@ -339,16 +352,24 @@ fn not_plannable(reasons: Vec<Reason>) -> (Plannability, Vec<Reason>) {
     (verdict, reasons)
 }
 
+/// Whether the object relation prescribes the object's motion for every t
+/// (interpolated, or all six DOF values or functions of t with one of them
+/// depending on t): the driver follows it instead of searching.
+fn followed_motion(r: &Relation) -> bool {
+    r.constraints.fixed.is_none() && r.is_fully_determined() && r.is_time_dependent()
+}
+
 /// The first constraint of the object relation outside its class, and what
-/// it is ("FIXED", "`TX` a function of t", …).
-fn shape_violation(c: &RelationConstraints) -> Option<(Span, String)> {
+/// it is ("FIXED", "`TX` a function of t", …); an interpolation and functions
+/// of t belong to a `followed` motion.
+fn shape_violation(c: &RelationConstraints, followed: bool) -> Option<(Span, String)> {
     if let Some(p) = &c.fixed {
         return Some((p.span, "FIXED".into()));
     }
-    if let Some(i) = &c.interpolation {
+    if let Some(i) = c.interpolation.as_ref().filter(|_| !followed) {
         return Some((i.span, "an interpolation".into()));
     }
-    if let Some(f) = c.functions.first() {
+    if let Some(f) = c.functions.first().filter(|_| !followed) {
         let what = if f.depends_on_t {
             "a function of t"
         } else {

@@ -67,6 +67,45 @@ pub const SETUP_ERROR: CodeInfo = CodeInfo {
     fix: "Correct the cell or the relation the message names.",
 };
 
+/// A prescribed motion that no single kinematic state follows.
+pub const NOT_FOLLOWABLE: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP5010",
+        name: "motion-not-followable",
+    },
+    severity: Severity::Error,
+    summary: "The object's prescribed motion leaves every composite kinematic state it starts in: following it would need a switch of kinematic state, or it leaves the free space.",
+    why: "An object relation that gives the object's pose for every t (an interpolation, or all six DOF as values and functions of t) is not searched but followed: the formal time is sampled so that no point moves more than the guard layer between samples, and every sample must be free (both inverse kinematics, joint limits, no collision, the relation's ranges) in one composite kinematic state for the whole motion, since a path never switches states (thesis 6.7.3). The message gives the formal time and the pose where the state that follows the motion farthest stops, why it stops, and whether another state is free there (a switch would be needed) or none is.",
+    example: "Transport : LINEAR_INTERPOLATED : (94, -112, 1027, 0, 0, 0), (94, 1400, 1027, 0, 0, 0) END_INTERPOLATED   # leaves the arms' reach",
+    fix: "Move the support pose the label names (or the grasps) so that one kinematic state reaches the whole motion, or split the task at that pose into two tasks.",
+};
+
+/// A sensor-guided relation without a START to begin its nominal path at.
+pub const GUARDED_START_MISSING: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP5011",
+        name: "guarded-start-missing",
+    },
+    severity: Severity::Error,
+    summary: "A sensor-guided relation has no START, and its two frames have no poses in the cell to start from.",
+    why: "The nominal path of a sensor-guided relation (DOF held under FORCE/TORQUE set-points, `TRACK` or zero speed, DOF advanced by `SPEED(dof) = v`) begins at its START: held DOF keep their START values, advanced ones move from there over the guard length. Without a START the bridge takes the relative pose of the relation's two frames in the cell; a frame that the cell does not place (an object carried by an arm, an auxiliary frame) leaves the beginning unknown.",
+    example: "Einsetzen : SPEED(TZ) = 3 mm/s   # Bolzen -> Passung: both objects are carried, neither has a cell pose",
+    fix: "Write the pose the motion begins at as the relation's START, `R : START : (x, y, z, rx, ry, rz) AND …`.",
+};
+
+/// A DOF that the global constraint should give, but no alternative solves.
+pub const DEPENDENT_UNSOLVED: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP5012",
+        name: "dependent-dof-unsolved",
+    },
+    severity: Severity::Error,
+    summary: "A DOF left open in its relation is not solved by the global constraint: no alternative has an equation linear in it whose other conditions hold.",
+    why: "A DOF that its relation leaves open may be fixed by an equation of the GLOBAL_CONSTRAINT (`Haltepunkt.TZ(t) - Einführen.TZ(t) = sa`): per formal time the bridge takes the alternatives of a disjunction in order and uses the first one with an equation linear in the DOF (one explicit equation per DOF) whose other comparisons hold with the solved value. The message names the DOF and the formal time at which no alternative works, or says that no equation mentions the DOF linearly.",
+    example: "GLOBAL_CONSTRAINT: Haltepunkt.TZ(t) * Haltepunkt.TZ(t) = 4   # not linear in TZ",
+    fix: "Give the DOF in its relation, or write an equation of the global constraint that is linear in it and holds with the other alternatives' conditions at every t.",
+};
+
 /// The codes of the bridge.
 pub const CODES: &[CodeInfo] = &[
     START_INVALID,
@@ -74,4 +113,7 @@ pub const CODES: &[CodeInfo] = &[
     NO_PATH,
     UNSUPPORTED,
     SETUP_ERROR,
+    NOT_FOLLOWABLE,
+    GUARDED_START_MISSING,
+    DEPENDENT_UNSOLVED,
 ];

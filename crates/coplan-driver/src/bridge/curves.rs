@@ -1,6 +1,7 @@
 //! Relations as poses over the formal time: `target_from_source(t)` of a
 //! fully determined relation (FIXED, interpolated, or six DOF given by values
-//! and functions of `t`).
+//! and functions of `t`), or the nominal path of a sensor-guided relation
+//! with a START (`nominal`).
 
 use std::sync::Arc;
 
@@ -37,52 +38,74 @@ pub(super) fn relation_curve(r: &Relation, _id: RelationId) -> Result<PoseCurve,
         return Ok(PoseCurve::interpolated(kind, &supports));
     }
     // Six DOF, each a value or a function of t.
-    let mut exprs: [Option<Expr>; 6] = Default::default();
-    let mut values: [Option<f64>; 6] = [None; 6];
-    for v in &c.values {
-        if v.at == At::Always {
-            values[v.dof.index()] = Some(v.value_si);
+    let given = given_dofs(r)?;
+    if given.iter().any(Option::is_none) && c.start.is_some() {
+        // Sensor-guided: the open DOF are held at START or advanced.
+        return super::nominal::nominal_curve(r, None).map(|(curve, _)| curve);
+    }
+    if let Some(i) = given.iter().position(Option::is_none) {
+        return Err(unsupported(
+            r.span,
+            format!(
+                "`{}` of `{}` is not determined",
+                coplan_sema::ir::Dof::ALL[i].as_str(),
+                r.name
+            ),
+        ));
+    }
+    if given.iter().all(|v| matches!(v, Some(DofValue::Value(_)))) {
+        let d: [f64; 6] = std::array::from_fn(|i| given[i].as_ref().map_or(0.0, |v| v.at(0.0)));
+        return Ok(PoseCurve::Fixed(coplan_world::pose_from_dofs(&d)));
+    }
+    let given = Arc::new(given);
+    Ok(PoseCurve::Dofs(Arc::new(move |t| {
+        std::array::from_fn(|i| given[i].as_ref().map_or(0.0, |v| v.at(t)))
+    })))
+}
+
+/// A DOF given for every t: a value, or a function of `t` and constants.
+#[derive(Clone, Debug)]
+pub(super) enum DofValue {
+    /// `DOF = c` (SI).
+    Value(f64),
+    /// `DOF = f(t)`.
+    Function(Expr),
+}
+
+impl DofValue {
+    /// The value at formal time `t`.
+    pub(super) fn at(&self, t: f64) -> f64 {
+        match self {
+            DofValue::Value(v) => *v,
+            DofValue::Function(e) => eval(e, t),
         }
     }
-    for f in &c.functions {
-        if f.at == At::Always {
-            if let Err(span) = evaluable(&f.value) {
-                return Err(unsupported(
-                    span,
-                    format!(
-                        "`{}` of `{}` must be a function of `t` and constants for planning",
-                        f.dof.as_str(),
-                        r.name
-                    ),
-                ));
-            }
-            exprs[f.dof.index()] = Some(f.value.clone());
-        }
+}
+
+/// The DOF of `r` given for every t by a value or a function of `t` (a
+/// function wins over a value); an error at a function that uses more than
+/// `t` and constants.
+#[allow(clippy::result_large_err)]
+pub(super) fn given_dofs(r: &Relation) -> Result<[Option<DofValue>; 6], Diagnostic> {
+    let c = &r.constraints;
+    let mut out: [Option<DofValue>; 6] = Default::default();
+    for v in c.values.iter().filter(|v| v.at == At::Always) {
+        out[v.dof.index()] = Some(DofValue::Value(v.value_si));
     }
-    for i in 0..6 {
-        if values[i].is_none() && exprs[i].is_none() {
+    for f in c.functions.iter().filter(|f| f.at == At::Always) {
+        if let Err(span) = evaluable(&f.value) {
             return Err(unsupported(
-                r.span,
+                span,
                 format!(
-                    "`{}` of `{}` is not determined",
-                    coplan_sema::ir::Dof::ALL[i].as_str(),
+                    "`{}` of `{}` must be a function of `t` and constants for planning",
+                    f.dof.as_str(),
                     r.name
                 ),
             ));
         }
+        out[f.dof.index()] = Some(DofValue::Function(f.value.clone()));
     }
-    if exprs.iter().all(Option::is_none) {
-        let d: [f64; 6] = std::array::from_fn(|i| values[i].unwrap_or(0.0));
-        return Ok(PoseCurve::Fixed(coplan_world::pose_from_dofs(&d)));
-    }
-    let exprs = Arc::new(exprs);
-    Ok(PoseCurve::Dofs(Arc::new(move |t| {
-        std::array::from_fn(|i| match (&exprs[i], values[i]) {
-            (Some(e), _) => eval(e, t),
-            (None, Some(v)) => v,
-            (None, None) => 0.0,
-        })
-    })))
+    Ok(out)
 }
 
 /// Whether `e` uses only constants, `t`, arithmetic and the built-in functions.

@@ -28,7 +28,10 @@
 
 pub mod codes;
 mod curves;
+pub mod dependent;
+mod determined;
 mod failure;
+pub mod nominal;
 mod problem;
 mod ranges;
 mod verdict;
@@ -62,6 +65,8 @@ pub struct Sources {
     pub effector_relations: [Vec<(Span, String)>; 2],
     /// The object relation's name.
     pub object_relation_name: String,
+    /// The support poses of a prescribed (interpolated) object motion.
+    pub motion_supports: Vec<Span>,
 }
 
 /// A plannable task bound to its cell.
@@ -88,6 +93,9 @@ pub struct PlanningTask {
     /// The planner's states: composite kinematic state and turn windows
     /// ([`KinematicStateIndex`] `k` is `planning_states[k]`).
     pub planning_states: Vec<PlanningState>,
+    /// `world_from_object(t)` when the object relation prescribes the
+    /// motion: it is followed instead of searched.
+    pub trajectory: Option<PoseCurve>,
 }
 
 /// A grasp that turns by more than this in total over `t ∈ [0, 1]` may need
@@ -172,7 +180,15 @@ impl PlanningTask {
             spec.effector_chains[0].manipulator.clone(),
             spec.effector_chains[1].manipulator.clone(),
         ];
-        let problem = match problem::object_problem(ir, spec, rel, spec.object_relation, &cell) {
+        let trajectory = match determined::object_trajectory(spec, rel, spec.object_relation) {
+            Some(Ok(c)) => Some(c),
+            Some(Err(d)) => return Err([errors, vec![d]].concat()),
+            None => None,
+        };
+        let problem = match trajectory.as_ref().map_or_else(
+            || problem::object_problem(ir, spec, rel, spec.object_relation, &cell),
+            |c| determined::followed_problem(ir, spec, c),
+        ) {
             Ok(p) => Some(p),
             Err(mut d) => {
                 errors.append(&mut d);
@@ -189,6 +205,7 @@ impl PlanningTask {
         // Constant grasps and no range on `t`: formal time means nothing to
         // the world, the planner times the path by its length afterwards.
         let time_independent = grasps.iter().all(PoseCurve::is_constant)
+            && trajectory.is_none()
             && !problem
                 .space
                 .ranges
@@ -213,7 +230,11 @@ impl PlanningTask {
                 ),
             )]
         })?;
-        let turn_rad = grasps.iter().map(total_turn_rad).fold(0.0, f64::max);
+        let turn_rad = grasps
+            .iter()
+            .chain(&trajectory)
+            .map(total_turn_rad)
+            .fold(0.0, f64::max);
         // A grasp that turns with the formal time: the object has to turn
         // along, driven only by the descent towards the goal's time and the
         // joint-limit repulsion, so the turn, measured in the metric, is kept
@@ -243,9 +264,16 @@ impl PlanningTask {
                 goal,
                 effector_relations,
                 object_relation_name: rel.name.clone(),
+                motion_supports: rel
+                    .constraints
+                    .interpolation
+                    .iter()
+                    .flat_map(|i| i.poses.iter().map(|p| p.span))
+                    .collect(),
             },
             turn_windows,
             planning_states: Vec::new(),
+            trajectory,
         };
         // The world must build too (object in the cell, robots known); it
         // decides the planner states.

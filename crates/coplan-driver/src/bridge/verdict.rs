@@ -23,8 +23,13 @@ impl PlanningTask {
     /// The planner's own check of START and GOAL before its search: the
     /// planner runs with a budget of no world queries past that check, so
     /// it validates START (and GOAL) in every planner state and stops.
-    /// Empty when some state admits both.
+    /// Empty when some state admits both. A prescribed object motion is
+    /// followed instead (`CP5002`, `CP5010`).
     pub fn endpoint_diagnostics(&self) -> Vec<Diagnostic> {
+        if let Some(motion) = &self.trajectory {
+            // A prescribed motion is not searched: following it is the check.
+            return crate::build::follow::follow(self, motion, &AtomicBool::new(false)).diagnostics;
+        }
         let mut options = self.default_options();
         options.termination = Termination::checks(0);
         let Ok(mut world) = self.world() else {

@@ -9,7 +9,9 @@
 //!    without a value is an error (`CP7001`) that names it;
 //! 2. `planning`: the task is checked and prepared ([`crate::bridge::prepare`])
 //!    and planned by `coplan-plan` with a fixed seed and a budget of world
-//!    queries (runs are reproducible; the wall-clock budget only guards);
+//!    queries (runs are reproducible; the wall-clock budget only guards); a
+//!    prescribed object motion is followed instead (`follow`), and its
+//!    samples skip the smoothing of the next stage;
 //! 3. `smoothing`, `path`: the planner's path is smoothed within the guard
 //!    layer, and every configuration is solved in the path's composite
 //!    kinematic state ([`coplan_world::TwoArmScene::check_with_grasps`] with
@@ -45,6 +47,7 @@ mod chain;
 mod clearance;
 mod codes;
 mod emit;
+pub(crate) mod follow;
 mod limits;
 mod object;
 mod path;
@@ -292,10 +295,14 @@ pub fn build_task(
     progress(Phase::SolvingJoints);
     let arms = planning::arms(task, anchor)?;
     let states = planned.states;
-    let configs = smoothing::densify(
-        &smoothing::smooth_path(task, states, &planned.path.configs, SMOOTHING_ITERATIONS),
-        DENSIFY,
-    );
+    let configs = if planned.followed {
+        planned.path.configs.clone()
+    } else {
+        smoothing::densify(
+            &smoothing::smooth_path(task, states, &planned.path.configs, SMOOTHING_ITERATIONS),
+            DENSIFY,
+        )
+    };
     let mut path = path::solve_joint_path(task, &arms, states, &configs, anchor)?;
     chain::refine_onto_chain(task, &arms, states, &mut path);
     limits::turn_into_limits(&arms, &mut path, anchor)?;

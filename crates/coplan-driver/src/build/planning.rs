@@ -1,5 +1,6 @@
 //! The planning call of a build: the planner with the build's seed and
-//! budgets, its path, the path's kinematic states and the task's two robots.
+//! budgets (or, for a prescribed object motion, the follower of `follow`),
+//! its path, the path's kinematic states and the task's two robots.
 
 use coplan_diagnostics::{Diagnostic, Span};
 use coplan_plan::{PlanStatus, Termination};
@@ -16,6 +17,9 @@ pub(crate) struct Planned {
     pub stats: coplan_plan::PlanStats,
     /// Both arms' kinematic states along the path.
     pub states: [KinematicState; 2],
+    /// True when the path follows a prescribed motion: its samples lie on
+    /// the motion and are not smoothed.
+    pub followed: bool,
 }
 
 /// Plans the task with the build's seed, check budget and wall-clock guard,
@@ -39,8 +43,19 @@ pub(crate) fn plan(
         max_checks: Some(options.max_checks),
         ..Termination::time(options.time_budget)
     };
-    let result = crate::plan::plan_in_phases(task, &planner, options.seed, control)
-        .map_err(|e| setup_error(format!("the planner refuses the problem: {e}")))?;
+    let followed = task.trajectory.is_some();
+    let result = match &task.trajectory {
+        Some(curve) => {
+            (control.progress)(super::Phase::Planning);
+            let f = super::follow::follow(task, curve, control.cancel);
+            if !f.diagnostics.is_empty() {
+                return Err(f.diagnostics);
+            }
+            f.result
+        }
+        None => crate::plan::plan_in_phases(task, &planner, options.seed, control)
+            .map_err(|e| setup_error(format!("the planner refuses the problem: {e}")))?,
+    };
     let path = match (&result.status, result.path) {
         (PlanStatus::Solved, Some(p)) => p,
         (status, _) => {
@@ -59,6 +74,7 @@ pub(crate) fn plan(
         path,
         stats: result.stats,
         states,
+        followed,
     })
 }
 

@@ -61,8 +61,9 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
         arms[i].world_from_tcp(q.map_or(&[][..], Vec::as_slice))
     });
     // START as the task gives it (verify checks the first sample against it).
-    let start_pose = match &ir.plannability {
-        coplan_sema::ir::Plannability::Plannable(spec) => spec.world_from_object_start,
+    let start_pose = match (&task.trajectory, &ir.plannability) {
+        (Some(motion), _) => motion.at(0.0),
+        (None, coplan_sema::ir::Plannability::Plannable(spec)) => spec.world_from_object_start,
         _ => path
             .points
             .first()
