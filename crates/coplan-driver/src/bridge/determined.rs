@@ -7,17 +7,33 @@
 use coplan_diagnostics::Diagnostic;
 use coplan_plan::{Config, GoalSpace, Problem, StateSpace};
 use coplan_sema::ir::{PlanningSpec, Relation, RelationId, TaskIr};
-use coplan_world::PoseCurve;
+use coplan_world::{Cell, PoseCurve};
 
 use super::{curves, ranges, unsupported};
 
 /// Samples of the curve for the sampling box.
 const BOX_SAMPLES: usize = 64;
 
+/// The object part of the problem, with the curve of a prescribed motion
+/// (followed) or without one (searched, `problem::object_problem`).
+pub(super) fn problem_of(
+    ir: &TaskIr,
+    spec: &PlanningSpec,
+    rel: &Relation,
+    cell: &Cell,
+) -> Result<(Option<PoseCurve>, Problem), Vec<Diagnostic>> {
+    match object_trajectory(spec, rel, spec.object_relation) {
+        Some(Ok(c)) => followed_problem(ir, spec, &c).map(|p| (Some(c), p)),
+        Some(Err(d)) => Err(vec![d]),
+        None => super::problem::object_problem(ir, spec, rel, spec.object_relation, cell)
+            .map(|p| (None, p)),
+    }
+}
+
 /// `world_from_object(t)` when the object relation prescribes the motion
 /// (time-dependent and fully determined, not FIXED), else `None`.
 #[allow(clippy::result_large_err)]
-pub(super) fn object_trajectory(
+fn object_trajectory(
     spec: &PlanningSpec,
     rel: &Relation,
     rel_id: RelationId,
@@ -39,7 +55,7 @@ pub(super) fn object_trajectory(
 /// The problem of a followed motion: START and GOAL on the curve, the
 /// relation's range constraints (the follower checks them per sample), a
 /// sampling box around the curve with a margin of 0.2 m.
-pub(super) fn followed_problem(
+fn followed_problem(
     ir: &TaskIr,
     spec: &PlanningSpec,
     curve: &PoseCurve,

@@ -180,19 +180,11 @@ impl PlanningTask {
             spec.effector_chains[0].manipulator.clone(),
             spec.effector_chains[1].manipulator.clone(),
         ];
-        let trajectory = match determined::object_trajectory(spec, rel, spec.object_relation) {
-            Some(Ok(c)) => Some(c),
-            Some(Err(d)) => return Err([errors, vec![d]].concat()),
-            None => None,
-        };
-        let problem = match trajectory.as_ref().map_or_else(
-            || problem::object_problem(ir, spec, rel, spec.object_relation, &cell),
-            |c| determined::followed_problem(ir, spec, c),
-        ) {
-            Ok(p) => Some(p),
+        let (trajectory, problem) = match determined::problem_of(ir, spec, rel, &cell) {
+            Ok((c, p)) => (c, Some(p)),
             Err(mut d) => {
                 errors.append(&mut d);
-                None
+                (None, None)
             }
         };
         if !errors.is_empty() {

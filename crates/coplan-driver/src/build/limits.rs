@@ -133,6 +133,12 @@ pub(crate) fn real_time_constraints(
                 }
                 RealTimeKind::Speed | RealTimeKind::Acceleration => {
                     if Some(rid) != object_relation {
+                        if let Some(s) = guarded_duration_s(r).filter(|_| speed_set(rt)) {
+                            // A guarded move: its nominal path lasts guard / |v|.
+                            d.exact_s = Some(d.exact_s.map_or(s, |e: f64| e.min(s)));
+                            duration_span = Some(rt.span);
+                            continue;
+                        }
                         errors.push(unsupported(
                             "`SPEED` and `ACCELERATION` are taken only on the object–world relation",
                         ));
@@ -180,4 +186,22 @@ pub(crate) fn real_time_constraints(
     }
     c.duration = d;
     Ok((c, duration_span))
+}
+
+/// `SPEED(dof) = v`: a set speed of one DOF.
+fn speed_set(rt: &coplan_sema::ir::RealTimeConstraint) -> bool {
+    rt.kind == RealTimeKind::Speed && rt.dof.is_some() && rt.op == CompareOp::Eq
+}
+
+/// The duration of a sensor-guided relation's guarded move (its advanced
+/// DOF over the guard length), `None` for a relation that is determined or
+/// advances nothing.
+fn guarded_duration_s(r: &coplan_sema::ir::Relation) -> Option<f64> {
+    if r.is_fully_determined() {
+        return None;
+    }
+    let start = coplan_world::Pose::identity();
+    crate::bridge::nominal::nominal_curve(r, Some(&start))
+        .ok()
+        .and_then(|(_, motion)| motion.duration_s)
 }
