@@ -194,7 +194,9 @@ pub struct PlanRun {
 }
 
 /// Plans a prepared task with `options` (budget, seed, switches) and
-/// simplifies the path found: the one way every front end plans.
+/// simplifies the path found: the one way every front end plans. A
+/// prescribed object motion is followed instead of searched (solved with
+/// no search, its statistics the checks the follower spent).
 pub fn plan_task(
     task: &PlanningTask,
     options: &PlanOptions,
@@ -210,6 +212,17 @@ pub fn plan_task_with(
     options: &PlanOptions,
     control: RunControl<'_>,
 ) -> Result<PlanRun, ProblemError> {
+    if let Some(curve) = &task.trajectory {
+        (control.progress)(Phase::Planning);
+        let f = crate::build::follow::follow(task, curve, control.cancel);
+        let all_checks = f.result.stats.validity_checks;
+        return Ok(PlanRun {
+            result: f.result,
+            diagnostics: f.diagnostics,
+            threads: 1,
+            all_checks,
+        });
+    }
     let planner = options.switches.options(task, options.time_budget);
     let search = plan_on_threads(task, &planner, options.seed, options.threads, control)?;
     let (result, threads, all_checks) = (search.result, search.parts, search.all_checks);

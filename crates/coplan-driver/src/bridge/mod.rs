@@ -1,7 +1,7 @@
 //! The planner bridge: checked task IR + cell → planning problem → plan →
 //! diagnostics.
 //!
-//! [`PlanningTask::new`] turns the [`PlanningSpec`] of a plannable task into
+//! [`PlanningTask::new`] turns the [`PlanningSpec`](coplan_sema::ir::PlanningSpec) of a plannable task into
 //! - the two-arm collision scene of the cell ([`TwoArmScene`]) for the task's
 //!   object and the manipulators of its two effector chains;
 //! - both grasps `object_from_tcp(t)` as [`PoseCurve`]s: every relation of an
@@ -28,7 +28,10 @@
 
 pub mod codes;
 mod curves;
+pub mod dependent;
+mod determined;
 mod failure;
+pub mod nominal;
 mod problem;
 mod ranges;
 mod verdict;
@@ -62,6 +65,8 @@ pub struct Sources {
     pub effector_relations: [Vec<(Span, String)>; 2],
     /// The object relation's name.
     pub object_relation_name: String,
+    /// The support poses of a prescribed (interpolated) object motion.
+    pub motion_supports: Vec<Span>,
 }
 
 /// A plannable task bound to its cell.
@@ -88,6 +93,9 @@ pub struct PlanningTask {
     /// The planner's states: composite kinematic state and turn windows
     /// ([`KinematicStateIndex`] `k` is `planning_states[k]`).
     pub planning_states: Vec<PlanningState>,
+    /// `world_from_object(t)` when the object relation prescribes the
+    /// motion: it is followed instead of searched.
+    pub trajectory: Option<PoseCurve>,
 }
 
 /// A grasp that turns by more than this in total over `t ∈ [0, 1]` may need
@@ -172,11 +180,11 @@ impl PlanningTask {
             spec.effector_chains[0].manipulator.clone(),
             spec.effector_chains[1].manipulator.clone(),
         ];
-        let problem = match problem::object_problem(ir, spec, rel, spec.object_relation, &cell) {
-            Ok(p) => Some(p),
+        let (trajectory, problem) = match determined::problem_of(ir, spec, rel, &cell) {
+            Ok((c, p)) => (c, Some(p)),
             Err(mut d) => {
                 errors.append(&mut d);
-                None
+                (None, None)
             }
         };
         if !errors.is_empty() {
@@ -189,6 +197,7 @@ impl PlanningTask {
         // Constant grasps and no range on `t`: formal time means nothing to
         // the world, the planner times the path by its length afterwards.
         let time_independent = grasps.iter().all(PoseCurve::is_constant)
+            && trajectory.is_none()
             && !problem
                 .space
                 .ranges
@@ -213,7 +222,11 @@ impl PlanningTask {
                 ),
             )]
         })?;
-        let turn_rad = grasps.iter().map(total_turn_rad).fold(0.0, f64::max);
+        let turn_rad = grasps
+            .iter()
+            .chain(&trajectory)
+            .map(total_turn_rad)
+            .fold(0.0, f64::max);
         // A grasp that turns with the formal time: the object has to turn
         // along, driven only by the descent towards the goal's time and the
         // joint-limit repulsion, so the turn, measured in the metric, is kept
@@ -243,9 +256,16 @@ impl PlanningTask {
                 goal,
                 effector_relations,
                 object_relation_name: rel.name.clone(),
+                motion_supports: rel
+                    .constraints
+                    .interpolation
+                    .iter()
+                    .flat_map(|i| i.poses.iter().map(|p| p.span))
+                    .collect(),
             },
             turn_windows,
             planning_states: Vec::new(),
+            trajectory,
         };
         // The world must build too (object in the cell, robots known); it
         // decides the planner states.
