@@ -16,7 +16,9 @@ use coplan_driver::world::CellSearchPath;
 mod corpus;
 
 /// The codes of the planner's verdict before its search.
-const VERDICT: [&str; 4] = ["CP5002", "CP5003", "CP5005", "CP5006"];
+const VERDICT: [&str; 7] = [
+    "CP5002", "CP5003", "CP5005", "CP5006", "CP5020", "CP5021", "CP5022",
+];
 
 /// What planning refuses before its search: `None` when it would search
 /// (or the task never reaches the planner: errors before planning, not in

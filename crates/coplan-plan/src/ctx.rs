@@ -102,11 +102,15 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
 
     pub fn validity(&mut self, q: &Config, state: KinematicStateIndex) -> Validity<W::Reason> {
         self.stats.validity_checks += 1;
-        self.world.is_valid(q, state)
+        if self.space.dependent.is_empty() {
+            self.world.is_valid(q, state)
+        } else {
+            self.world.is_valid(&self.space.complete(q), state)
+        }
     }
 
-    /// Range constraints first (thesis 6.6.6: rejected like a collision, no
-    /// world query), then the validity check.
+    /// Range and margin constraints first (thesis 6.6.6: rejected like a
+    /// collision, no world query), then the validity check.
     pub fn admissible(&mut self, q: &Config, state: KinematicStateIndex) -> bool {
         if !self.space.in_ranges(q) {
             self.stats.range_rejections += 1;
@@ -117,7 +121,12 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
 
     pub fn displacement(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> f64 {
         self.stats.motion_checks += 1;
-        let d = self.world.max_displacement_m(a, b, state);
+        let d = if self.space.dependent.is_empty() {
+            self.world.max_displacement_m(a, b, state)
+        } else {
+            let (a, b) = (self.space.complete(a), self.space.complete(b));
+            self.world.max_displacement_m(&a, &b, state)
+        };
         let d = if d.is_nan() { f64::INFINITY } else { d };
         self.last_displacement = d;
         d
@@ -159,6 +168,11 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         coords: &[usize],
         grad: &mut Vec<f64>,
     ) -> Option<f64> {
+        // The world's derivatives know neither dependent DOF nor margins.
+        let margins = self.opts.local.range_potential.is_some() && !self.space.margins.is_empty();
+        if margins || !self.space.dependent.is_empty() {
+            return None;
+        }
         self.joints.clear();
         self.joint_derivs.clear();
         if !self.world.normalized_joints_with_derivatives(
@@ -226,7 +240,8 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
         out: &mut Vec<f64>,
     ) -> bool {
         out.clear();
-        if !self.world.normalized_joints(q, state, out) {
+        let q = self.space.complete(q);
+        if !self.world.normalized_joints(&q, state, out) {
             return false;
         }
         for s in out.iter_mut() {
@@ -240,6 +255,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
     pub fn repulsion(&mut self, q: &Config, state: KinematicStateIndex) -> f64 {
         self.stats.potential_evaluations += 1;
         self.joints.clear();
+        let q = &self.space.complete(q);
         if !self.world.normalized_joints(q, state, &mut self.joints) {
             return f64::INFINITY;
         }
@@ -265,6 +281,13 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
                     }
                     rep += rp.weight / margin.powf(rp.exponent);
                 }
+            }
+            for m in &self.space.margins {
+                let margin = m.margin(q);
+                if margin <= 0.0 {
+                    return f64::INFINITY;
+                }
+                rep += rp.weight / margin.powf(rp.exponent);
             }
         }
         rep

@@ -20,7 +20,7 @@
 //! | 6.6.4 | adaptive weighting `AG` (`u ≈ 0.6`, `o ≈ 0.9`, `n ≈ 2`) | [`local`], [`Weighting`] |
 //! | 6.6.5 | bounded gradient step generation, boundary heuristic (`0.8`) | [`local`] |
 //! | 6.6.6 | value constraints fix DOF, range constraints reject steps | [`StateSpace::fixed`], [`RangeConstraint`] |
-//! | 6.9 | range constraints as potentials `1/margin^k` | [`RangePotential`] |
+//! | 6.9 | range constraints as potentials `1/margin^k`; range constraints over the whole configuration by their margins, dependent DOF, the region search | [`RangePotential`], [`region`]: [`MarginConstraint`], [`DependentDof`], [`StateSpace::settle`] |
 //! | 6.7.1–6.7.2 | start→goal, goal→start, random intermediate goal spaces (rotations freed), `N` nearest, components inside goal spaces (Abb. 39/40), time monotonicity | [`global`] |
 //! | 6.7.3 | one graph per admissible composite kinematic state, worked quasi-parallel | [`global`] |
 //! | 6.8 | the figures: time, intermediate goal spaces, checks | [`PlanStats`] |
@@ -147,6 +147,7 @@ pub mod goal;
 mod guard;
 pub mod local;
 pub mod options;
+pub mod region;
 pub mod result;
 mod shortcut;
 mod simplify;
@@ -161,6 +162,7 @@ pub use options::{
     GlobalOptions, GoalMode, LocalOptions, MAX_SPLIT_DEPTH, PlannerOptions, RangePotential,
     SimplificationOptions, Termination, Weighting,
 };
+pub use region::{ConfigFn, DependentDof, MARGIN_TOLERANCE, MarginConstraint};
 pub use result::{PassedGoalSpace, Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
 pub use simplify::simplify;
 pub use space::{

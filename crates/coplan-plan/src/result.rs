@@ -76,6 +76,18 @@ pub enum ProblemError {
         /// The constrained coordinate.
         coordinate: Coordinate,
     },
+    /// The start violates a margin constraint (thesis 6.9).
+    #[error("start violates the range constraint `{constraint}`")]
+    StartOutsideRegion {
+        /// The constraint's name.
+        constraint: String,
+    },
+    /// The goal configuration violates a margin constraint (thesis 6.9).
+    #[error("goal violates the range constraint `{constraint}`")]
+    GoalOutsideRegion {
+        /// The constraint's name.
+        constraint: String,
+    },
     /// The goal's formal time lies before the start's (time never runs backwards).
     #[error("goal time {goal_t} lies before start time {start_t}")]
     GoalBeforeStart {
@@ -314,11 +326,21 @@ impl Problem {
                 coordinate: r.coordinate,
             });
         }
+        if let Some(m) = self.space.violated_margin(&self.start) {
+            return Err(ProblemError::StartOutsideRegion {
+                constraint: m.name.clone(),
+            });
+        }
         if self.goal.is_configuration(&self.space) {
             let g = self.goal.project(&self.space, &self.start);
             if let Some(r) = self.space.ranges.iter().find(|r| !r.holds(&g)) {
                 return Err(ProblemError::GoalOutsideRange {
                     coordinate: r.coordinate,
+                });
+            }
+            if let Some(m) = self.space.violated_margin(&g) {
+                return Err(ProblemError::GoalOutsideRegion {
+                    constraint: m.name.clone(),
                 });
             }
         }

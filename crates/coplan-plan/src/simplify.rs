@@ -57,6 +57,7 @@ pub fn simplify<W: PlanningWorld>(
         std::mem::take(&mut path.configs),
         &mut rng,
     );
+    space.complete_path(&mut path.configs);
     let mut stats = ctx.stats.clone();
     stats.post_process_checks = stats.validity_checks + stats.motion_checks - before;
     stats.planning_time_s = ctx.elapsed_s();

@@ -31,6 +31,7 @@ use coplan_values::{dofs_from_pose, pose_from_dofs};
 use nalgebra::{Isometry3, Rotation3, Vector3};
 use serde::Serialize;
 
+use crate::region::{DependentDof, MarginConstraint};
 use crate::result::ProblemError;
 
 /// Number of object-pose DOF.
@@ -173,6 +174,12 @@ pub struct StateSpace {
     pub bounds: [(f64, f64); POSE_DOF],
     /// Range constraints (thesis 6.6.6, 6.9).
     pub ranges: Vec<RangeConstraint>,
+    /// Range constraints over the whole configuration, by their margins
+    /// (thesis 6.9, [`crate::region`]).
+    pub margins: Vec<MarginConstraint>,
+    /// DOF given by solved equations of the others (seed 6.9), in the
+    /// order they are computed; such a DOF is not free.
+    pub dependent: Vec<DependentDof>,
     /// Metres per radian in the configuration metric (a characteristic object
     /// radius; default 0.3 m).
     pub rotation_scale_m_per_rad: f64,
@@ -197,6 +204,8 @@ impl StateSpace {
             fixed: [None; POSE_DOF],
             bounds,
             ranges: Vec::new(),
+            margins: Vec::new(),
+            dependent: Vec::new(),
             rotation_scale_m_per_rad: 0.3,
             time_scale_m: 1.0,
             time_independent: false,
@@ -222,6 +231,27 @@ impl StateSpace {
         self
     }
 
+    /// Adds a range constraint over the whole configuration.
+    pub fn with_margin(mut self, margin: MarginConstraint) -> Self {
+        self.margins.push(margin);
+        self
+    }
+
+    /// Adds a dependent DOF (computed after those added before).
+    pub fn with_dependent(mut self, dependent: DependentDof) -> Self {
+        self.dependent.push(dependent);
+        self
+    }
+
+    /// `q` with its dependent DOF computed from the others.
+    pub fn complete(&self, q: &Config) -> Config {
+        let mut out = *q;
+        for d in &self.dependent {
+            out.pose[d.dof.index()] = d.value(&out);
+        }
+        out
+    }
+
     /// Sets the metric's rotation scale.
     pub fn with_rotation_scale(mut self, m_per_rad: f64) -> Self {
         self.rotation_scale_m_per_rad = m_per_rad;
@@ -240,7 +270,7 @@ impl StateSpace {
         if i == TIME {
             !self.time_independent
         } else {
-            self.fixed[i].is_none()
+            self.fixed[i].is_none() && !self.dependent.iter().any(|d| d.dof.index() == i)
         }
     }
 
@@ -269,9 +299,10 @@ impl StateSpace {
             .sqrt()
     }
 
-    /// Whether `q` satisfies every range constraint.
+    /// Whether `q` satisfies every range constraint, the margin
+    /// constraints at `q` completed.
     pub fn in_ranges(&self, q: &Config) -> bool {
-        self.ranges.iter().all(|r| r.holds(q))
+        self.ranges.iter().all(|r| r.holds(q)) && self.violated_margin(q).is_none()
     }
 
     /// Checks the metric scales (`> 0`, finite) and the sampling box (finite,

@@ -9,12 +9,14 @@
 //!    prescribed motion on its own world relation) which the planner would
 //!    leave where it is;
 //! 3. that relation has exactly one START (and optionally a GOAL, value,
-//!    range and real-time constraints — nothing else: no FIXED,
-//!    interpolation, function of t, force set-point or TRACK);
+//!    range and real-time constraints, and dependent DOF: `DOF = expression`
+//!    of its own DOF and t — nothing else: no FIXED, interpolation, other
+//!    expression, force set-point or TRACK);
 //! 4. each effector is tied to `Obj` by a chain of relations (not through the
 //!    world) each fully determined for every t: FIXED, interpolated, or a
 //!    value or function of t for all six DOF;
-//! 5. without a GOAL, one relation of the effector chains depends on t;
+//! 5. without a GOAL, one relation of the effector chains depends on t, or
+//!    a range or dependent DOF of the object relation does (a goal region);
 //! 6. no global constraint (that is thesis 6.9's generalisation).
 //!
 //! Sensor constraints (force/torque, termination conditions) are ignored, as
@@ -169,7 +171,16 @@ impl Checker<'_> {
         }
         let chains = self.chain_reasons(&effectors, Some((object, rel)), &mut reasons);
         let has_goal = c.goal.is_some();
+        // A bound in `t` on the object relation makes a goal region at t = 1 (thesis 6.9).
+        let timed_region = c.ranges.iter().any(|r| {
+            r.quantity.depends_on_t()
+                || [&r.lower, &r.upper]
+                    .into_iter()
+                    .flatten()
+                    .any(|b| b.value.depends_on_t())
+        }) || c.functions.iter().any(|f| f.depends_on_t);
         if !has_goal
+            && !timed_region
             && !chains
                 .iter()
                 .flat_map(|ch| ch.relations.iter())
@@ -348,7 +359,7 @@ fn shape_violation(c: &RelationConstraints) -> Option<(Span, String)> {
     if let Some(i) = &c.interpolation {
         return Some((i.span, "an interpolation".into()));
     }
-    if let Some(f) = c.functions.first() {
+    if let Some(f) = c.functions.iter().find(|f| !is_dependent_dof(f)) {
         let what = if f.depends_on_t {
             "a function of t"
         } else {
@@ -365,6 +376,30 @@ fn shape_violation(c: &RelationConstraints) -> Option<(Span, String)> {
     c.other
         .first()
         .map(|o| (o.span, "a condition with OR or NOT".into()))
+}
+
+/// `DOF = expression` for every t over the relation's own DOF, `t` and
+/// constants: a dependent DOF the planner computes from the others (thesis
+/// 6.9).
+fn is_dependent_dof(f: &crate::ir::DofFunction) -> bool {
+    use crate::ir::{At, ExprKind};
+    let mut ok = f.at == At::Always;
+    f.value.walk(&mut |x| {
+        ok &= matches!(
+            x.kind,
+            ExprKind::Number { .. }
+                | ExprKind::Time
+                | ExprKind::Neg(_)
+                | ExprKind::Binary { .. }
+                | ExprKind::Function { .. }
+                | ExprKind::Dof {
+                    qualifier: None,
+                    at: At::Always,
+                    ..
+                }
+        )
+    });
+    ok
 }
 
 /// "`RZ`, `TZ` of `Greifpunkt_1` are not determined for every t …".

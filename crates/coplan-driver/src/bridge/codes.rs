@@ -49,7 +49,7 @@ pub const UNSUPPORTED: CodeInfo = CodeInfo {
     },
     severity: Severity::Error,
     summary: "A constraint of a plannable task cannot be turned into the planning problem.",
-    why: "The bridge evaluates effector relations as functions of the formal time `t` and object-relation constraints as value and range constraints on the object pose. Expressions with real variables or other relations' DOF, range constraints on quantities other than the relation's own DOF (`DIST`, `ANGLE`), at one instant (`TZ(1)`) or with a bound that is not a constant, and value constraints on a relation written `Welt -> Obj` are outside that. The message names the DOF or the quantity; `coplanc check` builds the planning problem with the same code and reports it too.",
+    why: "The bridge evaluates effector relations as functions of the formal time `t` and object-relation constraints at the object pose: value constraints, ranges of any form over the relation's DOF, `t`, determined relations and placed frames (`DIST`, `ANGLE`, decision 0014) and dependent DOF. Expressions with real variables, sensor or real-time values, DOF at one instant (`TZ(1)`) in a range, frames that neither the cell nor a determined relation places, equations that each need another first, and value constraints on a relation written `Welt -> Obj` are outside that. The message names the DOF or the quantity; `coplanc check` builds the planning problem with the same code and reports it too.",
     example: "Bearbeitung : TX = a * t AND TY = 0 AND TZ = 0 AND RX = 0 AND RY = 0 AND RZ = 0   # `a` is a real variable",
     fix: "Give the constraint with constants and `t` only, or write the object relation as `Obj -> Welt`.",
 };
@@ -67,6 +67,45 @@ pub const SETUP_ERROR: CodeInfo = CodeInfo {
     fix: "Correct the cell or the relation the message names.",
 };
 
+/// The region of a relation without START is empty at t = 0.
+pub const REGION_EMPTY_AT_START: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP5020",
+        name: "region-empty-at-start",
+    },
+    severity: Severity::Error,
+    summary: "No pose of the planned relation satisfies its constraints together at t = 0.",
+    why: "A relation without START starts inside the region its range constraints bound at t = 0 (thesis 6.9, decision 0014): the bridge searches that region from the pose the cell gives the moving frame, descending the constraints' shortfalls. When the search ends outside, the constraints cannot hold together there (or the region lies out of the search's reach); the diagnostic stands at the constraint the search ended farthest outside of.",
+    example: "Anfahren : DIST(Puma_1.ORIGIN, Werkstück.ORIGIN) < 10 cm AND DIST(Puma_1.ORIGIN, Werkstück.ORIGIN) > 20 cm * (1 - t)",
+    fix: "Widen the bounds the message names, or give the relation a START inside them.",
+};
+
+/// The region of a relation without GOAL is empty at t = 1.
+pub const REGION_EMPTY_AT_GOAL: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP5021",
+        name: "region-empty-at-goal",
+    },
+    severity: Severity::Error,
+    summary: "No pose of the planned relation satisfies its constraints together at t = 1.",
+    why: "Without GOAL the goal is the region the constraints bound at t = 1 (thesis 6.9, decision 0014). Bounds that depend on `t` can close it: `DIST(…) > 1000 mm * t AND DIST(…) < 500 mm` holds at t = 0 and for no pose at t = 1. A strict bound that closes to nothing at t = 1 (`< 20 cm * (1 - t)`) is reached there at the limit and does not empty the region. The diagnostic stands at the constraint the search for a goal ended farthest outside of.",
+    example: "Transport : START : (94, -112, 1027, 0, 0, 0) AND DIST(Block.ORIGIN, Welt.ORIGIN) > 1000 mm * t AND DIST(Block.ORIGIN, Welt.ORIGIN) < 1500 mm AND TZ < 1100",
+    fix: "Change the bounds so that some pose satisfies all of them at t = 1, or give the relation a GOAL.",
+};
+
+/// A DOF of the planned relation without START, reference pose or range.
+pub const OPEN_DOF: CodeInfo = CodeInfo {
+    code: Code {
+        code: "CP5022",
+        name: "open-dof-without-range",
+    },
+    severity: Severity::Error,
+    summary: "A DOF of the planned relation is left open: nothing gives it a value or a range to choose from.",
+    why: "A relation without START starts at a pose of its region at t = 0, found from the pose the cell gives its moving frame (a resting object, an arm's tool centre point). When the cell gives none, each DOF must be bounded by a constraint; a DOF that no value, range or measure constrains has nothing to choose its start from.",
+    example: "Anfahren : SQRT(TX(t) * TX(t) + TY(t) * TY(t)) < 20 * (1 - t) cm AND RX(t) = 180 AND RY(t) = 0 AND RZ(t) = 0   # TZ open, moving frame not placed by the cell",
+    fix: "Give the relation a START, a value for the DOF (`TZ = …`) or a range (`TZ IN […]`).",
+};
+
 /// The codes of the bridge.
 pub const CODES: &[CodeInfo] = &[
     START_INVALID,
@@ -74,4 +113,7 @@ pub const CODES: &[CodeInfo] = &[
     NO_PATH,
     UNSUPPORTED,
     SETUP_ERROR,
+    REGION_EMPTY_AT_START,
+    REGION_EMPTY_AT_GOAL,
+    OPEN_DOF,
 ];

@@ -29,8 +29,10 @@
 pub mod codes;
 mod curves;
 mod failure;
+mod geometry;
 mod problem;
 mod ranges;
+mod region;
 mod verdict;
 pub mod walk;
 
@@ -188,12 +190,14 @@ impl PlanningTask {
         let grasps: [PoseCurve; 2] = [grasps.remove(0), grasps.remove(0)];
         // Constant grasps and no range on `t`: formal time means nothing to
         // the world, the planner times the path by its length afterwards.
+        let space = &problem.space;
         let time_independent = grasps.iter().all(PoseCurve::is_constant)
-            && !problem
-                .space
+            && !space
                 .ranges
                 .iter()
-                .any(|r| r.coordinate == Coordinate::Time);
+                .any(|r| r.coordinate == Coordinate::Time)
+            && !space.margins.iter().any(|m| m.time_dependent)
+            && !space.dependent.iter().any(|d| d.time_dependent);
         problem.space.time_independent = time_independent;
         let d_schutz_m = cell.guard_layer_m;
         let scene = TwoArmScene::new(

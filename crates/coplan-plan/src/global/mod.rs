@@ -506,6 +506,7 @@ fn solved<W: PlanningWorld>(
     end_t: f64,
 ) -> PlanResult<W::Reason> {
     let space = ctx.space;
+    space.complete_path(&mut path.configs);
     ctx.stats.raw_path_length_m = path.length_m(space);
     ctx.stats.path_length_m = ctx.stats.raw_path_length_m;
     ctx.stats.path_configs = path.configs.len() as u64;
