@@ -31,9 +31,11 @@ mod curves;
 pub mod dependent;
 mod determined;
 mod failure;
+mod geometry;
 pub mod nominal;
 mod problem;
 mod ranges;
+mod region;
 mod verdict;
 pub mod walk;
 
@@ -196,13 +198,15 @@ impl PlanningTask {
         let grasps: [PoseCurve; 2] = [grasps.remove(0), grasps.remove(0)];
         // Constant grasps and no range on `t`: formal time means nothing to
         // the world, the planner times the path by its length afterwards.
+        let space = &problem.space;
         let time_independent = grasps.iter().all(PoseCurve::is_constant)
             && trajectory.is_none()
-            && !problem
-                .space
+            && !space
                 .ranges
                 .iter()
-                .any(|r| r.coordinate == Coordinate::Time);
+                .any(|r| r.coordinate == Coordinate::Time)
+            && !space.margins.iter().any(|m| m.time_dependent)
+            && !space.dependent.iter().any(|d| d.time_dependent);
         problem.space.time_independent = time_independent;
         let d_schutz_m = cell.guard_layer_m;
         let scene = TwoArmScene::new(
