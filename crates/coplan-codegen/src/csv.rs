@@ -1,4 +1,5 @@
-//! CSV joint stream: `time_s,<robot>.<joint>,…`, one row per controller sample.
+//! CSV joint stream: `time_s,<robot>.<joint>,…`, one row per controller
+//! sample; a program with phases adds `phase,guard`.
 
 use askama::Template;
 
@@ -31,6 +32,9 @@ struct CsvView {
 /// The joint stream: a header `time_s,<robot>.<joint>,…` (robots in program
 /// order, joints in robot order), then one row per sample with the time (s)
 /// and the joint positions (rad, or degrees), [`crate::DECIMALS`] decimals, `\n` line ends.
+/// A program with phases has two more columns, `phase` (the index of the
+/// sample's phase in [`ControllerProgram::phases`]) and `guard` (`1` in a
+/// guarded move, else `0`).
 pub fn emit_csv(program: &ControllerProgram, options: &CsvOptions) -> Result<String, CodegenError> {
     program.validate()?;
     let mut header = String::from("time_s");
@@ -42,6 +46,10 @@ pub fn emit_csv(program: &ControllerProgram, options: &CsvOptions) -> Result<Str
             header.push_str(&j.name);
         }
     }
+    let phased = !program.phases.is_empty();
+    if phased {
+        header.push_str(",phase,guard");
+    }
     let factor = match options.angle_unit {
         AngleUnit::Radians => 1.0,
         AngleUnit::Degrees => 180.0 / std::f64::consts::PI,
@@ -50,11 +58,15 @@ pub fn emit_csv(program: &ControllerProgram, options: &CsvOptions) -> Result<Str
         .trajectory
         .samples
         .iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(k, s)| {
             let mut row = fmt_number(s.time_s);
             for q in s.positions_rad.iter().flatten() {
                 row.push(',');
                 row.push_str(&fmt_number(q * factor));
+            }
+            if phased {
+                row.push_str(&phase_columns(program, k));
             }
             row
         })
@@ -62,4 +74,11 @@ pub fn emit_csv(program: &ControllerProgram, options: &CsvOptions) -> Result<Str
     CsvView { header, rows }
         .render()
         .map_err(render_error("CSV"))
+}
+
+/// The `,phase,guard` cells of sample `k`.
+fn phase_columns(program: &ControllerProgram, k: usize) -> String {
+    let phase = program.phase_of_sample(k).unwrap_or(0);
+    let guard = program.phases.get(phase).is_some_and(|p| p.is_guarded());
+    format!(",{phase},{}", u8::from(guard))
 }

@@ -16,12 +16,14 @@
 mod csv;
 mod json;
 mod model;
+mod phase;
 pub mod rail;
 mod svg;
 
 pub use csv::{AngleUnit, CsvOptions, emit_csv};
 pub use json::{JSON_FORMAT, JSON_VERSION, emit_json};
 pub use model::*;
+pub use phase::{Advance, GuardedMove, Phase, PhaseKind, TaskFrameMount};
 pub use rail::emit_rail;
 pub use svg::emit_svg;
 
@@ -101,6 +103,23 @@ pub enum CodegenError {
         previous_s: f64,
         /// Its time (s).
         time_s: f64,
+    },
+    /// The phases do not cover the samples in order, or a guarded move is
+    /// not well formed.
+    #[error("phase `{phase}`: {message}")]
+    InvalidPhase {
+        /// The phase.
+        phase: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A name that must name something of the program names nothing.
+    #[error("{what} `{name}` is not in the program")]
+    UnknownName {
+        /// Which name.
+        what: &'static str,
+        /// The name.
+        name: String,
     },
     /// A robot index is out of range.
     #[error("there is no robot {index}; the program has {count}")]

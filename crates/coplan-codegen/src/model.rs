@@ -115,6 +115,10 @@ pub struct Compliance {
     pub set_points: Vec<SetPoint>,
     /// DOF that follow the geometric model (`TRACK`).
     pub track: Vec<Dof>,
+    /// Where the task frame sits on a robot's tool, when the task's fixed
+    /// relations tie it to one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mount: Option<crate::TaskFrameMount>,
 }
 
 /// A single termination condition, watched during the move.
@@ -321,6 +325,10 @@ pub struct ControllerProgram {
     pub monitors: Vec<Monitor>,
     /// Overall termination conditions (`OK` for `T = 1` is implicit).
     pub conditions: Vec<OverallCondition>,
+    /// The phases of the motion, covering the samples in order; empty for
+    /// one planned motion over all samples (printed as before phases existed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub phases: Vec<crate::Phase>,
     /// The planned result record.
     pub result: ResultRecord,
     /// Planning statistics.
@@ -361,7 +369,7 @@ pub fn is_identifier(s: &str) -> bool {
         && chars.all(|c| c.is_alphanumeric() || c == '_')
 }
 
-fn name(what: &'static str, s: &str) -> Result<(), CodegenError> {
+pub(crate) fn name(what: &'static str, s: &str) -> Result<(), CodegenError> {
     if is_identifier(s) && s != "OK" {
         Ok(())
     } else {
@@ -533,6 +541,6 @@ impl ControllerProgram {
             unit("statistic unit", &s.unit)?;
             finite("statistic", None, &[s.value])?;
         }
-        Ok(())
+        crate::phase::validate_phases(self)
     }
 }

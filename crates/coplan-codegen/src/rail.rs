@@ -8,7 +8,9 @@
 
 use askama::Template;
 
-use crate::{CodegenError, ControllerProgram, Pose, fmt_number, render_error};
+use crate::{
+    CodegenError, Compliance, ControllerProgram, GuardedMove, Pose, fmt_number, render_error,
+};
 
 struct RobotView {
     name: String,
@@ -47,6 +49,7 @@ struct RailView {
     conditions: Vec<String>,
     along: String,
     until: Vec<String>,
+    res_notes: Vec<String>,
     tb: String,
     transforms: Vec<String>,
     sensors: Vec<String>,
@@ -73,6 +76,102 @@ fn quoted(s: &str) -> String {
     }
     out.push('"');
     out
+}
+
+/// The comment over the monitors of a program with phases.
+const RUN_TIME_MONITORS: &str =
+    "-- the controller watches these during the move and decides at run time when they hold";
+/// The comment in the result record of a program with phases.
+const RUN_TIME_RESULT: &str = "-- as planned: the controller records at run time the condition that ended the move, the transforms and the sensor values it reached";
+
+/// The first lines of a compliance block of a program with phases: what the
+/// controller does with it, and where the task frame sits on a tool.
+fn compliance_preamble(c: &Compliance) -> Vec<String> {
+    let mut lines = vec![
+        "-- in the task frame: the controller's compliance moves these DOF at run time".to_string(),
+    ];
+    if let Some(m) = &c.mount {
+        lines.push(format!("TCP {} {}", m.robot, pose(&m.tcp_from_task_frame)));
+    }
+    lines
+}
+
+/// The `PHASE` lines of the group move: one line per free or determined
+/// phase, a block per guarded one (grammar in `docs/output-formats.md`).
+/// A phase runs `FROM` the last sample of the phase before (the first
+/// phase from the first sample) `TO` its own last sample.
+fn phase_lines(program: &ControllerProgram) -> Vec<String> {
+    let time = |k: usize| fmt_number(program.trajectory.samples[k].time_s);
+    let mut lines = Vec::new();
+    for p in &program.phases {
+        lines.push(format!(
+            "PHASE {} ON {} {} FROM {} S TO {} S",
+            p.name,
+            p.relation,
+            p.keyword(),
+            time(p.first_sample.saturating_sub(1)),
+            time(p.last_sample)
+        ));
+        let Some(g) = p.guarded() else { continue };
+        lines.push(guarded_comment(g));
+        for a in &g.advanced {
+            let (speed, length) = if a.dof.is_rotational() {
+                ("RAD/S", "RAD")
+            } else {
+                ("M/S", "M")
+            };
+            lines.push(format!(
+                "  ADVANCE {} AT {} {speed} GUARD {} {length}",
+                a.dof.as_str(),
+                fmt_number(a.speed),
+                fmt_number(a.guard)
+            ));
+        }
+        lines.extend(g.until.iter().map(|m| format!("  UNTIL {m}")));
+        lines.push("END PHASE".to_string());
+    }
+    lines
+}
+
+/// The comment of a guarded phase: who ends it, and when.
+fn guarded_comment(g: &GuardedMove) -> String {
+    if g.until.is_empty() {
+        "  -- guarded move: the controller stops it at run time at the guard".to_string()
+    } else {
+        format!(
+            "  -- guarded move: the controller ends it at run time when {} holds, at the latest at the guard",
+            g.until.join(" or ")
+        )
+    }
+}
+
+/// A compliance block: its set-points and tracked DOF, after the preamble
+/// of a program with phases.
+fn compliance_view(c: &Compliance, sensor_guided: bool) -> ComplianceView {
+    let mut lines = if sensor_guided {
+        compliance_preamble(c)
+    } else {
+        Vec::new()
+    };
+    lines.extend(c.set_points.iter().map(|p| {
+        let (kind, unit) = if p.dof.is_rotational() {
+            ("TORQUE", "Nm")
+        } else {
+            ("FORCE", "N")
+        };
+        format!(
+            "{kind}({}) {} {} {unit}",
+            p.dof.as_str(),
+            p.op.as_str(),
+            fmt_number(p.value)
+        )
+    }));
+    lines.extend(c.track.iter().map(|d| format!("TRACK({})", d.as_str())));
+    ComplianceView {
+        relation: c.relation.clone(),
+        frame: c.task_frame.clone(),
+        lines,
+    }
 }
 
 /// The RAIL-style program text (grammar in `docs/output-formats.md`).
@@ -118,36 +217,13 @@ pub fn emit_rail(program: &ControllerProgram) -> Result<String, CodegenError> {
                 .collect(),
         })
         .collect();
+    let sensor_guided = !program.phases.is_empty();
     let compliance = program
         .compliance
         .iter()
-        .map(|c| {
-            let mut lines: Vec<String> = c
-                .set_points
-                .iter()
-                .map(|p| {
-                    let (kind, unit) = if p.dof.is_rotational() {
-                        ("TORQUE", "Nm")
-                    } else {
-                        ("FORCE", "N")
-                    };
-                    format!(
-                        "{kind}({}) {} {} {unit}",
-                        p.dof.as_str(),
-                        p.op.as_str(),
-                        fmt_number(p.value)
-                    )
-                })
-                .collect();
-            lines.extend(c.track.iter().map(|d| format!("TRACK({})", d.as_str())));
-            ComplianceView {
-                relation: c.relation.clone(),
-                frame: c.task_frame.clone(),
-                lines,
-            }
-        })
+        .map(|c| compliance_view(c, sensor_guided))
         .collect();
-    let monitors = program
+    let mut monitors: Vec<String> = program
         .monitors
         .iter()
         .map(|m| {
@@ -159,6 +235,9 @@ pub fn emit_rail(program: &ControllerProgram) -> Result<String, CodegenError> {
             )
         })
         .collect();
+    if sensor_guided && !monitors.is_empty() {
+        monitors.insert(0, RUN_TIME_MONITORS.to_string());
+    }
     let conditions = program
         .conditions
         .iter()
@@ -168,11 +247,13 @@ pub fn emit_rail(program: &ControllerProgram) -> Result<String, CodegenError> {
         .map(|g| format!("ALONG p{g}"))
         .collect::<Vec<_>>()
         .join(",\n     ");
-    let mut until: Vec<String> = program
-        .conditions
-        .iter()
-        .map(|c| format!("UNTIL {0} REPORT {0}", c.name))
-        .collect();
+    let mut until = phase_lines(program);
+    until.extend(
+        program
+            .conditions
+            .iter()
+            .map(|c| format!("UNTIL {0} REPORT {0}", c.name)),
+    );
     until.push("UNTIL T = 1 REPORT OK".to_string());
     let view = RailView {
         task: program.task.clone(),
@@ -193,6 +274,11 @@ pub fn emit_rail(program: &ControllerProgram) -> Result<String, CodegenError> {
         conditions,
         along,
         until,
+        res_notes: if sensor_guided {
+            vec![RUN_TIME_RESULT.to_string()]
+        } else {
+            Vec::new()
+        },
         tb: program.result.condition.clone(),
         transforms: program
             .result
@@ -218,6 +304,6 @@ pub fn emit_rail(program: &ControllerProgram) -> Result<String, CodegenError> {
 mod parse;
 
 pub use parse::{
-    RailCompliance, RailMove, RailParseError, RailPath, RailPoint, RailProgram, RailResult,
-    RailRobot, RailSetPoint, parse,
+    RailCompliance, RailMove, RailParseError, RailPath, RailPhase, RailPoint, RailProgram,
+    RailResult, RailRobot, RailSetPoint, parse,
 };

@@ -7,7 +7,11 @@ use coplan_codegen::rail::parse;
 use coplan_codegen::*;
 
 fn programs() -> Vec<ControllerProgram> {
-    vec![common::transport(), common::bolzen_einsetzen()]
+    vec![
+        common::transport(),
+        common::bolzen_einsetzen(),
+        common::bolzen_guarded(),
+    ]
 }
 
 #[test]
@@ -51,6 +55,21 @@ fn rail_parses_back_to_the_same_samples() {
         for (c, pc) in parsed.compliance.iter().zip(&p.compliance) {
             assert_eq!(c.track, pc.track);
             assert_eq!(c.set_points.len(), pc.set_points.len());
+            assert_eq!(c.mount, pc.mount);
+        }
+        // The phases read back as they were written (the test program's
+        // numbers are exact in 9 decimals).
+        let phases: Vec<Phase> = parsed
+            .moves
+            .phases
+            .iter()
+            .map(|r| r.phase.clone())
+            .collect();
+        assert_eq!(phases, p.phases);
+        for r in &parsed.moves.phases {
+            let from = r.phase.first_sample.saturating_sub(1);
+            assert_eq!(r.from_s, p.trajectory.samples[from].time_s);
+            assert_eq!(r.to_s, p.trajectory.samples[r.phase.last_sample].time_s);
         }
     }
 }
@@ -60,6 +79,7 @@ fn rail_and_csv_agree() {
     for p in programs() {
         let parsed = parse(&emit_rail(&p).unwrap()).unwrap();
         let csv = emit_csv(&p, &CsvOptions::default()).unwrap();
+        let phase_columns = if p.phases.is_empty() { 0 } else { 2 };
         let rows: Vec<Vec<f64>> = csv
             .lines()
             .skip(1)
@@ -71,7 +91,7 @@ fn rail_and_csv_agree() {
             for path in &parsed.paths {
                 expect.extend(&path.points[k].positions_rad);
             }
-            assert_eq!(row, &expect);
+            assert_eq!(row[..row.len() - phase_columns], expect[..]);
         }
     }
 }
@@ -306,4 +326,79 @@ fn parser_reports_broken_programs() {
     }
     assert!(parse("").is_err());
     assert!(parse("PROGRAM x\nRATE NaN HZ").is_err());
+}
+
+/// Without phases the CSV has no phase columns and the RAIL no run-time
+/// comments; with them, every sample names its phase and whether it is
+/// guarded.
+#[test]
+fn phase_columns_only_with_phases() {
+    let plain = emit_csv(&common::bolzen_einsetzen(), &CsvOptions::default()).unwrap();
+    assert!(plain.lines().next().unwrap().ends_with("Puma_2.joint_2"));
+    let rail = emit_rail(&common::bolzen_einsetzen()).unwrap();
+    assert!(!rail.contains("PHASE") && !rail.contains("run time"));
+
+    let p = common::bolzen_guarded();
+    let csv = emit_csv(&p, &CsvOptions::default()).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().ends_with(",phase,guard"));
+    let tails: Vec<&str> = lines.map(|l| &l[l.len() - 4..]).collect();
+    assert_eq!(tails, [",0,0", ",0,0", ",0,0", ",1,1", ",1,1"]);
+}
+
+#[test]
+fn invalid_phases_are_errors() {
+    let mut p = common::bolzen_guarded();
+    p.phases[1].first_sample = 4;
+    assert!(matches!(
+        emit_rail(&p),
+        Err(CodegenError::InvalidPhase { ref phase, .. }) if phase == "Einsetzen"
+    ));
+    let mut p = common::bolzen_guarded();
+    p.phases[1].last_sample = 3;
+    assert!(matches!(
+        emit_csv(&p, &CsvOptions::default()),
+        Err(CodegenError::InvalidPhase { .. })
+    ));
+    let mut p = common::bolzen_guarded();
+    if let PhaseKind::Guarded(g) = &mut p.phases[1].kind {
+        g.until = vec!["Anschlag".into()];
+    }
+    assert!(matches!(
+        emit_json(&p),
+        Err(CodegenError::UnknownName { ref name, .. }) if name == "Anschlag"
+    ));
+    let mut p = common::bolzen_guarded();
+    p.compliance[0].mount.as_mut().unwrap().robot = "Puma_3".into();
+    assert!(matches!(
+        emit_rail(&p),
+        Err(CodegenError::UnknownName { .. })
+    ));
+}
+
+#[test]
+fn parser_reports_broken_phases() {
+    let text = emit_rail(&common::bolzen_guarded()).unwrap();
+    let cases = [
+        ("UNTIL STEHT_AN\n", "UNTIL Anschlag\n", "names no monitor"),
+        ("TO 4.008000000 S", "TO 4.000000000 S", "no path point"),
+        (
+            "FROM 0.008000000 S TO 4.008000000 S",
+            "FROM 0.004000000 S TO 4.008000000 S",
+            "does not start at the point after",
+        ),
+        (
+            "GUARD 0.012000000 M",
+            "GUARD 0.012000000 RAD",
+            "does not fit",
+        ),
+        ("GUARDED FROM", "CAREFUL FROM", "unknown phase kind"),
+        ("TCP Puma_1 (", "TCP Puma_1 (1, ", "a pose has 6 numbers"),
+    ];
+    for (from, to, message) in cases {
+        assert!(text.contains(from), "{from}");
+        let broken = text.replacen(from, to, 1);
+        let e = parse(&broken).unwrap_err();
+        assert!(e.message.contains(message), "{from} → {to}: {e}");
+    }
 }

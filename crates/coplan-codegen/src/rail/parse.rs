@@ -1,7 +1,11 @@
 //! The RAIL-style program parser: the grammar of `docs/output-formats.md`,
 //! one function per block, each reading its lines from `Lines`.
 
-use crate::Dof;
+mod phases;
+
+pub use phases::RailPhase;
+
+use crate::{Dof, TaskFrameMount};
 
 /// A parse error: the 1-based line and what was wrong.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -74,6 +78,8 @@ pub struct RailCompliance {
     pub set_points: Vec<RailSetPoint>,
     /// Tracked DOF.
     pub track: Vec<Dof>,
+    /// `TCP robot (pose)`: where the task frame sits on a robot's tool.
+    pub mount: Option<TaskFrameMount>,
 }
 
 /// The group move.
@@ -83,6 +89,8 @@ pub struct RailMove {
     pub paths: Vec<String>,
     /// `(condition, reported name)` per `UNTIL`; `T = 1` appears as `("T = 1", "OK")`.
     pub until: Vec<(String, String)>,
+    /// The `PHASE`s, in order (none in a program without phases).
+    pub phases: Vec<RailPhase>,
 }
 
 /// The `RES … END RES` block.
@@ -325,7 +333,7 @@ pub fn parse(text: &str) -> Result<RailProgram, RailParseError> {
     }
     let monitors = monitors(&mut l)?;
     let conditions = conditions(&mut l)?;
-    let moves = group_move(&mut l, &paths, &conditions)?;
+    let moves = group_move(&mut l, &paths, &conditions, &monitors)?;
     let result = result_record(&mut l)?;
     if let Some((n, s)) = l.peek() {
         return Err(err(n, format!("unexpected `{s}` after `END RES`")));
@@ -526,13 +534,16 @@ fn compliance_block(l: &mut Lines<'_>) -> Result<RailCompliance, RailParseError>
         task_frame: ident(n, frame)?,
         set_points: Vec::new(),
         track: Vec::new(),
+        mount: None,
     };
     loop {
         let (n, s) = l.next("`END COMPLIANCE`")?;
         if s == "END COMPLIANCE" {
             break;
         }
-        if s.starts_with("TRACK") {
+        if let Some(rest) = rest_after(s, "TCP") {
+            c.mount = Some(phases::mount(n, rest)?);
+        } else if s.starts_with("TRACK") {
             c.track.push(dof_call(n, s, "TRACK")?);
         } else {
             c.set_points.push(set_point(n, s)?);
@@ -605,6 +616,7 @@ fn group_move(
     l: &mut Lines<'_>,
     paths: &[RailPath],
     conditions: &[(String, String)],
+    monitors: &[(String, String, String)],
 ) -> Result<RailMove, RailParseError> {
     let (n0, first) = l.keyword("MOVE")?;
     let mut head = first.to_string();
@@ -634,6 +646,7 @@ fn group_move(
         }
         move_paths.push(p);
     }
+    let phases = move_phases(l, paths, monitors)?;
     let mut until = Vec::new();
     loop {
         let (n, s) = l.next("`END MOVE`")?;
@@ -645,7 +658,26 @@ fn group_move(
     Ok(RailMove {
         paths: move_paths,
         until,
+        phases,
     })
+}
+
+/// The `PHASE`s at the start of the group move, covering the points of the paths.
+fn move_phases(
+    l: &mut Lines<'_>,
+    paths: &[RailPath],
+    monitors: &[(String, String, String)],
+) -> Result<Vec<RailPhase>, RailParseError> {
+    let points = paths.first().map_or(&[][..], |p| &p.points[..]);
+    let monitor_names: Vec<String> = monitors.iter().map(|m| m.0.clone()).collect();
+    let mut out = Vec::new();
+    while let Some((n, s)) = l.peek().filter(|(_, s)| rest_after(s, "PHASE").is_some()) {
+        l.pos += 1;
+        let first = out.is_empty();
+        out.push(phases::phase(l, n, s, first, points, &monitor_names)?);
+    }
+    phases::check_cover(&out, points.len(), l.last_line())?;
+    Ok(out)
 }
 
 /// `UNTIL condition REPORT name`, the condition `T = 1` or a declared one.

@@ -71,6 +71,7 @@ pub fn transport() -> ControllerProgram {
         compliance: vec![],
         monitors: vec![],
         conditions: vec![],
+        phases: vec![],
         result: ResultRecord {
             condition: "OK".to_string(),
             relations: vec![
@@ -203,6 +204,7 @@ pub fn bolzen_einsetzen() -> ControllerProgram {
                 },
             ],
             track: vec![Dof::Tx, Dof::Ty],
+            mount: None,
         }],
         monitors: vec![
             Monitor {
@@ -226,6 +228,7 @@ pub fn bolzen_einsetzen() -> ControllerProgram {
                 expression: "Anschlag AND NOT Tiefe".to_string(),
             },
         ],
+        phases: vec![],
         result: ResultRecord {
             condition: "Eingesetzt".to_string(),
             relations: vec![RelationTransform {
@@ -250,6 +253,85 @@ pub fn bolzen_einsetzen() -> ControllerProgram {
         clearance: None,
         planning: None,
     }
+}
+
+/// The bolt driven into its hole as a guarded move: an approach followed
+/// along the task's relations, then `SPEED(TZ) = 3 mm/s` until `STEHT_AN`
+/// (at the latest after the guard), with a pressing force in the task frame
+/// tied to Puma_1's tool; 5 samples, 2 joints per arm.
+pub fn bolzen_guarded() -> ControllerProgram {
+    let mut p = bolzen_einsetzen();
+    p.task = "Bolzen_gefuehrt".to_string();
+    p.trajectory.samples = [0.0, 0.004, 0.008, 2.008, 4.008]
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            let u = k as f64 / 4.0;
+            ControllerSampleBuilder::sample(
+                t,
+                vec![vec![0.25 * u, 0.5], vec![-0.25 * u, 1.0 - 1e-3 * u]],
+                if k == 0 || k == 4 { 0.0 } else { 0.125 },
+            )
+        })
+        .collect();
+    p.compliance = vec![Compliance {
+        relation: "Einsetzen".to_string(),
+        task_frame: "Bolzen".to_string(),
+        set_points: vec![SetPoint {
+            dof: Dof::Tx,
+            op: CompareOp::Eq,
+            value: 0.0,
+        }],
+        track: vec![Dof::Rz],
+        mount: Some(TaskFrameMount {
+            robot: "Puma_1".to_string(),
+            tcp_from_task_frame: Pose {
+                translation_m: [0.0, 0.0, 0.04],
+                rpy_rad: [0.0; 3],
+            },
+        }),
+    }];
+    p.monitors = vec![Monitor {
+        name: "STEHT_AN".to_string(),
+        relation: "Einsetzen".to_string(),
+        condition: "FORCE(TZ) > 10 N".to_string(),
+    }];
+    p.conditions = vec![OverallCondition {
+        name: "FERTIG".to_string(),
+        expression: "STEHT_AN".to_string(),
+    }];
+    p.phases = vec![
+        Phase {
+            name: "Anfahren".to_string(),
+            relation: "Einsetzen".to_string(),
+            kind: PhaseKind::Determined,
+            first_sample: 0,
+            last_sample: 2,
+        },
+        Phase {
+            name: "Einsetzen".to_string(),
+            relation: "Einsetzen".to_string(),
+            kind: PhaseKind::Guarded(GuardedMove {
+                advanced: vec![
+                    Advance {
+                        dof: Dof::Tz,
+                        speed: 0.003,
+                        guard: 0.012,
+                    },
+                    Advance {
+                        dof: Dof::Rz,
+                        speed: -0.1,
+                        guard: 0.4,
+                    },
+                ],
+                until: vec!["STEHT_AN".to_string()],
+            }),
+            first_sample: 3,
+            last_sample: 4,
+        },
+    ];
+    p.result.condition = "FERTIG".to_string();
+    p
 }
 
 /// Sample construction.
