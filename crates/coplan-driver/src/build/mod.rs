@@ -48,6 +48,7 @@ mod emit;
 mod limits;
 mod object;
 mod path;
+mod phases;
 mod planning;
 mod program;
 mod progress;

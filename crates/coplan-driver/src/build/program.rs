@@ -1,6 +1,7 @@
 //! Program assembly: the controller program from the timed samples, the
-//! task's compliance settings, monitors and conditions, the result record,
-//! the planning figures, the cell's obstacles and the object.
+//! task's compliance settings, monitors and conditions, the phases of the
+//! motion (`phases`), the result record, the planning figures, the cell's
+//! obstacles and the object.
 
 use coplan_codegen as cg;
 use coplan_diagnostics::Span;
@@ -9,6 +10,7 @@ use coplan_world::{Geometry, KinematicState, Pose};
 
 use super::object::object_geometry;
 use super::path::JointPath;
+use super::phases::{Motion, phases, task_frame_mount};
 use super::record::planning_record;
 use super::result::result_record;
 use super::timing::Timed;
@@ -77,6 +79,12 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
     };
     let duration = samples.last().map_or(0.0, |s| s.time_s);
     let samples_len = samples.len();
+    let times: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
+    let motion = match ir.plannability {
+        coplan_sema::ir::Plannability::Plannable(_) => Motion::Planned,
+        _ => Motion::Followed,
+    };
+    let robot_names: Vec<String> = (0..2).map(|i| arms[i].name.clone()).collect();
     cg::ControllerProgram {
         task: ir.name.clone().unwrap_or_else(|| stem.to_string()),
         task_sha256: crate::verify::task_sha256(text),
@@ -85,9 +93,10 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
             rate_hz: options.rate_hz,
             samples,
         },
-        compliance: compliance(ir),
+        compliance: compliance(ir, &robot_names),
         monitors: monitors(ir, text),
         conditions: conditions(ir),
+        phases: phases(ir, &times, motion),
         result: result_record(ir, task, &end_pose, &world_from_tcp_end),
         statistics: statistics(
             options.seed,
@@ -192,8 +201,9 @@ pub(crate) fn shape(s: &coplan_world::Solid) -> cg::Shape {
     }
 }
 
-/// The compliance settings of every relation with set-points or `TRACK`.
-fn compliance(ir: &TaskIr) -> Vec<cg::Compliance> {
+/// The compliance settings of every relation with set-points or `TRACK`,
+/// each with where its task frame sits on one of `robots`' tools.
+fn compliance(ir: &TaskIr, robots: &[String]) -> Vec<cg::Compliance> {
     ir.relations
         .iter()
         .filter(|r| !r.constraints.set_points.is_empty() || !r.constraints.track.is_empty())
@@ -213,6 +223,7 @@ fn compliance(ir: &TaskIr) -> Vec<cg::Compliance> {
                 })
                 .collect(),
             track: r.constraints.track.iter().map(|t| t.dof).collect(),
+            mount: task_frame_mount(ir, r.source, robots),
         })
         .collect()
 }

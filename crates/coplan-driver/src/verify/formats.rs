@@ -1,7 +1,7 @@
 //! Comparing the other formats of a program with its JSON: a CSV must have a
-//! row per sample, and a RAIL program must carry the JSON's robots and
-//! samples (to its printed decimals). Each file's samples are then checked
-//! on their own.
+//! row per sample, and a RAIL program must carry the JSON's robots, samples
+//! and compliant part (compliance, monitors, conditions, phases; numbers to
+//! its printed decimals). Each file's samples are then checked on their own.
 
 use coplan_codegen as cg;
 
@@ -41,6 +41,7 @@ pub fn rail_samples(
             parsed.task, program.task
         )));
     }
+    same_compliant_part(&parsed, program).map_err(VerifyError::Rail)?;
     let mut paths = Vec::new();
     for (i, r) in program.robots.iter().enumerate() {
         let group = i + 1;
@@ -130,4 +131,107 @@ pub fn same_samples(
         }
     }
     None
+}
+
+/// Two printed numbers are the same to the printed decimals.
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= PRINTED_ROUNDING
+}
+
+/// The RAIL program's compliance blocks, monitors, conditions and phases
+/// must be the JSON's; the error says the first that is not.
+fn same_compliant_part(
+    rail: &cg::rail::RailProgram,
+    program: &cg::ControllerProgram,
+) -> Result<(), String> {
+    if rail.compliance.len() != program.compliance.len()
+        || rail
+            .compliance
+            .iter()
+            .zip(&program.compliance)
+            .any(|(r, c)| !same_compliance(r, c))
+    {
+        return Err("its COMPLIANCE blocks are not the JSON's compliance".into());
+    }
+    let monitors: Vec<(String, String, String)> = program
+        .monitors
+        .iter()
+        .map(|m| {
+            (
+                m.name.clone(),
+                m.relation.clone(),
+                m.condition.trim().to_string(),
+            )
+        })
+        .collect();
+    if rail.monitors != monitors {
+        return Err("its MONITOR lines are not the JSON's monitors".into());
+    }
+    let conditions: Vec<(String, String)> = program
+        .conditions
+        .iter()
+        .map(|c| (c.name.clone(), c.expression.trim().to_string()))
+        .collect();
+    if rail.conditions != conditions {
+        return Err("its CONDITION lines are not the JSON's conditions".into());
+    }
+    let phases = &rail.moves.phases;
+    if phases.len() != program.phases.len() {
+        return Err(format!(
+            "it has {} phases, the JSON {}",
+            phases.len(),
+            program.phases.len()
+        ));
+    }
+    match phases
+        .iter()
+        .zip(&program.phases)
+        .find(|(r, p)| !same_phase(&r.phase, p))
+    {
+        Some((_, p)) => Err(format!("its PHASE `{}` is not the JSON's", p.name)),
+        None => Ok(()),
+    }
+}
+
+fn same_compliance(r: &cg::rail::RailCompliance, c: &cg::Compliance) -> bool {
+    let set_points = r.set_points.len() == c.set_points.len()
+        && r.set_points
+            .iter()
+            .zip(&c.set_points)
+            .all(|(a, b)| a.dof == b.dof && a.op == b.op && close(a.value, b.value));
+    let mount = match (&r.mount, &c.mount) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            a.robot == b.robot
+                && a.tcp_from_task_frame
+                    .to_array()
+                    .iter()
+                    .zip(b.tcp_from_task_frame.to_array())
+                    .all(|(x, y)| close(*x, y))
+        }
+        _ => false,
+    };
+    r.relation == c.relation
+        && r.task_frame == c.task_frame
+        && r.track == c.track
+        && set_points
+        && mount
+}
+
+fn same_phase(r: &cg::Phase, p: &cg::Phase) -> bool {
+    let kinds = match (&r.kind, &p.kind) {
+        (cg::PhaseKind::Guarded(a), cg::PhaseKind::Guarded(b)) => {
+            a.until == b.until
+                && a.advanced.len() == b.advanced.len()
+                && a.advanced.iter().zip(&b.advanced).all(|(x, y)| {
+                    x.dof == y.dof && close(x.speed, y.speed) && close(x.guard, y.guard)
+                })
+        }
+        (a, b) => a == b,
+    };
+    r.name == p.name
+        && r.relation == p.relation
+        && r.first_sample == p.first_sample
+        && r.last_sample == p.last_sample
+        && kinds
 }

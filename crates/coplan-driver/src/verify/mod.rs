@@ -8,8 +8,8 @@
 //! It finds the cell on the search path whose robots and obstacles are the
 //! program's (for the robots' URDF models, joint limits and tool shapes: the
 //! program's own limits are never used). A CSV must have a row per sample, a
-//! RAIL program the JSON's samples. Then it checks the samples under test
-//! in time order:
+//! RAIL program the JSON's samples and compliant part. Then it checks the
+//! samples under test in time order:
 //!
 //! 0. the times increase;
 //! 1. joint positions within their limits;
@@ -31,6 +31,12 @@
 //!
 //! The first violation is reported with its time, robot and joint or pair.
 //! `docs/security.md` says what this guarantees and what not.
+//!
+//! A CSV's `phase,guard` columns and a RAIL program's compliance blocks,
+//! monitors, conditions and phases must be the JSON's. What only the
+//! controller decides at run time — set-points, tracked DOF, monitors, the
+//! end of a guarded move — is not checked but listed in the report
+//! ([`VerifyReport::run_time`]): the samples are the program's nominal part.
 
 mod cell;
 mod checks;
@@ -51,7 +57,9 @@ pub use checks::verify_samples;
 pub use formats::{PRINTED_ROUNDING, csv_row_count, rail_samples, same_samples};
 pub use read::{PositionSample, program_samples, rail_matches_csv, read_csv, read_program_json};
 pub use replay::{Replay, ReplayScratch};
-pub use report::{VerifyError, VerifyReport, Violation};
+pub use report::{
+    RunTimeCondition, RunTimeKind, VerifyError, VerifyReport, Violation, run_time_conditions,
+};
 pub use shape::{check_program_shape, check_samples_shape};
 pub use task::{TaskIdentity, check_belongs, task_sha256};
 

@@ -1,5 +1,6 @@
 //! Reading the program files back: the JSON replay file (the program model),
-//! the CSV joint stream and the RAIL program, each into [`PositionSample`]s.
+//! the CSV joint stream (with its `phase,guard` columns checked against the
+//! program's phases) and the RAIL program, each into [`PositionSample`]s.
 
 use coplan_codegen as cg;
 
@@ -47,6 +48,10 @@ pub fn read_csv(
             expected.push(format!("{}.{}", r.name, j.name));
         }
     }
+    let phased = !program.phases.is_empty();
+    if phased {
+        expected.extend(["phase".to_string(), "guard".to_string()]);
+    }
     let got: Vec<&str> = header.split(',').collect();
     if got != expected {
         return Err(VerifyError::Csv {
@@ -82,6 +87,9 @@ pub fn read_csv(
                 message: format!("expected {} finite numbers", expected.len()),
             });
         }
+        if phased {
+            check_phase_columns(program, out.len(), &values[values.len() - 2..], k + 2)?;
+        }
         let mut positions = Vec::new();
         let mut i = 1;
         for r in &program.robots {
@@ -99,6 +107,29 @@ pub fn read_csv(
         });
     }
     Ok(out)
+}
+
+/// The `phase,guard` cells of the row of sample `k` (at `line`) must be the
+/// program's: the index of the sample's phase, and `1` in a guarded one.
+fn check_phase_columns(
+    program: &cg::ControllerProgram,
+    k: usize,
+    cells: &[f64],
+    line: usize,
+) -> Result<(), VerifyError> {
+    let phase = program.phase_of_sample(k);
+    let guard = phase.is_some_and(|i| program.phases[i].is_guarded());
+    let want = [phase.map_or(-1.0, |i| i as f64), f64::from(u8::from(guard))];
+    if cells != want {
+        return Err(VerifyError::Csv {
+            line,
+            message: format!(
+                "phase {}, guard {}: the JSON's sample {k} is in phase {}, guard {}",
+                cells[0], cells[1], want[0], want[1]
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The samples of the program itself.

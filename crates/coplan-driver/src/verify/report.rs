@@ -1,6 +1,7 @@
 //! What verification finds: the first [`Violation`] of a program's samples,
-//! the [`VerifyError`]s that stop it from being checked at all, and the
-//! [`VerifyReport`] of a run.
+//! the [`VerifyError`]s that stop it from being checked at all, the
+//! [`VerifyReport`] of a run, and the [`RunTimeCondition`]s it lists but
+//! cannot check (the controller decides them).
 
 /// The first violation found.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -200,8 +201,125 @@ pub struct VerifyReport {
     pub samples_inside_guard_layer: usize,
     /// Whether the program was checked against its task (name and hash).
     pub task_checked: bool,
+    /// What only the controller decides at run time (the program's
+    /// monitors, set-points, tracked DOF and guarded ends): listed, not checked.
+    pub run_time: Vec<RunTimeCondition>,
     /// The first violation, if any.
     pub violation: Option<Violation>,
+}
+
+/// What a run-time condition is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunTimeKind {
+    /// A single termination condition the controller watches.
+    Monitor,
+    /// A force/torque set-point or bound in a task frame.
+    SetPoint,
+    /// A DOF the controller's compliance keeps on the geometric model.
+    Track,
+    /// The end of a guarded move.
+    GuardedEnd,
+}
+
+/// One condition of a program that only the controller can decide at run
+/// time; the samples are its nominal part.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunTimeCondition {
+    /// What it is.
+    pub kind: RunTimeKind,
+    /// The relation (for a guarded end: the phase's).
+    pub relation: String,
+    /// The condition in words (`FORCE(TZ) > 10 N`, `TZ at 3 mm/s …`).
+    pub text: String,
+}
+
+impl std::fmt::Display for RunTimeCondition {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let what = match self.kind {
+            RunTimeKind::Monitor => "monitor",
+            RunTimeKind::SetPoint => "set-point",
+            RunTimeKind::Track => "tracked",
+            RunTimeKind::GuardedEnd => "guarded end",
+        };
+        write!(f, "{what} on `{}`: {}", self.relation, self.text)
+    }
+}
+
+/// The program's run-time conditions, in program order: each compliance
+/// entry's set-points and tracked DOF, the monitors, each guarded phase's end.
+pub fn run_time_conditions(program: &coplan_codegen::ControllerProgram) -> Vec<RunTimeCondition> {
+    let item = |kind, relation: &str, text: String| RunTimeCondition {
+        kind,
+        relation: relation.to_string(),
+        text,
+    };
+    let mut out = Vec::new();
+    for c in &program.compliance {
+        for p in &c.set_points {
+            let (kind, unit) = if p.dof.is_rotational() {
+                ("TORQUE", "Nm")
+            } else {
+                ("FORCE", "N")
+            };
+            let text = format!(
+                "{kind}({}) {} {} {unit} in frame `{}`",
+                p.dof,
+                p.op.as_str(),
+                p.value,
+                c.task_frame
+            );
+            out.push(item(RunTimeKind::SetPoint, &c.relation, text));
+        }
+        for d in &c.track {
+            let text = format!("TRACK({d}) in frame `{}`", c.task_frame);
+            out.push(item(RunTimeKind::Track, &c.relation, text));
+        }
+    }
+    for m in &program.monitors {
+        let text = format!("`{}`: {}", m.name, m.condition);
+        out.push(item(RunTimeKind::Monitor, &m.relation, text));
+    }
+    for p in &program.phases {
+        if let Some(g) = p.guarded() {
+            out.push(item(
+                RunTimeKind::GuardedEnd,
+                &p.relation,
+                guarded_end(&p.name, g),
+            ));
+        }
+    }
+    out
+}
+
+/// A guarded phase's end in words.
+fn guarded_end(phase: &str, g: &coplan_codegen::GuardedMove) -> String {
+    let advances: Vec<String> = g
+        .advanced
+        .iter()
+        .map(|a| {
+            let (speed, length) = if a.dof.is_rotational() {
+                ("rad/s", "rad")
+            } else {
+                ("m/s", "m")
+            };
+            format!(
+                "{} at {} {speed} for at most {} {length}",
+                a.dof, a.speed, a.guard
+            )
+        })
+        .collect();
+    let until = if g.until.is_empty() {
+        "at the guard".to_string()
+    } else {
+        format!(
+            "when {} holds, at the latest at the guard",
+            g.until.join(" or ")
+        )
+    };
+    format!(
+        "phase `{phase}` advances {}; it ends {until}",
+        advances.join(", ")
+    )
 }
 
 impl VerifyReport {
@@ -223,6 +341,7 @@ impl VerifyReport {
             guard_layer_mm: cell.guard_layer_m * 1000.0,
             samples_inside_guard_layer: 0,
             task_checked: false,
+            run_time: run_time_conditions(program),
             violation: None,
         }
     }

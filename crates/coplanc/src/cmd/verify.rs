@@ -166,13 +166,18 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
         let outcome = input(ctx, &path, task.as_ref())
             .and_then(|i| Ok(verify::verify_input(&i, &search, args.degrees)?));
         match outcome {
-            Ok(report) => match &report.violation {
-                None => crate::outln!("{}", ok_line(&shown, &report)),
-                Some(v) => {
-                    crate::outln!("{shown}: violation: {v}");
-                    status = status.max(Status::Errors);
+            Ok(report) => {
+                match &report.violation {
+                    None => crate::outln!("{}", ok_line(&shown, &report)),
+                    Some(v) => {
+                        crate::outln!("{shown}: violation: {v}");
+                        status = status.max(Status::Errors);
+                    }
                 }
-            },
+                for c in &report.run_time {
+                    crate::outln!("  decided by the controller at run time: {c}");
+                }
+            }
             Err(e) => {
                 crate::outln!("{shown}: cannot verify: {e}");
                 status = Status::Failure;
