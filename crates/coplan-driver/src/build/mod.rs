@@ -26,7 +26,8 @@
 //! 6. `program`, `result`, `object`: the [`coplan_codegen::ControllerProgram`]
 //!    gets the samples, compliance settings from the force/torque set-points
 //!    and `TRACK` DOF (in the relation's source frame), monitors from the
-//!    single termination conditions, the overall conditions, the result
+//!    single termination conditions, the overall conditions, the phases of
+//!    the motion and where each task frame sits on a tool (`phases`), the result
 //!    record (the object relation first), planning statistics, the cell's
 //!    obstacles and the object with its grasps, and the planning record
 //!    (`record`: the samples' formal time, the path's intermediate goal
