@@ -81,9 +81,10 @@ pub(crate) fn assemble(input: ProgramInput<'_>, samples: Vec<cg::Sample>) -> cg:
     let duration = samples.last().map_or(0.0, |s| s.time_s);
     let samples_len = samples.len();
     let times: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
-    let motion = match ir.plannability {
-        coplan_sema::ir::Plannability::Plannable(_) => Motion::Planned,
-        _ => Motion::Followed,
+    let motion = if input.task.trajectory.is_some() {
+        Motion::Followed
+    } else {
+        Motion::Planned
     };
     let robot_names: Vec<String> = (0..2).map(|i| arms[i].name.clone()).collect();
     cg::ControllerProgram {
