@@ -109,6 +109,21 @@ fn planned_tasks_build_in_every_format_and_verify() {
     all_formats_verify(fixture(), &TASKS);
 }
 
+/// Tasks of the 6.9 class: one arm carries while the other is idle
+/// (TRANSPORT_ABKUEHLEND), grasps held by force set-points at their START
+/// (GLASPLATTENTRANSPORT, TRANSPORT_FEDER).
+const CLASS_69_TASKS: [&str; 3] = [
+    "transport_abkuehlend",
+    "glasplattentransport",
+    "transport_feder",
+];
+
+#[test]
+fn tasks_of_the_wider_class_build_in_every_format_and_verify() {
+    let f = build_all(&CLASS_69_TASKS);
+    all_formats_verify(&f, &CLASS_69_TASKS);
+}
+
 /// Piped, `coplanc build` draws no progress spinner: no carriage returns,
 /// escape sequences or spinner glyphs (braille) on stderr.
 #[test]

@@ -345,7 +345,7 @@ fn cspace_measures_the_free_fraction() {
         "1",
         "--samples",
         "10",
-        "tasks/glasplattentransport.coplan",
+        "tasks/peilstab_einführen.coplan",
     ]);
     assert_eq!(out.status.code(), Some(1), "{}", stdout(&out));
 }

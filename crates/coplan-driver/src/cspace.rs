@@ -96,7 +96,7 @@ pub fn cspace_source(
         (Some(_), Some(_), None) => OrientationSampling::YawOnly,
         _ => OrientationSampling::Uniform,
     };
-    let grasp_waypoints = if task.grasps.iter().all(|g| g.is_constant()) {
+    let grasp_waypoints = if task.anchors.iter().all(|a| a.pose_curve().is_constant()) {
         None
     } else {
         // The grasps as functions of formal time, sampled finely enough for
@@ -106,7 +106,7 @@ pub fn cspace_source(
             (0..=STEPS)
                 .map(|i| {
                     let t = i as f64 / STEPS as f64;
-                    [task.grasps[0].at(t), task.grasps[1].at(t)]
+                    task.anchor_poses(t)
                 })
                 .collect::<Vec<[Pose; 2]>>(),
         )

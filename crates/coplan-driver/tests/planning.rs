@@ -41,7 +41,7 @@ fn every_seed_task_becomes_a_planning_problem() {
         // ends' turn windows of each arm's joint 6 (2 × 2) per composite
         // state, and rotation weighted less (half of the time axis for the
         // whole turn); the others turn no grasp.
-        let turn = coplan_driver::bridge::total_turn_rad(&task.grasps[1]);
+        let turn = coplan_driver::bridge::total_turn_rad(&task.anchors[1].pose_curve());
         let (windows, turn_deg) = if name == "platte" {
             (4, 270.0)
         } else {
@@ -79,7 +79,8 @@ fn every_seed_task_becomes_a_planning_problem() {
         }
         assert_eq!(task.problem.start.t, 0.0);
         assert_eq!(task.problem.goal.time(), Some(1.0), "{name}");
-        let moving = !task.grasps[0].is_constant() || !task.grasps[1].is_constant();
+        let moving = !task.anchors[0].pose_curve().is_constant()
+            || !task.anchors[1].pose_curve().is_constant();
         match name {
             "stange" | "stange_tisch" | "platte" => {
                 // no GOAL: any configuration at t = 1; Bearbeitung moves with t
@@ -122,7 +123,7 @@ fn grasps_follow_the_interpolated_relation() {
                 .any(|(_, n)| n == "Bearbeitung")
         })
         .expect("one arm carries the tool");
-    let z = |s: f64| t.grasps[arm].at(s).translation.z;
+    let z = |s: f64| t.anchors[arm].pose_curve().at(s).translation.z;
     assert!((z(0.0) + 1.0).abs() < 1e-12);
     assert!((z(0.5)).abs() < 1e-12);
     assert!((z(1.0) - 1.0).abs() < 1e-12);
@@ -352,7 +353,7 @@ fn wide_joints_are_planned_in_a_turn_window_around_start() {
             continue;
         };
         let states = world.states(k).unwrap();
-        let grasps = [task.grasps[0].at(0.0), task.grasps[1].at(0.0)];
+        let grasps = task.anchor_poses(0.0);
         let Validity::Valid { q: plain } =
             task.scene
                 .check_with_grasps(&mut scratch, states, &start.isometry(), &grasps)
@@ -455,7 +456,7 @@ fn a_check_from_cached_joints_answers_as_the_full_check() {
                 }
                 let cached = world.check(&q, k).is_valid();
                 let states = world.states(k).unwrap();
-                let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
+                let grasps = task.anchor_poses(q.t);
                 let full = task
                     .scene
                     .check_with_grasps(&mut scratch, states, &q.isometry(), &grasps)
@@ -467,4 +468,56 @@ fn a_check_from_cached_joints_answers_as_the_full_check() {
     }
     // Both answers occur.
     assert!(compared[0] > 10 && compared[1] > 10, "{compared:?}");
+}
+
+/// One arm carries, the cell's other manipulator is idle: it holds its rest
+/// joints in one kinematic state, and every path step keeps it there.
+#[test]
+fn a_one_arm_carry_plans_with_the_other_arm_idle() {
+    use coplan_driver::world::ArmAnchor;
+    let task = task_of(&text("transport_abkuehlend")).unwrap_or_else(|d| panic!("{d:?}"));
+    assert_eq!(task.robots, ["Puma_1".to_string(), "Puma_2".to_string()]);
+    assert!(matches!(task.anchors[0], ArmAnchor::Carried(_)));
+    let rest = task.cell.robot("Puma_2").unwrap().rest_rad;
+    let ArmAnchor::Rest(q) = &task.anchors[1] else {
+        panic!("Puma_2 is not idle: {:?}", task.anchors[1])
+    };
+    assert_eq!(*q, rest);
+    let idle_states: std::collections::BTreeSet<String> = task
+        .planning_states
+        .iter()
+        .map(|p| p.states[1].to_string())
+        .collect();
+    assert_eq!(idle_states.len(), 1, "{idle_states:?}");
+    let mut options = task.default_options();
+    options.termination = Termination::checks(200_000);
+    let r = task.plan(&options, 0, &AtomicBool::new(false)).unwrap();
+    assert!(matches!(r.status, PlanStatus::Solved), "{:?}", r.status);
+    let path = r.path.as_ref().unwrap();
+    walk::validate_path(&task, path, 2).unwrap();
+    let mut world = task.world().unwrap();
+    for c in &path.configs {
+        assert_eq!(world.joints(c, path.state).unwrap()[1], rest);
+    }
+}
+
+/// A grasp with a START whose other DOF only force and torque set-points
+/// constrain is held at START in the planned path.
+#[test]
+fn a_sensor_guided_grasp_is_held_at_its_start() {
+    use coplan_driver::world::{ArmAnchor, pose_from_language};
+    let task = task_of(&text("glasplattentransport")).unwrap_or_else(|d| panic!("{d:?}"));
+    let start = [
+        pose_from_language(&[-200.0, 0.0, 100.0, 0.0, 0.0, 0.0]),
+        pose_from_language(&[200.0, 0.0, 100.0, 0.0, 0.0, 0.0]),
+    ];
+    for (arm, anchor) in task.anchors.iter().enumerate() {
+        let ArmAnchor::Carried(grasp) = anchor else {
+            panic!("arm {arm} does not carry")
+        };
+        assert!(grasp.is_constant());
+        let g = grasp.at(0.5);
+        assert!((g.translation.vector - start[arm].translation.vector).norm() < 1e-12);
+        assert!(g.rotation.angle_to(&start[arm].rotation) < 1e-12);
+    }
 }

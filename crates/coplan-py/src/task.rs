@@ -302,7 +302,12 @@ impl Task {
                 joints.len()
             )));
         }
-        let world_from_object = robot.world_from_tcp(&joints) * task.grasps[arm].at(t).inverse();
+        let coplan_driver::world::ArmAnchor::Carried(grasp) = &task.anchors[arm] else {
+            return Err(PyValueError::new_err(format!(
+                "`{name}` does not hold the object"
+            )));
+        };
+        let world_from_object = robot.world_from_tcp(&joints) * grasp.at(t).inverse();
         Ok(vector(
             py,
             Config::from_isometry(&world_from_object, t).pose.to_vec(),

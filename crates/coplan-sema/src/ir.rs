@@ -133,6 +133,38 @@ impl Relation {
         c.fixed.is_some() || c.interpolation.is_some() || c.determined_dofs().iter().all(|d| *d)
     }
 
+    /// True when the transform is known for every t: fully determined, or
+    /// a sensor-guided nominal ([`Relation::held_from_start`]).
+    pub fn is_determined(&self) -> bool {
+        self.is_fully_determined() || self.held_from_start().is_some()
+    }
+
+    /// A sensor-guided nominal (the 6.9 class): a constant START whose
+    /// other constraints are values or functions of t for every t, force or
+    /// torque set-points, `TRACK`, `SPEED(dof) = 0` and real-time limits.
+    /// Every DOF not given for every t is held at its START value in the
+    /// nominal path (the controller's compliance moves it at run time). The
+    /// START pose's six values (SI), or `None`.
+    pub fn held_from_start(&self) -> Option<[f64; 6]> {
+        let c = &self.constraints;
+        let start = c.start.as_ref()?;
+        start.target_from_source?;
+        let geometric_only_start = c.fixed.is_none()
+            && c.goal.is_none()
+            && c.interpolation.is_none()
+            && c.ranges.is_empty()
+            && c.other.is_empty()
+            && c.values.iter().all(|v| v.at == At::Always)
+            && c.functions.iter().all(|f| f.at == At::Always);
+        let holds = c.real_time.iter().all(|r| match r.kind {
+            RealTimeKind::Speed => r.dof.is_some() && r.value_si == Some(0.0),
+            RealTimeKind::Duration | RealTimeKind::Acceleration => true,
+        });
+        (geometric_only_start && holds)
+            .then_some(start.dofs_si)
+            .flatten()
+    }
+
     /// True when the transform changes with t (interpolated, or a function of t).
     pub fn is_time_dependent(&self) -> bool {
         let c = &self.constraints;
@@ -548,7 +580,7 @@ pub struct PlanningSpec {
     pub range_constraints: Vec<RangeConstraint>,
     /// True when the relation is written `Welt -> Obj`.
     pub object_relation_inverted: bool,
-    /// One chain per effector (two).
+    /// One chain per effector (one or two).
     pub effector_chains: Vec<EffectorChain>,
 }
 
@@ -567,8 +599,8 @@ pub struct EffectorChain {
 /// A requirement of the planner's class.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum Requirement {
-    /// Two manipulators of the cell as effectors.
-    TwoManipulators,
+    /// One or two manipulators of the cell as effectors.
+    EffectorCount,
     /// One object frame with a relation to the world.
     ObjectWorldRelation,
     /// That relation has exactly one START.
@@ -587,9 +619,7 @@ impl Requirement {
     /// One sentence for messages.
     pub fn describe(self) -> &'static str {
         match self {
-            Requirement::TwoManipulators => {
-                "the planner needs exactly two manipulators as effectors"
-            }
+            Requirement::EffectorCount => "the planner needs one or two manipulators as effectors",
             Requirement::ObjectWorldRelation => {
                 "the planner needs one object with a relation to the world (`Obj -> Welt`)"
             }
@@ -598,7 +628,7 @@ impl Requirement {
                 "the object-world relation may only hold START, GOAL, value, range and real-time constraints"
             }
             Requirement::DeterminedEffectorChain => {
-                "each effector must be tied to the object by relations that are fully determined for every t (FIXED, interpolated, or all six DOF functions of t)"
+                "each effector must be tied to the object by relations that are determined for every t (FIXED, interpolated, all six DOF functions of t, or a START whose other DOF force set-points or TRACK hold)"
             }
             Requirement::GoalOrTimeDependence => {
                 "without a GOAL, one effector relation must depend on t"

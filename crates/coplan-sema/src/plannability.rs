@@ -3,7 +3,8 @@
 //!
 //! The requirements, in the order they are checked (every failing one is a
 //! reason):
-//! 1. exactly two effectors, both manipulators of the cell;
+//! 1. one or two effectors, manipulators of the cell (a manipulator of the
+//!    cell that the task does not name holds its rest joints);
 //! 2. one object frame `Obj` with a relation directly to the world, and no
 //!    other object that moves against the world (a START, GOAL or
 //!    prescribed motion on its own world relation) which the planner would
@@ -12,8 +13,10 @@
 //!    range and real-time constraints — nothing else: no FIXED,
 //!    interpolation, function of t, force set-point or TRACK);
 //! 4. each effector is tied to `Obj` by a chain of relations (not through the
-//!    world) each fully determined for every t: FIXED, interpolated, or a
-//!    value or function of t for all six DOF;
+//!    world) each determined for every t: FIXED, interpolated, a value or
+//!    function of t for all six DOF, or a sensor-guided nominal (a START,
+//!    the DOF it leaves to force set-points or `TRACK` held there,
+//!    [`Relation::held_from_start`]);
 //! 5. without a GOAL, one relation of the effector chains depends on t;
 //! 6. no global constraint (that is thesis 6.9's generalisation).
 //!
@@ -81,15 +84,15 @@ impl Checker<'_> {
         let effectors: Vec<FrameId> = (0..ir.frames.len())
             .filter(|&f| ir.frames[f].kind == FrameKind::Effector)
             .collect();
-        if effectors.len() != 2 {
+        if effectors.is_empty() || effectors.len() > 2 {
             let span = effectors.first().map_or(task_span, |&f| ir.frames[f].span);
             reasons.push((
-                Requirement::TwoManipulators,
+                Requirement::EffectorCount,
                 span,
                 format!(
                     "the task has {} effector(s); {}",
                     effectors.len(),
-                    Requirement::TwoManipulators.describe()
+                    Requirement::EffectorCount.describe()
                 ),
             ));
         }
@@ -253,7 +256,7 @@ impl Checker<'_> {
                         break;
                     }
                     for (i, r) in ir.relations.iter().enumerate() {
-                        if i == object_rel || (determined_only && !r.is_fully_determined()) {
+                        if i == object_rel || (determined_only && !r.is_determined()) {
                             continue;
                         }
                         let (v, against) = if r.source == u {
@@ -301,7 +304,7 @@ impl Checker<'_> {
                     // Point at the first undetermined relation of any chain.
                     let undetermined = find(false).and_then(|p| {
                         p.into_iter()
-                            .find(|(r, _)| !ir.relations[*r].is_fully_determined())
+                            .find(|(r, _)| !ir.relations[*r].is_determined())
                     });
                     reasons.push(match undetermined {
                         Some((r, _)) => (

@@ -11,6 +11,11 @@ const PLANNABLE: &[&str] = &[
     "platte.coplan",
     "transport.coplan",
     "transport_aus_kiste.coplan",
+    // One arm carries, the other is idle.
+    "transport_abkuehlend.coplan",
+    // Grasps held by force set-points at their START.
+    "glasplattentransport.coplan",
+    "transport_feder.coplan",
 ];
 
 fn tasks() -> Vec<(String, String)> {
@@ -66,16 +71,9 @@ fn plannability_of_the_shipped_tasks() {
         );
         if let Plannability::NotPlannable { reasons } = &ir.plannability {
             let first = reasons[0].0;
-            let want = match name.as_str() {
-                "bolzen_montage.coplan"
-                | "bolzen_einsetzen.coplan"
-                | "passung_suchen.coplan"
-                | "peilstab_einführen.coplan" => Requirement::ObjectWorldRelation,
-                "glasplattentransport.coplan" | "transport_feder.coplan" => {
-                    Requirement::DeterminedEffectorChain
-                }
-                _ => Requirement::TwoManipulators,
-            };
+            // The remaining tasks need a static reference other than the
+            // world or a moving frame that is not an object (thesis 6.9).
+            let want = Requirement::ObjectWorldRelation;
             assert_eq!(first, want, "{name}: {reasons:?}");
         }
     }

@@ -75,6 +75,10 @@ pub struct CellRobot {
     pub tool: Vec<Solid>,
     /// Effective limits of the actuated joints (URDF, then the cell's overrides).
     pub limits: Vec<JointLimits>,
+    /// The joints an idle arm holds (a robot the task does not name as an
+    /// effector): the cell's `rest_deg`, else the zero position moved into
+    /// the limits. Radians.
+    pub rest_rad: JointVector,
 }
 
 impl std::fmt::Debug for CellRobot {
@@ -87,6 +91,7 @@ impl std::fmt::Debug for CellRobot {
             .field("flange_from_tcp", &self.flange_from_tcp)
             .field("tool", &self.tool)
             .field("limits", &self.limits)
+            .field("rest_rad", &self.rest_rad)
             .finish_non_exhaustive()
     }
 }

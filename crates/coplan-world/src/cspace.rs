@@ -139,7 +139,7 @@ pub fn free_space_fraction(scene: &TwoArmScene, params: &FreeSpaceParams) -> Fre
             let pose = sample_pose(&mut rng, params);
             let grasps = match &params.grasp_waypoints {
                 Some(w) => interpolate_grasps(w, rng.random()),
-                None => *scene.object_from_tcp(),
+                None => *scene.anchor_poses(),
             };
             let n = scene
                 .composite_states()

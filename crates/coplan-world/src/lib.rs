@@ -17,6 +17,7 @@
 //!   formal time.
 //! - [`free_space_fraction`]: the thesis's free-space measurement (6.8).
 
+mod anchor;
 mod cell;
 mod chain;
 mod collide;
@@ -31,6 +32,7 @@ mod scene;
 mod search;
 mod two_arm;
 
+pub use anchor::{ArmAnchor, Mount};
 pub use cell::{
     Cell, CellEntryKind, CellEntrySpan, CellError, CellErrorKind, CellObject, CellRobot,
     DEFAULT_GUARD_LAYER_M, Obstacle, WorkspaceBox, cell_entry_spans,
@@ -54,6 +56,6 @@ pub use scene::{
     BodyId, BodyPair, Clearance, CollisionScene, Mobility, Placement, SceneBuilder, SceneError,
 };
 pub use search::{CellIo, CellSearchPath, CellText, PROJECT_FILE, StdIo};
-pub use two_arm::{Reason, TwoArmScene, TwoArmScratch, Validity};
+pub use two_arm::{Reason, SceneArms, TwoArmScene, TwoArmScratch, Validity};
 
 pub use coplan_robot::{Arm, Elbow, JointKind, JointVector, KinematicState, Wrist};

@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use coplan_robot::{JointVector, KinematicState, Robot};
 
+use crate::anchor::{Mount, mount_states};
 use crate::cell::{Cell, CellRobot};
 use crate::geometry::Solid;
 use crate::pose::Pose;
@@ -91,6 +92,10 @@ struct Arm {
     /// Per link of the robot: its moving body, if it has geometry and moves.
     link_bodies: Vec<Option<BodyId>>,
     tool_body: Option<BodyId>,
+    /// How the arm is tied to the task.
+    mount: Mount,
+    /// For an idle arm: its flange pose at rest.
+    world_from_rest_flange: Pose,
 }
 
 /// Scratch space for [`TwoArmScene::check`]; make one per thread with
@@ -102,15 +107,29 @@ pub struct TwoArmScratch {
 }
 
 /// The world of one two-arm task: a cell, the grasped object, the two arms
-/// and their grasps. Immutable and `Sync`; see the module documentation.
+/// and their anchors ([`crate::ArmAnchor`]). Immutable and `Sync`; see the
+/// module documentation.
 #[derive(Debug, Clone)]
 pub struct TwoArmScene {
     scene: CollisionScene,
     arms: [Arm; 2],
     object_name: Arc<str>,
-    object_body: BodyId,
-    object_from_tcp: [Pose; 2],
+    /// The moving frame's body, when it has one.
+    object_body: Option<BodyId>,
+    /// Per arm the pose its mount reads, at construction.
+    anchor_poses: [Pose; 2],
     composite: Vec<[KinematicState; 2]>,
+}
+
+/// The arms of a scene: names, mounts and the poses the mounts read at `t = 0`.
+#[derive(Debug, Clone, Copy)]
+pub struct SceneArms<'a> {
+    /// The manipulators of the cell.
+    pub robots: [&'a str; 2],
+    /// How each is tied to the task.
+    pub mounts: [Mount; 2],
+    /// The pose each mount reads (a grasp, a world pose, unused at rest).
+    pub poses: [Pose; 2],
 }
 
 impl TwoArmScene {
@@ -129,6 +148,29 @@ impl TwoArmScene {
         object_from_tcp: [Pose; 2],
         d_schutz_m: f64,
     ) -> Result<Self, SceneError> {
+        let arms = SceneArms {
+            robots,
+            mounts: [Mount::Moving; 2],
+            poses: object_from_tcp,
+        };
+        Self::anchored(cell, Some(object), arms, d_schutz_m)
+    }
+
+    /// The scene of `cell` with the moving frame's body `object` (none for
+    /// a moving frame without a body) and the arms tied to the task by
+    /// their mounts: only a carrying arm's tool may touch the object, an
+    /// idle arm is planned in the kinematic state of its rest joints alone.
+    pub fn anchored(
+        cell: &Cell,
+        object: Option<&str>,
+        arms: SceneArms<'_>,
+        d_schutz_m: f64,
+    ) -> Result<Self, SceneError> {
+        let SceneArms {
+            robots,
+            mounts,
+            poses: object_from_tcp,
+        } = arms;
         if robots[0] == robots[1] {
             return Err(SceneError::SameRobot {
                 name: robots[0].to_owned(),
@@ -144,11 +186,13 @@ impl TwoArmScene {
                     name: robots[1].to_owned(),
                 })?,
         ];
-        let cell_object = cell
-            .object(object)
-            .ok_or_else(|| SceneError::UnknownObject {
-                name: object.to_owned(),
-            })?;
+        let cell_object = object
+            .map(|name| {
+                cell.object(name).ok_or_else(|| SceneError::UnknownObject {
+                    name: name.to_owned(),
+                })
+            })
+            .transpose()?;
         let mut b = SceneBuilder::new(d_schutz_m)?;
 
         for o in &cell.obstacles {
@@ -161,12 +205,15 @@ impl TwoArmScene {
                 },
             )?;
         }
-        let object_body = b.add_body(object, &cell_object.solids, true, Mobility::Moving)?;
-        let arm0 = add_arm(&mut b, cell_robots[0])?;
-        let arm1 = add_arm(&mut b, cell_robots[1])?;
+        let object_body = match (object, cell_object) {
+            (Some(name), Some(o)) => Some(b.add_body(name, &o.solids, true, Mobility::Moving)?),
+            _ => None,
+        };
+        let arm0 = add_arm(&mut b, cell_robots[0], mounts[0])?;
+        let arm1 = add_arm(&mut b, cell_robots[1], mounts[1])?;
         for arm in [&arm0, &arm1] {
-            if let Some(t) = arm.tool_body {
-                b.allow(object_body, t);
+            if let (Some(t), Some(o), Mount::Moving) = (arm.tool_body, object_body, arm.mount) {
+                b.allow(o, t);
             }
         }
         // the cell's allowed contacts
@@ -182,23 +229,17 @@ impl TwoArmScene {
             structural_pairs(&mut b, arm, d_schutz_m)?;
         }
         let scene = b.build();
-        let composite = arm0
-            .robot
-            .kinematic_states()
-            .iter()
-            .flat_map(|s0| {
-                arm1.robot
-                    .kinematic_states()
-                    .iter()
-                    .map(move |s1| [*s0, *s1])
-            })
+        let states1 = mount_states(cell_robots[1], &mounts[1]);
+        let composite = mount_states(cell_robots[0], &mounts[0])
+            .into_iter()
+            .flat_map(|s0| states1.iter().map(move |s1| [s0, *s1]))
             .collect();
         Ok(TwoArmScene {
             scene,
             arms: [arm0, arm1],
-            object_name: Arc::from(object),
+            object_name: Arc::from(object.unwrap_or("")),
             object_body,
-            object_from_tcp,
+            anchor_poses: object_from_tcp,
             composite,
         })
     }
@@ -232,13 +273,25 @@ impl TwoArmScene {
         [&self.arms[0].robot, &self.arms[1].robot]
     }
 
+    /// The moving frame's body (empty when it has none).
     pub fn object_name(&self) -> &Arc<str> {
         &self.object_name
     }
 
-    /// The grasps given at construction.
-    pub fn object_from_tcp(&self) -> &[Pose; 2] {
-        &self.object_from_tcp
+    /// Whether the moving frame has a body in the scene.
+    pub fn has_object_body(&self) -> bool {
+        self.object_body.is_some()
+    }
+
+    /// The poses the arms' mounts read, given at construction (for arms
+    /// that carry: the grasps `object_from_tcp`).
+    pub fn anchor_poses(&self) -> &[Pose; 2] {
+        &self.anchor_poses
+    }
+
+    /// How each arm is tied to the task.
+    pub fn mounts(&self) -> [Mount; 2] {
+        [self.arms[0].mount, self.arms[1].mount]
     }
 
     /// Every composite kinematic state `k1 × k2`, in a fixed order.
@@ -246,9 +299,13 @@ impl TwoArmScene {
         &self.composite
     }
 
-    /// `world_from_tcp` of arm `i` for an object pose, with the grasps of the scene.
+    /// `world_from_tcp` of arm `i` for an object pose, with the anchor
+    /// poses of the scene.
     pub fn world_from_tcp(&self, i: usize, world_from_object: &Pose) -> Pose {
-        world_from_object * self.object_from_tcp[i]
+        let arm = &self.arms[i];
+        arm.mount
+            .world_from_tcp(world_from_object, &self.anchor_poses[i])
+            .unwrap_or(arm.world_from_rest_flange * arm.tcp_from_flange.inverse())
     }
 
     /// The validity check with the grasps given at construction.
@@ -259,7 +316,7 @@ impl TwoArmScene {
         states: [KinematicState; 2],
         world_from_object: &Pose,
     ) -> Validity {
-        self.check_with_grasps(scratch, states, world_from_object, &self.object_from_tcp)
+        self.check_with_grasps(scratch, states, world_from_object, &self.anchor_poses)
     }
 
     /// The validity check with grasps for this one call (for effector relations
@@ -274,7 +331,20 @@ impl TwoArmScene {
         let mut q = [[0.0; 6]; 2];
         for i in 0..2 {
             let arm = &self.arms[i];
-            let world_from_flange = world_from_object * object_from_tcp[i] * arm.tcp_from_flange;
+            let Some(world_from_tcp) = arm
+                .mount
+                .world_from_tcp(world_from_object, &object_from_tcp[i])
+            else {
+                // An idle arm: its rest joints, no inverse kinematics.
+                if let Mount::Rest(rest) = arm.mount {
+                    q[i] = rest;
+                }
+                if let Some(t) = arm.tool_body {
+                    scratch.placement.set(t, arm.world_from_rest_flange);
+                }
+                continue;
+            };
+            let world_from_flange = world_from_tcp * arm.tcp_from_flange;
             let base_from_flange = arm.base_from_world * world_from_flange;
             let Some(sol) = arm.robot.solve_in_state(&base_from_flange, states[i]) else {
                 return Validity::Invalid(Reason::NoIk {
@@ -290,7 +360,7 @@ impl TwoArmScene {
                 scratch.placement.set(t, world_from_flange);
             }
         }
-        scratch.placement.set(self.object_body, *world_from_object);
+        self.place_object(scratch, world_from_object);
         match self.collide(scratch, &q) {
             Some(reason) => Validity::Invalid(reason),
             None => Validity::Valid { q },
@@ -327,12 +397,14 @@ impl TwoArmScene {
                 return Some(reason);
             }
             if let Some(t) = arm.tool_body {
-                let world_from_flange =
-                    world_from_object * object_from_tcp[i] * arm.tcp_from_flange;
+                let world_from_flange = arm
+                    .mount
+                    .world_from_tcp(world_from_object, &object_from_tcp[i])
+                    .map_or(arm.world_from_rest_flange, |p| p * arm.tcp_from_flange);
                 scratch.placement.set(t, world_from_flange);
             }
         }
-        scratch.placement.set(self.object_body, *world_from_object);
+        self.place_object(scratch, world_from_object);
         match base_from_links {
             Some(links) => {
                 for (arm, links) in self.arms.iter().zip(links) {
@@ -380,7 +452,13 @@ impl TwoArmScene {
             }
         }
         self.place_links(scratch, q);
-        scratch.placement.set(self.object_body, *world_from_object);
+        self.place_object(scratch, world_from_object);
+    }
+
+    fn place_object(&self, scratch: &mut TwoArmScratch, world_from_object: &Pose) {
+        if let Some(o) = self.object_body {
+            scratch.placement.set(o, *world_from_object);
+        }
     }
 
     /// Places the link bodies of both arms at the joint vectors `q`.
@@ -458,7 +536,7 @@ impl Arm {
     }
 }
 
-fn add_arm(b: &mut SceneBuilder, r: &CellRobot) -> Result<Arm, SceneError> {
+fn add_arm(b: &mut SceneBuilder, r: &CellRobot, mount: Mount) -> Result<Arm, SceneError> {
     let robot = r.robot.clone();
     let mut link_poses = Vec::new();
     robot.link_poses(&[0.0; 6], &mut link_poses);
@@ -537,6 +615,11 @@ fn add_arm(b: &mut SceneBuilder, r: &CellRobot) -> Result<Arm, SceneError> {
             .collect(),
         link_bodies,
         tool_body,
+        world_from_rest_flange: match mount {
+            Mount::Rest(q) => r.world_from_base * robot.forward(&q),
+            _ => Pose::identity(),
+        },
+        mount,
         robot,
     })
 }

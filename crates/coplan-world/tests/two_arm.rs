@@ -146,3 +146,73 @@ fn clearance_and_collision_only_place_the_links_themselves() {
         assert_eq!(s.collision_only(&mut sc, &q, &pose), None);
     }
 }
+
+/// Arm_1 carries the block, Arm_2 is idle at rest.
+fn one_arm_scene() -> (coplan_world::Cell, TwoArmScene) {
+    let cell = CellSearchPath::new()
+        .without_builtin()
+        .with_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures"))
+        .load("Testzelle")
+        .unwrap();
+    let block = cell.object("Block").unwrap();
+    let rest = cell.robot("Arm_2").unwrap().rest_rad;
+    let arms = coplan_world::SceneArms {
+        robots: ["Arm_1", "Arm_2"],
+        mounts: [coplan_world::Mount::Moving, coplan_world::Mount::Rest(rest)],
+        poses: [block.frames["Griff_1"], Pose::identity()],
+    };
+    let scene = TwoArmScene::anchored(&cell, Some("Block"), arms, 0.01).unwrap();
+    (cell, scene)
+}
+
+#[test]
+fn an_idle_arm_holds_its_rest_joints_in_one_state() {
+    let (cell, s) = one_arm_scene();
+    let rest = cell.robot("Arm_2").unwrap().rest_rad;
+    let arm2 = cell.robot("Arm_2").unwrap();
+    let state = arm2.robot.kinematic_state(&rest);
+    assert!(s.composite_states().iter().all(|k| k[1] == state));
+    assert_eq!(
+        s.composite_states().len(),
+        cell.robot("Arm_1").unwrap().robot.kinematic_states().len()
+    );
+    let pose = pose_from_language(&[0.0, 0.0, 800.0, 0.0, 0.0, 0.0]);
+    let mut scratch = s.scratch();
+    let valid = s
+        .composite_states()
+        .iter()
+        .find_map(|k| match s.check(&mut scratch, *k, &pose) {
+            Validity::Valid { q } => Some(q),
+            Validity::Invalid(_) => None,
+        });
+    if let Some(q) = valid {
+        assert_eq!(q[1], rest);
+    }
+}
+
+#[test]
+fn an_idle_arm_at_rest_is_an_obstacle() {
+    let (cell, s) = one_arm_scene();
+    let arm2 = cell.robot("Arm_2").unwrap();
+    let free = pose_from_language(&[0.0, 0.0, 800.0, 0.0, 0.0, 0.0]);
+    let mut scratch = s.scratch();
+    let q = s
+        .composite_states()
+        .iter()
+        .find_map(|k| match s.check(&mut scratch, *k, &free) {
+            Validity::Valid { q } => Some(q),
+            Validity::Invalid(_) => None,
+        })
+        .expect("the block between the arms is free beside the idle arm");
+    // The same joints with the block where the idle arm's tool is: the
+    // idle arm is in the way (its tool may not touch the block).
+    let tcp = arm2.world_from_tcp(&arm2.rest_rad).translation.vector;
+    let at_tool = pose_from_language(&[tcp.x * 1e3, tcp.y * 1e3, tcp.z * 1e3, 0.0, 0.0, 90.0]);
+    let reason = s
+        .check_joints(&mut scratch, &q, &at_tool, s.anchor_poses())
+        .expect("the block inside the idle arm is not free");
+    let Reason::Collision { a, b } = &reason else {
+        panic!("{reason}")
+    };
+    assert!(a.starts_with("Arm_2") || b.starts_with("Arm_2"), "{reason}");
+}

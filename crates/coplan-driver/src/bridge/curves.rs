@@ -36,9 +36,13 @@ pub(super) fn relation_curve(r: &Relation, _id: RelationId) -> Result<PoseCurve,
         };
         return Ok(PoseCurve::interpolated(kind, &supports));
     }
-    // Six DOF, each a value or a function of t.
+    // Six DOF, each a value or a function of t; a sensor-guided nominal
+    // holds the others at START.
     let mut exprs: [Option<Expr>; 6] = Default::default();
-    let mut values: [Option<f64>; 6] = [None; 6];
+    let mut values: [Option<f64>; 6] = match r.held_from_start() {
+        Some(start) if !r.is_fully_determined() => start.map(Some),
+        _ => [None; 6],
+    };
     for v in &c.values {
         if v.at == At::Always {
             values[v.dof.index()] = Some(v.value_si);

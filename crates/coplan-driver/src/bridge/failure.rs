@@ -179,7 +179,7 @@ impl PlanningTask {
         let world_from_object = q.isometry();
         std::array::from_fn(|arm| {
             let robot = self.cell.robot(&self.robots[arm])?;
-            let world_from_tcp = world_from_object * self.grasps[arm].at(q.t);
+            let world_from_tcp = self.world_from_tcp_at(arm, &world_from_object, q.t);
             let base_from_flange =
                 robot.world_from_base.inverse() * world_from_tcp * robot.flange_from_tcp.inverse();
             robot.robot.reach_shortfall_m(&base_from_flange)

@@ -4,7 +4,9 @@
 //! [`PlanningTask::new`] turns the [`PlanningSpec`] of a plannable task into
 //! - the two-arm collision scene of the cell ([`TwoArmScene`]) for the task's
 //!   object and the manipulators of its two effector chains;
-//! - both grasps `object_from_tcp(t)` as [`PoseCurve`]s: every relation of an
+//! - the arms' anchors ([`ArmAnchor`]): a cell manipulator the task does not
+//!   name is idle at its rest joints; each effector's grasp
+//!   `object_from_tcp(t)` is a [`PoseCurve`]: every relation of an
 //!   effector chain (FIXED, `LINEAR/QUADRATIC/CUBIC/SPLINE_INTERPOLATED`, or
 //!   six DOF given by values and functions of `t`), composed along the chain
 //!   and inverted where the chain runs against a relation;
@@ -45,8 +47,8 @@ use coplan_plan::{
 };
 use coplan_sema::ir::{FrameRole, Plannability, TaskIr};
 use coplan_world::{
-    Cell, CellError, CellSearchPath, KinematicState, PlanningState, Pose, PoseCurve, Reason,
-    TurnWindows, TwoArmScene, TwoArmWorld,
+    ArmAnchor, Cell, CellError, CellSearchPath, KinematicState, PlanningState, Pose, PoseCurve,
+    Reason, SceneArms, TurnWindows, TwoArmScene, TwoArmWorld,
 };
 
 /// Where the planning problem came from in the source, for diagnostics.
@@ -69,13 +71,16 @@ pub struct Sources {
 pub struct PlanningTask {
     /// The cell.
     pub cell: Cell,
-    /// The collision scene with the grasps at `t = 0`.
+    /// The collision scene with the anchors at `t = 0`.
     pub scene: TwoArmScene,
-    /// `object_from_tcp(t)` of both arms, in the order of [`Self::robots`].
-    pub grasps: [PoseCurve; 2],
+    /// How both arms are tied to the task, in the order of [`Self::robots`]:
+    /// a grasp `object_from_tcp(t)` for an arm of an effector chain, the
+    /// rest joints for an arm the task does not name.
+    pub anchors: [ArmAnchor; 2],
     /// The planning problem.
     pub problem: Problem,
-    /// The manipulators (scene order).
+    /// The manipulators (scene order): the task's effectors, then an idle
+    /// arm of the cell.
     pub robots: [String; 2],
     /// The cell object.
     pub object: String,
@@ -146,12 +151,6 @@ impl PlanningTask {
             FrameRole::Object { cell_object } => cell_object.clone(),
             _ => ir.frames[spec.object].name.clone(),
         };
-        if spec.effector_chains.len() != 2 {
-            return Err(vec![unsupported(
-                rel.edge_span,
-                "the planner needs two effector chains",
-            )]);
-        }
         let mut grasps = Vec::new();
         let mut effector_relations: [Vec<(Span, String)>; 2] = [Vec::new(), Vec::new()];
         for (arm, chain) in spec.effector_chains.iter().enumerate() {
@@ -168,10 +167,15 @@ impl PlanningTask {
             }
             grasps.push(PoseCurve::product(curves));
         }
-        let robots = [
-            spec.effector_chains[0].manipulator.clone(),
-            spec.effector_chains[1].manipulator.clone(),
-        ];
+        let (robots, anchors) = arms_of(spec, grasps, &cell, rel.edge_span)?;
+        // Per robot the relations of its chain (none for an idle arm).
+        let effector_relations = robots.clone().map(|r| {
+            spec.effector_chains
+                .iter()
+                .position(|c| c.manipulator == r)
+                .map(|i| std::mem::take(&mut effector_relations[i]))
+                .unwrap_or_default()
+        });
         let problem = match problem::object_problem(ir, spec, rel, spec.object_relation, &cell) {
             Ok(p) => Some(p),
             Err(mut d) => {
@@ -185,10 +189,10 @@ impl PlanningTask {
         let Some(mut problem) = problem else {
             return Err(errors);
         };
-        let grasps: [PoseCurve; 2] = [grasps.remove(0), grasps.remove(0)];
-        // Constant grasps and no range on `t`: formal time means nothing to
+        let curves = anchors.clone().map(|a| a.pose_curve());
+        // Constant anchors and no range on `t`: formal time means nothing to
         // the world, the planner times the path by its length afterwards.
-        let time_independent = grasps.iter().all(PoseCurve::is_constant)
+        let time_independent = curves.iter().all(PoseCurve::is_constant)
             && !problem
                 .space
                 .ranges
@@ -196,14 +200,12 @@ impl PlanningTask {
                 .any(|r| r.coordinate == Coordinate::Time);
         problem.space.time_independent = time_independent;
         let d_schutz_m = cell.guard_layer_m;
-        let scene = TwoArmScene::new(
-            &cell,
-            &object,
-            [&robots[0], &robots[1]],
-            [grasps[0].at(0.0), grasps[1].at(0.0)],
-            d_schutz_m,
-        )
-        .map_err(|e| {
+        let arms = SceneArms {
+            robots: [&robots[0], &robots[1]],
+            mounts: [anchors[0].mount(), anchors[1].mount()],
+            poses: [curves[0].at(0.0), curves[1].at(0.0)],
+        };
+        let scene = TwoArmScene::anchored(&cell, Some(&object), arms, d_schutz_m).map_err(|e| {
             vec![Diagnostic::error(
                 codes::SETUP_ERROR.code,
                 rel.edge_span,
@@ -213,7 +215,7 @@ impl PlanningTask {
                 ),
             )]
         })?;
-        let turn_rad = grasps.iter().map(total_turn_rad).fold(0.0, f64::max);
+        let turn_rad = curves.iter().map(total_turn_rad).fold(0.0, f64::max);
         // A grasp that turns with the formal time: the object has to turn
         // along, driven only by the descent towards the goal's time and the
         // joint-limit repulsion, so the turn, measured in the metric, is kept
@@ -232,7 +234,7 @@ impl PlanningTask {
         let mut task = PlanningTask {
             cell,
             scene,
-            grasps,
+            anchors,
             problem,
             robots,
             object,
@@ -249,7 +251,7 @@ impl PlanningTask {
         };
         // The world must build too (object in the cell, robots known); it
         // decides the planner states.
-        let planning_states = TwoArmWorld::new(&task.scene, &task.cell, task.grasps.clone())
+        let planning_states = TwoArmWorld::anchored(&task.scene, &task.cell, &task.anchors)
             .map(|w| {
                 w.with_turn_windows(&task.problem.start, turn_windows)
                     .planning_states()
@@ -272,9 +274,57 @@ impl PlanningTask {
     /// The planning world over the scene (one per planning thread).
     pub fn world(&self) -> Result<TwoArmWorld<'_>, coplan_world::SceneError> {
         Ok(
-            TwoArmWorld::new(&self.scene, &self.cell, self.grasps.clone())?
+            TwoArmWorld::anchored(&self.scene, &self.cell, &self.anchors)?
                 .with_planning_states(self.planning_states.clone()),
         )
+    }
+
+    /// The poses the scene's check takes at formal time `t`
+    /// ([`TwoArmScene::check_with_grasps`]): per arm its grasp, or the
+    /// identity for an idle arm.
+    pub fn anchor_poses(&self, t: f64) -> [Pose; 2] {
+        [0, 1].map(|arm| match &self.anchors[arm] {
+            ArmAnchor::Carried(c) | ArmAnchor::Placed(c) => c.at(t),
+            ArmAnchor::Rest(_) => Pose::identity(),
+        })
+    }
+
+    /// `world_from_tcp` of `arm` at configuration `q` (the object's pose
+    /// and the formal time).
+    pub fn world_from_tcp(&self, arm: usize, q: &Config) -> Pose {
+        self.world_from_tcp_at(arm, &q.isometry(), q.t)
+    }
+
+    /// `world_from_tcp` of `arm` with the object at `world_from_object` at
+    /// formal time `t`.
+    pub fn world_from_tcp_at(&self, arm: usize, world_from_object: &Pose, t: f64) -> Pose {
+        match self.cell.robot(&self.robots[arm]) {
+            Some(r) => self.anchors[arm].world_from_tcp(r, world_from_object, t),
+            None => Pose::identity(),
+        }
+    }
+
+    /// The scene's arms: names, mounts and anchor poses at `t = 0`.
+    pub fn scene_arms(&self) -> SceneArms<'_> {
+        SceneArms {
+            robots: [&self.robots[0], &self.robots[1]],
+            mounts: self.scene.mounts(),
+            poses: *self.scene.anchor_poses(),
+        }
+    }
+
+    /// The first arm that carries the object (whose tool pose gives it).
+    pub fn carrier(&self) -> Option<usize> {
+        self.anchors.iter().position(ArmAnchor::is_carried)
+    }
+
+    /// The object's pose from the carrying arm's tool pose `world_from_tcp`
+    /// at formal time `t` (the tool pose itself when no arm carries it).
+    pub fn world_from_object_by_tool(&self, world_from_tcp: &Pose, t: f64) -> Pose {
+        match self.carrier().map(|arm| &self.anchors[arm]) {
+            Some(ArmAnchor::Carried(grasp)) => world_from_tcp * grasp.at(t).inverse(),
+            _ => *world_from_tcp,
+        }
     }
 
     /// Both arms' kinematic states of planner state `k`.
@@ -331,6 +381,52 @@ impl PlanningTask {
         };
         format!("{} × {}", arm(0), arm(1))
     }
+}
+
+/// The robots of the program and their anchors: the effector chains'
+/// manipulators with their grasps, and where the task names one effector,
+/// the cell's other manipulator, idle at its rest joints.
+fn arms_of(
+    spec: &coplan_sema::ir::PlanningSpec,
+    grasps: Vec<PoseCurve>,
+    cell: &Cell,
+    at: Span,
+) -> Result<([String; 2], [ArmAnchor; 2]), Vec<Diagnostic>> {
+    let mut named: Vec<(String, ArmAnchor)> = spec
+        .effector_chains
+        .iter()
+        .zip(grasps)
+        .map(|(chain, g)| (chain.manipulator.clone(), ArmAnchor::Carried(g)))
+        .collect();
+    if named.len() == 1 {
+        let idle: Vec<_> = cell
+            .robots
+            .iter()
+            .filter(|r| r.name != named[0].0)
+            .collect();
+        let [idle] = idle[..] else {
+            return Err(vec![unsupported(
+                at,
+                format!(
+                    "the cell `{}` has {} manipulators: a task of one effector is planned in a cell of two, the other one idle",
+                    cell.name,
+                    cell.robots.len()
+                ),
+            )]);
+        };
+        named.push((idle.name.clone(), ArmAnchor::Rest(idle.rest_rad)));
+        // The program lists the robots in the cell's order.
+        if cell.robots.first().is_some_and(|r| r.name == idle.name) {
+            named.swap(0, 1);
+        }
+    }
+    let [(r0, a0), (r1, a1)]: [(String, ArmAnchor); 2] = named.try_into().map_err(|_| {
+        vec![unsupported(
+            at,
+            "the planner needs one or two effector chains",
+        )]
+    })?;
+    Ok(([r0, r1], [a0, a1]))
 }
 
 /// The pose of the object at a configuration.

@@ -129,14 +129,8 @@ pub fn validate_path(
     path: &Path,
     substeps: usize,
 ) -> Result<WalkReport, WalkError> {
-    let unguarded = TwoArmScene::new(
-        &task.cell,
-        &task.object,
-        [&task.robots[0], &task.robots[1]],
-        *task.scene.object_from_tcp(),
-        0.0,
-    )
-    .map_err(|e| WalkError::Scene(e.to_string()))?;
+    let unguarded = TwoArmScene::anchored(&task.cell, Some(&task.object), task.scene_arms(), 0.0)
+        .map_err(|e| WalkError::Scene(e.to_string()))?;
     let states = task
         .kinematic_states(path.state)
         .ok_or(WalkError::UnknownState(path.state.0))?;
@@ -155,7 +149,7 @@ pub fn validate_path(
     let mut joints_so_far = ContinuousJoints::default();
     for (index, q) in path.configs.iter().enumerate() {
         let pose = q.isometry();
-        let grasps = [task.grasps[0].at(q.t), task.grasps[1].at(q.t)];
+        let grasps = task.anchor_poses(q.t);
         let (joints, links) = solve_arms(task, &arms, states, index, &pose, &grasps)?;
         samples += 1;
         if let Validity::Invalid(reason) =
@@ -185,7 +179,7 @@ pub fn validate_path(
             for s in 1..substeps {
                 let f = s as f64 / substeps as f64;
                 let m = p.lerp(q, f);
-                let g = [task.grasps[0].at(m.t), task.grasps[1].at(m.t)];
+                let g = task.anchor_poses(m.t);
                 samples += 1;
                 if let Validity::Invalid(reason) =
                     unguarded.check_with_grasps(&mut scratch0, states, &m.isometry(), &g)
@@ -231,7 +225,16 @@ fn solve_arms(
     let mut links: [Vec<Pose>; 2] = [Vec::new(), Vec::new()];
     for arm in 0..2 {
         let r = arms[arm];
-        let world_from_tcp = pose * grasps[arm];
+        let Some(world_from_tcp) = task.scene.mounts()[arm].world_from_tcp(pose, &grasps[arm])
+        else {
+            // An idle arm holds its rest joints.
+            if let coplan_world::Mount::Rest(q) = task.scene.mounts()[arm] {
+                joints[arm] = q;
+                r.robot.link_poses(&q, &mut links[arm]);
+                links[arm].push(r.robot.forward(&q));
+            }
+            continue;
+        };
         let sol = r
             .robot
             .solve_in_state(&r.base_from_flange(&world_from_tcp), states[arm])

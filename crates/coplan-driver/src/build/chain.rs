@@ -3,7 +3,7 @@
 //! closed kinematic chain the two arms form around the object.
 
 use coplan_time::PathSample;
-use coplan_world::{KinematicState, Pose};
+use coplan_world::{ArmAnchor, KinematicState, Pose};
 
 use super::Arms;
 use super::path::{JointPath, PathPoint, distance, is_revolute, joints_midpoint, pose_between};
@@ -78,7 +78,11 @@ fn solve_on_chain(
     let mut out = near.clone();
     for arm in 0..2 {
         let r = cells[arm];
-        let base_from_flange = r.base_from_flange(&(pose * task.grasps[arm].at(t)));
+        if let ArmAnchor::Rest(q) = &task.anchors[arm] {
+            out[arm] = q[..r.robot.dof()].to_vec();
+            continue;
+        }
+        let base_from_flange = r.base_from_flange(&task.world_from_tcp_at(arm, pose, t));
         let sol = r.robot.solve_in_state(&base_from_flange, states[arm])?;
         for (j, v) in out[arm].iter_mut().enumerate() {
             *v = if is_revolute(r, j) {
@@ -104,7 +108,7 @@ fn chain_error_m(
     (0..2)
         .map(|arm| {
             let reached = cells[arm].world_from_tcp(&q[arm]);
-            let wanted = pose * task.grasps[arm].at(t);
+            let wanted = task.world_from_tcp_at(arm, pose, t);
             (reached.translation.vector - wanted.translation.vector)
                 .norm()
                 .max(reached.rotation.angle_to(&wanted.rotation))
@@ -112,15 +116,18 @@ fn chain_error_m(
         .fold(0.0, f64::max)
 }
 
-/// How far the second arm's tool is from its grasp of the object held by
-/// the first (the object pose from the first arm's forward kinematics, the
-/// grasps at formal time `t`): the closed chain itself, whatever object pose
-/// both arms reached (m, or rad at 1 m), as `coplanc verify` measures it.
+/// How far the other arm's tool is from its anchor with the object held by
+/// the carrying arm (the object pose from that arm's forward kinematics, the
+/// anchors at formal time `t`): the closed chain itself, whatever object
+/// pose both arms reached (m, or rad at 1 m), as `coplanc verify` measures
+/// it; an idle arm's error is how far it left its rest.
 fn relative_chain_error_m(task: &PlanningTask, cells: &Arms<'_>, t: f64, q: &[Vec<f64>; 2]) -> f64 {
     let tcp = |arm: usize| cells[arm].world_from_tcp(&q[arm]);
-    let object = tcp(0) * task.grasps[0].at(t).inverse();
-    let wanted = object * task.grasps[1].at(t);
-    let reached = tcp(1);
+    let carrier = task.carrier().unwrap_or(0);
+    let other = 1 - carrier;
+    let object = task.world_from_object_by_tool(&tcp(carrier), t);
+    let wanted = task.world_from_tcp_at(other, &object, t);
+    let reached = tcp(other);
     (reached.translation.vector - wanted.translation.vector)
         .norm()
         .max(reached.rotation.angle_to(&wanted.rotation))

@@ -25,7 +25,9 @@ pub(crate) fn delivered_clearance(
     for (k, sample) in samples.iter().enumerate() {
         let q = [0, 1].map(|arm| joint_vector(sample.positions_rad.get(arm)));
         let t = formal.get(k).copied().unwrap_or(0.0);
-        let world_from_object = arms[0].world_from_tcp(&q[0]) * task.grasps[0].at(t).inverse();
+        let carrier = task.carrier().unwrap_or(0);
+        let world_from_object =
+            task.world_from_object_by_tool(&arms[carrier].world_from_tcp(&q[carrier]), t);
         let Some(c) = task.scene.clearance(&mut scratch, &q, &world_from_object) else {
             continue;
         };

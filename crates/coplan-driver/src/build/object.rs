@@ -1,7 +1,7 @@
 //! The object of the program: its shapes, frames and grasps along the path.
 
 use coplan_codegen as cg;
-use coplan_world::Pose;
+use coplan_world::{ArmAnchor, Pose};
 
 use super::path::pose_between;
 use super::program::{cg_pose, shape};
@@ -18,15 +18,16 @@ pub(crate) fn object_geometry(
     let object = task.cell.object(&task.object);
     let mut grasps = Vec::new();
     for (i, robot) in task.robots.iter().enumerate() {
+        let ArmAnchor::Carried(grasp) = &task.anchors[i] else {
+            // An idle arm holds no grasp.
+            continue;
+        };
         let times: Vec<f64> = if formal.is_empty() {
             vec![0.0]
         } else {
             formal.to_vec()
         };
-        let poses: Vec<Pose> = times
-            .iter()
-            .map(|t| task.grasps[i].at(*t).inverse())
-            .collect();
+        let poses: Vec<Pose> = times.iter().map(|t| grasp.at(*t).inverse()).collect();
         for k in simplify(&poses) {
             grasps.push(cg::Grasp {
                 robot: robot.clone(),

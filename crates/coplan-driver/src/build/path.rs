@@ -91,7 +91,7 @@ pub(crate) fn solve_joint_path(
     let mut path = JointPath::default();
     for (k, c) in configs.iter().enumerate() {
         let world_from_object = c.isometry();
-        let grasps = [task.grasps[0].at(c.t), task.grasps[1].at(c.t)];
+        let grasps = task.anchor_poses(c.t);
         let q = match task.scene.check_with_grasps(
             &mut scratch,
             states,

@@ -47,7 +47,7 @@ pub(crate) fn smooth_path(
             };
             let t = (old_t[i - 1] + old_t[i + 1]) * 0.25 + old_t[i] * 0.5;
             let candidate = Pose::from_parts(nalgebra::Translation3::from(p), rot);
-            let grasps = [task.grasps[0].at(t), task.grasps[1].at(t)];
+            let grasps = task.anchor_poses(t);
             if task
                 .scene
                 .check_with_grasps(&mut scratch, states, &candidate, &grasps)

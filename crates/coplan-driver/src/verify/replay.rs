@@ -6,7 +6,7 @@
 
 use coplan_codegen as cg;
 use coplan_world::{
-    Cell, CellSearchPath, Pose, TwoArmScene, closed_chain_error, joint_vector,
+    Cell, CellSearchPath, Mount, Pose, SceneArms, TwoArmScene, closed_chain_error, joint_vector,
     second_tcp_from_object,
 };
 
@@ -21,8 +21,11 @@ pub struct Replay {
     pub cell: Cell,
     /// Collision scene (guard layer 0).
     pub scene: TwoArmScene,
-    /// Per robot: `tool_from_object` entries.
+    /// Per robot: `tool_from_object` entries (none for an idle robot).
     pub grasps: [Vec<Pose>; 2],
+    /// The robot that holds no grasp, if one does not: idle at the cell's
+    /// rest joints, which it must hold still.
+    pub idle: Option<usize>,
     /// Robot names.
     pub robots: [String; 2],
     /// The object.
@@ -76,12 +79,17 @@ impl Replay {
                 grasps[i].push(iso(&g.tool_from_object));
             }
         }
-        if grasps.iter().any(Vec::is_empty) {
+        if grasps.iter().all(Vec::is_empty) {
             return Err(VerifyError::Unsupported(
-                "both robots must hold the object (a grasp per robot)".into(),
+                "a robot must hold the object (a grasp)".into(),
             ));
         }
-        let carrier = if grasps[0].len() == 1 { 0 } else { 1 };
+        let idle = grasps.iter().position(Vec::is_empty);
+        let carrier = match idle {
+            Some(i) => 1 - i,
+            None if grasps[0].len() == 1 => 0,
+            None => 1,
+        };
         let mut states = [coplan_world::KinematicState::default(); 2];
         for i in 0..2 {
             states[i] = program.robots[i].kinematic_state.parse().map_err(|_| {
@@ -91,14 +99,20 @@ impl Replay {
                 ))
             })?;
         }
-        let scene = TwoArmScene::new(
-            &cell,
-            &object.name,
-            [&robots[0], &robots[1]],
-            [grasps[0][0].inverse(), grasps[1][0].inverse()],
-            0.0,
-        )
-        .map_err(|e| VerifyError::Unsupported(e.to_string()))?;
+        let mount = |i: usize| match grasps[i].first() {
+            Some(_) => Ok(Mount::Moving),
+            None => cell
+                .robot(&robots[i])
+                .map(|r| Mount::Rest(r.rest_rad))
+                .ok_or_else(|| VerifyError::Unsupported(format!("robot `{}`", robots[i]))),
+        };
+        let arms = SceneArms {
+            robots: [&robots[0], &robots[1]],
+            mounts: [mount(0)?, mount(1)?],
+            poses: [0, 1].map(|i| grasps[i].first().map_or(Pose::identity(), Pose::inverse)),
+        };
+        let scene = TwoArmScene::anchored(&cell, Some(&object.name), arms, 0.0)
+            .map_err(|e| VerifyError::Unsupported(e.to_string()))?;
         // Radii of action with the object's farthest point as tool extent.
         let object_radius = cell.object(&object.name).map_or(0.0, |o| {
             o.solids
@@ -156,6 +170,7 @@ impl Replay {
             cell,
             scene,
             grasps,
+            idle,
             robots,
             object: object.name.clone(),
             carrier,
@@ -195,6 +210,11 @@ impl Replay {
             self.world_from_tcp(carrier, &q[carrier]),
             self.world_from_tcp(other, &q[other]),
         ];
+        if self.idle == Some(other) {
+            let rest = self.rest_tcp(other);
+            let e = coplan_world::PoseError::between(&tcp[1], &rest);
+            return (e.position_m, e.angle_rad);
+        }
         let g = &self.grasps[other];
         if g.len() == 1 {
             let e = closed_chain_error([&tcp[0], &tcp[1]], [&self.grasps[carrier][0], &g[0]]);
@@ -213,6 +233,13 @@ impl Replay {
         let (_, err, seg) = nearest_on_path(g, &measured, 0..g.len() - 1);
         *hint = Some(seg);
         err
+    }
+
+    /// The idle robot `i`'s tool at its rest joints.
+    fn rest_tcp(&self, i: usize) -> Pose {
+        self.cell
+            .robot(&self.robots[i])
+            .map_or_else(Pose::identity, |c| c.world_from_tcp(&c.rest_rad))
     }
 
     /// A bound of how far any point moves between two joint vectors (m).
@@ -292,6 +319,10 @@ impl Replay {
         let mut out: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
         for i in 0..2 {
             let c = self.cell.robot(&self.robots[i])?;
+            if self.idle == Some(i) {
+                out[i] = c.rest_rad[..c.robot.dof()].to_vec();
+                continue;
+            }
             let world_from_tcp = world_from_object * self.grasps[i][0].inverse();
             let sol = c
                 .robot

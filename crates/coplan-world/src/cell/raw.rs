@@ -46,6 +46,8 @@ pub(super) struct RawRobot {
     pub(super) tool_shape: Vec<RawShape>,
     #[serde(default)]
     pub(super) limits: Option<RawLimits>,
+    #[serde(default)]
+    pub(super) rest_deg: Option<SVec>,
 }
 
 #[derive(Deserialize)]

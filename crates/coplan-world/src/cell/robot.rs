@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use coplan_robot::{JointLimits, Robot};
+use coplan_robot::{JointLimits, JointVector, Robot};
 use toml::Spanned;
 
 use super::load::Ctx;
@@ -39,6 +39,7 @@ pub(super) fn load_robot(
         overrides.narrow_positions(&robot, &mut limits)?;
         overrides.set_rates(&mut robot, &mut limits)?;
     }
+    let rest_rad = rest_joints(ctx, r.rest_deg.as_ref(), &f("rest_deg"), &limits)?;
     Ok(CellRobot {
         name: r.name.get_ref().clone(),
         urdf: r.urdf.get_ref().clone(),
@@ -48,7 +49,55 @@ pub(super) fn load_robot(
         flange_from_tcp,
         tool,
         limits,
+        rest_rad,
     })
+}
+
+/// The joints an idle arm holds: `rest_deg` (one number per joint, inside the
+/// limits), else the zero position clamped into the limits.
+fn rest_joints(
+    ctx: &Ctx<'_>,
+    rest: Option<&SVec>,
+    field: &str,
+    limits: &[JointLimits],
+) -> Result<JointVector, CellError> {
+    let mut q = [0.0; 6];
+    let Some(v) = rest else {
+        for (slot, l) in q.iter_mut().zip(limits) {
+            *slot = 0.0f64.clamp(l.lower_rad, l.upper_rad);
+        }
+        return Ok(q);
+    };
+    if v.get_ref().len() != limits.len() {
+        return Err(ctx.err(
+            v.span(),
+            field,
+            CellErrorKind::BadPoseLength,
+            format!(
+                "expected {} numbers (one per joint), found {}",
+                limits.len(),
+                v.get_ref().len()
+            ),
+        ));
+    }
+    ctx.finite(v, field)?;
+    for (k, ((slot, x), l)) in q.iter_mut().zip(v.get_ref()).zip(limits).enumerate() {
+        *slot = x.to_radians();
+        if *slot < l.lower_rad - 1e-12 || *slot > l.upper_rad + 1e-12 {
+            return Err(ctx.err(
+                v.span(),
+                field,
+                CellErrorKind::BadValue,
+                format!(
+                    "joint {}: {x}° lies outside its limits [{:.1}°, {:.1}°]",
+                    k + 1,
+                    l.lower_rad.to_degrees(),
+                    l.upper_rad.to_degrees()
+                ),
+            ));
+        }
+    }
+    Ok(q)
 }
 
 /// The robot a cell's `urdf` reference names, and the label of its file.

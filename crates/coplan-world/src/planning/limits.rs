@@ -1,6 +1,8 @@
 //! The normalised joint positions of both arms for the planner's repulsive
 //! potential, relative to the joint limits narrowed to each arm's
-//! kinematic state, with their derivatives along the coordinates.
+//! kinematic state, with their derivatives along the coordinates. An idle
+//! arm's joints do not move and do not count (its rest may lie on the edge
+//! of its state, a singularity).
 
 use super::*;
 
@@ -18,6 +20,9 @@ impl JointLimits for TwoArmWorld<'_> {
             return false;
         };
         for ((arm, ji), s) in self.arms.iter().zip(&j).zip(states) {
+            if arm.is_idle() {
+                continue;
+            }
             let (lower, upper) = &arm.state_limits[s.index()];
             for (i, v) in ji.iter().enumerate().take(arm.dof) {
                 let (lo, hi) = (lower[i], upper[i]);
@@ -109,6 +114,9 @@ impl JointLimits for TwoArmWorld<'_> {
         // Per arm: the joint rates per coordinate.
         let mut rates = [[[0.0; 6]; 7]; 2];
         for arm in 0..2 {
+            if self.arms[arm].is_idle() {
+                continue;
+            }
             let Some(inv) = self.arms[arm].robot.jacobian(&j[arm]).try_inverse() else {
                 return false;
             };
@@ -128,6 +136,9 @@ impl JointLimits for TwoArmWorld<'_> {
         let mut columns = [(0usize, 0usize, 0.0f64); 2 * 6];
         let mut n = 0;
         for (arm_index, ((arm, ji), s)) in self.arms.iter().zip(&j).zip(states).enumerate() {
+            if arm.is_idle() {
+                continue;
+            }
             let (lower, upper) = &arm.state_limits[s.index()];
             for (i, v) in ji.iter().enumerate().take(arm.dof) {
                 let (lo, hi) = (lower[i], upper[i]);

@@ -38,6 +38,7 @@ use coplan_plan::{
 use coplan_robot::{JointKind, JointVector, KinematicState, Robot};
 use nalgebra::Point3;
 
+use crate::anchor::{ArmAnchor, Mount};
 use crate::cell::Cell;
 use crate::curve::PoseCurve;
 use crate::geometry::{Geometry, Solid};
@@ -72,6 +73,15 @@ struct ArmKinematics {
     /// Per [`KinematicState::index`]: the joint limits narrowed to the state
     /// ([`Robot::limits_in_state`]), for the repulsive potential.
     state_limits: [(JointVector, JointVector); 8],
+    /// How the arm is tied to the task.
+    mount: Mount,
+}
+
+impl ArmKinematics {
+    /// An idle arm holds its rest joints.
+    fn is_idle(&self) -> bool {
+        matches!(self.mount, Mount::Rest(_))
+    }
 }
 
 /// Per arm and joint: the 2π window `(lower, upper)` of a joint wider than a
@@ -317,15 +327,32 @@ impl<'a> TwoArmWorld<'a> {
     }
 
     /// The world of `scene` (built from `cell` for the scene's object and
-    /// robots) with the grasps `object_from_tcp(t)` of both arms.
+    /// robots) with the arms' anchors: the curves their mounts read
+    /// ([`ArmAnchor::pose_curve`]).
+    pub fn anchored(
+        scene: &'a TwoArmScene,
+        cell: &Cell,
+        anchors: &[ArmAnchor; 2],
+    ) -> Result<Self, SceneError> {
+        Self::new(
+            scene,
+            cell,
+            [anchors[0].pose_curve(), anchors[1].pose_curve()],
+        )
+    }
+
+    /// The world of `scene` (built from `cell` for the scene's object and
+    /// robots) with the curves both arms' mounts read: for arms that carry,
+    /// the grasps `object_from_tcp(t)`.
     pub fn new(
         scene: &'a TwoArmScene,
         cell: &Cell,
         grasps: [PoseCurve; 2],
     ) -> Result<Self, SceneError> {
         let names = scene.robot_names();
+        let mounts = scene.mounts();
         let mut arms = Vec::with_capacity(2);
-        for name in names {
+        for (name, mount) in names.into_iter().zip(mounts) {
             let r = cell.robot(name).ok_or_else(|| SceneError::UnknownRobot {
                 name: name.to_string(),
             })?;
@@ -372,14 +399,19 @@ impl<'a> TwoArmWorld<'a> {
                 radii_m: robot.max_radii_of_action(tool_extent_m),
                 tool_extent_m,
                 robot,
+                mount,
             });
         }
-        let object = cell
-            .object(scene.object_name())
-            .ok_or_else(|| SceneError::UnknownObject {
-                name: scene.object_name().to_string(),
-            })?;
-        let corners = bounding_corners(&object.solids);
+        let corners = if scene.has_object_body() {
+            let object =
+                cell.object(scene.object_name())
+                    .ok_or_else(|| SceneError::UnknownObject {
+                        name: scene.object_name().to_string(),
+                    })?;
+            bounding_corners(&object.solids)
+        } else {
+            Vec::new()
+        };
         let constant_grasps = (grasps[0].is_constant() && grasps[1].is_constant())
             .then(|| [grasps[0].at(0.0), grasps[1].at(0.0)]);
         let arms: [ArmKinematics; 2] = [arms.remove(0), arms.remove(0)];
@@ -549,8 +581,16 @@ impl<'a> TwoArmWorld<'a> {
         let mut out = [[0.0; 6]; 2];
         for i in 0..2 {
             let arm = &self.arms[i];
-            let base_from_flange =
-                arm.base_from_world * world_from_object * grasps[i] * arm.tcp_from_flange;
+            let base_from_flange = match arm.mount {
+                Mount::Moving => {
+                    arm.base_from_world * world_from_object * grasps[i] * arm.tcp_from_flange
+                }
+                Mount::Static => arm.base_from_world * grasps[i] * arm.tcp_from_flange,
+                Mount::Rest(q) => {
+                    out[i] = q;
+                    continue;
+                }
+            };
             self.counters.ik_solutions += 1;
             out[i] = arm.robot.solve_in_state(&base_from_flange, states[i])?.q;
         }
