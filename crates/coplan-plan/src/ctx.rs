@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::options::PlannerOptions;
-use crate::result::PlanStats;
+use crate::result::{Phase, PlanStats};
 use crate::space::{Config, KinematicStateIndex, StateSpace};
 use crate::world::{PlanningWorld, Validity};
 
@@ -22,6 +22,8 @@ pub(crate) struct Ctx<'a, W: PlanningWorld> {
     pub space: &'a StateSpace,
     pub opts: &'a PlannerOptions,
     pub stats: PlanStats,
+    /// The phase the checks are counted for.
+    pub phase: Phase,
     started: Instant,
     cancel: &'a AtomicBool,
     joints: Vec<f64>,
@@ -43,6 +45,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
             space,
             opts,
             stats: PlanStats::default(),
+            phase: Phase::default(),
             started: Instant::now(),
             cancel,
             joints: Vec::new(),
@@ -102,6 +105,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
 
     pub fn validity(&mut self, q: &Config, state: KinematicStateIndex) -> Validity<W::Reason> {
         self.stats.validity_checks += 1;
+        self.stats.phase_checks.of(self.phase).validity += 1;
         self.world.is_valid(q, state)
     }
 
@@ -117,6 +121,7 @@ impl<'a, W: PlanningWorld> Ctx<'a, W> {
 
     pub fn displacement(&mut self, a: &Config, b: &Config, state: KinematicStateIndex) -> f64 {
         self.stats.motion_checks += 1;
+        self.stats.phase_checks.of(self.phase).motion += 1;
         let d = self.world.max_displacement_m(a, b, state);
         let d = if d.is_nan() { f64::INFINITY } else { d };
         self.last_displacement = d;

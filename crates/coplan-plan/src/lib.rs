@@ -161,7 +161,10 @@ pub use options::{
     GlobalOptions, GoalMode, LocalOptions, MAX_SPLIT_DEPTH, PlannerOptions, RangePotential,
     SimplificationOptions, Termination, Weighting,
 };
-pub use result::{PassedGoalSpace, Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
+pub use result::{
+    Checks, PassedGoalSpace, Path, PhaseChecks, PlanResult, PlanStats, PlanStatus, Problem,
+    ProblemError,
+};
 pub use simplify::simplify;
 pub use space::{
     COORDS, Config, Coordinate, Dof, KinematicStateIndex, POSE_DOF, RangeConstraint, StateSpace,

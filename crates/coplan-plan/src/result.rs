@@ -245,6 +245,86 @@ pub struct PlanStats {
     /// `planning_time_s`; the search alone, the thesis's planner, took the
     /// difference).
     pub post_process_time_s: f64,
+    /// The checks of the totals by the phase that spent them.
+    pub phase_checks: PhaseChecks,
+}
+
+/// Validity and motion checks spent by one phase of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Checks {
+    /// Validity checks.
+    pub validity: u64,
+    /// Motion (guard-layer) checks.
+    pub motion: u64,
+}
+
+/// The checks of a run by the phase that spent them (they add up to
+/// [`PlanStats::validity_checks`] and [`PlanStats::motion_checks`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct PhaseChecks {
+    /// Start and goal in every candidate kinematic state.
+    pub states: Checks,
+    /// Random configurations tried for intermediate goal spaces.
+    pub sampling: Checks,
+    /// Local-planner runs towards a goal space (turning reaches included),
+    /// their sliding steps excepted.
+    pub reaches: Checks,
+    /// Local-planner runs that connect two components inside a goal space
+    /// (turning connections included), their sliding steps excepted.
+    pub connections: Checks,
+    /// Sliding steps of every local-planner run (bisection and side steps).
+    pub slides: Checks,
+    /// Post-processing: the probes of the halving pass.
+    pub halving: Checks,
+    /// Post-processing: the probes of the random shortcuts.
+    pub shortcuts: Checks,
+    /// Post-processing: the walks of the lines taken on their probes.
+    pub walks: Checks,
+}
+
+/// The phase of a run that the next checks are counted for
+/// ([`PhaseChecks`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) enum Phase {
+    #[default]
+    States,
+    Sampling,
+    Reaches,
+    Connections,
+    Slides,
+    Halving,
+    Shortcuts,
+    Walks,
+}
+
+impl PhaseChecks {
+    /// The counters of `phase`.
+    pub(crate) fn of(&mut self, phase: Phase) -> &mut Checks {
+        match phase {
+            Phase::States => &mut self.states,
+            Phase::Sampling => &mut self.sampling,
+            Phase::Reaches => &mut self.reaches,
+            Phase::Connections => &mut self.connections,
+            Phase::Slides => &mut self.slides,
+            Phase::Halving => &mut self.halving,
+            Phase::Shortcuts => &mut self.shortcuts,
+            Phase::Walks => &mut self.walks,
+        }
+    }
+
+    /// The phases by name, in run order.
+    pub fn named(&self) -> [(&'static str, Checks); 8] {
+        [
+            ("states", self.states),
+            ("sampling", self.sampling),
+            ("reaches", self.reaches),
+            ("connections", self.connections),
+            ("slides", self.slides),
+            ("halving", self.halving),
+            ("shortcuts", self.shortcuts),
+            ("walks", self.walks),
+        ]
+    }
 }
 
 /// The planner's answer.

@@ -11,6 +11,7 @@ pub(super) fn new_intermediate<W: PlanningWorld>(
     problem: &Problem,
     ctx: &mut Ctx<'_, W>,
 ) -> Option<Stop> {
+    ctx.phase = Phase::Sampling;
     let space = &problem.space;
     let t_lo = problem.start.t;
     let t_hi = if space.time_independent {

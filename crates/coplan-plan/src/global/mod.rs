@@ -34,7 +34,7 @@ use crate::goal::GoalSpace;
 use crate::local::{LocalOutcome, LocalPath, LocalPlanner, TimeDirection};
 use crate::options::{GoalMode, PlannerOptions};
 use crate::result::{
-    PassedGoalSpace, Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError,
+    PassedGoalSpace, Path, Phase, PlanResult, PlanStats, PlanStatus, Problem, ProblemError,
 };
 use crate::space::{COORDS, Config, Coordinate, Dof, KinematicStateIndex, StateSpace, TIME};
 use crate::world::{PlanningWorld, Validity};
@@ -260,6 +260,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                     .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 let Some((_, m)) = cand else { continue };
                 g.tried.insert((m, to));
+                ctx.phase = Phase::Reaches;
                 let q = g.nodes[m].q;
                 let dir = direction(&q, &goal, g.spaces[to].kind);
                 let run = LocalPlanner::new(ctx, g.state, goal, dir).run(&q);
@@ -314,6 +315,7 @@ fn work<W: PlanningWorld>(g: &mut Graph, problem: &Problem, ctx: &mut Ctx<'_, W>
                 };
                 let tq = g.nodes[target].q;
                 let goal = GoalSpace::configuration(&tq);
+                ctx.phase = Phase::Connections;
                 let dir = if tq.t < q.t {
                     TimeDirection::Backward
                 } else {

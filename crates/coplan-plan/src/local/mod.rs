@@ -36,6 +36,7 @@
 use crate::ctx::{Ctx, Stop};
 use crate::goal::GoalSpace;
 use crate::options::Weighting;
+use crate::result::Phase;
 use crate::space::{COORDS, Config, KinematicStateIndex, StateSpace, TIME};
 use crate::world::PlanningWorld;
 
@@ -240,7 +241,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                 } else if opts.local.sliding {
                     let cont = match last_slide {
                         Some(v) if opts.local.slide_continuation && may_continue => {
-                            self.continue_slide(&q, &v, d)
+                            self.sliding(|p| p.continue_slide(&q, &v, d))
                         }
                         _ => None,
                     };
@@ -255,7 +256,7 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
                             });
                             n
                         }
-                        None => match self.slide(&q, &s) {
+                        None => match self.sliding(|p| p.slide(&q, &s)) {
                             Some(n) => {
                                 chain = None;
                                 n
@@ -307,6 +308,14 @@ impl<'c, 'a, W: PlanningWorld> LocalPlanner<'c, 'a, W> {
             configs,
             best_distance_m: best,
         }
+    }
+
+    /// `f` with its checks counted as sliding steps'.
+    fn sliding<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {
+        let outer = std::mem::replace(&mut self.ctx.phase, Phase::Slides);
+        let r = f(self);
+        self.ctx.phase = outer;
+        r
     }
 
     fn time_ok(&self, from: &Config, to: &Config) -> bool {

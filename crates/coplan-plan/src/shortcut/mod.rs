@@ -41,7 +41,10 @@
 //! was probed as (a part of a line measured by its own ends asked more
 //! where the line passed a joint's dip below its ends' margins). Lines
 //! are walked once both passes are done, leg by leg between their
-//! corners; where a walk fails, the stretch the line replaced is back and
+//! corners and inside a leg from probe point to probe point (a probe
+//! point is a sample of the walk and is not checked again; each stretch
+//! between two is cut into as few equal guard-layer steps as its measure
+//! allows); where a walk fails, the stretch the line replaced is back and
 //! its own lines are walked in turn (those with a leg through the sample
 //! it failed at fail without a walk), and the random shortcuts get
 //! another round on what came back. A line that a
@@ -60,6 +63,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::ctx::Ctx;
+use crate::result::Phase;
 use crate::space::{COORDS, Config, KinematicStateIndex};
 use crate::world::PlanningWorld;
 
@@ -80,17 +84,18 @@ fn straight<W: PlanningWorld>(
     a: &Config,
     b: &Config,
     max_samples: usize,
-    expected: &mut Option<f64>,
 ) -> Option<Vec<Config>> {
     let floor = margin_floor(ctx, state, a, b)?;
-    straight_with(ctx, state, a, b, &floor, max_samples, expected).ok()
+    straight_with(ctx, state, a, b, &floor, max_samples).ok()
 }
 
-/// Samples the straight line `a → b` under the guard layer, every sample
-/// keeping the joint margin `floor` (the line's that `a → b` is a leg of);
-/// `Err(Some(q))` when sample `q` is not admissible or comes nearer a joint
-/// limit than `floor`, `Err(None)` when the line needs more than
-/// `max_samples` or the walk stops otherwise (no progress, interrupted).
+/// Samples the straight line `a → b` under the guard layer
+/// ([`guard_steps`]), every sample inside the line keeping the joint margin
+/// `floor` (the line's that `a → b` is a leg of); its ends are not checked
+/// (they are configurations of the path or probe points). `Err(Some(q))`
+/// when sample `q` is not admissible or comes nearer a joint limit than
+/// `floor`, `Err(None)` when the line needs more than `max_samples` or the
+/// walk stops otherwise (no progress, interrupted).
 fn straight_with<W: PlanningWorld>(
     ctx: &mut Ctx<'_, W>,
     state: KinematicStateIndex,
@@ -98,52 +103,76 @@ fn straight_with<W: PlanningWorld>(
     b: &Config,
     floor: &[f64],
     max_samples: usize,
-    expected: &mut Option<f64>,
 ) -> Result<Vec<Config>, Option<Config>> {
+    let inner = guard_steps(ctx, state, a, b, max_samples).ok_or(None)?;
     let mut here = Vec::new();
-    let mut out = vec![*a];
-    let mut cur = *a;
-    let mut lambda = 0.0f64;
-    let total = ctx.space.distance(a, b);
-    while lambda < 1.0 {
-        if out.len() > max_samples || ctx.interrupted().is_some() {
+    for q in &inner {
+        if ctx.interrupted().is_some() {
             return Err(None);
         }
-        let remaining = ctx.space.distance(&cur, b);
-        let target = match *expected {
-            Some(l) if l > 0.0 && l < remaining => cur.lerp(b, l / remaining),
-            _ => *b,
-        };
-        let next = ctx.scale_to_guard(&cur, &target, state).ok_or(None)?;
-        let d = ctx.last_displacement();
-        let step = ctx.space.distance(&cur, &next);
-        // A step that reached the far end says little about the next line.
-        if next != *b || expected.is_none() {
-            *expected = (d > 0.0 && d.is_finite())
-                .then(|| step * ctx.opts.local.step_scale_k * ctx.opts.local.d_schutz_m / d);
-        }
-        // Progress along the whole line (every step stays on it).
-        let reached = ctx.space.distance(a, &next);
-        lambda = if total > 0.0 { reached / total } else { 1.0 };
-        if next == cur {
-            return Err(None);
-        }
-        if next != *b
-            && (!ctx.admissible(&next, state) || !keeps_margin(ctx, state, &next, floor, &mut here))
-        {
-            return Err(Some(next));
-        }
-        out.push(next);
-        cur = next;
-        if next == *b {
-            break;
+        if !sample_ok(ctx, state, q, floor, &mut here) {
+            return Err(Some(*q));
         }
     }
-    if out.last() != Some(b) {
-        return Err(None);
-    }
+    let mut out = Vec::with_capacity(inner.len() + 2);
+    out.push(*a);
+    out.extend(inner);
+    out.push(*b);
     Ok(out)
 }
+
+/// The configurations strictly inside the line `a → b` that cut it into
+/// equal steps each keeping the guard layer (`d_max < d_schutz`), as few as
+/// the measure of the whole line predicts (`d_max / (k · d_schutz)` steps)
+/// and more where a step is measured too long; measured only, none checked
+/// for validity. `None` when more than `max_samples` are needed or the
+/// measure does not settle.
+fn guard_steps<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    a: &Config,
+    b: &Config,
+    max_samples: usize,
+) -> Option<Vec<Config>> {
+    let (d_schutz, k) = (ctx.opts.local.d_schutz_m, ctx.opts.local.step_scale_k);
+    let d = ctx.displacement(a, b, state);
+    if d < d_schutz {
+        return Some(Vec::new());
+    }
+    if !d.is_finite() {
+        return None;
+    }
+    let mut n = ((d / (k * d_schutz)).ceil() as usize).max(2);
+    for _ in 0..MAX_GUARD_ROUNDS {
+        if n > max_samples + 1 || ctx.interrupted().is_some() {
+            return None;
+        }
+        let points: Vec<Config> = (1..n).map(|m| a.lerp(b, m as f64 / n as f64)).collect();
+        let mut longest = 0.0f64;
+        let mut from = *a;
+        for q in points.iter().chain(std::iter::once(b)) {
+            let dq = ctx.displacement(&from, q, state);
+            if dq >= d_schutz {
+                longest = dq;
+                break;
+            }
+            from = *q;
+        }
+        if longest == 0.0 {
+            return Some(points);
+        }
+        let grow = if longest.is_finite() {
+            (n as f64 * longest / (k * d_schutz)).ceil() as usize
+        } else {
+            2 * n
+        };
+        n = grow.max(n + 1);
+    }
+    None
+}
+
+/// Rounds of [`guard_steps`] at most (each with more, shorter steps).
+const MAX_GUARD_ROUNDS: usize = 8;
 
 /// Each joint's least margin on the line `a → b`: the option's, or less
 /// where an end of the line is nearer its limit (empty when no margin is
@@ -179,6 +208,19 @@ fn keeps_margin<W: PlanningWorld>(
 ) -> bool {
     floor.is_empty()
         || (ctx.joint_margins(q, state, here) && here.iter().zip(floor).all(|(m, f)| m >= f))
+}
+
+/// Whether a sample of a line keeps the joint margin `floor` and is
+/// admissible: the margin first, since it needs the joint solution only and
+/// spares the validity check (with its collision test) where it fails.
+fn sample_ok<W: PlanningWorld>(
+    ctx: &mut Ctx<'_, W>,
+    state: KinematicStateIndex,
+    q: &Config,
+    floor: &[f64],
+    here: &mut Vec<f64>,
+) -> bool {
+    keeps_margin(ctx, state, q, floor, here) && ctx.admissible(q, state)
 }
 
 /// Metric length of `configs`.
@@ -402,7 +444,7 @@ fn probe_line<W: PlanningWorld>(
                 return None;
             }
             let p = a.lerp(b, k as f64 / n as f64);
-            if !ctx.admissible(&p, state) || !keeps_margin(ctx, state, &p, &floor, &mut here) {
+            if !sample_ok(ctx, state, &p, &floor, &mut here) {
                 return None;
             }
             points[k] = p;
@@ -430,7 +472,7 @@ fn on_segment(a: &Config, b: &Config, q: &Config) -> bool {
 
 /// Walks the line whose part is step `k` of `path` under the guard layer
 /// ([`straight_with`]), leg by leg between its corners, each with its
-/// joint margin. Where a walk fails, the stretch the line replaced takes
+/// joint margin, from probe point to probe point. Where a walk fails, the stretch the line replaced takes
 /// its place and the answer is `false`; the sample it failed at joins
 /// `bad`, and a line with a leg through a sample of `bad` fails without
 /// being walked (the lines a joined line replaced share its legs: without
@@ -461,17 +503,19 @@ fn walk_line<W: PlanningWorld>(
     // line is shorter and its steps are as long as the guard layer allows.
     let max = 2 * lines.steps[g].max(1);
     let mut samples = vec![path.configs[s]];
-    // The metric length the next step is expected to keep the guard layer
-    // with (see `straight_with`), carried from one walk to the next.
-    let mut expected = None;
+    // Leg by leg, from probe point to probe point: the probe points were
+    // checked with the leg's margin already and are samples of the walk.
     for (w, floor) in corners.windows(2).zip(&lines.floors[g]) {
-        let (a, b) = (path.configs[s + w[0]], path.configs[s + w[1]]);
-        match straight_with(ctx, state, &a, &b, floor, max, &mut expected) {
-            Ok(part) => samples.extend_from_slice(&part[1..]),
-            Err(at) => {
-                bad.extend(at);
-                path.splice(s, e, lines.replaced[g].clone());
-                return false;
+        for k in s + w[0]..s + w[1] {
+            let (a, b) = (path.configs[k], path.configs[k + 1]);
+            let left = (max + 1).saturating_sub(samples.len());
+            match straight_with(ctx, state, &a, &b, floor, left) {
+                Ok(part) => samples.extend_from_slice(&part[1..]),
+                Err(at) => {
+                    bad.extend(at);
+                    path.splice(s, e, lines.replaced[g].clone());
+                    return false;
+                }
             }
         }
     }
@@ -560,6 +604,7 @@ pub(crate) fn shortcut<W: PlanningWorld>(
             segs: Vec::new(),
         };
         let depth = ctx.opts.simplification.shortcut_split_depth - 1;
+        ctx.phase = Phase::Halving;
         halve(ctx, state, &path, depth, &mut lines, &mut out);
         path = out;
     }
@@ -575,7 +620,9 @@ pub(crate) fn shortcut<W: PlanningWorld>(
         } else {
             attempts / LATER_ROUND_DIVISOR
         };
+        ctx.phase = Phase::Shortcuts;
         random_shortcuts(ctx, state, &mut path, &mut lines, rng, n);
+        ctx.phase = Phase::Walks;
         if walk_all(ctx, state, &mut path, &lines, &mut bad) == 0 || ctx.interrupted().is_some() {
             break;
         }

@@ -177,7 +177,7 @@ fn a_line_is_walked_with_one_measure_per_sample() {
     let cancel = AtomicBool::new(false);
     let mut ctx = Ctx::new(&mut world, &space, &o, &cancel);
     let (a, b) = (xy(0.0, 0.1, 0.0), xy(2.0, 0.1, 1.0));
-    let line = straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000, &mut None).expect("free");
+    let line = straight(&mut ctx, KinematicStateIndex(0), &a, &b, 1000).expect("free");
     let measures = ctx.stats.motion_checks;
     let steps = line.len() as u64 - 1;
     assert!(
@@ -312,7 +312,8 @@ fn shortcuts_keep_their_joint_margin() {
 }
 
 /// A line that comes too near a joint limit halfway is refused by its
-/// probes, before the walk measures a step.
+/// probes, before the walk measures a step, and by the middle probe's joint
+/// margin before its validity check.
 #[test]
 fn a_line_near_a_joint_limit_fails_on_its_probes() {
     let mut world = Plane::default();
@@ -329,7 +330,10 @@ fn a_line_near_a_joint_limit_fails_on_its_probes() {
     let (a, b) = (xy(0.0, 0.0, 0.0), xy(2.0, 0.0, 1.0));
     assert!(probe_line(&mut ctx, KinematicStateIndex(0), &a, &b).is_none());
     assert_eq!(ctx.stats.motion_checks, 0, "walked before refusing");
-    assert_eq!(ctx.stats.validity_checks, 1, "the middle probe refuses it");
+    assert_eq!(
+        ctx.stats.validity_checks, 0,
+        "the middle probe's margin refuses it"
+    );
 }
 
 /// A line taken on its probes whose walk then fails (a disc between two
@@ -373,7 +377,8 @@ fn a_line_that_fails_its_walk_gives_back_its_stretch() {
 }
 
 /// A line that a later, longer one bypassed is never walked: walking the
-/// path measures the steps of the last line only.
+/// path measures the steps of the last line only, from probe point to probe
+/// point, and checks only the samples between its probe points.
 #[test]
 fn a_bypassed_line_is_never_walked() {
     let mut world = Plane::default();
@@ -394,17 +399,28 @@ fn a_bypassed_line_is_never_walked() {
     lines.take(&mut work, 0, mid, first);
     let last = work.configs.len() - 1;
     let whole = probe_line(&mut ctx, state, &path[0], &path[n - 1]).expect("free");
+    let (points, floor) = (whole.points.clone(), whole.floor.clone());
     lines.take(&mut work, 0, last, whole);
-    let before = ctx.stats.motion_checks;
+    let (before, checked) = (ctx.stats.motion_checks, ctx.stats.validity_checks);
     assert_eq!(
         walk_all(&mut ctx, state, &mut work, &lines, &mut Vec::new()),
         0
     );
     let walked = ctx.stats.motion_checks - before;
+    let checked = (ctx.stats.validity_checks - checked) as usize;
     let mut alone = Ctx::new(&mut world, &space, &o, &cancel);
-    let line = straight(&mut alone, state, &path[0], &path[n - 1], 1000, &mut None).expect("free");
+    let mut line = vec![points[0]];
+    for w in points.windows(2) {
+        let part = straight_with(&mut alone, state, &w[0], &w[1], &floor, 1000).expect("free");
+        line.extend_from_slice(&part[1..]);
+    }
     assert_eq!(walked, alone.stats.motion_checks);
     assert_eq!(work.configs, line);
+    assert_eq!(
+        checked,
+        line.len() - points.len(),
+        "a probe point checked again"
+    );
 }
 
 /// The probe point of `line` nearest `x`, as an index.
@@ -451,7 +467,7 @@ fn a_joined_line_is_walked_once_through_its_corners_with_their_margins() {
     let (a, b) = (whole.points[i], whole.points[j]);
     lines.take(&mut work, 0, n - 1, whole);
     // Its own ends alone ask 0.1: the part from x = 0.5 on fails so.
-    assert!(straight(&mut ctx, state, &b, &path[n - 1], 1000, &mut None).is_none());
+    assert!(straight(&mut ctx, state, &b, &path[n - 1], 1000).is_none());
     let inner = probe_line(&mut ctx, state, &a, &b).expect("free");
     let checks = ctx.stats.motion_checks;
     let at_b = i + inner.points.len() - 1;

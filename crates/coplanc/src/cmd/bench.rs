@@ -123,6 +123,9 @@ struct TaskFigures {
     search_ms: Vec<f64>,
     subgoals: Vec<u64>,
     checks: Vec<u64>,
+    motion_checks: Vec<u64>,
+    /// Per solved run, its checks by phase.
+    phases: Vec<coplan_driver::planner::PhaseChecks>,
     efficiency: Vec<f64>,
     path_length_m: Vec<f64>,
     worst_seed: Option<u64>,
@@ -224,6 +227,8 @@ pub fn run(ctx: &Context, args: Args) -> anyhow::Result<Status> {
                     fig.times_ms.push(ms);
                     fig.subgoals.push(r.stats.intermediate_goal_spaces);
                     fig.checks.push(r.stats.validity_checks);
+                    fig.motion_checks.push(r.stats.motion_checks);
+                    fig.phases.push(r.stats.phase_checks);
                     fig.path_length_m.push(r.stats.path_length_m);
                     let ideal = task.traversal_checks(path) as f64;
                     fig.efficiency
@@ -269,6 +274,7 @@ fn seed_for(task: &str) -> Option<&'static SeedFigures> {
 fn json(f: &TaskFigures, args: &Args) -> serde_json::Value {
     let sub: Vec<f64> = f.subgoals.iter().map(|&v| v as f64).collect();
     let checks: Vec<f64> = f.checks.iter().map(|&v| v as f64).collect();
+    let motion: Vec<f64> = f.motion_checks.iter().map(|&v| v as f64).collect();
     let seed = seed_for(&f.task);
     serde_json::json!({
         "task": f.task,
@@ -287,6 +293,8 @@ fn json(f: &TaskFigures, args: &Args) -> serde_json::Value {
         "min_subgoals": f.subgoals.iter().min(),
         "max_subgoals": f.subgoals.iter().max(),
         "median_checks": median(&checks),
+        "median_motion_checks": median(&motion),
+        "median_phase_checks": phase_medians(f),
         "check_efficiency": median(&f.efficiency),
         "mean_path_length_m": mean(&f.path_length_m),
         "failures": f.failures.iter().map(|(s, w)| serde_json::json!({"seed": s, "why": w})).collect::<Vec<_>>(),
@@ -297,6 +305,29 @@ fn json(f: &TaskFigures, args: &Args) -> serde_json::Value {
         "seed_mean_subgoals": seed.map(|s| s.mean_subgoals),
         "seed_free_percent": seed.map(|s| s.free_percent.0),
     })
+}
+
+/// Per phase of the solved runs, the median validity and motion checks.
+fn phase_medians(f: &TaskFigures) -> serde_json::Value {
+    let mut out = serde_json::Map::new();
+    let Some(first) = f.phases.first() else {
+        return out.into();
+    };
+    for (k, (name, _)) in first.named().iter().enumerate() {
+        let of = |pick: fn(&coplan_driver::planner::Checks) -> u64| -> f64 {
+            let v: Vec<f64> = f
+                .phases
+                .iter()
+                .map(|p| pick(&p.named()[k].1) as f64)
+                .collect();
+            median(&v)
+        };
+        out.insert(
+            (*name).to_string(),
+            serde_json::json!({"validity": of(|c| c.validity), "motion": of(|c| c.motion)}),
+        );
+    }
+    out.into()
 }
 
 fn table(all: &[TaskFigures], args: &Args) -> String {
