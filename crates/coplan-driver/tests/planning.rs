@@ -277,6 +277,50 @@ fn all_five_seed_tasks_plan_and_walk_under_a_check_budget() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// The checks a solution costs (decision 0016): the median validity checks
+/// of the whole run as `coplanc bench` counts them (search and
+/// post-processing) over seeds 0–4 stay within about 10 % above what they
+/// were when the bound was set (STANGE 2 171, PLATTE 5 525, TRANSPORT
+/// 4 198, KISTE 7 379).
+#[test]
+fn median_checks_per_task_stay_within_their_budget() {
+    use coplan_driver::plan::{PlanOptions, PlannerSwitches, plan_task};
+    let bounds = [
+        ("stange", 2_400),
+        ("platte", 6_100),
+        ("transport", 4_700),
+        ("transport_aus_kiste", 8_200),
+    ];
+    for (name, bound) in bounds {
+        let task = task_of(&text(name)).unwrap();
+        let mut checks: Vec<u64> = (0..5)
+            .map(|seed| {
+                let options = PlanOptions {
+                    time_budget: Duration::from_secs(3_600),
+                    seed,
+                    switches: PlannerSwitches {
+                        max_checks: Some(1_000_000),
+                        ..PlannerSwitches::default()
+                    },
+                };
+                let run = plan_task(&task, &options, &AtomicBool::new(false)).unwrap();
+                assert!(
+                    run.result.path.is_some(),
+                    "{name} seed {seed}: {:?}",
+                    run.result.status
+                );
+                run.result.stats.validity_checks
+            })
+            .collect();
+        checks.sort_unstable();
+        assert!(
+            checks[2] <= bound,
+            "{name}: median {} checks over seeds 0-4 (bound {bound}): {checks:?}",
+            checks[2]
+        );
+    }
+}
+
 /// The repulsive potential measures joints 3 and 5 against the limits of the
 /// arm's kinematic state: at a valid configuration, every normalised joint
 /// lies strictly inside (0, 1), and joint 5 of an arm in `noflip` is
