@@ -163,7 +163,10 @@ pub use options::{
     SimplificationOptions, Termination, Weighting,
 };
 pub use region::{ConfigFn, DependentDof, MARGIN_TOLERANCE, MarginConstraint};
-pub use result::{PassedGoalSpace, Path, PlanResult, PlanStats, PlanStatus, Problem, ProblemError};
+pub use result::{
+    Checks, PassedGoalSpace, Path, PhaseChecks, PlanResult, PlanStats, PlanStatus, Problem,
+    ProblemError,
+};
 pub use simplify::simplify;
 pub use space::{
     COORDS, Config, Coordinate, Dof, KinematicStateIndex, POSE_DOF, RangeConstraint, StateSpace,
