@@ -9,11 +9,13 @@
 //! ENVIRONMENT name (an error, a warning with
 //! [`CheckOptions::allow_unknown_environment`]; everything that does not need
 //! the cell is still checked), and a cell that exists but does not load gets
-//! `CP4001 cell-error`. At most [`MAX_PER_CODE`] diagnostics of one code
+//! `CP4001 cell-error`. Against the cell, every FIXED grip's fingers must
+//! touch the object they hold (`CP5030`). At most [`MAX_PER_CODE`] diagnostics of one code
 //! are returned.
 
 mod cap;
 mod environment;
+mod grip;
 
 use std::path::Path;
 
@@ -38,7 +40,7 @@ pub const CELL_ERROR: CodeInfo = CodeInfo {
 };
 
 /// The codes of the driver itself.
-pub const CODES: &[CodeInfo] = &[CELL_ERROR];
+pub const CODES: &[CodeInfo] = &[CELL_ERROR, grip::GRIP_NOT_TOUCHING];
 
 /// Everything known about one task file after checking it.
 #[derive(Debug)]
@@ -148,6 +150,9 @@ pub fn check_parse_with(
     let (ir, sema) = coplan_sema::analyze(&parse.ast, environment.as_ref());
     diagnostics.extend(sema);
     crate::build::describe_sources(&mut diagnostics, &ir, task_path, search);
+    if let Some(cell) = &cell {
+        diagnostics.extend(grip::grip_warnings(&ir, cell));
+    }
     // The planner's own verdict, where the structural one leaves the task in its class.
     if let Some(cell) = cell.filter(|_| !coplan_diagnostics::has_errors(&diagnostics)) {
         diagnostics.extend(crate::bridge::planning_verdict(&ir, cell));

@@ -83,15 +83,15 @@ fn every_invalid_task_gives_exactly_its_annotated_diagnostics() {
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
     // Every code that `coplanc check` can report past the syntax has a file:
-    // names, graph, types, consistency and the plannability verdict (the
+    // names, graph, types, consistency, the plannability verdict (the
     // structural one and the planner's: unsupported constraints, START and
-    // GOAL). The cell loader's code and the other planning, timing and
+    // GOAL) and the grips' contact with the object. The cell loader's code and the other planning, timing and
     // code-generation codes (reported by `plan` and `build`) are tested by
     // the planning and build tests instead.
     for c in coplan_driver::all_codes() {
         let code = c.code.code;
         let checked = ["CP1", "CP2", "CP3"].iter().any(|p| code.starts_with(p))
-            || ["CP5001", "CP5002", "CP5003", "CP5005"].contains(&code);
+            || ["CP5001", "CP5002", "CP5003", "CP5005", "CP5030"].contains(&code);
         if !checked {
             continue;
         }
