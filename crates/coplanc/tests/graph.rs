@@ -84,5 +84,10 @@ fn check_of_the_shipped_tasks_has_no_errors() {
     args.extend(files.iter().map(String::as_str));
     let (code, stdout) = coplanc(&args);
     assert_eq!(code, 0, "{stdout}");
-    assert!(stdout.contains("checked 18 file(s): no errors"), "{stdout}");
+    // Warnings (grips of the sensor-guided tasks, CP5030) leave the exit code 0.
+    assert!(
+        stdout.contains("checked 18 file(s): no errors")
+            || stdout.contains("checked 18 file(s): 0 error(s)"),
+        "{stdout}"
+    );
 }
