@@ -303,6 +303,7 @@ fn median_checks_per_task_stay_within_their_budget() {
                         max_checks: Some(1_000_000),
                         ..PlannerSwitches::default()
                     },
+                    ..PlanOptions::default()
                 };
                 let run = plan_task(&task, &options, &AtomicBool::new(false)).unwrap();
                 assert!(
