@@ -34,10 +34,6 @@ const KNOWN: &[(&str, &str)] = &[
         "passung_suchen",
         "at the grip `Greifpunkt_2` the fingers of `Puma_2` stay 65.0 mm off `Passung`",
     ),
-    (
-        "transport_abkuehlend",
-        "at the grip `GREIFPUNKT_1` the fingers of `Puma_1` stay 15.0 mm off `Objekt`",
-    ),
 ];
 
 #[test]

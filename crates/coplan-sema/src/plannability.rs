@@ -85,38 +85,8 @@ impl Checker<'_> {
             .graph
             .as_ref()
             .map_or(self.ast.span, |g| g.keyword_span);
-        let effectors: Vec<FrameId> = (0..ir.frames.len())
-            .filter(|&f| ir.frames[f].kind == FrameKind::Effector)
-            .collect();
-        if effectors.is_empty() || effectors.len() > 2 {
-            let span = effectors.first().map_or(task_span, |&f| ir.frames[f].span);
-            reasons.push((
-                Requirement::EffectorCount,
-                span,
-                format!(
-                    "the task has {} effector(s); {}",
-                    effectors.len(),
-                    Requirement::EffectorCount.describe()
-                ),
-            ));
-        }
-        let world = ir.frames.iter().position(|f| f.role == FrameRole::World);
-        // Candidate object-world relations.
-        let mut candidates: Vec<(FrameId, RelationId)> = Vec::new();
-        if let Some(w) = world {
-            for (i, r) in ir.relations.iter().enumerate() {
-                let other = if r.target == w {
-                    r.source
-                } else if r.source == w {
-                    r.target
-                } else {
-                    continue;
-                };
-                if ir.frames[other].kind == FrameKind::Object {
-                    candidates.push((other, i));
-                }
-            }
-        }
+        let effectors = self.effectors(task_span, &mut reasons);
+        let candidates = self.object_world_relations();
         let Some(&(object, rel)) = candidates
             .iter()
             .find(|(_, r)| ir.relations[*r].constraints.start.is_some())
@@ -231,6 +201,49 @@ impl Checker<'_> {
             effector_chains: chains,
         }));
         (spec, reasons)
+    }
+
+    /// The task's effectors; a reason when there are none or more than two.
+    fn effectors(&self, task_span: Span, reasons: &mut Vec<Reason>) -> Vec<FrameId> {
+        let ir = &self.ir;
+        let effectors: Vec<FrameId> = (0..ir.frames.len())
+            .filter(|&f| ir.frames[f].kind == FrameKind::Effector)
+            .collect();
+        if effectors.is_empty() || effectors.len() > 2 {
+            let span = effectors.first().map_or(task_span, |&f| ir.frames[f].span);
+            reasons.push((
+                Requirement::EffectorCount,
+                span,
+                format!(
+                    "the task has {} effector(s); {}",
+                    effectors.len(),
+                    Requirement::EffectorCount.describe()
+                ),
+            ));
+        }
+        effectors
+    }
+
+    /// The relations of an object directly to the world, with the object.
+    fn object_world_relations(&self) -> Vec<(FrameId, RelationId)> {
+        let ir = &self.ir;
+        let Some(w) = ir.frames.iter().position(|f| f.role == FrameRole::World) else {
+            return Vec::new();
+        };
+        let mut candidates = Vec::new();
+        for (i, r) in ir.relations.iter().enumerate() {
+            let other = if r.target == w {
+                r.source
+            } else if r.source == w {
+                r.target
+            } else {
+                continue;
+            };
+            if ir.frames[other].kind == FrameKind::Object {
+                candidates.push((other, i));
+            }
+        }
+        candidates
     }
 
     /// The first constraint by which relation `r` (of another object to the

@@ -71,17 +71,7 @@ fn followed_problem(
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let pi = std::f64::consts::PI;
-    let m = 0.2;
-    let bounds = [
-        (lo[0] - m, hi[0] + m),
-        (lo[1] - m, hi[1] + m),
-        (lo[2] - m, hi[2] + m),
-        (-pi, pi),
-        (-pi, pi),
-        (-pi, pi),
-    ];
-    let mut space = StateSpace::new(bounds);
+    let mut space = StateSpace::new(super::problem::sampling_box(lo, hi));
     if let Some(r) = spec
         .range_constraints
         .first()

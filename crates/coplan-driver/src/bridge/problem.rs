@@ -266,6 +266,12 @@ fn bounds(cell: &Cell, start: &[f64; 6], goal: Option<&[f64; 6]>) -> [(f64, f64)
     if let Some(g) = goal {
         grow([g[0], g[1], g[2]]);
     }
+    sampling_box(lo, hi)
+}
+
+/// The sampling box of positions from `lo` to `hi` with a margin of 0.2 m
+/// on every side; rotations in (−π, π].
+pub(super) fn sampling_box(lo: [f64; 3], hi: [f64; 3]) -> [(f64, f64); 6] {
     let m = 0.2;
     let pi = std::f64::consts::PI;
     [
