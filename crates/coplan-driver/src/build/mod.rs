@@ -48,6 +48,7 @@ mod chain;
 mod clearance;
 mod codes;
 mod emit;
+mod fixed;
 pub(crate) mod follow;
 mod limits;
 mod object;

@@ -136,38 +136,14 @@ pub(crate) fn task_frame_mount(
                 tcp_from_task_frame: cg_pose(&frame_from_tcp.inverse()),
             });
         }
-        let layer = next_layer(ir, &reached);
+        let layer = super::fixed::next_layer(ir, |f| {
+            reached.iter().find(|(g, _)| *g == f).map(|(_, p)| *p)
+        });
         if layer.is_empty() {
             return None;
         }
         reached.extend(layer);
     }
-}
-
-/// The frames one fixed relation away from `reached` that it does not hold yet,
-/// with their poses in the task frame.
-fn next_layer(ir: &TaskIr, reached: &[(FrameId, Pose)]) -> Vec<(FrameId, Pose)> {
-    let pose_of = |f: FrameId| reached.iter().find(|(g, _)| *g == f).map(|(_, p)| *p);
-    let mut layer: Vec<(FrameId, Pose)> = Vec::new();
-    for r in &ir.relations {
-        let Some(target_from_source) = r
-            .constraints
-            .fixed
-            .as_ref()
-            .and_then(|f| f.target_from_source)
-        else {
-            continue;
-        };
-        let new = match (pose_of(r.source), pose_of(r.target)) {
-            (Some(s), None) => (r.target, s * target_from_source.inverse()),
-            (None, Some(t)) => (r.source, t * target_from_source),
-            _ => continue,
-        };
-        if !layer.iter().any(|(f, _)| *f == new.0) {
-            layer.push(new);
-        }
-    }
-    layer
 }
 
 #[cfg(test)]

@@ -58,36 +58,13 @@ pub(crate) fn result_record(
             _ => {}
         }
     }
-    // Auxiliary frames through constant relations.
-    for _ in 0..ir.relations.len() {
-        let mut changed = false;
-        for r in &ir.relations {
-            let Some(t) = r
-                .constraints
-                .fixed
-                .as_ref()
-                .and_then(|f| f.target_from_source)
-            else {
-                continue;
-            };
-            match (
-                world_from.get(&r.source).copied(),
-                world_from.get(&r.target).copied(),
-            ) {
-                (None, Some(wt)) => {
-                    world_from.insert(r.source, wt * t);
-                    changed = true;
-                }
-                (Some(ws), None) => {
-                    world_from.insert(r.target, ws * t.inverse());
-                    changed = true;
-                }
-                _ => {}
-            }
-        }
-        if !changed {
+    // Auxiliary frames through constant relations, one layer at a time.
+    loop {
+        let layer = super::fixed::next_layer(ir, |f| world_from.get(&f).copied());
+        if layer.is_empty() {
             break;
         }
+        world_from.extend(layer);
     }
     let mut relations = Vec::new();
     for (id, r) in ir.relations.iter().enumerate() {
